@@ -1,0 +1,1 @@
+"""aerodb (to come)."""

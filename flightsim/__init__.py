@@ -1,0 +1,1 @@
+"""flightsim (to come)."""

@@ -1,0 +1,168 @@
+"""Force integrations on a vortex-ring lattice, coefficients, Trefftz-plane drag.
+
+Two integrations, side by side (DESIGN.md):
+
+- pressure jump: each ring's bound segments carry that ring's Gamma; their
+  Kutta-Joukowski forces rho Gamma (V x dl) are projected on the ring normal,
+  ring by ring (Katz & Plotkin's dp A n; the normal force has no leading-edge
+  suction). The rear segment of a trailing-edge ring is shed (its vortex
+  continues into the wake) and carries no bound force.
+- full Kutta-Joukowski: the same segment forces, not projected (with suction).
+
+V is the local velocity at the segment midpoints (kinematic plus induced by
+lattice, wake and images), or the kinematic velocity alone for the linearised
+forces. Moments are taken about a stated point.
+
+Contents
+--------
+- `Loads`: force and moment [N, N m] of one integration, and coefficients.
+- `integrate_rings(lattice, gamma, seg_velocity, rho, moment_point, dgamma_dt)`.
+- `wind_axes(alpha, beta)`, `coefficients(loads, ...)`.
+- `trefftz_drag(...)`: induced drag from the Trefftz plane, images included.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+
+
+@dataclass(frozen=True)
+class Loads:
+    """Aerodynamic force and moment of one integration, body axes.
+
+    force : (3,) [N]; moment : (3,) [N m] about `moment_point` (3,) [m].
+    """
+
+    force: np.ndarray
+    moment: np.ndarray
+    moment_point: np.ndarray
+
+    def about(self, point) -> "Loads":
+        """The same loads with the moment transferred to another point [m]."""
+        p = np.asarray(point, float)
+        return Loads(self.force, self.moment + np.cross(self.moment_point - p, self.force), p)
+
+
+def wind_axes(alpha: float, beta: float) -> np.ndarray:
+    """Rows x_w (along the vehicle velocity), y_w, z_w of the wind axes in body axes."""
+    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+    return np.array([[ca * cb, sb, sa * cb], [-ca * sb, cb, -sa * sb], [-sa, 0.0, ca]])
+
+
+def coefficients(loads: Loads, reference, speed: float, alpha: float, beta: float, rho: float) -> dict:
+    """Coefficients of `loads`: wind-axis CL, CD, CY; body-axis Cx, Cy, Cz; Cl, Cm, Cn.
+
+    CL = -F . z_w / (q S) (lift up), CD = -F . x_w / (q S), CY = F . y_w / (q S);
+    moments about the reference moment point, Cl = L / (q S b), Cm = M / (q S c_ref),
+    Cn = N / (q S b), q = rho V^2 / 2.
+    """
+    ld = loads.about(reference.moment_point)
+    q = 0.5 * rho * speed * speed
+    qs = q * reference.S
+    w = wind_axes(alpha, beta)
+    f, m = ld.force, ld.moment
+    return {
+        "CL": float(-f @ w[2] / qs),
+        "CD": float(-f @ w[0] / qs),
+        "CY": float(f @ w[1] / qs),
+        "Cl": float(m[0] / (qs * reference.b)),
+        "Cm": float(m[1] / (qs * reference.c_ref)),
+        "Cn": float(m[2] / (qs * reference.b)),
+        "Cx": float(f[0] / qs),
+        "Cy": float(f[1] / qs),
+        "Cz": float(f[2] / qs),
+    }
+
+
+def segment_midpoints(lattice) -> np.ndarray:
+    """Midpoints (S, 3) of the lattice's unique segments [m]."""
+    return 0.5 * (lattice.seg_a + lattice.seg_b)
+
+
+def integrate_rings(lattice, gamma, seg_velocity, rho: float, moment_point,
+                    dgamma_dt=None) -> tuple[Loads, Loads]:
+    """Pressure-jump and full Kutta-Joukowski loads of ring strengths `gamma` (N,) [m^2/s].
+
+    Parameters
+    ----------
+    seg_velocity : (S, 3) air velocity relative to the body at the unique
+        segment midpoints [m/s].
+    dgamma_dt : (N,) or None; when given, rho dGamma/dt A n per ring (unsteady
+        Bernoulli term, at the collocation point) is added to both integrations.
+
+    Returns
+    -------
+    (pressure_jump, kutta_joukowski) : `Loads` about `moment_point`.
+    """
+    gamma = np.asarray(gamma, float)
+    idx = lattice.ring_segments
+    dl = (lattice.seg_b - lattice.seg_a)[idx] * lattice.ring_segment_sign[..., None]
+    mid = segment_midpoints(lattice)[idx]
+    f = rho * gamma[:, None, None] * np.cross(seg_velocity[idx], dl)
+    f[lattice.shed] = 0.0
+    n = lattice.ring_normal
+    fp = np.einsum("rsk,rk->rs", f, n)[..., None] * n[:, None, :]
+    r = mid - np.asarray(moment_point, float)
+    kj_f = f.sum(axis=(0, 1))
+    kj_m = np.cross(r, f).sum(axis=(0, 1))
+    pj_f = fp.sum(axis=(0, 1))
+    pj_m = np.cross(r, fp).sum(axis=(0, 1))
+    if dgamma_dt is not None:
+        fu = rho * np.asarray(dgamma_dt, float)[:, None] * lattice.ring_area[:, None] * n
+        mu = np.cross(lattice.collocation - np.asarray(moment_point, float), fu).sum(axis=0)
+        fu = fu.sum(axis=0)
+        kj_f, kj_m, pj_f, pj_m = kj_f + fu, kj_m + mu, pj_f + fu, pj_m + mu
+    mp = np.asarray(moment_point, float)
+    return Loads(pj_f, pj_m, mp), Loads(kj_f, kj_m, mp)
+
+
+def trefftz_drag(lattice, gamma, wake_direction, ground, rho: float, speed: float) -> float:
+    """Induced drag [N] from the Trefftz plane, with the ground image.
+
+    The trailing vortices leave the trailing-edge nodes along `wake_direction`
+    (unit, downstream) with strength Gamma(port strip) - Gamma(starboard strip);
+    far downstream they are infinite lines, their images (strength -G) are the
+    lines through the reflected nodes. D_i = rho/2 sum_j Gamma_j (w_j . n_j) ds_j
+    over the trailing-edge strips, w_j the induced velocity at the strip's
+    midpoint in the Trefftz plane, n_j = s_j x e_w the strip's normal.
+
+    Raises
+    ------
+    InputError : a wake that is not parallel to the ground (no Trefftz plane).
+    """
+    e = np.asarray(wake_direction, float)
+    e = e / np.linalg.norm(e)
+    g_te = np.asarray(gamma, float)[lattice.te_ring]
+    if ground is not None:
+        lam = np.asarray(ground.lam, float)
+        if abs(lam @ e) > 1e-9 * np.linalg.norm(lam):
+            raise InputError("Trefftz-plane drag needs a wake parallel to the ground (level flight)")
+    # trailing lines at every strip edge: strength G along e at each node
+    nodes, strength = [], []
+    port, star = lattice.te_port, lattice.te_starboard
+    for k in range(len(g_te)):
+        nodes.append(port[k]); strength.append(-g_te[k])
+        nodes.append(star[k]); strength.append(g_te[k])
+    nodes = np.array(nodes)
+    strength = np.array(strength)
+    if ground is not None:
+        nodes = np.concatenate([nodes, ground.images(nodes)])
+        strength = np.concatenate([strength, -strength])
+    mid = 0.5 * (port + star)
+    ds = star - port
+    # project onto the Trefftz plane
+    def perp(v):
+        return v - (v @ e)[..., None] * e
+    rho_v = perp(mid[:, None, :] - nodes[None, :, :])
+    r2 = np.sum(rho_v * rho_v, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = strength[None, :, None] * np.cross(e, rho_v) / (2 * math.pi * r2[..., None])
+    w = np.where((r2 > 1e-24)[..., None], w, 0.0).sum(axis=1)
+    ds_p = perp(ds)
+    n = np.cross(ds_p, e)
+    return float(0.5 * rho * np.sum(g_te * np.einsum("jk,jk->j", w, n)))

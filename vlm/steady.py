@@ -1,0 +1,339 @@
+"""Steady vortex-lattice solver with a rigid wake and ground images.
+
+The body moves with velocity v_b = V (cos a cos b, sin b, sin a cos b) and
+angular velocity omega_b = (p, q, r) about a rotation centre r_c, in still
+air; in body axes the air moves past it with V_kin(r) = -(v_b + omega_b x
+(r - r_c)). Ring strengths Gamma satisfy zero normal flow at the collocation
+points, (V_kin + V_induced) . n = 0, with every trailing-edge ring continued
+by a rigid wake ring of the same strength (Kutta condition). The wake is a
+straight ring per trailing-edge strip, of stated length, along the free
+stream (default) or along body -x (the apparent-mass tensors use it); where it
+meets the ground plane it ends on it, and its image closes its vortex lines.
+
+Contents
+--------
+- `SteadySettings`: wake length and direction, core radius.
+- `FlightCondition`: speed, alpha, beta, rates, rotation centre, rho.
+- `Wake`: the rigid wake's rings and where it was truncated.
+- `SteadySystem` / `assemble(lattice, ground, wake_direction, settings)`:
+  the factorised influence matrix of one configuration; solves several
+  right-hand sides (`rhs_flight`, `rhs_unit`) per factorisation.
+- `SteadyResult` / `solve_steady(lattice, flight, ground, settings)`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+
+from .errors import InputError
+from .forces import Loads, coefficients, integrate_rings, segment_midpoints, trefftz_drag
+from .ground import Ground, check_clearance
+from .kernels import ring_normalwash_matrix, ring_velocity
+
+EMPTY_RINGS = np.zeros((0, 4, 3))
+
+
+@dataclass(frozen=True)
+class SteadySettings:
+    """Settings of the steady solver.
+
+    wake_length_over_c : rigid wake length in reference chords (default 30).
+    wake_direction : "freestream" (parallel to the free stream) or "body_x"
+        (along body -x).
+    core_radius_over_c : Biot-Savart cutoff radius in reference chords.
+    """
+
+    wake_length_over_c: float = 30.0
+    wake_direction: str = "freestream"
+    core_radius_over_c: float = 1e-6
+
+    def __post_init__(self):
+        if not (math.isfinite(self.wake_length_over_c) and self.wake_length_over_c > 0):
+            raise InputError(f"wake_length_over_c must be finite and > 0, got {self.wake_length_over_c!r}")
+        if self.wake_direction not in ("freestream", "body_x"):
+            raise InputError(f"wake_direction must be 'freestream' or 'body_x', got {self.wake_direction!r}")
+        if not (math.isfinite(self.core_radius_over_c) and self.core_radius_over_c > 0):
+            raise InputError(f"core_radius_over_c must be finite and > 0, got {self.core_radius_over_c!r}")
+
+
+@dataclass(frozen=True)
+class FlightCondition:
+    """Flight condition of the body (SI units, radians).
+
+    speed : V [m/s] > 0; alpha, beta : angles of attack and sideslip [rad];
+    rates : (p, q, r) body angular velocity [rad/s]; rotation_centre : (3,)
+    point the body rotates about [m]; rho : air density [kg/m^3].
+    """
+
+    speed: float
+    alpha: float
+    beta: float = 0.0
+    rates: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rotation_centre: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rho: float = 1.225
+
+    def __post_init__(self):
+        vals = [self.speed, self.alpha, self.beta, self.rho, *self.rates, *self.rotation_centre]
+        if not all(math.isfinite(float(v)) for v in vals):
+            raise InputError(f"flight condition has non-finite values: {self!r}")
+        if self.speed <= 0:
+            raise InputError(f"speed must be > 0 m/s, got {self.speed!r}")
+        if self.rho <= 0:
+            raise InputError(f"rho must be > 0 kg/m^3, got {self.rho!r}")
+        if len(self.rates) != 3 or len(self.rotation_centre) != 3:
+            raise InputError("rates and rotation_centre need 3 components each")
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """Vehicle velocity v_b in body axes [m/s]."""
+        a, b, v = self.alpha, self.beta, self.speed
+        return v * np.array([math.cos(a) * math.cos(b), math.sin(b), math.sin(a) * math.cos(b)])
+
+    @property
+    def nu(self) -> np.ndarray:
+        """Generalised velocity (u, v, w, p, q, r) [m/s, rad/s]."""
+        return np.concatenate([self.velocity, np.asarray(self.rates, float)])
+
+    def kinematic_velocity(self, points) -> np.ndarray:
+        """Air velocity relative to the body at body points (..., 3) [m/s]."""
+        rel = np.asarray(points, float) - np.asarray(self.rotation_centre, float)
+        return -(self.velocity + np.cross(np.asarray(self.rates, float), rel))
+
+
+@dataclass(frozen=True)
+class Wake:
+    """Rigid steady wake: one ring per trailing-edge strip.
+
+    corners : (T, 4, 3) [m]; direction : unit downstream direction;
+    length : nominal length [m]; port_length, starboard_length : (T,) actual
+    lengths of the strip edges [m] (shorter where the wake meets the ground);
+    truncated : whether any edge ends on the ground plane.
+    """
+
+    corners: np.ndarray
+    direction: np.ndarray
+    length: float
+    port_length: np.ndarray
+    starboard_length: np.ndarray
+    truncated: bool
+
+    def summary(self) -> dict:
+        lengths = np.concatenate([self.port_length, self.starboard_length])
+        return {
+            "direction": self.direction.tolist(),
+            "length": float(self.length),
+            "truncated_at_ground": bool(self.truncated),
+            "shortest_edge": float(lengths.min()),
+            "longest_edge": float(lengths.max()),
+        }
+
+
+def wake_direction(flight: FlightCondition | None, kind: str) -> np.ndarray:
+    """Unit downstream wake direction: along the free stream (-v_b / V) or body -x."""
+    if kind == "body_x":
+        return np.array([-1.0, 0.0, 0.0])
+    if flight is None:
+        raise InputError("a free-stream wake needs a flight condition")
+    return -flight.velocity / flight.speed
+
+
+def build_wake(lattice, direction, length: float, ground: Ground | None) -> Wake:
+    """Straight wake rings from the trailing edges, truncated at the ground plane."""
+    e = np.asarray(direction, float)
+    e = e / np.linalg.norm(e)
+    port, star = lattice.te_port, lattice.te_starboard
+    lp = np.full(len(port), float(length))
+    ls = np.full(len(star), float(length))
+    truncated = False
+    if ground is not None:
+        lam = np.asarray(ground.lam, float)
+        descent = lam @ e / np.linalg.norm(lam)  # height lost per unit wake length
+        if descent > 0.0:
+            lp = np.minimum(lp, ground.heights(port) / descent)
+            ls = np.minimum(ls, ground.heights(star) / descent)
+            truncated = bool(np.any(lp < length) or np.any(ls < length))
+    corners = np.stack([port, star, star + ls[:, None] * e, port + lp[:, None] * e], axis=1)
+    return Wake(np.ascontiguousarray(corners), e, float(length), lp, ls, truncated)
+
+
+@dataclass
+class SteadySystem:
+    """Factorised influence matrix of one configuration (lattice, wake, ground).
+
+    `solve(rhs)` takes (N,) or (N, k) normal velocities to cancel and returns
+    the ring strengths; `velocity(points, gamma)` gives the induced velocity of
+    lattice, wake and images.
+    """
+
+    lattice: object
+    ground: Ground | None
+    wake: Wake
+    rc: float
+    lu: tuple
+    image_corners: np.ndarray
+    wake_image: np.ndarray
+
+    def solve(self, rhs) -> np.ndarray:
+        return sla.lu_solve(self.lu, rhs)
+
+    def rhs_flight(self, flight: FlightCondition) -> np.ndarray:
+        """Right-hand side of a flight condition: -V_kin . n at the collocation points."""
+        lat = self.lattice
+        return -np.einsum("ij,ij->i", flight.kinematic_velocity(lat.collocation), lat.normal)
+
+    def rhs_unit(self, rotation_centre=(0.0, 0.0, 0.0)) -> np.ndarray:
+        """(N, 6) right-hand sides of the unit problems nu = e_i, i = u, v, w, p, q, r.
+
+        Translations: n . e_i; rotations: n . (e_i x (r - r_c)). The strengths of
+        any flight condition (same wake) are the nu-weighted sum of these.
+        """
+        lat = self.lattice
+        n = lat.normal
+        rel = lat.collocation - np.asarray(rotation_centre, float)
+        rot = np.stack([np.einsum("ij,ij->i", n, np.cross(e, rel)) for e in np.eye(3)], axis=1)
+        return np.concatenate([n, rot], axis=1)
+
+    def all_rings(self, gamma):
+        """Corners, images and strengths of lattice + wake rings for strengths gamma (N,)."""
+        lat = self.lattice
+        corners = np.concatenate([lat.corners, self.wake.corners])
+        g = np.concatenate([gamma, gamma[lat.te_ring]])
+        images = (np.concatenate([self.image_corners, self.wake_image])
+                  if self.ground is not None else EMPTY_RINGS)
+        return corners, images, g
+
+    def velocity(self, points, gamma) -> np.ndarray:
+        """Velocity (M, 3) induced at points by lattice, wake and images [m/s]."""
+        corners, images, g = self.all_rings(np.asarray(gamma, float))
+        return ring_velocity(np.ascontiguousarray(points, dtype=float), corners, g, images, self.rc)
+
+
+def influence_matrix(lattice, wake: Wake, ground: Ground | None, rc: float):
+    """Influence matrix (N, N) of unit ring strengths (wake rings in their TE ring's column).
+
+    Returns (matrix, lattice image corners, wake image corners).
+    """
+    n = lattice.n_rings
+    corners = np.ascontiguousarray(np.concatenate([lattice.corners, wake.corners]))
+    column = np.concatenate([np.arange(n), lattice.te_ring]).astype(np.int64)
+    if ground is not None:
+        img = ground.images(lattice.corners)
+        wimg = ground.images(wake.corners)
+        images = np.ascontiguousarray(np.concatenate([img, wimg]))
+    else:
+        img = wimg = EMPTY_RINGS
+        images = EMPTY_RINGS
+    a = ring_normalwash_matrix(np.ascontiguousarray(lattice.collocation), np.ascontiguousarray(lattice.normal),
+                               corners, images, column, n, rc)
+    return a, img, wimg
+
+
+def assemble(lattice, ground: Ground | None, direction, settings: SteadySettings = SteadySettings(),
+             min_clearance: float = 0.0) -> SteadySystem:
+    """Build and LU-factorise the influence matrix of one configuration."""
+    check_clearance(lattice, ground, min_clearance)
+    c = lattice.reference.c_ref
+    wake = build_wake(lattice, direction, settings.wake_length_over_c * c, ground)
+    rc = settings.core_radius_over_c * c
+    a, img, wimg = influence_matrix(lattice, wake, ground, rc)
+    lu = sla.lu_factor(a, overwrite_a=True, check_finite=True)
+    return SteadySystem(lattice, ground, wake, rc, lu, img, wimg)
+
+
+@dataclass
+class SteadyResult:
+    """Solution of one steady flight condition.
+
+    gamma : (N,) ring strengths [m^2/s]; pressure_jump, kutta_joukowski : `Loads`
+    with the local velocity; linear_pressure_jump, linear_kutta_joukowski : the
+    same with the kinematic velocity only; suction : full KJ minus pressure jump
+    (the leading-edge suction force, body axes [N]); coefficients of each under
+    `coefficients[name]`; wake : `Wake`; ground : `Ground` or None.
+    """
+
+    lattice: object
+    flight: FlightCondition
+    ground: Ground | None
+    settings: SteadySettings
+    gamma: np.ndarray
+    pressure_jump: Loads
+    kutta_joukowski: Loads
+    linear_pressure_jump: Loads
+    linear_kutta_joukowski: Loads
+    wake: Wake
+    coefficients: dict = field(default_factory=dict)
+
+    @property
+    def suction(self) -> np.ndarray:
+        return self.kutta_joukowski.force - self.pressure_jump.force
+
+    @property
+    def CS_suction(self) -> float:
+        """Leading-edge suction (thrust) coefficient (F_KJ - F_PJ) . x_b / (q S), positive forward."""
+        q = 0.5 * self.flight.rho * self.flight.speed ** 2
+        return float(self.suction[0] / (q * self.lattice.reference.S))
+
+    def trefftz_CDi(self) -> float:
+        """Induced-drag coefficient from the Trefftz plane (images included)."""
+        q = 0.5 * self.flight.rho * self.flight.speed ** 2
+        d = trefftz_drag(self.lattice, self.gamma, self.wake.direction, self.ground, self.flight.rho,
+                         self.flight.speed)
+        return d / (q * self.lattice.reference.S)
+
+    def as_dict(self) -> dict:
+        c = self.coefficients
+        out = dict(c["pressure_jump"])
+        out["kutta_joukowski"] = dict(c["kutta_joukowski"])
+        out["linearised"] = {"pressure_jump": dict(c["linear_pressure_jump"]),
+                             "kutta_joukowski": dict(c["linear_kutta_joukowski"])}
+        out["CS_suction"] = self.CS_suction
+        out["wake"] = self.wake.summary()
+        return out
+
+
+def loads_from_gamma(system: SteadySystem, flight: FlightCondition, gamma, moment_point):
+    """The four loads (pressure jump and KJ, local and kinematic velocity) of strengths gamma."""
+    lat = system.lattice
+    mids = segment_midpoints(lat)
+    v_kin = flight.kinematic_velocity(mids)
+    v_loc = v_kin + system.velocity(mids, gamma)
+    pj, kj = integrate_rings(lat, gamma, v_loc, flight.rho, moment_point)
+    lpj, lkj = integrate_rings(lat, gamma, v_kin, flight.rho, moment_point)
+    return pj, kj, lpj, lkj
+
+
+def solve_steady(lattice, flight: FlightCondition, ground: Ground | None = None,
+                 settings: SteadySettings = SteadySettings(), reference=None) -> SteadyResult:
+    """Solve one steady flight condition and integrate the forces both ways.
+
+    Parameters
+    ----------
+    lattice : `vlm.geometry.Lattice`.
+    flight : `FlightCondition`.
+    ground : `Ground` (lambda, h, height point) or None for free air.
+    settings : `SteadySettings`.
+    reference : `Reference` of the coefficients (default: the lattice's).
+
+    Raises
+    ------
+    GroundContactError : a lattice point on or below the ground.
+    InputError : non-finite or invalid inputs.
+    """
+    ref = reference or lattice.reference
+    system = assemble(lattice, ground, wake_direction(flight, settings.wake_direction), settings)
+    gamma = system.solve(system.rhs_flight(flight))
+    if not np.all(np.isfinite(gamma)):
+        raise InputError("the lattice system is singular for this configuration (non-finite ring strengths)")
+    loads = loads_from_gamma(system, flight, gamma, np.asarray(ref.moment_point, float))
+    names = ("pressure_jump", "kutta_joukowski", "linear_pressure_jump", "linear_kutta_joukowski")
+    coeffs = {k: coefficients(ld, ref, flight.speed, flight.alpha, flight.beta, flight.rho)
+              for k, ld in zip(names, loads)}
+    return SteadyResult(lattice, flight, ground, settings, gamma, *loads, system.wake, coeffs)
+
+
+def settings_dict(settings: SteadySettings) -> dict:
+    return asdict(settings)
