@@ -10,9 +10,9 @@ eq. 10.115)
     v = Gamma / (4 pi) (r1 x r2) / |r1 x r2|^2  r0 . (r1/|r1| - r2/|r2|),
     r0 = B - A, r1 = P - A, r2 = P - B,
 
-evaluated here in the equivalent form (r1 x r2)(|r1| + |r2|) /
-(|r1||r2|(|r1||r2| + r1 . r2)), which keeps its accuracy on the line's
-extension. Inside the core radius rc (distance to the line below rc, or to an
+with r0 formed as r1 - r2 and every dot product taken directly (the
+shortcut (|r1| + |r2|)/(|r1||r2|(|r1||r2| + r1.r2)) loses digits beside long
+segments). Inside the core radius rc (distance to the line below rc, or to an
 end point) the velocity is set to zero: a segment induces nothing on itself.
 
 The ground plane is {r : lambda . r = d} in body axes (lambda pointing into
@@ -55,8 +55,7 @@ def _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, rc2):
     l2 = r0x * r0x + r0y * r0y + r0z * r0z
     if c2 <= rc2 * l2 or n1 * n1 <= rc2 or n2 * n2 <= rc2:
         return 0.0, 0.0, 0.0
-    nn = n1 * n2
-    k = FOUR_PI_INV * (n1 + n2) / (nn * (nn + r1x * r2x + r1y * r2y + r1z * r2z))
+    k = FOUR_PI_INV * ((r0x * r1x + r0y * r1y + r0z * r1z) / n1 - (r0x * r2x + r0y * r2y + r0z * r2z) / n2) / c2
     return k * cx, k * cy, k * cz
 
 

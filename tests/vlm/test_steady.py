@@ -1,0 +1,118 @@
+"""Steady solver: superposition, free-air limit, ground trend, symmetry, convergence, identities."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import ALPHA10
+from vlm import FlightCondition, SteadySettings, assemble, delta_wing, ground_from_attitude, solve_steady
+from vlm.steady import wake_direction
+
+V = 10.0
+
+
+def test_superposition_of_unit_problems(delta16):
+    """Ring strengths of a flight condition = nu-weighted sum of the six unit problems (same wake)."""
+    lat = delta16
+    centre = np.array([-0.6, 0.0, 0.05])
+    flight = FlightCondition(V, math.radians(7.0), math.radians(3.0), (0.4, -0.7, 0.25), tuple(centre))
+    g = ground_from_attitude(lat, 0.4, math.radians(6.0), math.radians(4.0), "trailing_edge")
+    system = assemble(lat, g, wake_direction(flight, "freestream"))
+    gamma = system.solve(system.rhs_flight(flight))
+    units = system.solve(system.rhs_unit(centre))
+    combined = units @ flight.nu
+    err = np.max(np.abs(combined - gamma)) / np.max(np.abs(gamma))
+    print("superposition rel. error", err)
+    assert err < 1e-12
+
+
+def test_free_air_limit_and_ground_trend(delta16):
+    """h/c = 100 is free air to 0.1%; CL grows monotonically as h/c falls from 4 to 0.1."""
+    lat = delta16
+    flight = FlightCondition(V, ALPHA10)
+    free = solve_steady(lat, flight).coefficients["pressure_jump"]
+    far = solve_steady(lat, flight, ground_from_attitude(lat, 100.0, ALPHA10)).coefficients["pressure_jump"]
+    for k in ("CL", "CD", "Cm"):
+        print(k, "free", free[k], "h/c=100", far[k])
+        assert far[k] == pytest.approx(free[k], rel=1e-3)
+        assert far[k] != free[k]
+    hs = [4.0, 2.0, 1.0, 0.7, 0.5, 0.35, 0.25, 0.15, 0.1]
+    cl = [solve_steady(lat, flight, ground_from_attitude(lat, h, ALPHA10)).coefficients["pressure_jump"]["CL"]
+          for h in hs]
+    print("h/c", hs, "\nCL ", np.round(cl, 5))
+    assert np.all(np.diff(cl) > 0)
+    assert cl[0] > free["CL"]
+
+
+def test_lattice_convergence(capsys):
+    """CL of the AR-1.456 delta at alpha 10 deg changes by less than 1% from 16x32 to 32x64."""
+    flight = FlightCondition(V, ALPHA10)
+    seq = {}
+    for nc, ns in ((8, 16), (16, 32), (32, 64)):
+        seq[(nc, ns)] = solve_steady(delta_wing(aspect_ratio=1.456, n_chord=nc, n_span=ns),
+                                     flight).coefficients["pressure_jump"]["CL"]
+    with capsys.disabled():
+        print("\nCL vs lattice (AR 1.456 delta, alpha 10 deg, cosine):",
+              ", ".join(f"{a}x{b}: {v:.5f}" for (a, b), v in seq.items()))
+    change = abs(seq[(32, 64)] / seq[(16, 32)] - 1)
+    assert change < 0.01
+    assert abs(seq[(16, 32)] / seq[(8, 16)] - 1) > change  # the sequence converges
+
+
+def _lateral(res, key="pressure_jump"):
+    c = res.coefficients[key]
+    return np.array([c["CY"], c["Cl"], c["Cn"]]), c["CL"]
+
+
+@pytest.mark.parametrize("key", ["pressure_jump", "kutta_joukowski"])
+def test_symmetry(delta16, key):
+    """beta = phi = p = r = 0: no lateral force or moment; flipping beta and phi flips them."""
+    lat = delta16
+    sym = solve_steady(lat, FlightCondition(V, ALPHA10, 0.0, (0.0, 0.3, 0.0)),
+                       ground_from_attitude(lat, 0.3, ALPHA10, 0.0))
+    lat_c, cl = _lateral(sym, key)
+    print("symmetric lateral", lat_c, "CL", cl)
+    assert np.all(np.abs(lat_c) < 1e-12 * abs(cl))
+    res = []
+    for s in (1, -1):
+        r = solve_steady(lat, FlightCondition(V, ALPHA10, s * math.radians(4.0)),
+                         ground_from_attitude(lat, 0.3, ALPHA10, s * math.radians(3.0)))
+        res.append(_lateral(r, key))
+    (plus, clp), (minus, clm) = res
+    print("beta, phi = +4, +3 deg:", plus, " -4, -3 deg:", minus)
+    # a flat wing's normal force has no yawing moment; the suction in the full KJ vector does
+    expected = slice(0, 3) if key == "kutta_joukowski" else slice(0, 2)
+    assert np.all(np.abs(plus[expected]) > 1e-4 * abs(clp))
+    assert np.max(np.abs(plus + minus)) < 1e-12 * abs(clp)
+    assert clp == pytest.approx(clm, rel=1e-12)
+
+
+def test_linearised_force_is_normal_for_a_flat_wing(delta16):
+    """Pressure-jump force of a flat wing is normal to it: CD = CL tan(alpha), no suction."""
+    r = solve_steady(delta16, FlightCondition(V, ALPHA10), ground_from_attitude(delta16, 0.5, ALPHA10))
+    c = r.coefficients["pressure_jump"]
+    assert c["CD"] == pytest.approx(c["CL"] * math.tan(ALPHA10), rel=1e-12)
+    assert abs(c["Cx"]) < 1e-12 * abs(c["Cz"])
+    # the full Kutta-Joukowski vector carries the suction: a forward (thrust) component
+    assert r.CS_suction > 0.05 * c["CL"] * math.tan(ALPHA10)
+
+
+def test_free_air_induced_drag_of_full_kj_matches_trefftz(delta16):
+    """Full-KJ drag and Trefftz-plane induced drag agree in free air (both include suction)."""
+    r = solve_steady(delta16, FlightCondition(V, math.radians(4.0)))
+    cd_kj = r.coefficients["kutta_joukowski"]["CD"]
+    print("CD (full KJ)", cd_kj, "CDi Trefftz", r.trefftz_CDi())
+    assert r.trefftz_CDi() == pytest.approx(cd_kj, rel=0.03)
+
+
+def test_wake_meets_ground_and_is_truncated(delta16):
+    """A body-x wake at positive pitch runs into the ground: it ends on the plane."""
+    lat = delta16
+    g = ground_from_attitude(lat, 0.2, ALPHA10)
+    r = solve_steady(lat, FlightCondition(V, ALPHA10), g, SteadySettings(wake_direction="body_x"))
+    assert r.wake.truncated
+    far = r.wake.corners[:, 2:]
+    assert np.max(np.abs(g.heights(far))) < 1e-12
+    level = solve_steady(lat, FlightCondition(V, ALPHA10), g)
+    assert not level.wake.truncated
