@@ -44,6 +44,7 @@ Conventions of PteraSoftware 5.1.0 used here
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import time
@@ -104,6 +105,39 @@ def _version():
         return metadata.version("pterasoftware")
     except metadata.PackageNotFoundError:  # pragma: no cover
         return "unknown"
+
+
+@contextlib.contextmanager
+def _scaled_core_radius(ps, scale):
+    """Temporarily scale the unsteady solver's initial vortex core radius.
+
+    PteraSoftware 5.1.0 hard-codes r_c0 = 0.03 * ``Wing.standard_mean_chord``
+    in ``UnsteadyRingVortexLatticeMethodSolver`` and reads that property
+    nowhere else during ``run()``; scaling the property while the solver runs
+    scales r_c0 and nothing else. ``scale == 1.0`` leaves PteraSoftware as
+    shipped. This is a diagnostic patch, not a PteraSoftware option.
+
+    Parameters
+    ----------
+    ps : module
+        The ``pterasoftware`` package.
+    scale : float
+        Factor applied to r_c0.
+
+    Yields
+    ------
+    None
+    """
+    if scale == 1.0:
+        yield
+        return
+    wing_class = ps.geometry.wing.Wing
+    original = wing_class.__dict__["standard_mean_chord"]
+    wing_class.standard_mean_chord = property(lambda wing: original.fget(wing) * scale)
+    try:
+        yield
+    finally:
+        wing_class.standard_mean_chord = original
 
 
 def _geometry_to_earth(op, point_g):
@@ -449,6 +483,8 @@ def _build_and_run_descent(
     n_steps,
     prescribed_wake,
     h_ref_xc,
+    ground=True,
+    core_radius_scale=1.0,
 ):
     """Build the unsteady descent problem and run it.
 
@@ -457,7 +493,8 @@ def _build_and_run_descent(
     ps : module
         The ``pterasoftware`` package.
     aspect_ratio, n_chord, n_span, pitch_deg, gamma_deg, h_start_over_c, \
-h_end_over_c, speed, n_steps, prescribed_wake, h_ref_xc
+h_end_over_c, speed, n_steps, prescribed_wake, h_ref_xc, ground, \
+core_radius_scale
         See `time_unsteady_descent`.
 
     Returns
@@ -487,8 +524,8 @@ h_end_over_c, speed, n_steps, prescribed_wake, h_ref_xc
         rho=1.225,
         vCg__E=horizontal_speed,
         alpha=pitch_deg,
-        surfaceNormal_E=(0.0, 0.0, 1.0),
-        surfacePoint_E_Eo=ground_point,
+        surfaceNormal_E=(0.0, 0.0, 1.0) if ground else None,
+        surfacePoint_E_Eo=ground_point if ground else None,
     )
 
     # Earth "down" (+z_E) expressed in geometry axes: the wing's leading edge
@@ -540,7 +577,9 @@ h_end_over_c, speed, n_steps, prescribed_wake, h_ref_xc
     solver = ps.unsteady_ring_vortex_lattice_method.UnsteadyRingVortexLatticeMethodSolver(
         unsteady_problem=problem
     )
-    with warnings.catch_warnings(record=True) as caught:
+    with warnings.catch_warnings(record=True) as caught, _scaled_core_radius(
+        ps, core_radius_scale
+    ):
         warnings.simplefilter("always")
         start = time.perf_counter()
         solver.run(
@@ -576,6 +615,8 @@ def time_unsteady_descent(
     n_steps=115,
     prescribed_wake=True,
     h_ref_xc=1.0,
+    ground=True,
+    core_radius_scale=1.0,
 ):
     """Time PteraSoftware's unsteady ring solver on a descent into ground effect.
 
@@ -626,6 +667,16 @@ def time_unsteady_descent(
     h_ref_xc : float, optional
         Chordwise position on the root chord where the height is measured, as a
         fraction of the root chord from the apex (1.0 = trailing edge).
+    ground : bool, optional
+        Put the image plane in (True) or run the same motion in free air.
+    core_radius_scale : float, optional
+        Factor on PteraSoftware's initial core radius r_c0 = 0.03 x standard
+        mean chord (0.015 m here). 1.0 runs PteraSoftware as shipped. That core
+        is far wider than the panels near the sharp tip (about 1e-3 m spanwise
+        and down to 1e-8 m chordwise at 16 x 32), which makes the 5.1.0 system
+        ill-conditioned and its CL meaningless, although the timing is
+        unaffected; a value such as 1e-3 (applied through a temporary patch,
+        see `_scaled_core_radius`) gives physically sensible loads.
 
     Returns
     -------
@@ -669,6 +720,8 @@ def time_unsteady_descent(
         n_steps,
         prescribed_wake,
         h_ref_xc,
+        ground=ground,
+        core_radius_scale=core_radius_scale,
     )
     solver, problem = out["solver"], out["problem"]
     steady_problems = problem.steady_problems
@@ -692,8 +745,14 @@ def time_unsteady_descent(
 
     notes = (
         f"PteraSoftware {_version()} UnsteadyRingVortexLatticeMethodSolver, "
-        f"prescribed_wake={bool(prescribed_wake)}, ground image ON (plane normal_E "
-        f"(0,0,1), point_E {out['ground_point']} m, fixed to the CG); descent = "
+        f"prescribed_wake={bool(prescribed_wake)}, "
+        + (
+            f"ground image ON (plane normal_E (0,0,1), point_E "
+            f"{out['ground_point']} m, fixed to the CG); "
+            if ground
+            else "NO ground (free air; heights are nominal); "
+        )
+        + "descent = "
         "first quarter period of a 'uniform' (triangle-wave) WingMovement of "
         f"Ler_Gs_Cgs, amp {np.round(out['motion']['amp_m'], 6).tolist()} m, "
         f"period {out['motion']['period_s'][2]:.6g} s, phase "
@@ -706,16 +765,25 @@ def time_unsteady_descent(
         f"{out['duration']:.6g} s; motion velocity from finite differences, zero "
         "at step 0 (impulsive start at h_start); uniform chordwise, cosine "
         "spanwise; vortex core r_c0 = 0.03 x standard mean chord "
-        f"({0.03 * 0.5 * root_chord:.4g} m) on bound and wake rings, wake cores "
+        f"({0.03 * 0.5 * root_chord:.4g} m) x core_radius_scale "
+        f"{core_radius_scale:g} on bound and wake rings, wake cores "
         "grow as r_c^2 = r_c0^2 + 4*1.25643*(nu + 1e-4|Gamma|)*age; CL (wind "
         "axes, q on horizontal speed) "
-        f"step1 {cl[0]:.4f} -> last {cl[-1]:.4f}; geometry for all steps built "
+        f"step 0 {cl[0]:.4f} -> last {cl[-1]:.4f}; geometry for all steps built "
         "before the timer; Numba kernels pre-compiled by a warm-up run; Numba "
         f"pool {numba.config.NUMBA_NUM_THREADS} threads (PteraSoftware launches "
         "at most 3/4 of them)"
     )
     if out["warnings"]:
         notes += "; warnings: " + " | ".join(out["warnings"])
+    if not all(0.0 < value < 5.0 for value in cl):
+        notes += (
+            "; WARNING: CL history is non-physical (range "
+            f"{min(cl):.3g} to {max(cl):.3g}): PteraSoftware's fixed core radius "
+            "is larger than the panels near the sharp tip and the system is "
+            "ill-conditioned; the timing is still valid, the loads are not "
+            "(try core_radius_scale=1e-3)"
+        )
     return {
         "seconds": out["seconds"],
         "n_steps": int(solver.num_steps),
@@ -733,5 +801,8 @@ if __name__ == "__main__":
         "steady_ring_ground": time_steady_ring(),
         "steady_ring_no_ground": time_steady_ring(h_over_c=None),
         "unsteady_descent": time_unsteady_descent(),
+        # Same run with PteraSoftware's core radius shrunk 1000x (diagnostic
+        # patch): same cost, physically sensible loads.
+        "unsteady_descent_core_x1e-3": time_unsteady_descent(core_radius_scale=1.0e-3),
     }
     print(json.dumps(results, indent=2))

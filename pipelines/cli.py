@@ -1,0 +1,277 @@
+"""The `wig` command line (thin: parses, calls the stages, prints).
+
+Commands
+--------
+wig steady        one steady solve (free air or ground), table or --json
+wig sweep-height  steady solves over h/c, table, PNG of CL, CD, Cm, or --json
+wig validate      polhamus | damping | ground-drag: validations with tables and figures
+
+Angles on the command line are degrees, lengths metres, rates rad/s.
+Errors print one line on stderr and exit with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from vlm import SteadySettings, VLMError, delta_wing, load_geometry, rectangular_wing
+from vlm.steady import FlightCondition
+
+from .steady_cases import SteadyCase, height_sweep, level_pitch, plot_height_sweep, run_steady
+
+
+class CommandError(Exception):
+    """A bad command-line input; printed as one line."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line on stderr, no usage dump
+        raise CommandError(f"{self.prog}: {message}")
+
+
+def _finite(text: str) -> float:
+    v = float(text)
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return v
+
+
+def _add_wing_options(p):
+    g = p.add_argument_group("wing")
+    g.add_argument("--wing", default="delta",
+                   help="delta, rectangular, or a geometry TOML file (format: data/README.md) [delta]")
+    g.add_argument("--aspect-ratio", type=_finite, default=None, help="aspect ratio [delta 1.456, rectangular 6]")
+    g.add_argument("--sweep", type=_finite, default=None, help="delta leading-edge sweep [deg] (instead of AR)")
+    g.add_argument("--root-chord", type=_finite, default=1.0, help="root chord (rectangular: chord) [m] [1]")
+    g.add_argument("--dihedral", type=_finite, default=0.0, help="dihedral, tips up [deg] [0]")
+    g.add_argument("--n-chord", type=int, default=16, help="chordwise panels [16]")
+    g.add_argument("--n-span", type=int, default=32, help="spanwise panels across the whole span, even [32]")
+    g.add_argument("--spacing", choices=("cosine", "uniform"), default="cosine", help="panel spacing [cosine]")
+    f = p.add_argument_group("flight")
+    f.add_argument("--alpha", type=_finite, default=10.0, help="angle of attack [deg] [10]")
+    f.add_argument("--beta", type=_finite, default=0.0, help="sideslip [deg] [0]")
+    f.add_argument("--speed", type=_finite, default=10.0, help="speed V [m/s] [10]")
+    f.add_argument("--rho", type=_finite, default=1.225, help="air density [kg/m^3] [1.225]")
+    rates = f.add_mutually_exclusive_group()
+    rates.add_argument("--rates", type=_finite, nargs=3, metavar=("P", "Q", "R"), help="body rates [rad/s]")
+    rates.add_argument("--rates-hat", type=_finite, nargs=3, metavar=("P", "Q", "R"),
+                       help="dimensionless rates p b/V, q c/V, r b/V")
+    f.add_argument("--rotation-centre", type=_finite, nargs=3, metavar=("X", "Y", "Z"),
+                   help="rotation centre, body axes [m] [the moment point]")
+    f.add_argument("--pitch", type=_finite, default=None, help="pitch to the ground [deg] [level flight: alpha]")
+    f.add_argument("--roll", type=_finite, default=0.0, help="roll to the ground [deg] [0]")
+    f.add_argument("--height-at", default=None,
+                   help="point of h: trailing_edge, root_chord_midpoint, apex, quarter_chord, a named point "
+                        "of the geometry file, or 'X,Y,Z' [m] [trailing_edge]")
+    f.add_argument("--moment-point", default=None, help="moment point: a point name or 'X,Y,Z' [m] [wing default]")
+    s = p.add_argument_group("solver")
+    s.add_argument("--wake-length", type=_finite, default=30.0, help="rigid wake length [reference chords] [30]")
+    s.add_argument("--wake-direction", choices=("freestream", "body_x"), default="freestream",
+                   help="rigid wake along the free stream or body -x [freestream]")
+    p.add_argument("--json", action="store_true", help="print one strict JSON object")
+
+
+def _point(text):
+    if text is None:
+        return None
+    parts = text.split(",")
+    if len(parts) == 3:
+        try:
+            return tuple(_finite(x) for x in parts)
+        except (ValueError, argparse.ArgumentTypeError) as exc:
+            raise CommandError(f"bad point {text!r}: {exc}") from exc
+    return text
+
+
+def _lattice(a):
+    w = a.wing
+    if w == "delta":
+        kw = {"sweep": math.radians(a.sweep)} if a.sweep is not None else {
+            "aspect_ratio": a.aspect_ratio if a.aspect_ratio is not None else 1.456}
+        return delta_wing(root_chord=a.root_chord, n_chord=a.n_chord, n_span=a.n_span, chord_spacing=a.spacing,
+                          span_spacing=a.spacing, dihedral=math.radians(a.dihedral), **kw)
+    if w == "rectangular":
+        return rectangular_wing(aspect_ratio=a.aspect_ratio if a.aspect_ratio is not None else 6.0,
+                                chord=a.root_chord, n_chord=a.n_chord, n_span=a.n_span, chord_spacing=a.spacing,
+                                span_spacing=a.spacing, dihedral=math.radians(a.dihedral))
+    path = Path(w)
+    if not path.is_file():
+        raise CommandError(f"--wing: {w!r} is neither 'delta', 'rectangular' nor a geometry file")
+    return load_geometry(path)
+
+
+def _case(a) -> SteadyCase:
+    lat = _lattice(a)
+    ref = lat.reference
+    mp = _point(a.moment_point)
+    if mp is not None:
+        name, p = lat.point(mp)
+        ref = ref.with_moment_point(p, name)
+    alpha, beta, roll = math.radians(a.alpha), math.radians(a.beta), math.radians(a.roll)
+    pitch = math.radians(a.pitch) if a.pitch is not None else level_pitch(alpha, beta, roll)
+    if a.rates_hat is not None:
+        ph, qh, rh = a.rates_hat
+        rates = (ph * a.speed / ref.b, qh * a.speed / ref.c_ref, rh * a.speed / ref.b)
+    else:
+        rates = tuple(a.rates) if a.rates is not None else (0.0, 0.0, 0.0)
+    centre = tuple(a.rotation_centre) if a.rotation_centre is not None else tuple(ref.moment_point)
+    flight = FlightCondition(a.speed, alpha, beta, rates, centre, a.rho)
+    settings = SteadySettings(wake_length_over_c=a.wake_length, wake_direction=a.wake_direction)
+    hp = _point(a.height_at) or "trailing_edge"
+    lat.point(hp)  # an unknown name fails here, before any solve
+    return SteadyCase(lat, flight, pitch, roll, hp, settings, ref)
+
+
+def _inputs(a) -> dict:
+    d = {k: v for k, v in vars(a).items() if k not in ("func",)}
+    if d.get("height_at") is None:
+        d["height_at"] = "trailing_edge"
+    if d.get("pitch") is None:
+        d["pitch_level_flight"] = True
+    return d
+
+
+def _dump(obj):
+    print(json.dumps(obj, allow_nan=False, indent=1, default=_json_default))
+
+
+def _json_default(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(f"not JSON serialisable: {type(o)}")
+
+
+def _row_line(r):
+    k = r["kutta_joukowski"]
+    h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:8.4g}"
+    return (f"{h:>8}  {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f} {r['CY']:9.5f} {r['Cl']:9.5f} {r['Cn']:9.5f}"
+            f"   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}   {r['CS_suction']:8.5f}")
+
+
+_HEADER = (f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':>9}   "
+           f"{'CL_KJ':>9} {'CD_KJ':>9} {'Cm_KJ':>9}   {'CS':>8}")
+
+
+def cmd_steady(a):
+    case = _case(a)
+    if a.h_over_c is not None and (not math.isfinite(a.h_over_c) or a.h_over_c <= 0):
+        raise CommandError(f"--h-over-c must be > 0, got {a.h_over_c}")
+    rec = run_steady(case, a.h_over_c)
+    if a.json:
+        _dump({"inputs": _inputs(a), "reference": case.reference_dict(), **rec})
+        return
+    print(f"steady lattice: {case.lattice.n_rings} rings, alpha {a.alpha} deg, beta {a.beta} deg, "
+          f"pitch {math.degrees(case.pitch):.3f} deg, roll {a.roll} deg, V {a.speed} m/s")
+    print("pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ), leading-edge suction CS")
+    print(_HEADER)
+    print(_row_line(rec))
+
+
+def cmd_sweep_height(a):
+    case = _case(a)
+    hs = a.h_over_c
+    bad = [h for h in hs if not (math.isfinite(h) and h > 0)]
+    if bad:
+        raise CommandError(f"--h-over-c values must be > 0, got {bad}")
+
+    def progress(k, n, h):
+        print(f"[{k}/{n}] h/c = {h:g} solved", file=sys.stderr, flush=True)
+
+    rows = height_sweep(case, hs, progress)
+    free = run_steady(case, None)
+    title = (f"{a.wing} AR {case.reference.b ** 2 / case.reference.S:.4g}, alpha {a.alpha} deg, "
+             f"pitch {math.degrees(case.pitch):.2f} deg, h at {case.reference_dict()['height_point']['name']}, "
+             f"c_ref = {case.reference.c_ref_definition}, moments about {case.reference.moment_point_name}, "
+             f"{case.lattice.n_rings} rings")
+    png = plot_height_sweep(rows, a.plot, title, free)
+    if a.json:
+        _dump({"inputs": _inputs(a), "reference": case.reference_dict(), "rows": rows, "free_air": free,
+               "figure": str(png)})
+        return
+    print(title)
+    print(_HEADER)
+    for r in rows + [free]:
+        print(_row_line(r))
+    print(f"figure: {png}")
+
+
+def cmd_validate(a):
+    from . import validation
+
+    if a.case == "polhamus":
+        out = validation.polhamus_delta(figure=a.plot or "validation_polhamus.png")
+        if a.json:
+            return _dump(out)
+        print(out["reference"])
+        for w in out["wings"]:
+            print(f"AR {w['aspect_ratio']}: Kp {w['Kp']:.4f} (pi AR/2 = {w['Kp_slender']:.4f}), Kv {w['Kv']:.4f}")
+            for p in w["points"]:
+                print(f"   alpha {p['alpha_deg']:6.2f}  CL exp {p['CL_measured']:.4f}  analogy {p['CL_analogy']:.4f}"
+                      f"  ({100 * p['rel_error_analogy']:+5.1f}%)  attached {p['CL_attached']:.4f}")
+        print(f"figure: {out['figure']}")
+    elif a.case == "damping":
+        out = validation.rotary_damping()
+        if a.json:
+            return _dump(out)
+        ll = out["lifting_line"]
+        print(f"rectangular AR {out['aspect_ratio']}, {out['reference']}")
+        for r in out["rows"]:
+            print(f"  step {r['step']:.3f}: Cl_p {r['Cl_p']:.4f} (LL {ll['Cl_p']:.4f})  CL_q {r['CL_q']:.4f} "
+                  f"(LL {ll['CL_q']:.4f})  Cm_q {r['Cm_q']:.4f} (LL {ll['Cm_q']:.4f})")
+    else:
+        out = validation.ground_induced_drag()
+        if a.json:
+            return _dump(out)
+        print(f"rectangular AR {out['aspect_ratio']}: CDi(h)/CDi(inf) at equal CL; {out['reference']}")
+        for r in out["rows"]:
+            print(f"  h/b {r['h_over_b']:.2f}: lattice {r['CDi_ratio']:.4f}  Wieselsberger {r['wieselsberger']:.4f}"
+                  f"  ({100 * r['rel_error']:+.1f}%)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="wig", description="Wing-in-ground-effect aerodynamics: ground-image vortex lattice.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    s = sub.add_parser("steady", help="one steady solve")
+    _add_wing_options(s)
+    s.add_argument("--h-over-c", type=_finite, default=None, help="height over c_ref; omit for free air")
+    s.set_defaults(func=cmd_steady)
+    w = sub.add_parser("sweep-height", help="steady solves over h/c, table and figure")
+    _add_wing_options(w)
+    w.add_argument("--h-over-c", type=_finite, nargs="+", default=[0.25, 0.5, 1.0, 2.0],
+                   help="heights over c_ref [0.25 0.5 1 2]")
+    w.add_argument("--plot", default="sweep_height.png", help="PNG of CL, CD, Cm vs h/c [sweep_height.png]")
+    w.set_defaults(func=cmd_sweep_height)
+    v = sub.add_parser("validate", help="validations against experiments and theory")
+    v.add_argument("case", choices=("polhamus", "damping", "ground-drag"))
+    v.add_argument("--plot", default=None, help="figure path (polhamus)")
+    v.add_argument("--json", action="store_true")
+    v.set_defaults(func=cmd_validate)
+    return p
+
+
+def main(argv=None) -> int:
+    try:
+        args = build_parser().parse_args(argv)
+        args.func(args)
+    except CommandError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except (VLMError, FileNotFoundError, ValueError) as exc:
+        msg = str(exc).replace("\n", " ")
+        print(f"error: {msg}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,108 @@
+"""Steady cases of the command line: one flight condition, and a sweep in height.
+
+- `level_pitch(alpha, beta, roll)`: the pitch to the ground of level flight.
+- `SteadyCase`: a lattice, a flight condition and the ground description.
+- `run_steady(case, h_over_c)`: the JSON-ready record of one solve.
+- `height_sweep(case, h_over_c_list, progress)`: records over heights.
+- `plot_height_sweep(rows, path, title)`: CL, CD, Cm vs h/c.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from vlm import FlightCondition, SteadySettings, ground_from_attitude, solve_steady
+
+
+def level_pitch(alpha: float, beta: float = 0.0, roll: float = 0.0) -> float:
+    """Pitch theta [rad] that makes the flight level (v_b . lambda = 0) at roll phi."""
+    num = math.sin(beta) * math.sin(roll) + math.sin(alpha) * math.cos(beta) * math.cos(roll)
+    return math.atan2(num, math.cos(alpha) * math.cos(beta))
+
+
+@dataclass(frozen=True)
+class SteadyCase:
+    """Everything of a steady solve but the height.
+
+    pitch, roll : attitude to the ground [rad]; height_point : name or (3,) [m];
+    reference : `vlm.Reference` (moment point included).
+    """
+
+    lattice: object
+    flight: FlightCondition
+    pitch: float
+    roll: float
+    height_point: object
+    settings: SteadySettings
+    reference: object
+
+    def ground(self, h_over_c: float | None):
+        if h_over_c is None:
+            return None
+        return ground_from_attitude(self.lattice, h_over_c * self.reference.c_ref, self.pitch, self.roll,
+                                    self.height_point)
+
+    def reference_dict(self) -> dict:
+        ref = self.reference
+        name, p = self.lattice.point(self.height_point)
+        return {"S": ref.S, "b": ref.b, "c_ref": ref.c_ref, "c_ref_definition": ref.c_ref_definition,
+                "moment_point": list(ref.moment_point), "moment_point_name": ref.moment_point_name,
+                "height_point": {"name": name, "coordinates": p.tolist()}}
+
+
+def run_steady(case: SteadyCase, h_over_c: float | None) -> dict:
+    """One steady solve as a record: h_over_c, the pressure-jump coefficients,
+    kutta_joukowski, linearised and CS_suction."""
+    res = solve_steady(case.lattice, case.flight, case.ground(h_over_c), case.settings, case.reference)
+    rec = {"h_over_c": h_over_c}
+    rec.update(res.as_dict())
+    return rec
+
+
+def height_sweep(case: SteadyCase, h_over_c_list, progress=None) -> list[dict]:
+    """Records of `run_steady` at each h/c; `progress(k, n, h)` is called after each."""
+    rows = []
+    for k, h in enumerate(h_over_c_list):
+        rows.append(run_steady(case, h))
+        if progress:
+            progress(k + 1, len(h_over_c_list), h)
+    return rows
+
+
+def plot_height_sweep(rows, path, title: str = "", free_air: dict | None = None) -> Path:
+    """CL, CD, Cm vs h/c (log axis), both integrations, free air as a dashed line."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker
+
+    h = np.array([r["h_over_c"] for r in rows], float)
+    order = np.argsort(h)
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+    for ax, key in zip(axes, ("CL", "CD", "Cm")):
+        ax.plot(h[order], [rows[i][key] for i in order], "o-", label="pressure jump")
+        ax.plot(h[order], [rows[i]["kutta_joukowski"][key] for i in order], "s--", ms=4,
+                label="full Kutta-Joukowski")
+        if free_air is not None:
+            ax.axhline(free_air[key], color="C0", lw=0.8, ls=":", label="free air (pressure jump)")
+            ax.axhline(free_air["kutta_joukowski"][key], color="C1", lw=0.8, ls=":", label="free air (KJ)")
+        ax.set_xscale("log")
+        ax.set_xticks(np.unique(h))
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.set_xlabel("h / c")
+        ax.set_ylabel(key)
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend(fontsize=8)
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

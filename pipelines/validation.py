@@ -1,0 +1,170 @@
+"""Validations of the steady lattice against experiments and textbook theory.
+
+Each function computes its case from scratch, compares with the reference,
+returns a table (plain dicts, JSON-ready) and optionally writes a figure.
+
+- `polhamus_delta(...)`: flat sharp-edged deltas AR 0.5, 1, 2 against
+  Polhamus (NASA TN D-3767, 1966, Fig. 12) with the suction analogy.
+- `rotary_damping(...)`: roll and pitch damping of a rectangular wing against
+  lifting-line theory with Jones' edge correction (`pipelines.theory`).
+- `ground_induced_drag(...)`: induced drag in ground effect against
+  Wieselsberger's factor.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from vlm import FlightCondition, delta_wing, ground_from_attitude, rectangular_wing, solve_steady
+
+from .paths import data_dir
+from .theory import lifting_line_rectangular, wieselsberger_factor
+
+POLHAMUS_FILE = "validation/polhamus1966_delta_CL_oge.csv"
+
+
+def read_polhamus(path: Path | None = None) -> dict[float, np.ndarray]:
+    """Measured (alpha_deg, CL) per aspect ratio, without the digitizer's origin clicks."""
+    path = path or data_dir() / POLHAMUS_FILE
+    rows = [r for r in csv.reader(line for line in path.open() if not line.startswith("#"))]
+    out: dict[float, list] = {}
+    for ar, a, cl in (map(float, r) for r in rows[1:] if r):
+        if abs(a) < 1e-6 and abs(cl) < 1e-6:
+            continue
+        out.setdefault(ar, []).append((a, cl))
+    return {k: np.array(sorted(v)) for k, v in out.items()}
+
+
+def analogy_CL(alpha, Kp: float, Kv: float):
+    """Polhamus' suction analogy: CL = Kp sin a cos^2 a + Kv cos a sin^2 a (alpha [rad])."""
+    a = np.asarray(alpha, float)
+    return Kp * np.sin(a) * np.cos(a) ** 2 + Kv * np.cos(a) * np.sin(a) ** 2
+
+
+def polhamus_delta(aspect_ratios=(0.5, 1.0, 2.0), n_chord=16, n_span=32, alpha_small_deg=2.0,
+                   alpha_range=(8.0, 15.0), figure: str | Path | None = None, speed=10.0) -> dict:
+    """Kp, Kv of the attached-flow lattice and the analogy's CL against the measured points.
+
+    Kp = CL / (sin a cos^2 a) and Kv = C_T / (cos Lambda sin^2 a) at a small
+    alpha, C_T the lattice's leading-edge thrust (full Kutta-Joukowski minus
+    pressure-jump force along body x; Lamar's way of taking the suction from a
+    vortex lattice, Polhamus' analogy turns it into vortex lift).
+    """
+    data = read_polhamus()
+    a_s = math.radians(alpha_small_deg)
+    out = {"reference": "Polhamus, NASA TN D-3767 (1966), Fig. 12, experiments (digitized)",
+           "lattice": {"n_chord": n_chord, "n_span": n_span, "spacing": "cosine"}, "wings": []}
+    curves = {}
+    for ar in aspect_ratios:
+        lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span)
+        res = solve_steady(lat, FlightCondition(speed, a_s))
+        sweep = math.atan(4.0 / ar)
+        Kp = res.coefficients["pressure_jump"]["CL"] / (math.sin(a_s) * math.cos(a_s) ** 2)
+        Kv = res.CS_suction / (math.cos(sweep) * math.sin(a_s) ** 2)
+        pts = data[ar]
+        sel = pts[(pts[:, 0] >= alpha_range[0]) & (pts[:, 0] <= alpha_range[1])]
+        rows = []
+        for a_deg, cl in sel:
+            cl_an = float(analogy_CL(math.radians(a_deg), Kp, Kv))
+            cl_att = float(Kp * math.sin(math.radians(a_deg)) * math.cos(math.radians(a_deg)) ** 2)
+            rows.append({"alpha_deg": float(a_deg), "CL_measured": float(cl), "CL_analogy": cl_an,
+                         "CL_attached": cl_att, "rel_error_analogy": cl_an / cl - 1})
+        out["wings"].append({"aspect_ratio": ar, "sweep_deg": math.degrees(sweep), "Kp": Kp,
+                             "Kp_slender": 0.5 * math.pi * ar, "Kp_over_slender": Kp / (0.5 * math.pi * ar),
+                             "Kv": Kv, "points": rows})
+        a_sweep = np.arange(0.0, 25.01, 2.5)
+        cl_lattice = np.array([solve_steady(lat, FlightCondition(speed, math.radians(x))).coefficients[
+            "pressure_jump"]["CL"] for x in a_sweep])
+        curves[ar] = (Kp, Kv, pts, a_sweep, cl_lattice)
+    if figure is not None:
+        _polhamus_figure(curves, figure, alpha_range)
+        out["figure"] = str(figure)
+    return out
+
+
+def _polhamus_figure(curves, path, alpha_range):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(curves), figsize=(4.2 * len(curves), 4.0), sharey=False)
+    a = np.linspace(0, 25, 101)
+    ar_ = np.radians(a)
+    for ax, (ar, (Kp, Kv, pts, a_sweep, cl_lattice)) in zip(np.atleast_1d(axes), curves.items()):
+        ax.plot(a_sweep, cl_lattice, "bs--", ms=3, label="lattice, attached flow")
+        ax.plot(a, Kp * np.sin(ar_) * np.cos(ar_) ** 2, "b:", lw=1, label=f"Kp sin a cos$^2$a (Kp={Kp:.3f})")
+        ax.plot(a, analogy_CL(ar_, Kp, Kv), "r-", label=f"suction analogy (Kv={Kv:.3f})")
+        ax.fill_between(a, 0.9 * analogy_CL(ar_, Kp, Kv), 1.1 * analogy_CL(ar_, Kp, Kv), color="r", alpha=0.1,
+                        label="analogy $\\pm$10%")
+        ax.plot(pts[:, 0], pts[:, 1], "ko", ms=4, label="Polhamus 1966 (exp.)")
+        ax.axvspan(*alpha_range, color="0.9", zorder=0)
+        ax.set_title(f"delta AR {ar:g}")
+        ax.set_xlabel("alpha [deg]")
+        ax.set_ylabel("CL")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left")
+    fig.suptitle("Flat sharp-edged deltas, free air: lattice, Polhamus analogy, experiment "
+                 "(shaded: compared range)", fontsize=9)
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def rotary_damping(aspect_ratio=6.0, n_chord=8, n_span=48, steps=(0.005, 0.01, 0.02), speed=10.0) -> dict:
+    """Roll damping Cl_p (about the centre line) and pitch damping CL_q, Cm_q (about the
+    leading edge) of a flat rectangular wing in free air, by central differences over
+    several rate steps, with the lifting-line values beside them.
+
+    Rates dimensionless as in the paper: p-hat = p b / V, q-hat = q c / V. Pitching
+    about the leading edge, the 3/4-chord point sees an extra incidence 0.75 q-hat:
+    lifting line gives CL_q = 0.75 CL_alpha and Cm_q = -0.75 * 0.25 CL_alpha + Cm_q,c/4,
+    with Cm_q,c/4 = -pi / (8 E) (thin-airfoil camber moment of the linear normal
+    wash, with the same edge factor E).
+    """
+    lat = rectangular_wing(aspect_ratio=aspect_ratio, chord=1.0, n_chord=n_chord, n_span=n_span)
+    ref = lat.reference
+    le = lat.reference_points["apex"]
+    ref_le = ref.with_moment_point(le, "leading_edge")
+    rows = []
+    for st in steps:
+        p = st * speed / ref.b
+        q = st * speed / ref.c_ref
+        cp = [solve_steady(lat, FlightCondition(speed, 0.0, rates=(s * p, 0, 0), rotation_centre=ref.moment_point))
+              .coefficients["pressure_jump"]["Cl"] for s in (1, -1)]
+        cq = [solve_steady(lat, FlightCondition(speed, 0.0, rates=(0, s * q, 0), rotation_centre=le),
+                           reference=ref_le).coefficients["pressure_jump"] for s in (1, -1)]
+        rows.append({"step": st, "Cl_p": (cp[0] - cp[1]) / (2 * st),
+                     "CL_q": (cq[0]["CL"] - cq[1]["CL"]) / (2 * st),
+                     "Cm_q": (cq[0]["Cm"] - cq[1]["Cm"]) / (2 * st)})
+    cla = lifting_line_rectangular(aspect_ratio, "lift")
+    e = 1 + 1 / aspect_ratio
+    theory = {"CL_alpha": cla, "Cl_p": lifting_line_rectangular(aspect_ratio, "roll"),
+              "CL_q": 0.75 * cla, "Cm_q": -0.75 * 0.25 * cla - math.pi / (8 * e)}
+    return {"aspect_ratio": aspect_ratio, "lattice": {"n_chord": n_chord, "n_span": n_span},
+            "rows": rows, "lifting_line": theory,
+            "reference": "lifting line (Glauert) with Jones' edge-velocity correction, NACA Rep. 635"}
+
+
+def ground_induced_drag(aspect_ratio=8.0, h_over_b=(0.1, 0.15, 0.2, 0.3, 0.4, 0.5), n_chord=6, n_span=48,
+                        alpha_deg=2.0, speed=10.0) -> dict:
+    """CDi(h)/CDi(inf) at equal CL of a rectangular wing (Trefftz plane, image included),
+    h at the root quarter-chord point, level flight, against Wieselsberger's 1 - sigma."""
+    lat = rectangular_wing(aspect_ratio=aspect_ratio, chord=1.0, n_chord=n_chord, n_span=n_span)
+    a = math.radians(alpha_deg)
+    flight = FlightCondition(speed, a)
+    free = solve_steady(lat, flight)
+    k_inf = free.trefftz_CDi() / free.coefficients["pressure_jump"]["CL"] ** 2
+    rows = []
+    for hb in h_over_b:
+        r = solve_steady(lat, flight, ground_from_attitude(lat, hb * lat.reference.b, a, 0.0, "quarter_chord"))
+        ratio = r.trefftz_CDi() / r.coefficients["pressure_jump"]["CL"] ** 2 / k_inf
+        w = float(wieselsberger_factor(hb))
+        rows.append({"h_over_b": hb, "CDi_ratio": ratio, "wieselsberger": w, "rel_error": ratio / w - 1})
+    return {"aspect_ratio": aspect_ratio, "alpha_deg": alpha_deg, "rows": rows,
+            "reference": "Wieselsberger (1922) / Prandtl: 1 - sigma, sigma = (1 - 1.32 h/b)/(1.05 + 7.4 h/b)"}

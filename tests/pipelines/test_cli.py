@@ -1,0 +1,76 @@
+"""The `wig` command line: strict JSON, the documented keys, one-line errors."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from pipelines.cli import main
+
+
+def _strict(text):
+    def bad(c):
+        raise ValueError(f"non-strict JSON constant {c}")
+    return json.loads(text, parse_constant=bad)
+
+
+def test_steady_json(capsys):
+    rc = main(["steady", "--wing", "delta", "--aspect-ratio", "1.456", "--alpha", "10", "--h-over-c", "0.5",
+               "--height-at", "trailing_edge", "--n-chord", "8", "--n-span", "16", "--spacing", "cosine", "--json"])
+    assert rc == 0
+    out = _strict(capsys.readouterr().out)
+    assert out["inputs"]["h_over_c"] == 0.5 and out["inputs"]["speed"] == 10.0
+    ref = out["reference"]
+    assert ref["c_ref_definition"] == "root_chord" and ref["moment_point"] == [0.0, 0.0, 0.0]
+    assert ref["height_point"]["coordinates"] == [-1.0, 0.0, 0.0]
+    for k in ("CL", "CD", "CY", "Cl", "Cm", "Cn"):
+        assert k in out and k in out["kutta_joukowski"]
+        assert k in out["linearised"]["pressure_jump"] and k in out["linearised"]["kutta_joukowski"]
+    assert out["CS_suction"] > 0
+    assert 0.25 < out["CL"] < 0.4
+
+
+def test_steady_free_air_is_null(capsys):
+    assert main(["steady", "--n-chord", "4", "--n-span", "8", "--json"]) == 0
+    out = _strict(capsys.readouterr().out)
+    assert out["h_over_c"] is None and out["inputs"]["h_over_c"] is None
+
+
+def test_rates_hat(capsys):
+    assert main(["steady", "--n-chord", "4", "--n-span", "8", "--rates-hat", "0", "0.1", "0", "--json"]) == 0
+    with_q = _strict(capsys.readouterr().out)
+    assert main(["steady", "--n-chord", "4", "--n-span", "8", "--json"]) == 0
+    without = _strict(capsys.readouterr().out)
+    assert with_q["CL"] > without["CL"]          # nose-up pitch rate about the apex adds lift
+    assert with_q["Cm"] < without["Cm"]          # and a damping moment
+
+
+def test_sweep_height_json_and_figure(capsys, tmp_path):
+    png = tmp_path / "s.png"
+    rc = main(["sweep-height", "--n-chord", "6", "--n-span", "12", "--h-over-c", "0.25", "0.5", "1", "2",
+               "--plot", str(png), "--json"])
+    assert rc == 0
+    cap = capsys.readouterr()
+    out = _strict(cap.out)
+    assert [r["h_over_c"] for r in out["rows"]] == [0.25, 0.5, 1.0, 2.0]
+    assert all("kutta_joukowski" in r for r in out["rows"])
+    cl = [r["CL"] for r in out["rows"]]
+    assert cl == sorted(cl, reverse=True)
+    assert png.stat().st_size > 10_000
+    assert "[4/4]" in cap.err                   # progress on stderr, JSON alone on stdout
+
+
+@pytest.mark.parametrize("args, words", [
+    (["steady", "--n-span", "15"], "odd"),
+    (["steady", "--h-over-c", "0"], "> 0"),
+    (["steady", "--height-at", "nose", "--h-over-c", "1"], "unknown point 'nose'"),
+    (["steady", "--pitch", "-10", "--h-over-c", "0.05"], "above the ground"),
+    (["steady", "--alpha", "nan"], "not a finite number"),
+])
+def test_errors_are_one_line(args, words):
+    p = subprocess.run([sys.executable, "-m", "pipelines.cli", *args], capture_output=True, text=True)
+    assert p.returncode != 0
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1, p.stderr
+    assert words in lines[0] and "Traceback" not in p.stderr
