@@ -43,8 +43,13 @@ _JIT = dict(parallel=True, fastmath=False, cache=True)
 
 
 @njit(inline="always", fastmath=False, cache=True)
-def _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, rc2):
-    """Velocity per unit circulation of the segment with end vectors r1 = P - A, r2 = P - B."""
+def _seg(r1x, r1y, r1z, n1, i1, r2x, r2y, r2z, n2, i2, rc):
+    """Velocity per unit circulation of the segment with end vectors r1 = P - A, r2 = P - B.
+
+    n1, n2 are |r1|, |r2| and i1, i2 their inverses (taken with |r| >= rc).
+    Branch-free, so that loops over rings or targets vectorise; the cutoff is
+    a select, not a branch, and never divides by zero.
+    """
     cx = r1y * r2z - r1z * r2y
     cy = r1z * r2x - r1x * r2z
     cz = r1x * r2y - r1y * r2x
@@ -53,144 +58,211 @@ def _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, rc2):
     r0y = r1y - r2y
     r0z = r1z - r2z
     l2 = r0x * r0x + r0y * r0y + r0z * r0z
-    if c2 <= rc2 * l2 or n1 * n1 <= rc2 or n2 * n2 <= rc2:
-        return 0.0, 0.0, 0.0
-    k = FOUR_PI_INV * ((r0x * r1x + r0y * r1y + r0z * r1z) / n1 - (r0x * r2x + r0y * r2y + r0z * r2z) / n2) / c2
+    num = (r0x * r1x + r0y * r1y + r0z * r1z) * i1 - (r0x * r2x + r0y * r2y + r0z * r2z) * i2
+    ok = (c2 > rc * rc * l2) & (n1 > rc) & (n2 > rc)
+    den = c2 if ok else 1.0
+    k = FOUR_PI_INV * num / den
+    k = k if ok else 0.0
     return k * cx, k * cy, k * cz
 
 
 @njit(inline="always", fastmath=False, cache=True)
-def _ring(px, py, pz, c, r, rc2):
-    """Velocity per unit circulation at P of ring r of corners c (R, 4, 3)."""
-    ax = px - c[r, 0, 0]
-    ay = py - c[r, 0, 1]
-    az = pz - c[r, 0, 2]
-    bx = px - c[r, 1, 0]
-    by = py - c[r, 1, 1]
-    bz = pz - c[r, 1, 2]
-    cx = px - c[r, 2, 0]
-    cy = py - c[r, 2, 1]
-    cz = pz - c[r, 2, 2]
-    dx = px - c[r, 3, 0]
-    dy = py - c[r, 3, 1]
-    dz = pz - c[r, 3, 2]
-    na = math.sqrt(ax * ax + ay * ay + az * az)
-    nb = math.sqrt(bx * bx + by * by + bz * bz)
-    nc = math.sqrt(cx * cx + cy * cy + cz * cz)
-    nd = math.sqrt(dx * dx + dy * dy + dz * dz)
-    u1, v1, w1 = _seg(ax, ay, az, na, bx, by, bz, nb, rc2)
-    u2, v2, w2 = _seg(bx, by, bz, nb, cx, cy, cz, nc, rc2)
-    u3, v3, w3 = _seg(cx, cy, cz, nc, dx, dy, dz, nd, rc2)
-    u4, v4, w4 = _seg(dx, dy, dz, nd, ax, ay, az, na, rc2)
+def _corner(px, py, pz, c, k, r, rc):
+    """P - corner k of ring r (c in (12, R) layout), its norm and inverse norm."""
+    x = px - c[3 * k, r]
+    y = py - c[3 * k + 1, r]
+    z = pz - c[3 * k + 2, r]
+    n = math.sqrt(x * x + y * y + z * z)
+    return x, y, z, n, 1.0 / max(n, rc)
+
+
+@njit(inline="always", fastmath=False, cache=True)
+def _ring(px, py, pz, c, r, rc):
+    """Velocity per unit circulation at P of ring r of corners c, (12, R) layout."""
+    ax, ay, az, na, ia = _corner(px, py, pz, c, 0, r, rc)
+    bx, by, bz, nb, ib = _corner(px, py, pz, c, 1, r, rc)
+    cx, cy, cz, nc, ic = _corner(px, py, pz, c, 2, r, rc)
+    dx, dy, dz, nd, id_ = _corner(px, py, pz, c, 3, r, rc)
+    u1, v1, w1 = _seg(ax, ay, az, na, ia, bx, by, bz, nb, ib, rc)
+    u2, v2, w2 = _seg(bx, by, bz, nb, ib, cx, cy, cz, nc, ic, rc)
+    u3, v3, w3 = _seg(cx, cy, cz, nc, ic, dx, dy, dz, nd, id_, rc)
+    u4, v4, w4 = _seg(dx, dy, dz, nd, id_, ax, ay, az, na, ia, rc)
     return u1 + u2 + u3 + u4, v1 + v2 + v3 + v4, w1 + w2 + w3 + w4
 
 
+def _soa(corners):
+    """(R, 4, 3) ring corners -> (12, R) contiguous rows A.x, A.y, A.z, B.x, ..., D.z."""
+    return np.ascontiguousarray(np.asarray(corners, dtype=np.float64).reshape(-1, 12).T)
+
+
+def _soa_points(points):
+    return np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 3).T)
+
+
+BLOCK = 128  # targets per task of the velocity kernels (vectorised over targets)
+
+
 @njit(**_JIT)
-def segment_velocity(points, seg_a, seg_b, gamma, rc):
-    """Velocity (M, 3) [m/s] at points (M, 3) of segments seg_a -> seg_b (K, 3) of circulation gamma (K,)."""
-    m = points.shape[0]
-    out = np.zeros((m, 3))
-    rc2 = rc * rc
-    for i in prange(m):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        su = 0.0
-        sv = 0.0
-        sw = 0.0
-        for s in range(seg_a.shape[0]):
-            r1x = px - seg_a[s, 0]
-            r1y = py - seg_a[s, 1]
-            r1z = pz - seg_a[s, 2]
-            r2x = px - seg_b[s, 0]
-            r2y = py - seg_b[s, 1]
-            r2z = pz - seg_b[s, 2]
-            n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-            n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-            u, v, w = _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, rc2)
+def _segment_velocity(p, sa, sb, gamma, rc):
+    m = p.shape[1]
+    out = np.zeros((3, m))
+    nblk = (m + BLOCK - 1) // BLOCK
+    for blk in prange(nblk):
+        i0 = blk * BLOCK
+        nb = min(m, i0 + BLOCK) - i0
+        px = p[0, i0:i0 + nb].copy()
+        py = p[1, i0:i0 + nb].copy()
+        pz = p[2, i0:i0 + nb].copy()
+        su = np.zeros(nb)
+        sv = np.zeros(nb)
+        sw = np.zeros(nb)
+        for s in range(sa.shape[1]):
+            ax, ay, az = sa[0, s], sa[1, s], sa[2, s]
+            bx, by, bz = sb[0, s], sb[1, s], sb[2, s]
             g = gamma[s]
-            su += g * u
-            sv += g * v
-            sw += g * w
-        out[i, 0] = su
-        out[i, 1] = sv
-        out[i, 2] = sw
+            for i in range(nb):
+                r1x = px[i] - ax
+                r1y = py[i] - ay
+                r1z = pz[i] - az
+                r2x = px[i] - bx
+                r2y = py[i] - by
+                r2z = pz[i] - bz
+                n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+                n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+                u, v, w = _seg(r1x, r1y, r1z, n1, 1.0 / max(n1, rc), r2x, r2y, r2z, n2, 1.0 / max(n2, rc), rc)
+                su[i] += g * u
+                sv[i] += g * v
+                sw[i] += g * w
+        out[0, i0:i0 + nb] = su
+        out[1, i0:i0 + nb] = sv
+        out[2, i0:i0 + nb] = sw
     return out
 
 
+def segment_velocity(points, seg_a, seg_b, gamma, rc):
+    """Velocity (M, 3) [m/s] at points (M, 3) of segments seg_a -> seg_b (K, 3) of circulation gamma (K,)."""
+    out = _segment_velocity(_soa_points(points), _soa_points(seg_a), _soa_points(seg_b),
+                            np.ascontiguousarray(gamma, dtype=np.float64), float(rc))
+    return out.T.copy()
+
+
 @njit(**_JIT)
+def _ring_velocity(p, c, gamma, ci, has_image, rc):
+    m = p.shape[1]
+    out = np.zeros((3, m))
+    nblk = (m + BLOCK - 1) // BLOCK
+    for blk in prange(nblk):
+        i0 = blk * BLOCK
+        nb = min(m, i0 + BLOCK) - i0
+        # block-local targets and sums in 1-D arrays: the target loop vectorises
+        px = p[0, i0:i0 + nb].copy()
+        py = p[1, i0:i0 + nb].copy()
+        pz = p[2, i0:i0 + nb].copy()
+        su = np.zeros(nb)
+        sv = np.zeros(nb)
+        sw = np.zeros(nb)
+        for r in range(c.shape[1]):
+            g = gamma[r]
+            if g == 0.0:
+                continue
+            for i in range(nb):
+                u, v, w = _ring(px[i], py[i], pz[i], c, r, rc)
+                su[i] += g * u
+                sv[i] += g * v
+                sw[i] += g * w
+            if has_image:
+                for i in range(nb):
+                    u, v, w = _ring(px[i], py[i], pz[i], ci, r, rc)
+                    su[i] -= g * u
+                    sv[i] -= g * v
+                    sw[i] -= g * w
+        out[0, i0:i0 + nb] = su
+        out[1, i0:i0 + nb] = sv
+        out[2, i0:i0 + nb] = sw
+    return out
+
+
 def ring_velocity(points, corners, gamma, image_corners, rc):
     """Velocity (M, 3) [m/s] at points of rings (R, 4, 3) of strength gamma (R,) and their images.
 
     `image_corners` is (R, 4, 3) (images of strength -gamma) or (0, 4, 3) for free air.
+    Vectorised over the targets; each target sums the rings in order, so the
+    result does not depend on the thread count.
     """
-    m = points.shape[0]
-    nr = corners.shape[0]
-    img = image_corners.shape[0] == nr
-    out = np.zeros((m, 3))
-    rc2 = rc * rc
-    for i in prange(m):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        su = 0.0
-        sv = 0.0
-        sw = 0.0
-        for r in range(nr):
-            g = gamma[r]
-            if g == 0.0:
-                continue
-            u, v, w = _ring(px, py, pz, corners, r, rc2)
-            if img:
-                ui, vi, wi = _ring(px, py, pz, image_corners, r, rc2)
-                u -= ui
-                v -= vi
-                w -= wi
-            su += g * u
-            sv += g * v
-            sw += g * w
-        out[i, 0] = su
-        out[i, 1] = sv
-        out[i, 2] = sw
-    return out
+    c = _soa(corners)
+    has_image = len(image_corners) == len(corners) and len(corners) > 0
+    ci = _soa(image_corners) if has_image else c
+    out = _ring_velocity(_soa_points(points), c, np.ascontiguousarray(gamma, dtype=np.float64), ci,
+                         has_image, float(rc))
+    return out.T.copy()
 
 
 @njit(**_JIT)
+def _normalwash_rows(p, nrm, c, ci, has_image, rc):
+    """W (R, M): normal velocity at every target of each unit ring (and its image)."""
+    m = p.shape[1]
+    nr = c.shape[1]
+    out = np.empty((nr, m))
+    px = p[0]
+    py = p[1]
+    pz = p[2]
+    nx = nrm[0]
+    ny = nrm[1]
+    nz = nrm[2]
+    for r in prange(nr):
+        # vectorised over targets: the ring's corners are broadcast, the targets contiguous
+        for i in range(m):
+            u, v, w = _ring(px[i], py[i], pz[i], c, r, rc)
+            out[r, i] = u * nx[i] + v * ny[i] + w * nz[i]
+        if has_image:
+            for i in range(m):
+                u, v, w = _ring(px[i], py[i], pz[i], ci, r, rc)
+                out[r, i] -= u * nx[i] + v * ny[i] + w * nz[i]
+    return out
+
+
 def ring_normalwash_matrix(points, normals, corners, image_corners, column, n_cols, rc):
     """Influence matrix (M, n_cols): normal velocity at points (M, 3) along normals (M, 3).
 
     Ring r (unit strength, with its image of strength -1 when `image_corners`
     is (R, 4, 3)) adds to column `column[r]`: a wake ring whose strength equals
     a trailing-edge ring's adds to that ring's column (the steady Kutta condition).
+    The matrix is returned in Fortran order (LAPACK's), built without a copy.
     """
-    m = points.shape[0]
-    nr = corners.shape[0]
-    img = image_corners.shape[0] == nr
-    out = np.zeros((m, n_cols))
-    rc2 = rc * rc
-    for i in prange(m):
-        px, py, pz = points[i, 0], points[i, 1], points[i, 2]
-        nx, ny, nz = normals[i, 0], normals[i, 1], normals[i, 2]
-        for r in range(nr):
-            u, v, w = _ring(px, py, pz, corners, r, rc2)
-            if img:
-                ui, vi, wi = _ring(px, py, pz, image_corners, r, rc2)
-                u -= ui
-                v -= vi
-                w -= wi
-            out[i, column[r]] += u * nx + v * ny + w * nz
-    return out
+    c = _soa(corners)
+    has_image = len(image_corners) == len(corners) and len(corners) > 0
+    ci = _soa(image_corners) if has_image else c
+    column = np.asarray(column, dtype=np.int64)
+    rows = _normalwash_rows(_soa_points(points), _soa_points(normals), c, ci, has_image, float(rc))
+    direct = min(int(n_cols), len(column))
+    if direct == n_cols and np.array_equal(column[:direct], np.arange(direct)):
+        at = rows[:direct]
+        rest = slice(direct, None)
+    else:
+        at = np.zeros((int(n_cols), rows.shape[1]))
+        rest = slice(0, None)
+    np.add.at(at, column[rest], rows[rest])
+    return at.T
 
 
 @njit(**_JIT)
-def reflect_points(points, plane):
-    """Mirror images (..., 3) of points in the plane {lambda . r = d}, plane = (lx, ly, lz, d)."""
-    flat = points.reshape(-1, 3)
-    out = np.empty_like(flat)
+def _reflect(p, plane):
+    out = np.empty_like(p)
     lx, ly, lz, d = plane[0], plane[1], plane[2], plane[3]
     l2 = lx * lx + ly * ly + lz * lz
-    for i in prange(flat.shape[0]):
-        s = 2.0 * (lx * flat[i, 0] + ly * flat[i, 1] + lz * flat[i, 2] - d) / l2
-        out[i, 0] = flat[i, 0] - s * lx
-        out[i, 1] = flat[i, 1] - s * ly
-        out[i, 2] = flat[i, 2] - s * lz
-    return out.reshape(points.shape)
+    for i in prange(p.shape[1]):
+        s = 2.0 * (lx * p[0, i] + ly * p[1, i] + lz * p[2, i] - d) / l2
+        out[0, i] = p[0, i] - s * lx
+        out[1, i] = p[1, i] - s * ly
+        out[2, i] = p[2, i] - s * lz
+    return out
+
+
+def reflect_points(points, plane):
+    """Mirror images (..., 3) of points in the plane {lambda . r = d}, plane = (lx, ly, lz, d)."""
+    pts = np.asarray(points, dtype=np.float64)
+    out = _reflect(_soa_points(pts), np.ascontiguousarray(plane, dtype=np.float64))
+    return out.T.reshape(pts.shape).copy()
 
 
 # ----------------------------------------------------------------------------

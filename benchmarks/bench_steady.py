@@ -1,0 +1,135 @@
+"""Speed of the steady solver, measured in one run (ratios, not absolute claims).
+
+Prints:
+1. influence-matrix assembly with the ground image for about 500, 2000 and 8000
+   panels: numba kernel vs the numpy reference (the reference is timed on a
+   subset of rows and scaled by rows where the full matrix would not fit in
+   memory; said so in the table), and the Biot-Savart segment evaluations per
+   second reached (rows x rings x 4 segments x 2 for the image);
+2. the LU factorisation time;
+3. the steady solve of the AR-1.456 delta at 32 x 64 panels with its image
+   (assembly, LU, solve, both force integrations), and PteraSoftware 5.1.0's
+   steady ring solver on the same wing, lattice and height when it is
+   installed (`pip install -e '.[bench]'`).
+
+Run: python benchmarks/bench_steady.py [--repeat N] [--no-peer]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import scipy.linalg as sla
+
+from vlm import FlightCondition, delta_wing, ground_from_attitude, solve_steady
+from vlm.kernels import ring_normalwash_matrix, ring_normalwash_matrix_numpy
+from vlm.steady import SteadySettings, build_wake, wake_direction
+
+ALPHA = math.radians(10.0)
+H_OVER_C = 0.5
+
+
+def best_of(fn, repeat):
+    best = math.inf
+    out = None
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def assembly_inputs(n_chord, n_span):
+    lat = delta_wing(aspect_ratio=1.456, n_chord=n_chord, n_span=n_span)
+    flight = FlightCondition(10.0, ALPHA)
+    g = ground_from_attitude(lat, H_OVER_C, ALPHA)
+    wake = build_wake(lat, wake_direction(flight, "freestream"), 30.0, g)
+    corners = np.ascontiguousarray(np.concatenate([lat.corners, wake.corners]))
+    images = np.ascontiguousarray(g.images(corners))
+    column = np.concatenate([np.arange(lat.n_rings), lat.te_ring]).astype(np.int64)
+    return lat, corners, images, column
+
+
+def bench_assembly(repeat):
+    print("1. influence matrix with ground image (AR-1.456 delta, cosine)")
+    print(f"   {'panels':>7} {'rings+wake':>10} {'numba [s]':>10} {'numpy [s]':>10} {'ratio':>7} "
+          f"{'segments/s':>11}  note")
+    rc = 1e-6
+    for nc, ns in ((16, 32), (32, 64), (64, 128)):
+        lat, corners, images, column = assembly_inputs(nc, ns)
+        pts, nrm = np.ascontiguousarray(lat.collocation), np.ascontiguousarray(lat.normal)
+        n = lat.n_rings
+        t_nb, a = best_of(lambda: ring_normalwash_matrix(pts, nrm, corners, images, column, n, rc), repeat)
+        rows = n if n <= 600 else 48
+        t_np, a_np = best_of(lambda: ring_normalwash_matrix_numpy(pts[:rows], nrm[:rows], corners, images,
+                                                                   column, n, rc), 1)
+        err = np.max(np.abs(a[:rows] - a_np)) / np.max(np.abs(a_np))
+        t_np *= n / rows
+        evals = n * len(corners) * 4 * 2
+        note = "numpy timed on all rows" if rows == n else f"numpy timed on {rows} rows, scaled x{n / rows:.0f}"
+        print(f"   {n:7d} {len(corners):10d} {t_nb:10.4f} {t_np:10.3f} {t_np / t_nb:7.0f} {evals / t_nb:11.3e}"
+              f"  {note}; max rel diff {err:.1e}")
+        if n > 6000:
+            t_lu, _ = best_of(lambda: sla.lu_factor(a), 1)
+            print(f"\n2. LU factorisation of the {n}-panel matrix: {t_lu:.3f} s "
+                  f"({t_lu / t_nb:.2f} x its assembly)")
+        elif n > 1500:
+            t_lu2k, _ = best_of(lambda: sla.lu_factor(a), repeat)
+    return t_lu2k
+
+
+def bench_solve(repeat):
+    lat = delta_wing(aspect_ratio=1.456, n_chord=32, n_span=64)
+    flight = FlightCondition(10.0, ALPHA)
+    g = ground_from_attitude(lat, H_OVER_C, ALPHA)
+    t, res = best_of(lambda: solve_steady(lat, flight, g, SteadySettings()), repeat)
+    c = res.coefficients["pressure_jump"]
+    print(f"\n3. steady solve, AR-1.456 delta 32 x 64 = {lat.n_rings} panels, alpha 10 deg, h/c {H_OVER_C} at the "
+          f"trailing edge, image: {t:.3f} s (assembly, LU, solve, both integrations)")
+    print(f"   CL {c['CL']:.5f}  CD {c['CD']:.5f}  Cm {c['Cm']:.5f}  (full KJ CL "
+          f"{res.coefficients['kutta_joukowski']['CL']:.5f})")
+    return t, c
+
+
+def bench_peer(t_ours):
+    sys.path.insert(0, str(Path(__file__).parent))
+    try:
+        import ptera_cases
+        out = ptera_cases.time_steady_ring(aspect_ratio=1.456, n_chord=32, n_span=64, alpha_deg=10.0,
+                                           h_over_c=H_OVER_C)
+    except ImportError as exc:
+        print(f"\n   PteraSoftware not installed ({exc}); pip install -e '.[bench]' to time the peer")
+        return
+    print(f"   PteraSoftware 5.1.0 steady ring solver, same wing and lattice, ground at h/c {H_OVER_C}: "
+          f"{out['seconds']:.3f} s, CL {out['CL']:.5f} ({out.get('notes', '')})")
+    print(f"   ratio PteraSoftware / ours: {out['seconds'] / t_ours:.1f}")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--no-peer", action="store_true")
+    a = p.parse_args(argv)
+    import numba
+
+    t0 = time.perf_counter()
+    assembly_inputs(4, 8)  # compile (or load the cache) before timing
+    lat, corners, images, column = assembly_inputs(4, 8)
+    ring_normalwash_matrix(lat.collocation, lat.normal, corners, images, column, lat.n_rings, 1e-6)
+    solve_steady(lat, FlightCondition(10.0, ALPHA), ground_from_attitude(lat, 0.5, ALPHA))
+    print(f"numba {numba.__version__}, {numba.get_num_threads()} threads; compile/cache load "
+          f"{time.perf_counter() - t0:.1f} s (excluded below)\n")
+    t_lu2k = bench_assembly(a.repeat)
+    print(f"   LU of the 2048-panel matrix: {t_lu2k:.4f} s")
+    t, _ = bench_solve(a.repeat)
+    if not a.no_peer:
+        bench_peer(t)
+
+
+if __name__ == "__main__":
+    main()
