@@ -92,8 +92,9 @@ def integrate_rings(lattice, gamma, seg_velocity, rho: float, moment_point,
     ----------
     seg_velocity : (S, 3) air velocity relative to the body at the unique
         segment midpoints [m/s].
-    dgamma_dt : (N,) or None; when given, rho dGamma/dt A n per ring (unsteady
-        Bernoulli term, at the collocation point) is added to both integrations.
+    dgamma_dt : (N,) or None; when given, the unsteady Bernoulli term -rho dGamma/dt A n
+        per ring (at the collocation point; the sign of the lift of a positive Gamma)
+        is added to both integrations.
 
     Returns
     -------
@@ -113,7 +114,8 @@ def integrate_rings(lattice, gamma, seg_velocity, rho: float, moment_point,
     pj_f = fp.sum(axis=(0, 1))
     pj_m = np.cross(r, fp).sum(axis=(0, 1))
     if dgamma_dt is not None:
-        fu = rho * np.asarray(dgamma_dt, float)[:, None] * lattice.ring_area[:, None] * n
+        # positive Gamma lifts along -n (n points down on a wing), and so does a growing Gamma
+        fu = -rho * np.asarray(dgamma_dt, float)[:, None] * lattice.ring_area[:, None] * n
         mu = np.cross(lattice.collocation - np.asarray(moment_point, float), fu).sum(axis=0)
         fu = fu.sum(axis=0)
         kj_f, kj_m, pj_f, pj_m = kj_f + fu, kj_m + mu, pj_f + fu, pj_m + mu

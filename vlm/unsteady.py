@@ -1,0 +1,441 @@
+"""Unsteady vortex-lattice solver (time marching, Katz & Plotkin ch. 13) with ground images.
+
+The march is done in Earth axes (x forward along the track, z down, ground
+plane z = 0, heights -z), where the ground and a prescribed wake stay still:
+the lattice moves along the flight path at speed V and flight-path angle gamma
+(negative = descent) with pitch theta to the ground (theta = alpha + gamma,
+optionally ramped at a constant rate) and roll phi. At every step:
+
+1. the body moves to its pose at t_n;
+2. a new wake row is shed from the trailing edges: its ring joins the
+   trailing-edge nodes now and where they were one step ago (convected with
+   the wake), and carries the trailing-edge ring strength of the previous step
+   (Kelvin: the spanwise vortex left behind equals minus the change of that
+   strength);
+3. the lattice strengths solve zero normal flow at the collocation points
+   with the wake and every image known;
+4. forces by the two integrations of the steady solver with the local
+   velocity, each with its rho dGamma/dt A n term per ring;
+5. a free wake convects its nodes with the local velocity (lattice, wake and
+   images); a prescribed wake stays where it was shed (convected with the free
+   stream). A free-wake node never goes below `wake_floor_over_c` above the ground.
+
+Start-up: by default from the converged steady solution at the start pose
+(free-stream wake along the flight path, 30 chords), so no impulsive-start
+transient pollutes the descent; `impulsive_start=True` starts from rest.
+
+Contents
+--------
+- `Kinematics`: prescribed motion; `Kinematics.from_alpha` reads alpha to the path.
+- `UnsteadySettings`: time step, wake model, clearances, cores.
+- `UnsteadyResult`: the time series (t, h/c, coefficients of both integrations).
+- `march(lattice, kinematics, settings, progress)`: the solver.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+from threadpoolctl import threadpool_limits
+
+from .errors import GroundContactError, InputError
+from .forces import coefficients, integrate_rings, segment_midpoints
+from .ground import Ground
+from .kernels import reflect_points, ring_normalwash_matrix, ring_velocity, segment_velocity
+from .steady import FlightCondition, SteadySettings, solve_steady
+
+GROUND_PLANE = np.array([0.0, 0.0, 1.0, 0.0])
+EMPTY_RINGS = np.zeros((0, 4, 3))  # Earth axes: the plane z = 0, lambda pointing down
+
+
+def body_to_earth(pitch: float, roll: float) -> np.ndarray:
+    """Rotation matrix R (body -> Earth) for pitch theta and roll phi (heading 0) [rad]."""
+    ct, st, cp, sp = math.cos(pitch), math.sin(pitch), math.cos(roll), math.sin(roll)
+    ry = np.array([[ct, 0, st], [0, 1, 0], [-st, 0, ct]])
+    rx = np.array([[1, 0, 0], [0, cp, -sp], [0, sp, cp]])
+    return ry @ rx
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """Prescribed motion: straight flight path at constant speed and attitude.
+
+    speed : V [m/s]; gamma : flight-path angle [rad] (negative descends);
+    pitch : theta to the ground [rad] (alpha = theta - gamma at zero roll);
+    roll : phi [rad]; h_start, h_end : heights of the height point [m]
+    (gamma < 0 descends from h_start to h_end; gamma = 0 flies `distance` at
+    h_start); height_point : lattice point name or (3,) [m]; pitch_rate :
+    optional constant ramp of theta [rad/s] (a body rate q, about the height
+    point); distance : path length for gamma = 0 [m]; rho [kg/m^3].
+    """
+
+    speed: float
+    gamma: float
+    pitch: float
+    h_start: float
+    h_end: float | None = None
+    height_point: object = "trailing_edge"
+    roll: float = 0.0
+    pitch_rate: float = 0.0
+    distance: float | None = None
+    rho: float = 1.225
+
+    @classmethod
+    def from_alpha(cls, speed, gamma, alpha, h_start, **kw) -> "Kinematics":
+        """Angle of attack read to the flight path, as the paper does: theta = alpha + gamma."""
+        return cls(speed=speed, gamma=gamma, pitch=alpha + gamma, h_start=h_start, **kw)
+
+    @property
+    def alpha(self) -> float:
+        return self.pitch - self.gamma
+
+    def validate(self):
+        vals = {"speed": self.speed, "gamma": self.gamma, "pitch": self.pitch, "roll": self.roll,
+                "h_start": self.h_start, "pitch_rate": self.pitch_rate, "rho": self.rho}
+        if self.h_end is not None:
+            vals["h_end"] = self.h_end
+        if self.distance is not None:
+            vals["distance"] = self.distance
+        for k, v in vals.items():
+            if not math.isfinite(float(v)):
+                raise InputError(f"kinematics: {k} must be finite, got {v!r}")
+        if self.speed <= 0:
+            raise InputError(f"kinematics: speed must be > 0 m/s, got {self.speed}")
+        if not -0.5 * math.pi < self.gamma < 0.5 * math.pi:
+            raise InputError(f"kinematics: gamma must lie within (-90, 90) deg, got {math.degrees(self.gamma)}")
+        if self.h_start <= 0:
+            raise InputError(f"kinematics: h_start must be > 0 m, got {self.h_start}")
+        if self.gamma == 0.0:
+            if self.distance is None or self.distance <= 0:
+                raise InputError("kinematics: level flight (gamma = 0) needs a path distance > 0")
+            if self.h_end is not None and abs(self.h_end - self.h_start) > 1e-12:
+                raise InputError(
+                    f"kinematics: gamma = 0 keeps the height, but h_end {self.h_end} differs from h_start {self.h_start}")
+        else:
+            if self.h_end is None:
+                if self.distance is None or self.distance <= 0:
+                    raise InputError("kinematics: give h_end or a path distance")
+            else:
+                if self.h_end <= 0:
+                    raise InputError(f"kinematics: h_end must be > 0 m, got {self.h_end}")
+                if (self.h_end - self.h_start) * self.gamma <= 0:
+                    raise InputError(
+                        f"kinematics: gamma {math.degrees(self.gamma):.3g} deg cannot take the height from "
+                        f"{self.h_start:g} m to {self.h_end:g} m (gamma < 0 descends, > 0 climbs)")
+
+    def path_length(self) -> float:
+        if self.gamma == 0.0 or self.h_end is None:
+            return float(self.distance)
+        return (self.h_end - self.h_start) / math.sin(self.gamma)
+
+    def velocity_earth(self) -> np.ndarray:
+        """Vehicle velocity in Earth axes [m/s]: V (cos gamma, 0, -sin gamma)."""
+        return self.speed * np.array([math.cos(self.gamma), 0.0, -math.sin(self.gamma)])
+
+    def pose(self, t: float):
+        """(R body->Earth, Earth position of the height point, theta, h) at time t [s]."""
+        theta = self.pitch + self.pitch_rate * t
+        ve = self.velocity_earth()
+        pos = np.array([0.0, 0.0, -self.h_start]) + ve * t
+        return body_to_earth(theta, self.roll), pos, theta, -pos[2]
+
+
+@dataclass(frozen=True)
+class UnsteadySettings:
+    """Settings of the time march.
+
+    steps_per_chord : time steps per reference chord travelled (V dt = c / n);
+        V dt may not exceed the largest trailing-edge panel chord.
+    free_wake : convect the wake with the local velocity (else prescribed).
+    impulsive_start : start from rest instead of the steady solution.
+    min_clearance_over_c : no lattice point may come closer to the ground.
+    core_radius_over_c : Biot-Savart cutoff of the lattice and prescribed wake.
+    wake_core_radius_over_c : cutoff used for free-wake convection velocities.
+    wake_floor_over_c : lowest height of a free-wake node.
+    start_wake_chords : length of the steady starting wake [reference chords].
+    ground : False flies in free air (no images; heights are only labels).
+    """
+
+    steps_per_chord: float = 16.0
+    free_wake: bool = False
+    impulsive_start: bool = False
+    min_clearance_over_c: float = 0.01
+    core_radius_over_c: float = 1e-6
+    wake_core_radius_over_c: float = 0.02
+    wake_floor_over_c: float = 1e-3
+    start_wake_chords: float = 30.0
+    ground: bool = True
+
+    def __post_init__(self):
+        for k in ("steps_per_chord", "min_clearance_over_c", "core_radius_over_c", "wake_core_radius_over_c",
+                  "wake_floor_over_c", "start_wake_chords"):
+            v = getattr(self, k)
+            if not (math.isfinite(v) and v > 0):
+                raise InputError(f"unsteady settings: {k} must be finite and > 0, got {v!r}")
+
+
+@dataclass
+class UnsteadyResult:
+    """Time series of a march (one record per step, the first the start).
+
+    series : list of dicts with t [s], h_over_c, h [m], pitch [rad], the
+    pressure-jump coefficients (plain names) and `kutta_joukowski`.
+    gamma_history : (n_steps+1, N) ring strengths; te_history: the trailing-edge ones.
+    wake_nodes, wake_strength : final wake grid (rows, nodes, 3) [m, Earth] and (rows, strips).
+    step_seconds, wake_panels : cost of each step and the wake size it had.
+    """
+
+    series: list
+    gamma_history: np.ndarray
+    wake_nodes: np.ndarray
+    wake_strength: np.ndarray
+    wake_history: list = field(default_factory=list)
+    step_seconds: list = field(default_factory=list)
+    wake_panels: list = field(default_factory=list)
+    dt: float = 0.0
+
+
+class _Wake:
+    """Wake grid in Earth axes: nodes (rows+1, J, 3), strengths (rows, T) of the strip rings."""
+
+    def __init__(self, lattice):
+        port, star = lattice.te_port, lattice.te_starboard
+        nodes = np.concatenate([port, star])
+        key = np.round(nodes, 12)
+        uniq, inv = np.unique(key, axis=0, return_inverse=True)
+        inv = inv.reshape(-1)
+        t = len(port)
+        self.port = inv[:t]
+        self.star = inv[t:]
+        self.n_nodes = len(uniq)
+        self.body_nodes = np.zeros((self.n_nodes, 3))
+        self.body_nodes[self.port] = port
+        self.body_nodes[self.star] = star
+        self.nodes = np.zeros((0, self.n_nodes, 3))
+        self.strength = np.zeros((0, t))
+
+    @property
+    def n_rows(self):
+        return self.strength.shape[0]
+
+    def shed(self, te_nodes_earth, gamma_te):
+        """Add a row at the trailing edge; the ring behind it carries gamma_te (previous step).
+
+        An empty wake (impulsive start) just takes the trailing-edge nodes; a
+        wake whose first row is already there (the steady start) is left alone.
+        """
+        if self.nodes.shape[0] == 0:
+            self.nodes = te_nodes_earth[None].copy()
+            return
+        if np.array_equal(self.nodes[0], te_nodes_earth):
+            return
+        self.nodes = np.concatenate([te_nodes_earth[None], self.nodes])
+        self.strength = np.concatenate([np.asarray(gamma_te, float)[None], self.strength])
+
+    def segments(self):
+        """Unique wake segments (a, b, net strength): spanwise ones at every row edge, chordwise ones."""
+        if self.n_rows == 0:
+            z = np.zeros((0, 3))
+            return z, z, np.zeros(0)
+        w, g = self.nodes, self.strength
+        k = self.n_rows
+        gp = np.concatenate([g, np.zeros((1, g.shape[1]))])       # rows 0..k (k: nothing behind)
+        gm = np.concatenate([np.zeros((1, g.shape[1])), g])       # the ring in front of each row edge
+        span_g = (gp - gm)                                        # along port -> starboard at edge e
+        sa = w[:, self.port].reshape(-1, 3)
+        sb = w[:, self.star].reshape(-1, 3)
+        chord_g = np.zeros((k, self.n_nodes))
+        np.add.at(chord_g, (slice(None), self.star), g)
+        np.add.at(chord_g, (slice(None), self.port), -g)
+        ca = w[:-1].reshape(-1, 3)
+        cb = w[1:].reshape(-1, 3)
+        a = np.concatenate([sa, ca])
+        b = np.concatenate([sb, cb])
+        gg = np.concatenate([span_g.reshape(-1), chord_g.reshape(-1)])
+        keep = gg != 0.0
+        return np.ascontiguousarray(a[keep]), np.ascontiguousarray(b[keep]), gg[keep]
+
+
+def _wake_velocity(points, wa, wb, wg, rc, ground: bool):
+    """Velocity at points of the wake segments and, with the ground, their images (strength -g)."""
+    v = segment_velocity(points, wa, wb, wg, rc)
+    if ground:
+        v -= segment_velocity(points, reflect_points(wa, GROUND_PLANE), reflect_points(wb, GROUND_PLANE), wg, rc)
+    return v
+
+
+def _check_time_step(lattice, dx):
+    """V dt may not exceed the largest trailing-edge panel chord."""
+    te = lattice.te_ring
+    g = lattice.grids
+    chords = []
+    for grid in g:
+        chords.append(np.linalg.norm(grid[-1] - grid[-2], axis=-1).max())
+    limit = float(max(chords))
+    if dx > limit * (1 + 1e-9):
+        raise InputError(
+            f"time step too large: V dt = {dx:.4g} m exceeds the trailing-edge panel chord {limit:.4g} m; "
+            f"use steps_per_chord >= {lattice.reference.c_ref / limit:.4g}")
+    del te
+
+
+def _clearance_along_path(lattice, kin, times, min_clear, c_ref):
+    """Stop before any lattice point comes within min_clear of the ground."""
+    _, hp = lattice.point(kin.height_point)
+    pts = lattice.all_points() - hp
+    for t in times:
+        r, pos, theta, h = kin.pose(t)
+        z = pts @ r.T + pos
+        heights = -z[:, 2]
+        k = int(np.argmin(heights))
+        if heights[k] <= min_clear:
+            p = lattice.all_points()[k]
+            raise GroundContactError(
+                f"descent stopped: at t = {t:.4g} s (h/c = {h / c_ref:.4g} at the height point) lattice point "
+                f"({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m comes within {heights[k]:.4g} m of the ground "
+                f"(minimum clearance {min_clear:.4g} m); raise h_end or reduce the attitude")
+
+
+def march(lattice, kin: Kinematics, settings: UnsteadySettings = UnsteadySettings(), reference=None,
+          progress=None, keep_wake_history: bool = False) -> UnsteadyResult:
+    """Time-march the lattice along the prescribed path; returns an `UnsteadyResult`.
+
+    Raises
+    ------
+    InputError : non-finite or inconsistent kinematics, a time step too large.
+    GroundContactError : a lattice point would come within the minimum clearance.
+    """
+    # The per-step LU is small; BLAS threads left spinning after it would take the
+    # cores from the numba kernels that follow (measured: 2.2x slower march).
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _march(lattice, kin, settings, reference, progress, keep_wake_history)
+
+
+def _march(lattice, kin, settings, reference, progress, keep_wake_history):
+    kin.validate()
+    ref = reference or lattice.reference
+    c = ref.c_ref
+    dx = c / settings.steps_per_chord
+    dt = dx / kin.speed
+    _check_time_step(lattice, dx)
+    n_steps = max(1, int(round(kin.path_length() / dx)))
+    times = np.arange(n_steps + 1) * dt
+    min_clear = settings.min_clearance_over_c * c
+    if settings.ground:
+        _clearance_along_path(lattice, kin, times, min_clear, c)
+
+    rc = settings.core_radius_over_c * c
+    rc_w = settings.wake_core_radius_over_c * c
+    _, hp = lattice.point(kin.height_point)
+    mids_b = segment_midpoints(lattice)
+    n = lattice.n_rings
+    wake = _Wake(lattice)
+    ve = kin.velocity_earth()
+    q_rate = kin.pitch_rate
+    omega_b = np.array([0.0, q_rate, 0.0])
+    moment_point = np.asarray(ref.moment_point, float)
+
+    def to_earth(x_b, r, pos):
+        return (np.asarray(x_b) - hp) @ r.T + pos
+
+    # start: steady solution at the start pose, its wake laid along the path
+    r0, pos0, theta0, h0 = kin.pose(0.0)
+    if settings.impulsive_start:
+        gamma_prev = np.zeros(n)
+    else:
+        lam = r0.T @ np.array([0.0, 0.0, 1.0])
+        v_b = r0.T @ ve
+        alpha = math.atan2(v_b[2], v_b[0])
+        beta = math.asin(np.clip(v_b[1] / kin.speed, -1, 1))
+        flight = FlightCondition(kin.speed, alpha, beta, (0.0, q_rate, 0.0), tuple(hp), kin.rho)
+        g0 = Ground(tuple(lam), float(h0), tuple(hp), "start") if settings.ground else None
+        st = solve_steady(lattice, flight, g0, SteadySettings(wake_length_over_c=settings.start_wake_chords,
+                                                              core_radius_over_c=settings.core_radius_over_c),
+                          ref)
+        gamma_prev = st.gamma.copy()
+        # the steady wake, subdivided: fine rows near the trailing edge, one long row behind
+        te0 = to_earth(wake.body_nodes, r0, pos0)
+        e = -ve / kin.speed
+        n_fine = int(math.ceil(2.0 * settings.steps_per_chord))
+        lengths = np.concatenate([np.arange(n_fine + 1) * dx, [settings.start_wake_chords * c]])
+        wake.nodes = te0[None] + lengths[:, None, None] * e[None, None, :]
+        wake.strength = np.repeat(st.gamma[lattice.te_ring][None], len(lengths) - 1, axis=0)
+
+    history = [gamma_prev.copy()]
+    series = []
+    step_seconds, wake_panels, wake_hist = [], [], []
+    lu = None
+    lu_key = None
+    for step in range(n_steps + 1):
+        t0 = time.perf_counter()
+        t = times[step]
+        r, pos, theta, h = kin.pose(t)
+        te_e = to_earth(wake.body_nodes, r, pos)
+        # shed: the previous trailing-edge row stays where it was; a new row starts at the TE
+        wake.shed(te_e, gamma_prev[lattice.te_ring])
+        # lattice in Earth axes
+        corners = to_earth(lattice.corners, r, pos)
+        colloc = to_earth(lattice.collocation, r, pos)
+        normals = lattice.normal @ r.T
+        img = reflect_points(corners, GROUND_PLANE) if settings.ground else EMPTY_RINGS
+        key = (round(h, 14), round(theta, 14))
+        if key != lu_key:
+            a = ring_normalwash_matrix(colloc, normals, corners, img, np.arange(n), n, rc)
+            lu = sla.lu_factor(a, overwrite_a=True)
+            lu_key = key
+        # kinematic air velocity at the collocation points (Earth axes)
+        om_e = r @ omega_b
+        v_pt = ve + np.cross(om_e, colloc - pos)
+        wa, wb, wg = wake.segments()
+        v_w = np.zeros_like(colloc)
+        if len(wg):
+            v_w = _wake_velocity(colloc, wa, wb, wg, rc, settings.ground)
+        rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
+        gamma = sla.lu_solve(lu, rhs)
+        if not np.all(np.isfinite(gamma)):
+            raise InputError(f"non-finite ring strengths at t = {t:.4g} s (singular configuration)")
+
+        # loads: local velocity at the segment midpoints, back in body axes
+        mids = to_earth(mids_b, r, pos)
+        v_loc = -(ve + np.cross(om_e, mids - pos)) + ring_velocity(mids, corners, gamma, img, rc)
+        if len(wg):
+            v_loc += _wake_velocity(mids, wa, wb, wg, rc, settings.ground)
+        v_loc_b = v_loc @ r
+        dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
+        pj, kj = integrate_rings(lattice, gamma, v_loc_b, kin.rho, moment_point, dgdt)
+        v_b = r.T @ ve
+        alpha = math.atan2(v_b[2], v_b[0])
+        beta = math.asin(np.clip(v_b[1] / kin.speed, -1, 1))
+        cpj = coefficients(pj, ref, kin.speed, alpha, beta, kin.rho)
+        ckj = coefficients(kj, ref, kin.speed, alpha, beta, kin.rho)
+        rec = {"t": float(t), "h_over_c": float(h / c), "h": float(h), "pitch": float(theta), **cpj,
+               "kutta_joukowski": ckj}
+        series.append(rec)
+        history.append(gamma.copy())
+
+        # free wake: convect the nodes with the local velocity (air at rest far away)
+        if settings.free_wake and wake.n_rows > 0 and step < n_steps:
+            pts = wake.nodes.reshape(-1, 3)
+            u = ring_velocity(pts, corners, gamma, img, rc_w)
+            wa, wb, wg = wake.segments()
+            u += _wake_velocity(pts, wa, wb, wg, rc_w, settings.ground)
+            new = pts + u * dt
+            if settings.ground:
+                floor = settings.wake_floor_over_c * c
+                new[:, 2] = np.minimum(new[:, 2], -floor)  # never through the ground (z down)
+            new = new.reshape(wake.nodes.shape)
+            new[0] = te_e  # row 0 stays on the trailing edge until the next shedding moves the body
+            wake.nodes = new
+        gamma_prev = gamma
+        if keep_wake_history:
+            wake_hist.append((wake.nodes.copy(), wake.strength.copy()))
+        step_seconds.append(time.perf_counter() - t0)
+        wake_panels.append(int(wake.strength.size))
+        if progress:
+            progress(step, n_steps, rec)
+    return UnsteadyResult(series, np.array(history[1:]), wake.nodes, wake.strength, wake_hist, step_seconds,
+                          wake_panels, dt)
