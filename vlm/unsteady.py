@@ -326,7 +326,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     times = np.arange(n_steps + 1) * dt
     min_clear = settings.min_clearance_over_c * c
     if settings.ground:
-        _clearance_along_path(lattice, kin, times, min_clear, c)
+        _clearance_along_path(lattice, kin, np.append(times, kin.path_length() / kin.speed), min_clear, c)
 
     rc = settings.core_radius_over_c * c
     rc_w = settings.wake_core_radius_over_c * c

@@ -1,0 +1,107 @@
+"""Unsteady lattice: settling to the steady solution, Kelvin's theorem, free wake above
+the ground, start-up, bad input."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vlm import FlightCondition, GroundContactError, InputError, SteadySettings, delta_wing, ground_from_attitude
+from vlm import solve_steady
+from vlm.unsteady import Kinematics, UnsteadySettings, march
+
+A10 = math.radians(10.0)
+
+
+@pytest.fixture(scope="module")
+def coarse():
+    """AR-1.456 delta, 8 x 16, uniform chordwise spacing (TE panel c/8)."""
+    return delta_wing(aspect_ratio=1.456, n_chord=8, n_span=16, chord_spacing="uniform")
+
+
+@pytest.mark.parametrize("with_ground", [False, True])
+def test_impulsive_start_settles_to_steady(coarse, with_ground):
+    """Prescribed wake, impulsive start, gamma = 0: after 12 chords the march equals the steady
+    solver (free-stream wake of the same length) within 0.5%, integration by integration, and the
+    steady solver's 30-chord wake within 0.5% too."""
+    h = 0.5
+    kin = Kinematics(10.0, 0.0, A10, h_start=h, distance=12.0)
+    res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, impulsive_start=True, ground=with_ground))
+    g = ground_from_attitude(coarse, h, A10, 0.0, "trailing_edge") if with_ground else None
+    for wake_len in (12.0, 30.0):
+        st = solve_steady(coarse, FlightCondition(10.0, A10), g, SteadySettings(wake_length_over_c=wake_len))
+        for key, rec in (("pressure_jump", res.series[-1]), ("kutta_joukowski", res.series[-1]["kutta_joukowski"])):
+            ref = st.coefficients[key]
+            for c in ("CL", "CD", "Cm"):
+                print(f"ground={with_ground} wake {wake_len}c {key} {c}: march {rec[c]:.6f} steady {ref[c]:.6f}")
+                assert rec[c] == pytest.approx(ref[c], rel=5e-3)
+    # the impulsive start is a transient: the first record is far from the settled value
+    assert abs(res.series[0]["CL"] / res.series[-1]["CL"] - 1) > 0.2
+
+
+def test_kelvin_shed_rings_carry_previous_te_strength(coarse):
+    kin = Kinematics(10.0, 0.0, A10, h_start=0.5, distance=2.0)
+    res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, impulsive_start=True))
+    te = res.gamma_history[:, coarse.te_ring]
+    w = res.wake_strength  # row 0 newest
+    n = te.shape[0]
+    # row k was shed k+1 steps before the last one, with the TE strength of that step
+    assert np.array_equal(w[: n - 1], te[n - 2::-1])
+    # net spanwise vortex between rows = minus the change of the TE strength over that step
+    spanwise = w[:-1] - w[1:]
+    change = te[n - 2:0:-1] - te[n - 3::-1][: n - 2]
+    assert np.max(np.abs(spanwise + (-change))) <= 1e-15 * np.max(np.abs(te))
+
+
+def test_steady_start_has_no_transient(coarse):
+    """Default start-up: the first record is the converged steady solution at the start height."""
+    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.0, h_end=0.8)
+    res = march(coarse, kin, UnsteadySettings(steps_per_chord=8))
+    g = ground_from_attitude(coarse, 1.0, kin.pitch, 0.0)
+    v = FlightCondition(10.0, A10)
+    st = solve_steady(coarse, v, g, SteadySettings(wake_length_over_c=30.0))
+    assert res.series[0]["CL"] == pytest.approx(st.coefficients["pressure_jump"]["CL"], rel=1e-6)
+    cl = [r["CL"] for r in res.series]
+    assert max(abs(np.diff(cl))) < 0.01 * abs(cl[0])
+
+
+def test_free_wake_stays_above_ground_and_image_mirrors(coarse):
+    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), math.radians(30.0), h_start=0.8, h_end=0.3,
+                                height_point="trailing_edge")
+    res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True), keep_wake_history=True)
+    from vlm.kernels import reflect_points
+    from vlm.unsteady import GROUND_PLANE
+    for nodes, _ in res.wake_history:
+        assert np.all(-nodes[..., 2] > 0.0)
+        img = reflect_points(nodes, GROUND_PLANE)
+        assert np.array_equal(img[..., :2], nodes[..., :2]) and np.array_equal(img[..., 2], -nodes[..., 2])
+    # the free wake moved: it is not where a prescribed one would be
+    pres = march(coarse, kin, UnsteadySettings(steps_per_chord=8))
+    assert np.max(np.abs(pres.wake_nodes - res.wake_nodes)) > 1e-3
+
+
+def test_descent_clearance_stops_with_message(coarse):
+    # nose down 10 deg with h at the trailing edge: the apex is lowest
+    kin = Kinematics(10.0, math.radians(-20.0), math.radians(-10.0), h_start=1.0, h_end=0.18)
+    with pytest.raises(GroundContactError, match=r"descent stopped: at t = .*h/c = 0.18 .*lattice point \(0, 0, 0\) m comes within"):
+        march(coarse, kin, UnsteadySettings(steps_per_chord=8))
+
+
+def test_time_step_too_large_is_refused(coarse):
+    kin = Kinematics(10.0, 0.0, A10, h_start=0.5, distance=1.0)
+    with pytest.raises(InputError, match=r"V dt = 0.25 m exceeds the trailing-edge panel chord 0.125 m; "
+                                         r"use steps_per_chord >= 8"):
+        march(coarse, kin, UnsteadySettings(steps_per_chord=4))
+
+
+@pytest.mark.parametrize("kw, words", [
+    (dict(speed=math.nan), "speed must be finite"),
+    (dict(speed=-1.0), "speed must be > 0"),
+    (dict(h_end=2.0), "cannot take the height"),
+    (dict(gamma=0.0, h_end=None), "needs a path distance"),
+])
+def test_bad_kinematics(coarse, kw, words):
+    base = dict(speed=10.0, gamma=math.radians(-20.0), pitch=A10, h_start=1.0, h_end=0.5)
+    base.update(kw)
+    with pytest.raises(InputError, match=words):
+        march(coarse, Kinematics(**base), UnsteadySettings(steps_per_chord=8))
