@@ -42,7 +42,7 @@ def _finite(text: str) -> float:
     return v
 
 
-def _add_wing_options(p):
+def _add_wing_options(p, alpha_default=10.0):
     g = p.add_argument_group("wing")
     g.add_argument("--wing", default="delta",
                    help="delta, rectangular, or a geometry TOML file (format: data/README.md) [delta]")
@@ -54,7 +54,7 @@ def _add_wing_options(p):
     g.add_argument("--n-span", type=int, default=32, help="spanwise panels across the whole span, even [32]")
     g.add_argument("--spacing", choices=("cosine", "uniform"), default="cosine", help="panel spacing [cosine]")
     f = p.add_argument_group("flight")
-    f.add_argument("--alpha", type=_finite, default=10.0, help="angle of attack [deg] [10]")
+    f.add_argument("--alpha", type=_finite, default=alpha_default, help="angle of attack [deg] [10]")
     f.add_argument("--beta", type=_finite, default=0.0, help="sideslip [deg] [0]")
     f.add_argument("--speed", type=_finite, default=10.0, help="speed V [m/s] [10]")
     f.add_argument("--rho", type=_finite, default=1.225, help="air density [kg/m^3] [1.225]")
@@ -205,9 +205,85 @@ def cmd_sweep_height(a):
     print(f"figure: {png}")
 
 
+def cmd_descent(a):
+    from vlm.unsteady import Kinematics, UnsteadySettings, march
+
+    if a.le_separation:
+        raise CommandError("--le-separation: leading-edge separation is not implemented yet (attached flow only)")
+    if a.alpha is not None and a.pitch is not None:
+        raise CommandError("--alpha and --pitch are mutually exclusive")
+    lat = _lattice(a)
+    ref = lat.reference
+    mp = _point(a.moment_point)
+    if mp is not None:
+        name, p = lat.point(mp)
+        ref = ref.with_moment_point(p, name)
+    gamma = math.radians(a.gamma)
+    if a.pitch is not None:
+        theta = math.radians(a.pitch)
+    else:
+        theta = math.radians(a.alpha if a.alpha is not None else 10.0) + gamma
+    c = ref.c_ref
+    hp = _point(a.height_at) or "trailing_edge"
+    kin = Kinematics(a.speed, gamma, theta, a.h_start_over_c * c, None if gamma == 0 else a.h_end_over_c * c,
+                     hp, math.radians(a.roll), 0.0, a.distance_over_c * c if gamma == 0 else None, a.rho)
+    spc = a.steps_per_chord
+    if spc is None:  # the largest time step allowed: V dt = the trailing-edge panel chord
+        te = max(np.linalg.norm(g[-1] - g[-2], axis=-1).max() for g in lat.grids)
+        spc = math.ceil(c / te - 1e-9)
+    settings = UnsteadySettings(steps_per_chord=spc, free_wake=a.free_wake, impulsive_start=a.impulsive_start,
+                                min_clearance_over_c=a.min_clearance)
+
+    def progress(k, n, rec):
+        if k % 20 == 0 or k == n:
+            print(f"[{k}/{n}] t = {rec['t']:.4g} s, h/c = {rec['h_over_c']:.4g}, CL = {rec['CL']:.5f}",
+                  file=sys.stderr, flush=True)
+
+    res = march(lat, kin, settings, ref, progress)
+    keep = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
+    series = [{"t": r["t"], "h_over_c": r["h_over_c"], **{k: r[k] for k in keep},
+               "kutta_joukowski": {k: r["kutta_joukowski"][k] for k in keep}} for r in res.series]
+    ref_d = {"S": ref.S, "b": ref.b, "c_ref": ref.c_ref, "c_ref_definition": ref.c_ref_definition,
+             "moment_point": list(ref.moment_point), "moment_point_name": ref.moment_point_name,
+             "height_point": {"name": lat.point(hp)[0], "coordinates": lat.point(hp)[1].tolist()}}
+    inputs = _inputs(a)
+    inputs.update({"theta_deg": math.degrees(theta), "alpha_to_path_deg": math.degrees(theta - gamma),
+                   "steps_per_chord": spc, "dt": res.dt})
+    if a.json:
+        return _dump({"inputs": inputs, "reference": ref_d, "series": series})
+    print(f"descent: {lat.n_rings} rings, theta {math.degrees(theta):.3f} deg, gamma {a.gamma} deg, "
+          f"alpha to the path {math.degrees(theta - gamma):.3f} deg, dt {res.dt:.4g} s, {len(series) - 1} steps, "
+          f"{'free' if a.free_wake else 'prescribed'} wake")
+    print(f"{'t [s]':>9} {'h/c':>8} {'CL':>9} {'CD':>9} {'Cm':>9}   {'CL_KJ':>9} {'CD_KJ':>9}")
+    step = max(1, len(series) // 25)
+    for r in series[::step] + ([series[-1]] if (len(series) - 1) % step else []):
+        k = r["kutta_joukowski"]
+        print(f"{r['t']:9.4f} {r['h_over_c']:8.4f} {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f}   "
+              f"{k['CL']:9.5f} {k['CD']:9.5f}")
+
+
 def cmd_validate(a):
     from . import validation
 
+    if a.case == "fig2":
+        from . import fig2
+
+        cases = list(fig2.PRESETS) if a.which == "all" else [a.which]
+        conv = "path" if a.attitude_convention == "path" else "pitch-to-ground"
+        for name in cases:
+            print(f"Fig. {name}: running static, quasi-steady and dynamic ...", file=sys.stderr, flush=True)
+            res = fig2.run_case(name, convention=conv)
+            files = fig2.write_case(res, a.outdir, a.reference)
+            if a.json:
+                _dump({"case": name, "sink_rate_effect": res["sink_rate_effect"], "files": [str(f) for f in files]})
+                continue
+            print(fig2.PRESETS[name]["title"])
+            for srow in res["sink_rate_effect"]:
+                d = srow["dynamic_minus_quasi_steady"]
+                print(f"  AR {srow['aspect_ratio']:g}, gamma {srow['gamma_deg']:g}: dynamic minus quasi-steady CL "
+                      + ", ".join(f"{v:+.5f} at h/c {k}" for k, v in d.items()))
+            print("  files: " + ", ".join(str(f) for f in files))
+        return
     if a.case == "polhamus":
         out = validation.polhamus_delta(figure=a.plot or "validation_polhamus.png")
         if a.json:
@@ -251,8 +327,28 @@ def build_parser() -> argparse.ArgumentParser:
                    help="heights over c_ref [0.25 0.5 1 2]")
     w.add_argument("--plot", default="sweep_height.png", help="PNG of CL, CD, Cm vs h/c [sweep_height.png]")
     w.set_defaults(func=cmd_sweep_height)
+    d = sub.add_parser("descent", help="time-marched descent toward the ground")
+    _add_wing_options(d, alpha_default=None)
+    d.add_argument("--gamma", type=_finite, default=-20.0, help="flight-path angle [deg] [-20]")
+    d.add_argument("--h-start-over-c", type=_finite, default=3.0, help="start height over c_ref [3]")
+    d.add_argument("--h-end-over-c", type=_finite, default=0.4, help="end height over c_ref [0.4]")
+    d.add_argument("--distance-over-c", type=_finite, default=10.0,
+                   help="path length over c_ref when --gamma 0 [10]")
+    d.add_argument("--steps-per-chord", type=_finite, default=None,
+                   help="time steps per reference chord travelled [largest allowed step]")
+    d.add_argument("--free-wake", action="store_true", help="convect the wake with the local velocity")
+    d.add_argument("--le-separation", action="store_true", help="shed from the sharp leading edges (to come)")
+    d.add_argument("--impulsive-start", action="store_true", help="start from rest, not from the steady solution")
+    d.add_argument("--min-clearance", type=_finite, default=0.01, help="minimum clearance over c_ref [0.01]")
+    d.set_defaults(func=cmd_descent)
     v = sub.add_parser("validate", help="validations against experiments and theory")
-    v.add_argument("case", choices=("polhamus", "damping", "ground-drag"))
+    v.add_argument("case", choices=("polhamus", "damping", "ground-drag", "fig2"))
+    v.add_argument("--case", dest="which", default="all", choices=("2a", "2b", "2e", "all"),
+                   help="Fig. 2 case [all]")
+    v.add_argument("--reference", default=None, help="user reference CSV to overlay (Fig. 2)")
+    v.add_argument("--attitude-convention", choices=("path", "pitch-to-ground"), default="path",
+                   help="read the quoted angle to the flight path (the paper) or as pitch [path]")
+    v.add_argument("--outdir", default="fig2", help="folder of the Fig. 2 CSVs and figures [fig2]")
     v.add_argument("--plot", default=None, help="figure path (polhamus)")
     v.add_argument("--json", action="store_true")
     v.set_defaults(func=cmd_validate)

@@ -1,0 +1,181 @@
+"""The reference paper's Fig. 2 cases: delta wings descending toward the ground.
+
+Each case runs three ways (../shared/validation/README.md):
+- static: steady solutions at each height, gamma = 0, theta = alpha;
+- quasi-steady: steady solutions at each height at the descent's own attitude
+  theta = alpha + gamma, free-stream wake (along the flight path);
+- dynamic: the time-marched descent (prescribed wake, steady start).
+The headline of each case is dynamic minus quasi-steady: the sink-rate effect alone.
+
+Presets read alpha as the paper does, to the flight path (theta = alpha +
+gamma); `convention="pitch-to-ground"` reads the quoted angle as theta.
+Reference chord: the root chord; moments about the apex.
+
+- `PRESETS`: the case table; `run_case(name, ...)`: the three variants as rows;
+- `write_case(result, outdir, reference_csv)`: CSV per variant and the figure.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from vlm import FlightCondition, delta_wing, ground_from_attitude, solve_steady
+from vlm.unsteady import Kinematics, UnsteadySettings, march
+
+PRESETS = {
+    "2a": {"aspect_ratios": (1.456,), "alpha_deg": 22.1, "gammas_deg": (-10.0,), "height_at": "root_chord_midpoint",
+           "quantity": "delta_CL", "title": "Fig. 2a: delta AR 1.456, alpha 22.1 deg, gamma -10 deg"},
+    "2b": {"aspect_ratios": (1.456,), "alpha_deg": 10.0, "gammas_deg": (0.0, -20.0), "height_at": "trailing_edge",
+           "quantity": "CL_CD_Cm", "title": "Fig. 2b-d: delta AR 1.456, alpha 10 deg, gamma 0 and -20 deg"},
+    "2e": {"aspect_ratios": (1.456, 1.072, 0.705), "alpha_deg": 10.0, "gammas_deg": (-20.0,),
+           "height_at": "trailing_edge", "quantity": "CL_CD_Cm",
+           "title": "Fig. 2e-g: deltas AR 1.456, 1.072, 0.705, alpha 10 deg, gamma -20 deg"},
+}
+
+
+def _heights(h_start, h_end, n=24):
+    return np.geomspace(h_start, h_end, n)
+
+
+def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=16.0, h_start=3.0, h_end=0.4,
+             convention="path", speed=10.0, progress=None) -> dict:
+    """Rows of (variant, AR, gamma, h/c, CL, CD, Cm) for the three variants of a preset."""
+    if name not in PRESETS:
+        raise ValueError(f"unknown Fig. 2 case {name!r}; valid: {', '.join(PRESETS)}")
+    p = PRESETS[name]
+    quoted = math.radians(p["alpha_deg"])
+    rows = []
+    summary = []
+    for ar in p["aspect_ratios"]:
+        lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
+                         span_spacing="cosine")
+        free = solve_steady(lat, FlightCondition(speed, quoted)).coefficients["pressure_jump"]
+        for gd in p["gammas_deg"]:
+            g = math.radians(gd)
+            theta = quoted + g if convention == "path" else quoted
+            alpha = theta - g
+            base = {"aspect_ratio": ar, "gamma_deg": gd, "theta_deg": math.degrees(theta),
+                    "alpha_deg": math.degrees(alpha)}
+            for h in _heights(h_start, h_end):
+                st = solve_steady(lat, FlightCondition(speed, alpha),
+                                  ground_from_attitude(lat, h, alpha, 0.0, p["height_at"])).coefficients[
+                    "pressure_jump"]
+                rows.append({**base, "variant": "static", "h_over_c": h, "CL": st["CL"], "CD": st["CD"],
+                             "Cm": st["Cm"], "CL_inf": free["CL"]})
+                if gd != 0.0:
+                    qs = solve_steady(lat, FlightCondition(speed, alpha),
+                                      ground_from_attitude(lat, h, theta, 0.0, p["height_at"])).coefficients[
+                        "pressure_jump"]
+                    rows.append({**base, "variant": "quasi_steady", "h_over_c": h, "CL": qs["CL"], "CD": qs["CD"],
+                                 "Cm": qs["Cm"], "CL_inf": free["CL"]})
+            if gd != 0.0:
+                kin = Kinematics(speed, g, theta, h_start=h_start, h_end=h_end, height_point=p["height_at"])
+                res = march(lat, kin, UnsteadySettings(steps_per_chord=steps_per_chord), progress=progress)
+                for rec in res.series:
+                    rows.append({**base, "variant": "dynamic", "h_over_c": rec["h_over_c"], "CL": rec["CL"],
+                                 "CD": rec["CD"], "Cm": rec["Cm"], "CL_inf": free["CL"]})
+                summary.append(_sink_rate_effect(rows, ar, gd))
+    return {"case": name, "preset": p, "convention": convention, "rows": rows, "sink_rate_effect": summary,
+            "lattice": {"n_chord": n_chord, "n_span": n_span, "chord_spacing": "uniform", "span_spacing": "cosine",
+                        "steps_per_chord": steps_per_chord},
+            "reference": {"c_ref": "root chord", "moment_point": "apex", "height_point": p["height_at"]}}
+
+
+def _sink_rate_effect(rows, ar, gd, at=(0.5, 1.0)):
+    """Dynamic minus quasi-steady CL at chosen heights (interpolated in h/c)."""
+    out = {"aspect_ratio": ar, "gamma_deg": gd}
+    for v in ("dynamic", "quasi_steady"):
+        sel = sorted((r["h_over_c"], r["CL"]) for r in rows
+                     if r["variant"] == v and r["aspect_ratio"] == ar and r["gamma_deg"] == gd)
+        hh, cl = np.array(sel).T
+        out[v] = {f"{h:g}": float(np.interp(h, hh, cl)) for h in at}
+    out["dynamic_minus_quasi_steady"] = {k: out["dynamic"][k] - out["quasi_steady"][k] for k in out["dynamic"]}
+    return out
+
+
+def read_reference_csv(path) -> dict:
+    """User reference curve (format of ../shared/validation/README.md): h_over_c, CL[, CD, Cm]."""
+    lines = [ln for ln in Path(path).read_text().splitlines() if ln.strip() and not ln.startswith("#")]
+    rd = csv.DictReader(lines)
+    cols = {k: [] for k in rd.fieldnames}
+    for row in rd:
+        for k in cols:
+            cols[k].append(float(row[k]))
+    if "h_over_c" not in cols:
+        raise ValueError(f"{path}: reference CSV needs an h_over_c column")
+    return {k: np.array(v) for k, v in cols.items()}
+
+
+def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
+    """CSV per variant (h/c, CL, CD, Cm) and one figure in the layout of the paper's panels."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker
+
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    name = result["case"]
+    rows = result["rows"]
+    written = []
+    for v in ("static", "quasi_steady", "dynamic"):
+        sel = [r for r in rows if r["variant"] == v]
+        if not sel:
+            continue
+        path = outdir / f"fig{name}_{v}.csv"
+        tmp = path.with_suffix(".csv.tmp")
+        with tmp.open("w", newline="") as f:
+            f.write(f"# Fig. {name} {v}; alpha read {'to the flight path' if result['convention'] == 'path' else 'as pitch to the ground'}; "
+                    f"c_ref root chord; moments about the apex; h at {result['reference']['height_point']}\n")
+            w = csv.DictWriter(f, fieldnames=["aspect_ratio", "gamma_deg", "theta_deg", "alpha_deg", "h_over_c",
+                                              "CL", "CD", "Cm"], extrasaction="ignore")
+            w.writeheader()
+            w.writerows(sel)
+        tmp.replace(path)
+        written.append(path)
+    ref = read_reference_csv(reference_csv) if reference_csv else None
+    p = result["preset"]
+    keys = ["delta_CL"] if p["quantity"] == "delta_CL" else ["CL", "CD", "Cm"]
+    fig, axes = plt.subplots(1, len(keys), figsize=(4.3 * len(keys), 4.0), squeeze=False)
+    styles = {"static": "-", "quasi_steady": "--", "dynamic": "-"}
+    for ax, key in zip(axes[0], keys):
+        for k_ar, ar in enumerate(p["aspect_ratios"]):
+            for gd in p["gammas_deg"]:
+                for v in ("static", "quasi_steady", "dynamic"):
+                    if v == "static" and gd != p["gammas_deg"][0] and len(p["gammas_deg"]) > 1:
+                        continue
+                    sel = sorted((r["h_over_c"], r) for r in rows
+                                 if r["variant"] == v and r["aspect_ratio"] == ar and r["gamma_deg"] == gd)
+                    if not sel:
+                        continue
+                    h = np.array([s[0] for s in sel])
+                    val = np.array([s[1]["CL"] - s[1]["CL_inf"] if key == "delta_CL" else s[1][key] for s in sel])
+                    lw = 2.0 if v == "dynamic" else 1.0
+                    ax.plot(h, val, styles[v], lw=lw, color=f"C{k_ar}" if v != "static" else "0.4",
+                            label=f"AR {ar:g}, gamma {gd:g}: {v.replace('_', '-')}")
+        if ref is not None:
+            col = "CL" if key == "delta_CL" else key
+            if col in ref:
+                ax.plot(ref["h_over_c"], ref[col], "ko", ms=4, label=f"reference ({Path(reference_csv).name})")
+        ax.set_xscale("log")
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        ax.set_xlabel("h / c_root")
+        ax.set_ylabel("CL(h) - CL(inf)" if key == "delta_CL" else key)
+        ax.grid(alpha=0.3, which="both")
+    axes[0][0].legend(fontsize=6)
+    conv = "alpha to the flight path (theta = alpha + gamma)" if result["convention"] == "path" else \
+        "quoted angle = pitch to the ground"
+    fig.suptitle(f"{p['title']}\n{conv}; c_ref = root chord; moments about the apex; h at {p['height_at']}; "
+                 "attached flow, prescribed wake", fontsize=8)
+    fig.tight_layout()
+    png = outdir / f"fig{name}.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    written.append(png)
+    return written

@@ -1,0 +1,67 @@
+"""`wig descent` and the Fig. 2 presets (coarse lattices: the full ones run from the command line)."""
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from pipelines import fig2
+from pipelines.cli import main
+
+
+def test_descent_json(capsys):
+    rc = main(["descent", "--wing", "delta", "--aspect-ratio", "1.456", "--pitch", "10", "--gamma", "-20",
+               "--n-chord", "8", "--n-span", "16", "--spacing", "uniform", "--h-start-over-c", "1.5", "--json"])
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    s = out["series"]
+    assert s[0]["t"] == 0.0 and s[0]["h_over_c"] == pytest.approx(1.5)
+    assert s[-1]["h_over_c"] == pytest.approx(0.4, abs=0.02)
+    assert out["inputs"]["alpha_to_path_deg"] == pytest.approx(30.0)
+    for r in s:
+        assert set(r["kutta_joukowski"]) >= {"CL", "CD", "Cm"}
+    assert s[-1]["CL"] > s[0]["CL"]  # ground effect builds up during the descent
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--alpha", "10", "--pitch", "0"], "mutually exclusive"),
+    (["--steps-per-chord", "4"], "time step too large"),
+    (["--pitch", "-10", "--h-end-over-c", "0.15"], "descent stopped"),
+    (["--le-separation"], "not implemented"),
+])
+def test_descent_errors_are_one_line(args, words):
+    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "descent", "--n-chord", "8", "--n-span", "16",
+                        "--spacing", "uniform", "--h-start-over-c", "1", *args], capture_output=True, text=True)
+    assert p.returncode != 0
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], p.stderr
+
+
+def test_fig2b_preset_converged_and_written(tmp_path):
+    """Fig. 2b on a coarse lattice: halving the time step changes CL at h/c = 0.5 by < 1%;
+    the CSVs and figure are written; the sink-rate effect is reported with its sign."""
+    kw = dict(n_chord=8, n_span=16, h_start=1.5)
+    r1 = fig2.run_case("2b", steps_per_chord=8, **kw)
+    r2 = fig2.run_case("2b", steps_per_chord=16, **kw)
+    d1 = r1["sink_rate_effect"][0]["dynamic"]["0.5"]
+    d2 = r2["sink_rate_effect"][0]["dynamic"]["0.5"]
+    print("dynamic CL at h/c 0.5, dt and dt/2:", d1, d2, "sink-rate effect:",
+          r2["sink_rate_effect"][0]["dynamic_minus_quasi_steady"])
+    assert abs(d2 / d1 - 1) < 0.01
+    files = fig2.write_case(r2, tmp_path)
+    assert {f.name for f in files} == {"fig2b_static.csv", "fig2b_quasi_steady.csv", "fig2b_dynamic.csv", "fig2b.png"}
+    assert (tmp_path / "fig2b.png").stat().st_size > 20_000
+    head = (tmp_path / "fig2b_dynamic.csv").read_text().splitlines()[:2]
+    assert "flight path" in head[0] and head[1].startswith("aspect_ratio,gamma_deg,theta_deg")
+    assert math.isfinite(r2["sink_rate_effect"][0]["dynamic_minus_quasi_steady"]["0.5"])
+
+
+def test_fig2_reference_csv_overlay(tmp_path):
+    ref = tmp_path / "ref.csv"
+    ref.write_text("# source: test\n# case: 2b\nh_over_c,CL,CD,Cm\n0.5,0.31,0.054,-0.19\n1.0,0.305,0.053,-0.187\n")
+    data = fig2.read_reference_csv(ref)
+    assert list(data["h_over_c"]) == [0.5, 1.0]
+    with pytest.raises(ValueError, match="unknown Fig. 2 case"):
+        fig2.run_case("2z")
