@@ -23,7 +23,7 @@ import numpy as np
 from vlm import SteadySettings, VLMError, delta_wing, load_geometry, rectangular_wing
 from vlm.steady import FlightCondition
 
-from .steady_cases import SteadyCase, height_sweep, level_pitch, plot_height_sweep, run_steady
+from .steady_cases import SteadyCase, height_sweep, level_pitch, plot_height_sweep, reference_dict, run_steady
 
 
 class CommandError(Exception):
@@ -106,13 +106,19 @@ def _lattice(a):
     return load_geometry(path)
 
 
-def _case(a) -> SteadyCase:
+def _lattice_and_reference(a):
+    """The lattice of the wing options and its reference, moved to --moment-point if given."""
     lat = _lattice(a)
     ref = lat.reference
     mp = _point(a.moment_point)
     if mp is not None:
         name, p = lat.point(mp)
         ref = ref.with_moment_point(p, name)
+    return lat, ref
+
+
+def _case(a) -> SteadyCase:
+    lat, ref = _lattice_and_reference(a)
     alpha, beta, roll = math.radians(a.alpha), math.radians(a.beta), math.radians(a.roll)
     pitch = math.radians(a.pitch) if a.pitch is not None else level_pitch(alpha, beta, roll)
     if a.rates_hat is not None:
@@ -212,12 +218,7 @@ def cmd_descent(a):
         raise CommandError("--le-separation: leading-edge separation is not implemented yet (attached flow only)")
     if a.alpha is not None and a.pitch is not None:
         raise CommandError("--alpha and --pitch are mutually exclusive")
-    lat = _lattice(a)
-    ref = lat.reference
-    mp = _point(a.moment_point)
-    if mp is not None:
-        name, p = lat.point(mp)
-        ref = ref.with_moment_point(p, name)
+    lat, ref = _lattice_and_reference(a)
     gamma = math.radians(a.gamma)
     if a.pitch is not None:
         theta = math.radians(a.pitch)
@@ -243,9 +244,7 @@ def cmd_descent(a):
     keep = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
     series = [{"t": r["t"], "h_over_c": r["h_over_c"], **{k: r[k] for k in keep},
                "kutta_joukowski": {k: r["kutta_joukowski"][k] for k in keep}} for r in res.series]
-    ref_d = {"S": ref.S, "b": ref.b, "c_ref": ref.c_ref, "c_ref_definition": ref.c_ref_definition,
-             "moment_point": list(ref.moment_point), "moment_point_name": ref.moment_point_name,
-             "height_point": {"name": lat.point(hp)[0], "coordinates": lat.point(hp)[1].tolist()}}
+    ref_d = reference_dict(lat, ref, hp)
     inputs = _inputs(a)
     inputs.update({"theta_deg": math.degrees(theta), "alpha_to_path_deg": math.degrees(theta - gamma),
                    "steps_per_chord": spc, "dt": res.dt})

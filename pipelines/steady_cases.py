@@ -47,11 +47,15 @@ class SteadyCase:
                                     self.height_point)
 
     def reference_dict(self) -> dict:
-        ref = self.reference
-        name, p = self.lattice.point(self.height_point)
-        return {"S": ref.S, "b": ref.b, "c_ref": ref.c_ref, "c_ref_definition": ref.c_ref_definition,
-                "moment_point": list(ref.moment_point), "moment_point_name": ref.moment_point_name,
-                "height_point": {"name": name, "coordinates": p.tolist()}}
+        return reference_dict(self.lattice, self.reference, self.height_point)
+
+
+def reference_dict(lattice, ref, height_point) -> dict:
+    """The `reference` record of the JSON outputs: S, b, c_ref, moment point, height point."""
+    name, p = lattice.point(height_point)
+    return {"S": ref.S, "b": ref.b, "c_ref": ref.c_ref, "c_ref_definition": ref.c_ref_definition,
+            "moment_point": list(ref.moment_point), "moment_point_name": ref.moment_point_name,
+            "height_point": {"name": name, "coordinates": p.tolist()}}
 
 
 def run_steady(case: SteadyCase, h_over_c: float | None) -> dict:
