@@ -24,7 +24,7 @@ Contents
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as sla
@@ -334,6 +334,3 @@ def solve_steady(lattice, flight: FlightCondition, ground: Ground | None = None,
               for k, ld in zip(names, loads)}
     return SteadyResult(lattice, flight, ground, settings, gamma, *loads, system.wake, coeffs)
 
-
-def settings_dict(settings: SteadySettings) -> dict:
-    return asdict(settings)

@@ -260,6 +260,11 @@ class _Wake:
         return np.ascontiguousarray(a[keep]), np.ascontiguousarray(b[keep]), gg[keep]
 
 
+def _aero_angles(v_b, speed):
+    """Angle of attack and sideslip [rad] of the body velocity v_b [m/s]."""
+    return math.atan2(v_b[2], v_b[0]), math.asin(np.clip(v_b[1] / speed, -1.0, 1.0))
+
+
 def _wake_velocity(points, wa, wb, wg, rc, ground: bool):
     """Velocity at points of the wake segments and, with the ground, their images (strength -g)."""
     v = segment_velocity(points, wa, wb, wg, rc)
@@ -270,17 +275,11 @@ def _wake_velocity(points, wa, wb, wg, rc, ground: bool):
 
 def _check_time_step(lattice, dx):
     """V dt may not exceed the largest trailing-edge panel chord."""
-    te = lattice.te_ring
-    g = lattice.grids
-    chords = []
-    for grid in g:
-        chords.append(np.linalg.norm(grid[-1] - grid[-2], axis=-1).max())
-    limit = float(max(chords))
+    limit = float(max(np.linalg.norm(g[-1] - g[-2], axis=-1).max() for g in lattice.grids))
     if dx > limit * (1 + 1e-9):
         raise InputError(
             f"time step too large: V dt = {dx:.4g} m exceeds the trailing-edge panel chord {limit:.4g} m; "
             f"use steps_per_chord >= {lattice.reference.c_ref / limit:.4g}")
-    del te
 
 
 def _clearance_along_path(lattice, kin, times, min_clear, c_ref):
@@ -348,9 +347,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         gamma_prev = np.zeros(n)
     else:
         lam = r0.T @ np.array([0.0, 0.0, 1.0])
-        v_b = r0.T @ ve
-        alpha = math.atan2(v_b[2], v_b[0])
-        beta = math.asin(np.clip(v_b[1] / kin.speed, -1, 1))
+        alpha, beta = _aero_angles(r0.T @ ve, kin.speed)
         flight = FlightCondition(kin.speed, alpha, beta, (0.0, q_rate, 0.0), tuple(hp), kin.rho)
         g0 = Ground(tuple(lam), float(h0), tuple(hp), "start") if settings.ground else None
         st = solve_steady(lattice, flight, g0, SteadySettings(wake_length_over_c=settings.start_wake_chords,
@@ -407,9 +404,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         v_loc_b = v_loc @ r
         dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
         pj, kj = integrate_rings(lattice, gamma, v_loc_b, kin.rho, moment_point, dgdt)
-        v_b = r.T @ ve
-        alpha = math.atan2(v_b[2], v_b[0])
-        beta = math.asin(np.clip(v_b[1] / kin.speed, -1, 1))
+        alpha, beta = _aero_angles(r.T @ ve, kin.speed)
         cpj = coefficients(pj, ref, kin.speed, alpha, beta, kin.rho)
         ckj = coefficients(kj, ref, kin.speed, alpha, beta, kin.rho)
         rec = {"t": float(t), "h_over_c": float(h / c), "h": float(h), "pitch": float(theta), **cpj,
