@@ -141,7 +141,7 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
     ref = read_reference_csv(reference_csv) if reference_csv else None
     p = result["preset"]
     keys = ["delta_CL"] if p["quantity"] == "delta_CL" else ["CL", "CD", "Cm"]
-    fig, axes = plt.subplots(1, len(keys), figsize=(4.3 * len(keys), 4.0), squeeze=False)
+    fig, axes = plt.subplots(1, len(keys), figsize=(max(7.0, 4.3 * len(keys)), 4.2), squeeze=False)
     styles = {"static": "-", "quasi_steady": "--", "dynamic": "-"}
     for ax, key in zip(axes[0], keys):
         for k_ar, ar in enumerate(p["aspect_ratios"]):
@@ -163,8 +163,9 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
             if col in ref:
                 ax.plot(ref["h_over_c"], ref[col], "ko", ms=4, label=f"reference ({Path(reference_csv).name})")
         ax.set_xscale("log")
+        ax.set_xticks([0.4, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0])
         ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
-        ax.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel("h / c_root")
         ax.set_ylabel("CL(h) - CL(inf)" if key == "delta_CL" else key)
         ax.grid(alpha=0.3, which="both")
