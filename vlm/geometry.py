@@ -184,6 +184,12 @@ class Lattice:
     reference: Reference
     reference_points: dict = field(default_factory=dict)
     source_hash: str = ""
+    surfaces: tuple = ()
+    build_args: dict = field(default_factory=dict)
+
+    def with_te_offset(self, te_offset: float) -> "Lattice":
+        """The same lattice with the trailing-edge rings' rear segment te_offset [m] behind the TE."""
+        return build_lattice(self.surfaces, te_offset=te_offset, **self.build_args)
 
     @property
     def n_rings(self) -> int:
@@ -303,7 +309,7 @@ def _quad_area_normal(a, b, c, d):
 
 
 def build_lattice(surfaces, reference: Reference | None = None, reference_points: dict | None = None,
-                  source: dict | None = None) -> Lattice:
+                  source: dict | None = None, te_offset: float | None = None) -> Lattice:
     """Assemble the vortex-ring lattice of one or more surfaces.
 
     Parameters
@@ -316,6 +322,13 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         gives "apex" (root leading edge), "trailing_edge", "root_chord_midpoint"
         and "quarter_chord".
     source : JSON-serialisable description hashed into `source_hash`.
+    te_offset : largest distance [m] of the trailing-edge rings' rear segment
+        behind the trailing edge, along the last panel; the segment lies at
+        min(te_offset, a quarter of the last panel). Default: a quarter panel
+        (Katz & Plotkin's steady lattice). The time-marching solver passes a
+        quarter of the step V dt, where the vortex shed during the last step
+        lies (Katz & Plotkin sec. 13.8), so steps shorter than the panels keep
+        the shed vortex at the trailing edge.
 
     Raises
     ------
@@ -343,7 +356,12 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         # panel behind the trailing edge for the last one
         r = np.empty((nc + 1, ns + 1, 3))
         r[:nc] = g[:nc] + 0.25 * (g[1:] - g[:nc])
-        r[nc] = g[nc] + 0.25 * (g[nc] - g[nc - 1])
+        last = g[nc] - g[nc - 1]
+        if te_offset is None:
+            r[nc] = g[nc] + 0.25 * last
+        else:
+            ln = np.linalg.norm(last, axis=-1, keepdims=True)
+            r[nc] = g[nc] + np.minimum(te_offset, 0.25 * ln) * last / np.where(ln > 0, ln, 1.0)
         A = r[:nc, :ns]
         B = r[:nc, 1:]
         C = r[1:, 1:]
@@ -451,6 +469,8 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         reference=reference,
         reference_points=points,
         source_hash=h,
+        surfaces=tuple(surfaces),
+        build_args={"reference": reference, "reference_points": reference_points, "source": desc},
     )
 
 

@@ -9,7 +9,12 @@ optionally ramped at a constant rate) and roll phi. At every step:
 1. the body moves to its pose at t_n;
 2. a new wake row is shed from the trailing edges: its ring joins the
    trailing-edge nodes now and where they were one step ago (convected with
-   the wake), and carries the trailing-edge ring strength of the previous step
+   the wake), and carries the trailing-edge ring strength of the previous step;
+   the trailing-edge rings end at most a quarter step (V dt / 4) behind the
+   trailing edge, where the vortex shed during the step lies (Katz & Plotkin
+   sec. 13.8), and at most a quarter panel as in the steady lattice; with the
+   quarter panel alone the lift after an impulsive start overshoots Wagner's
+   function when V dt < panel chord)
    (Kelvin: the spanwise vortex left behind equals minus the change of that
    strength);
 3. the lattice strengths solve zero normal flow at the collocation points
@@ -321,6 +326,8 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     dx = c / settings.steps_per_chord
     dt = dx / kin.speed
     _check_time_step(lattice, dx)
+    # the vortex shed during a step lies a quarter step behind the trailing edge
+    lattice = lattice.with_te_offset(0.25 * dx) if lattice.surfaces else lattice
     n_steps = max(1, int(round(kin.path_length() / dx)))
     times = np.arange(n_steps + 1) * dt
     min_clear = settings.min_clearance_over_c * c

@@ -105,3 +105,31 @@ def test_bad_kinematics(coarse, kw, words):
     base.update(kw)
     with pytest.raises(InputError, match=words):
         march(coarse, Kinematics(**base), UnsteadySettings(steps_per_chord=8))
+
+
+def test_impulsive_start_follows_wagner():
+    """Large-AR rectangular wing (AR 1000, so that the 2-D indicial response is not masked by the
+    3-D one: at AR 20 the early lift ratio to the final 3-D lift runs 10-15% above Wagner because
+    the tip vortices' downwash takes about a span to build up) after an impulsive start: CL / CL_final
+    follows Wagner's function (R. T. Jones' approximation 1 - 0.165 e^{-0.0455 s} - 0.335 e^{-0.3 s},
+    s = 2 V t / c) within 5% of the final lift from one chord travelled on."""
+    from vlm import rectangular_wing
+
+    a = math.radians(5.0)
+    lat = rectangular_wing(aspect_ratio=1000.0, chord=1.0, n_chord=8, n_span=20, chord_spacing="uniform")
+    res = march(lat, Kinematics(10.0, 0.0, a, h_start=1.0, distance=8.0),
+                UnsteadySettings(steps_per_chord=16, impulsive_start=True, ground=False))
+    final = solve_steady(lat, FlightCondition(10.0, a),
+                         settings=SteadySettings(wake_length_over_c=5e4)).coefficients["pressure_jump"]["CL"]
+    worst = 0.0
+    for rec in res.series:
+        chords = rec["t"] * 10.0
+        if chords < 1.0 - 1e-9:
+            continue
+        s = 2.0 * chords
+        wagner = 1 - 0.165 * math.exp(-0.0455 * s) - 0.335 * math.exp(-0.3 * s)
+        worst = max(worst, abs(rec["CL"] / final - wagner))
+        if abs(chords - round(chords)) < 1e-9:
+            print(f"{chords:.0f} chords: CL/CL_final {rec['CL'] / final:.4f}  Wagner {wagner:.4f}")
+    print("largest difference from one chord on:", worst)
+    assert worst < 0.05
