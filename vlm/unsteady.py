@@ -364,7 +364,9 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # the steady wake, subdivided: fine rows near the trailing edge, one long row behind
         te0 = to_earth(wake.body_nodes, r0, pos0)
         e = -ve / kin.speed
-        n_fine = int(math.ceil(2.0 * settings.steps_per_chord))
+        # a prescribed wake never moves, so its straight steady part is one long row;
+        # a free wake needs rows near the trailing edge to roll up
+        n_fine = int(math.ceil(2.0 * settings.steps_per_chord)) if settings.free_wake else 0
         lengths = np.concatenate([np.arange(n_fine + 1) * dx, [settings.start_wake_chords * c]])
         wake.nodes = te0[None] + lengths[:, None, None] * e[None, None, :]
         wake.strength = np.repeat(st.gamma[lattice.te_ring][None], len(lengths) - 1, axis=0)

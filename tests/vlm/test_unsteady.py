@@ -77,7 +77,8 @@ def test_free_wake_stays_above_ground_and_image_mirrors(coarse):
         assert np.array_equal(img[..., :2], nodes[..., :2]) and np.array_equal(img[..., 2], -nodes[..., 2])
     # the free wake moved: it is not where a prescribed one would be
     pres = march(coarse, kin, UnsteadySettings(steps_per_chord=8))
-    assert np.max(np.abs(pres.wake_nodes - res.wake_nodes)) > 1e-3
+    shed = len(res.series)  # rows shed during the march, newest first, in both
+    assert np.max(np.abs(pres.wake_nodes[:shed] - res.wake_nodes[:shed])) > 1e-3
 
 
 def test_descent_clearance_stops_with_message(coarse):
