@@ -26,6 +26,7 @@ Contents
 - `segment_velocity(points, seg_a, seg_b, gamma, rc)`
 - `ring_velocity(points, corners, gamma, image_corners, rc)`
 - `ring_normalwash_matrix(points, normals, corners, image_corners, column, n_cols, rc)`
+- `grid_velocity(points, nodes, span_g, chord_g, port, star, rc)`: a wake grid
 - `reflect_points(points, plane)`
 - numpy twins of each, suffixed `_numpy`.
 """
@@ -195,6 +196,111 @@ def ring_velocity(points, corners, gamma, image_corners, rc):
     out = _ring_velocity(_soa_points(points), c, np.ascontiguousarray(gamma, dtype=np.float64), ci,
                          has_image, float(rc))
     return out.T.copy()
+
+
+@njit(**_JIT)
+def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
+    """Velocity (3, M) of a vortex grid: nodes (E, J, 3) in rows (row edges e = 0..E-1),
+    spanwise segments port[t] -> star[t] on every row edge with strength span_g (E, T),
+    chordwise segments node j of edge e -> edge e+1 with strength chord_g (E-1, J).
+
+    Each target's vector to a node, its norm and inverse are computed once and
+    shared by the (up to four) segments meeting there.
+    """
+    m = p.shape[1]
+    ne, nj = nodes.shape[0], nodes.shape[1]
+    nt = port.shape[0]
+    out = np.zeros((3, m))
+    nblk = (m + BLOCK - 1) // BLOCK
+    for blk in prange(nblk):
+        i0 = blk * BLOCK
+        nb = min(m, i0 + BLOCK) - i0
+        px = p[0, i0:i0 + nb].copy()
+        py = p[1, i0:i0 + nb].copy()
+        pz = p[2, i0:i0 + nb].copy()
+        su = np.zeros(nb)
+        sv = np.zeros(nb)
+        sw = np.zeros(nb)
+        # node vectors of the current and previous row edge, one array per quantity
+        cx = np.empty((nj, nb))
+        cy = np.empty((nj, nb))
+        cz = np.empty((nj, nb))
+        cn = np.empty((nj, nb))
+        ci = np.empty((nj, nb))
+        qx = np.empty((nj, nb))
+        qy = np.empty((nj, nb))
+        qz = np.empty((nj, nb))
+        qn = np.empty((nj, nb))
+        qi = np.empty((nj, nb))
+        for e in range(ne):
+            for j in range(nj):
+                nx, ny, nz = nodes[e, j, 0], nodes[e, j, 1], nodes[e, j, 2]
+                rx = cx[j]
+                ry = cy[j]
+                rz = cz[j]
+                rn = cn[j]
+                ri = ci[j]
+                for i in range(nb):
+                    x = px[i] - nx
+                    y = py[i] - ny
+                    z = pz[i] - nz
+                    n = math.sqrt(x * x + y * y + z * z)
+                    rx[i] = x
+                    ry[i] = y
+                    rz[i] = z
+                    rn[i] = n
+                    ri[i] = 1.0 / max(n, rc)
+            for t in range(nt):
+                g = span_g[e, t]
+                if g == 0.0:
+                    continue
+                a = port[t]
+                b = star[t]
+                ax, ay, az, an, ai = cx[a], cy[a], cz[a], cn[a], ci[a]
+                bx, by, bz, bn, bi = cx[b], cy[b], cz[b], cn[b], ci[b]
+                for i in range(nb):
+                    u, v, w = _seg(ax[i], ay[i], az[i], an[i], ai[i], bx[i], by[i], bz[i], bn[i], bi[i], rc)
+                    su[i] += g * u
+                    sv[i] += g * v
+                    sw[i] += g * w
+            if e > 0:
+                for j in range(nj):
+                    g = chord_g[e - 1, j]
+                    if g == 0.0:
+                        continue
+                    ax, ay, az, an, ai = qx[j], qy[j], qz[j], qn[j], qi[j]
+                    bx, by, bz, bn, bi = cx[j], cy[j], cz[j], cn[j], ci[j]
+                    for i in range(nb):
+                        u, v, w = _seg(ax[i], ay[i], az[i], an[i], ai[i], bx[i], by[i], bz[i], bn[i], bi[i], rc)
+                        su[i] += g * u
+                        sv[i] += g * v
+                        sw[i] += g * w
+            cx, qx = qx, cx
+            cy, qy = qy, cy
+            cz, qz = qz, cz
+            cn, qn = qn, cn
+            ci, qi = qi, ci
+        out[0, i0:i0 + nb] = su
+        out[1, i0:i0 + nb] = sv
+        out[2, i0:i0 + nb] = sw
+    return out
+
+
+def grid_velocity(points, nodes, span_g, chord_g, port, star, rc):
+    """Velocity (M, 3) [m/s] at points of a vortex grid (a wake): see `_grid_velocity`."""
+    out = _grid_velocity(_soa_points(points), np.ascontiguousarray(nodes, dtype=np.float64),
+                         np.ascontiguousarray(span_g, dtype=np.float64), np.ascontiguousarray(chord_g, dtype=np.float64),
+                         np.ascontiguousarray(port, dtype=np.int64), np.ascontiguousarray(star, dtype=np.int64),
+                         float(rc))
+    return out.T.copy()
+
+
+def grid_velocity_numpy(points, nodes, span_g, chord_g, port, star, rc):
+    """numpy twin of `grid_velocity` (through the segment twin)."""
+    a = np.concatenate([nodes[:, port].reshape(-1, 3), nodes[:-1].reshape(-1, 3)])
+    b = np.concatenate([nodes[:, star].reshape(-1, 3), nodes[1:].reshape(-1, 3)])
+    g = np.concatenate([np.asarray(span_g).reshape(-1), np.asarray(chord_g).reshape(-1)])
+    return segment_velocity_numpy(points, a, b, g, rc)
 
 
 @njit(**_JIT)

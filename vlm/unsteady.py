@@ -50,7 +50,7 @@ from threadpoolctl import threadpool_limits
 from .errors import GroundContactError, InputError
 from .forces import coefficients, integrate_rings, segment_midpoints
 from .ground import Ground
-from .kernels import reflect_points, ring_normalwash_matrix, ring_velocity, segment_velocity
+from .kernels import grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity
 from .steady import FlightCondition, SteadySettings, solve_steady
 
 GROUND_PLANE = np.array([0.0, 0.0, 1.0, 0.0])
@@ -241,41 +241,31 @@ class _Wake:
         self.nodes = np.concatenate([te_nodes_earth[None], self.nodes])
         self.strength = np.concatenate([np.asarray(gamma_te, float)[None], self.strength])
 
-    def segments(self):
-        """Unique wake segments (a, b, net strength): spanwise ones at every row edge, chordwise ones."""
-        if self.n_rows == 0:
-            z = np.zeros((0, 3))
-            return z, z, np.zeros(0)
+    def grid(self):
+        """(nodes, spanwise strengths (E, T) along port -> starboard at each row edge,
+        chordwise strengths (E-1, J) downstream along each node line) of the wake grid."""
         w, g = self.nodes, self.strength
-        k = self.n_rows
-        gp = np.concatenate([g, np.zeros((1, g.shape[1]))])       # rows 0..k (k: nothing behind)
-        gm = np.concatenate([np.zeros((1, g.shape[1])), g])       # the ring in front of each row edge
-        span_g = (gp - gm)                                        # along port -> starboard at edge e
-        sa = w[:, self.port].reshape(-1, 3)
-        sb = w[:, self.star].reshape(-1, 3)
-        chord_g = np.zeros((k, self.n_nodes))
+        t = g.shape[1]
+        span_g = np.concatenate([g, np.zeros((1, t))]) - np.concatenate([np.zeros((1, t)), g])
+        chord_g = np.zeros((g.shape[0], self.n_nodes))
         np.add.at(chord_g, (slice(None), self.star), g)
         np.add.at(chord_g, (slice(None), self.port), -g)
-        ca = w[:-1].reshape(-1, 3)
-        cb = w[1:].reshape(-1, 3)
-        a = np.concatenate([sa, ca])
-        b = np.concatenate([sb, cb])
-        gg = np.concatenate([span_g.reshape(-1), chord_g.reshape(-1)])
-        keep = gg != 0.0
-        return np.ascontiguousarray(a[keep]), np.ascontiguousarray(b[keep]), gg[keep]
+        return w, span_g, chord_g
+
+    def velocity(self, points, rc, ground: bool):
+        """Velocity (M, 3) of the wake and, with the ground, its image (strength -Gamma)."""
+        if self.n_rows == 0:
+            return np.zeros((len(points), 3))
+        w, sg, cg = self.grid()
+        v = grid_velocity(points, w, sg, cg, self.port, self.star, rc)
+        if ground:
+            v -= grid_velocity(points, reflect_points(w, GROUND_PLANE), sg, cg, self.port, self.star, rc)
+        return v
 
 
 def _aero_angles(v_b, speed):
     """Angle of attack and sideslip [rad] of the body velocity v_b [m/s]."""
     return math.atan2(v_b[2], v_b[0]), math.asin(np.clip(v_b[1] / speed, -1.0, 1.0))
-
-
-def _wake_velocity(points, wa, wb, wg, rc, ground: bool):
-    """Velocity at points of the wake segments and, with the ground, their images (strength -g)."""
-    v = segment_velocity(points, wa, wb, wg, rc)
-    if ground:
-        v -= segment_velocity(points, reflect_points(wa, GROUND_PLANE), reflect_points(wb, GROUND_PLANE), wg, rc)
-    return v
 
 
 def _check_time_step(lattice, dx):
@@ -376,6 +366,11 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     step_seconds, wake_panels, wake_hist = [], [], []
     lu = None
     lu_key = None
+    # lattice-on-itself influences do not change with the body's motion: once, in body axes
+    cols = np.arange(n)
+    a_self = ring_normalwash_matrix(lattice.collocation, lattice.normal, lattice.corners, EMPTY_RINGS, cols, n, rc)
+    b_self = [ring_normalwash_matrix(mids_b, np.broadcast_to(e, mids_b.shape), lattice.corners, EMPTY_RINGS, cols,
+                                     n, rc) for e in np.eye(3)]
     for step in range(n_steps + 1):
         t0 = time.perf_counter()
         t = times[step]
@@ -390,16 +385,15 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         img = reflect_points(corners, GROUND_PLANE) if settings.ground else EMPTY_RINGS
         key = (round(h, 14), round(theta, 14))
         if key != lu_key:
-            a = ring_normalwash_matrix(colloc, normals, corners, img, np.arange(n), n, rc)
+            a = a_self.copy(order="F")
+            if settings.ground:
+                a -= ring_normalwash_matrix(colloc, normals, img, EMPTY_RINGS, cols, n, rc)
             lu = sla.lu_factor(a, overwrite_a=True)
             lu_key = key
         # kinematic air velocity at the collocation points (Earth axes)
         om_e = r @ omega_b
         v_pt = ve + np.cross(om_e, colloc - pos)
-        wa, wb, wg = wake.segments()
-        v_w = np.zeros_like(colloc)
-        if len(wg):
-            v_w = _wake_velocity(colloc, wa, wb, wg, rc, settings.ground)
+        v_w = wake.velocity(colloc, rc, settings.ground)
         rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
         gamma = sla.lu_solve(lu, rhs)
         if not np.all(np.isfinite(gamma)):
@@ -407,9 +401,11 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
 
         # loads: local velocity at the segment midpoints, back in body axes
         mids = to_earth(mids_b, r, pos)
-        v_loc = -(ve + np.cross(om_e, mids - pos)) + ring_velocity(mids, corners, gamma, img, rc)
-        if len(wg):
-            v_loc += _wake_velocity(mids, wa, wb, wg, rc, settings.ground)
+        v_self = np.stack([bk @ gamma for bk in b_self], axis=1) @ r.T
+        if settings.ground:
+            v_self -= ring_velocity(mids, img, gamma, EMPTY_RINGS, rc)
+        v_loc = (-(ve + np.cross(om_e, mids - pos)) + v_self
+                 + wake.velocity(mids, rc, settings.ground))
         v_loc_b = v_loc @ r
         dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
         pj, kj = integrate_rings(lattice, gamma, v_loc_b, kin.rho, moment_point, dgdt)
@@ -424,9 +420,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # free wake: convect the nodes with the local velocity (air at rest far away)
         if settings.free_wake and wake.n_rows > 0 and step < n_steps:
             pts = wake.nodes.reshape(-1, 3)
-            u = ring_velocity(pts, corners, gamma, img, rc_w)
-            wa, wb, wg = wake.segments()
-            u += _wake_velocity(pts, wa, wb, wg, rc_w, settings.ground)
+            u = ring_velocity(pts, corners, gamma, img, rc_w) + wake.velocity(pts, rc_w, settings.ground)
             new = pts + u * dt
             if settings.ground:
                 floor = settings.wake_floor_over_c * c
