@@ -215,7 +215,7 @@ def cmd_descent(a):
     from vlm.unsteady import Kinematics, UnsteadySettings, march
 
     if a.le_separation:
-        raise CommandError("--le-separation: leading-edge separation is not implemented yet (attached flow only)")
+        raise CommandError("--le-separation: the leading-edge sheet is experimental and not validated (its vortex lift is a third of Polhamus' measurements); attached flow only for now")
     if a.alpha is not None and a.pitch is not None:
         raise CommandError("--alpha and --pitch are mutually exclusive")
     lat, ref = _lattice_and_reference(a)

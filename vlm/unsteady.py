@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -163,6 +163,14 @@ class UnsteadySettings:
     wake_floor_over_c : lowest height of a free-wake node.
     start_wake_chords : length of the steady starting wake [reference chords].
     ground : False flies in free air (no images; heights are only labels).
+    le_separation : EXPERIMENTAL, not validated. Also shed free sheets from the
+        sharp leading edges (after Mook's unsteady VLM for delta wings,
+        separation lines assigned: the front segments of the first row of
+        rings); needs free_wake. Measured against Polhamus (1966) on the AR-1
+        delta (16 x 32, 16 steps per chord, sheet core 0.02 c) it gives CL
+        0.108, 0.211, 0.305, 0.389 at alpha 5, 10, 15, 20 deg where the
+        experiment has 0.128, 0.305, 0.486, 0.708: the vortex lift is a third
+        of the measured one, so the command line does not offer it yet.
     """
 
     steps_per_chord: float = 16.0
@@ -174,6 +182,7 @@ class UnsteadySettings:
     wake_floor_over_c: float = 1e-3
     start_wake_chords: float = 30.0
     ground: bool = True
+    le_separation: bool = False
 
     def __post_init__(self):
         for k in ("steps_per_chord", "min_clearance_over_c", "core_radius_over_c", "wake_core_radius_over_c",
@@ -181,6 +190,8 @@ class UnsteadySettings:
             v = getattr(self, k)
             if not (math.isfinite(v) and v > 0):
                 raise InputError(f"unsteady settings: {k} must be finite and > 0, got {v!r}")
+        if self.le_separation and not self.free_wake:
+            raise InputError("leading-edge separation needs a free wake (free_wake=True)")
 
 
 @dataclass
@@ -191,6 +202,8 @@ class UnsteadyResult:
     pressure-jump coefficients (plain names) and `kutta_joukowski`.
     gamma_history : (n_steps+1, N) ring strengths; te_history: the trailing-edge ones.
     wake_nodes, wake_strength : final wake grid (rows, nodes, 3) [m, Earth] and (rows, strips).
+    sheet_nodes, sheet_strength : the leading-edge sheet likewise (with le_separation).
+    wake_history : per step, (nodes, strengths) of every wake (with keep_wake_history).
     step_seconds, wake_panels : cost of each step and the wake size it had.
     """
 
@@ -202,13 +215,19 @@ class UnsteadyResult:
     step_seconds: list = field(default_factory=list)
     wake_panels: list = field(default_factory=list)
     dt: float = 0.0
+    sheet_nodes: np.ndarray | None = None
+    sheet_strength: np.ndarray | None = None
 
 
 class _Wake:
-    """Wake grid in Earth axes: nodes (rows+1, J, 3), strengths (rows, T) of the strip rings."""
+    """Wake grid in Earth axes: nodes (rows+1, J, 3), strengths (rows, T) of the strip rings.
 
-    def __init__(self, lattice):
-        port, star = lattice.te_port, lattice.te_starboard
+    Strip t leaves the lattice along the segment port[t] -> star[t] (body points),
+    which its first ring runs opposite to the lattice ring it continues.
+    """
+
+    def __init__(self, port, star, rings):
+        self.rings = np.asarray(rings)
         nodes = np.concatenate([port, star])
         key = np.round(nodes, 12)
         uniq, inv = np.unique(key, axis=0, return_inverse=True)
@@ -261,6 +280,14 @@ class _Wake:
         if ground:
             v -= grid_velocity(points, reflect_points(w, GROUND_PLANE), sg, cg, self.port, self.star, rc)
         return v
+
+
+def _wakes_velocity(wakes, points, rc, rc_sheet, ground):
+    """Velocity of the trailing wake (core rc) and leading-edge sheets (core rc_sheet)."""
+    v = wakes[0].velocity(points, rc, ground)
+    for wk in wakes[1:]:
+        v += wk.velocity(points, rc_sheet, ground)
+    return v
 
 
 def _aero_angles(v_b, speed):
@@ -329,7 +356,16 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     _, hp = lattice.point(kin.height_point)
     mids_b = segment_midpoints(lattice)
     n = lattice.n_rings
-    wake = _Wake(lattice)
+    wake = _Wake(lattice.te_port, lattice.te_starboard, lattice.te_ring)
+    wakes = [wake]
+    if settings.le_separation:
+        sharp = np.array([lattice.sharp_leading_edge[k] for k in lattice.surface])
+        le = np.flatnonzero((lattice.chord_index == 0) & sharp)
+        # the sheet continues each leading-edge ring's front segment A -> B, run B -> A
+        wakes.append(_Wake(lattice.corners[le, 1], lattice.corners[le, 0], le))
+        shed = lattice.shed.copy()
+        shed[le, 0] = True  # its circulation passes into the sheet: no bound force on it
+        lattice = replace(lattice, shed=shed)
     ve = kin.velocity_earth()
     q_rate = kin.pitch_rate
     omega_b = np.array([0.0, q_rate, 0.0])
@@ -376,8 +412,9 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         t = times[step]
         r, pos, theta, h = kin.pose(t)
         te_e = to_earth(wake.body_nodes, r, pos)
-        # shed: the previous trailing-edge row stays where it was; a new row starts at the TE
-        wake.shed(te_e, gamma_prev[lattice.te_ring])
+        # shed: the previous row stays where it was (or was convected); a new row starts at the edge
+        for wk in wakes:
+            wk.shed(to_earth(wk.body_nodes, r, pos), gamma_prev[wk.rings])
         # lattice in Earth axes
         corners = to_earth(lattice.corners, r, pos)
         colloc = to_earth(lattice.collocation, r, pos)
@@ -393,7 +430,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # kinematic air velocity at the collocation points (Earth axes)
         om_e = r @ omega_b
         v_pt = ve + np.cross(om_e, colloc - pos)
-        v_w = wake.velocity(colloc, rc, settings.ground)
+        v_w = _wakes_velocity(wakes, colloc, rc, rc_w, settings.ground)
         rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
         gamma = sla.lu_solve(lu, rhs)
         if not np.all(np.isfinite(gamma)):
@@ -405,7 +442,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         if settings.ground:
             v_self -= ring_velocity(mids, img, gamma, EMPTY_RINGS, rc)
         v_loc = (-(ve + np.cross(om_e, mids - pos)) + v_self
-                 + wake.velocity(mids, rc, settings.ground))
+                 + _wakes_velocity(wakes, mids, rc, rc_w, settings.ground))
         v_loc_b = v_loc @ r
         dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
         pj, kj = integrate_rings(lattice, gamma, v_loc_b, kin.rho, moment_point, dgdt)
@@ -418,22 +455,35 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         history.append(gamma.copy())
 
         # free wake: convect the nodes with the local velocity (air at rest far away)
-        if settings.free_wake and wake.n_rows > 0 and step < n_steps:
-            pts = wake.nodes.reshape(-1, 3)
-            u = ring_velocity(pts, corners, gamma, img, rc_w) + wake.velocity(pts, rc_w, settings.ground)
-            new = pts + u * dt
-            if settings.ground:
-                floor = settings.wake_floor_over_c * c
-                new[:, 2] = np.minimum(new[:, 2], -floor)  # never through the ground (z down)
-            new = new.reshape(wake.nodes.shape)
-            new[0] = te_e  # row 0 stays on the trailing edge until the next shedding moves the body
-            wake.nodes = new
+        if settings.free_wake and step < n_steps:
+            moved = []
+            for k, wk in enumerate(wakes):
+                if wk.n_rows == 0 and k == 0:
+                    moved.append(None)
+                    continue
+                pts = wk.nodes.reshape(-1, 3)
+                u = ring_velocity(pts, corners, gamma, img, rc_w) + _wakes_velocity(wakes, pts, rc_w, rc_w,
+                                                                                      settings.ground)
+                new = pts + u * dt
+                if settings.ground:
+                    floor = settings.wake_floor_over_c * c
+                    new[:, 2] = np.minimum(new[:, 2], -floor)  # never through the ground (z down)
+                new = new.reshape(wk.nodes.shape)
+                if k == 0:
+                    new[0] = wk.nodes[0]  # the trailing-edge row stays on the edge until the next shedding
+                moved.append(new)
+            for wk, new in zip(wakes, moved):
+                if new is not None:
+                    wk.nodes = new
         gamma_prev = gamma
         if keep_wake_history:
-            wake_hist.append((wake.nodes.copy(), wake.strength.copy()))
+            wake_hist.append(tuple((wk.nodes.copy(), wk.strength.copy()) for wk in wakes))
         step_seconds.append(time.perf_counter() - t0)
         wake_panels.append(int(wake.strength.size))
         if progress:
             progress(step, n_steps, rec)
-    return UnsteadyResult(series, np.array(history[1:]), wake.nodes, wake.strength, wake_hist, step_seconds,
-                          wake_panels, dt)
+    out = UnsteadyResult(series, np.array(history[1:]), wake.nodes, wake.strength, wake_hist, step_seconds,
+                         wake_panels, dt)
+    if len(wakes) > 1:
+        out.sheet_nodes, out.sheet_strength = wakes[1].nodes, wakes[1].strength
+    return out

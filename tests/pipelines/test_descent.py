@@ -29,7 +29,7 @@ def test_descent_json(capsys):
     (["--alpha", "10", "--pitch", "0"], "mutually exclusive"),
     (["--steps-per-chord", "4"], "time step too large"),
     (["--pitch", "-10", "--h-end-over-c", "0.15"], "descent stopped"),
-    (["--le-separation"], "not implemented"),
+    (["--le-separation"], "not validated"),
 ])
 def test_descent_errors_are_one_line(args, words):
     p = subprocess.run([sys.executable, "-m", "pipelines.cli", "descent", "--n-chord", "8", "--n-span", "16",

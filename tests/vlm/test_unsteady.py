@@ -71,7 +71,7 @@ def test_free_wake_stays_above_ground_and_image_mirrors(coarse):
     res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True), keep_wake_history=True)
     from vlm.kernels import reflect_points
     from vlm.unsteady import GROUND_PLANE
-    for nodes, _ in res.wake_history:
+    for ((nodes, _),) in res.wake_history:
         assert np.all(-nodes[..., 2] > 0.0)
         img = reflect_points(nodes, GROUND_PLANE)
         assert np.array_equal(img[..., :2], nodes[..., :2]) and np.array_equal(img[..., 2], -nodes[..., 2])
@@ -134,3 +134,25 @@ def test_impulsive_start_follows_wagner():
             print(f"{chords:.0f} chords: CL/CL_final {rec['CL'] / final:.4f}  Wagner {wagner:.4f}")
     print("largest difference from one chord on:", worst)
     assert worst < 0.05
+
+
+def test_leading_edge_sheet_mechanics(coarse):
+    """The experimental leading-edge sheet: shed rows carry the previous leading-edge ring strengths,
+    the sheet leaves the wing upward (above it, z < 0 in body axes near the apex), and it adds lift.
+    (Its vortex lift is not validated: see UnsteadySettings.le_separation.)"""
+    kin = Kinematics(10.0, 0.0, A10, h_start=1.0, distance=1.5)
+    with pytest.raises(InputError, match="needs a free wake"):
+        UnsteadySettings(le_separation=True)
+    res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, le_separation=True, ground=False))
+    le = np.flatnonzero(coarse.chord_index == 0)
+    hist = res.gamma_history[:, le]
+    assert np.array_equal(res.sheet_strength[0], hist[-2])
+    assert np.array_equal(res.sheet_strength[1], hist[-3])
+    # the sheet's nodes lie above the plane of the wing (Earth z smaller than the wing's at that x)
+    r = np.array([[math.cos(A10), 0, math.sin(A10)], [0, 1, 0], [-math.sin(A10), 0, math.cos(A10)]])
+    x_te = res.series[-1]["t"] * 10.0
+    body = (res.sheet_nodes[1:].reshape(-1, 3) - np.array([x_te, 0.0, -1.0])) @ r  # back to body axes
+    over = (body[:, 0] > 0.0) & (body[:, 0] < 1.0)  # between the trailing edge and the apex
+    assert over.sum() > 10 and np.all(body[over, 2] < 1e-9)
+    attached = res.series[0]["CL"]
+    assert res.series[-1]["CL"] > 1.1 * attached
