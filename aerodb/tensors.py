@@ -1,0 +1,94 @@
+"""Apparent-mass tensors of one configuration from the unit-velocity potentials.
+
+Generalised velocity nu = (u, v, w, p, q, r) in body axes (DESIGN.md). With a
+rigid wake straight along body -x (truncated where it meets the ground; the
+image closes it) the flow is linear in nu: six unit problems, one LU
+factorisation, give the ring strengths Gamma_i per unit nu_i
+([m] for translations, [m^2] for rotations about the tensor origin r_o).
+
+Tensors (first index the unit problem i, last the direction j; SI units,
+kg for the u, v, w rows and kg m for the p, q, r rows):
+
+- M_ij  = rho sum_rings Gamma_i (A n)_j                   body impulse P = M^T nu
+- Mw_ij = rho sum_strips Gamma_i,TE (ds x e_w)_j           impulse of a unit wake length
+- Nw_ij = rho sum_strips Gamma_i,TE [(r_s - r_o) x (ds x e_w)]_j   its moment about r_o
+
+ds is the rear segment of each trailing-edge strip from port to starboard,
+r_s its midpoint, e_w = (-1, 0, 0) the wake direction. Steady, omega = 0:
+F = -u Mw^T nu and Q(r_o) = -v x (M^T nu) - u Nw^T nu equal the solver's
+linearised pressure-jump force on a planar lattice (the bookkeeping identity).
+
+Contents
+--------
+- `Configuration`: lattice, ground (or None), tensor origin, rho.
+- `UnitSolution` / `unit_solution(config)`: the six unit problems.
+- `apparent_mass(unit)`: dict of M, Mw, Nw as (6, 3) arrays.
+- `tensor_force(tensors, nu)`: the steady tensor model's F and Q(r_o).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vlm.ground import Ground
+from vlm.steady import SteadySettings, SteadySystem, assemble
+
+BODY_X_WAKE = np.array([-1.0, 0.0, 0.0])
+LABELS_I = ("u", "v", "w", "p", "q", "r")
+LABELS_J = ("x", "y", "z")
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """One configuration of the database: lattice, ground (None: free air), tensor origin [m], rho [kg/m^3]."""
+
+    lattice: object
+    ground: Ground | None
+    origin: tuple = (0.0, 0.0, 0.0)
+    rho: float = 1.225
+    settings: SteadySettings = SteadySettings(wake_direction="body_x")
+
+
+@dataclass
+class UnitSolution:
+    """Ring strengths (N, 6) of the six unit problems and the factorised system."""
+
+    config: Configuration
+    system: SteadySystem
+    gamma: np.ndarray
+
+
+def unit_solution(config: Configuration) -> UnitSolution:
+    """Solve the six unit problems of a configuration with one LU factorisation."""
+    system = assemble(config.lattice, config.ground, BODY_X_WAKE, config.settings)
+    gamma = system.solve(system.rhs_unit(config.origin))
+    return UnitSolution(config, system, gamma)
+
+
+def apparent_mass(unit: UnitSolution) -> dict:
+    """M, Mw, Nw (6, 3) of a unit solution [kg, kg m rows]."""
+    lat = unit.system.lattice
+    rho = unit.config.rho
+    g = unit.gamma
+    area = (lat.ring_area[:, None] * lat.ring_normal)
+    m = rho * g.T @ area
+    ds = lat.te_starboard - lat.te_port
+    nds = np.cross(ds, unit.system.wake.direction)
+    g_te = g[lat.te_ring]
+    mw = rho * g_te.T @ nds
+    r_s = 0.5 * (lat.te_starboard + lat.te_port) - np.asarray(unit.config.origin, float)
+    nw = rho * g_te.T @ np.cross(r_s, nds)
+    return {"M": m, "Mw": mw, "Nw": nw}
+
+
+def tensor_force(tensors: dict, nu) -> tuple[np.ndarray, np.ndarray]:
+    """Steady tensor model at omega = 0 with the body-x wake: F = -u Mw^T nu,
+    Q(r_o) = -v x (M^T nu) - u Nw^T nu [N, N m]."""
+    nu = np.asarray(nu, float)
+    u = nu[0]
+    impulse = tensors["M"].T @ nu
+    f = -u * tensors["Mw"].T @ nu
+    q = -np.cross(nu[:3], impulse) - u * tensors["Nw"].T @ nu
+    return f, q

@@ -1,0 +1,92 @@
+"""Apparent-mass tensors: the bookkeeping identity against the solver's linearised
+pressure-jump force, the rate rows, and the symmetry zeros (DESIGN.md conventions)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from aerodb.tensors import Configuration, apparent_mass, tensor_force, unit_solution
+from vlm import delta_wing, ground_from_attitude
+from vlm.forces import integrate_rings, segment_midpoints
+
+RHO = 1.225
+
+
+@pytest.fixture(scope="module")
+def delta():
+    return delta_wing(aspect_ratio=1.456, n_chord=12, n_span=24)
+
+
+def _linearised(lat, gamma, nu, origin):
+    """The solver's linearised pressure-jump loads (kinematic velocity only) about origin."""
+    mids = segment_midpoints(lat)
+    v_kin = -(nu[:3] + np.cross(nu[3:], mids - origin))
+    pj, _ = integrate_rings(lat, gamma, v_kin, RHO, origin)
+    return pj.force, pj.moment
+
+
+CASES = [(h, th, ph, hp) for h in (0.25, 0.7, 2.0) for th, ph in ((5.0, 0.0), (-5.0, 5.0), (2.0, -5.0))
+         for hp in ("trailing_edge", "root_chord_midpoint")]
+
+
+@pytest.mark.parametrize("h, theta, phi, hp", CASES)
+def test_bookkeeping_identity(delta, h, theta, phi, hp):
+    """F = -u Mw^T nu, Q = -v x (M^T nu) - u Nw^T nu equal the linearised pressure-jump force and
+    moment to 1e-10 of |F| and |Q| / c_ref (planar wing, beta = 0, no rates), alpha 2-12 deg."""
+    g = ground_from_attitude(delta, h, math.radians(theta), math.radians(phi), hp)
+    origin = np.array(delta.reference_points["apex"])
+    unit = unit_solution(Configuration(delta, g, tuple(origin), RHO))
+    t = apparent_mass(unit)
+    worst = 0.0
+    for alpha in (2.0, 7.0, 12.0):
+        a = math.radians(alpha)
+        nu = 10.0 * np.array([math.cos(a), 0.0, math.sin(a), 0.0, 0.0, 0.0])
+        f_s, q_s = _linearised(delta, unit.gamma @ nu, nu, origin)
+        f_t, q_t = tensor_force(t, nu)
+        ef = np.max(np.abs(f_t - f_s)) / np.linalg.norm(f_s)
+        eq = np.max(np.abs(q_t - q_s)) / (np.linalg.norm(q_s) / delta.reference.c_ref)
+        worst = max(worst, ef, eq)
+        assert ef < 1e-10 and eq < 1e-10
+    print(f"h/c {h} theta {theta} phi {phi} at {hp}: worst relative difference {worst:.2e}")
+
+
+def test_rate_rows_reproduce_pitch_and_roll_derivatives(delta):
+    """Rotation centre in the wing plane: the q and p rows of M, Mw, Nw give the linearised
+    pressure-jump CL_q, Cm_q and Cl_p to 1e-10; Cl_r needs the remainder tensor K (not here)."""
+    g = ground_from_attitude(delta, 0.5, math.radians(8.0), 0.0)
+    origin = np.array(delta.reference_points["apex"])
+    unit = unit_solution(Configuration(delta, g, tuple(origin), RHO))
+    t = apparent_mass(unit)
+    a = math.radians(8.0)
+    nu0 = 10.0 * np.array([math.cos(a), 0.0, math.sin(a), 0.0, 0.0, 0.0])
+    for k in (3, 4):
+        d = np.zeros(6)
+        d[k] = 0.3
+        fs = [_linearised(delta, unit.gamma @ (nu0 + s * d), nu0 + s * d, origin) for s in (1, -1)]
+        ft = [tensor_force(t, nu0 + s * d) for s in (1, -1)]
+        dfs, dqs = (fs[0][0] - fs[1][0]) / 0.6, (fs[0][1] - fs[1][1]) / 0.6
+        dft, dqt = (ft[0][0] - ft[1][0]) / 0.6, (ft[0][1] - ft[1][1]) / 0.6
+        scale_f = np.linalg.norm(dfs) + 1e-300
+        scale_q = np.linalg.norm(dqs)
+        assert np.max(np.abs(dft - dfs)) < 1e-10 * max(scale_f, scale_q)
+        assert np.max(np.abs(dqt - dqs)) < 1e-10 * scale_q
+        assert scale_q > 0
+
+
+def test_symmetry_zeros(delta):
+    """Reflection y -> -y: components with an odd count of lateral indices (v, p, r rows; y force
+    column; x and z moment columns of Nw) vanish for a symmetric wing over a level ground."""
+    g = ground_from_attitude(delta, 0.5, math.radians(6.0), 0.0)
+    t = apparent_mass(unit_solution(Configuration(delta, g, tuple(delta.reference_points["apex"]), RHO)))
+    lateral_i = np.array([0, 1, 0, 1, 0, 1])
+    for name in ("M", "Mw", "Nw"):
+        lateral_j = np.array([1, 0, 1]) if name == "Nw" else np.array([0, 1, 0])
+        odd = (lateral_i[:, None] + lateral_j[None, :]) % 2 == 1
+        a = t[name]
+        big = np.max(np.abs(a))
+        print(name, "largest odd component / largest:", np.max(np.abs(a[odd])) / big)
+        assert np.max(np.abs(a[odd])) < 1e-12 * big
+    assert t["M"][2, 2] > 0 and t["Mw"][2, 2] > 0   # apparent mass and wake impulse of heave are positive
+    # the even couplings are there: pitch-heave and the pitching moment of the heave wake impulse
+    assert abs(t["M"][4, 2]) > 1e-3 * t["M"][2, 2] and abs(t["Nw"][2, 1]) > 1e-3 * t["Mw"][2, 2]
