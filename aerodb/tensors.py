@@ -92,3 +92,45 @@ def tensor_force(tensors: dict, nu) -> tuple[np.ndarray, np.ndarray]:
     f = -u * tensors["Mw"].T @ nu
     q = -np.cross(nu[:3], impulse) - u * tensors["Nw"].T @ nu
     return f, q
+
+
+FAMILIES = ("M", "Mw", "Nw")
+
+
+def _at(config: Configuration, lam=None, h=None) -> dict:
+    g = config.ground
+    g2 = Ground(tuple(lam) if lam is not None else g.lam, float(h) if h is not None else g.h, g.height_point,
+                g.height_point_name)
+    return apparent_mass(unit_solution(Configuration(config.lattice, g2, config.origin, config.rho,
+                                                     config.settings)))
+
+
+def tensor_families(config: Configuration, h_step: float = 1e-3, lam_step: float = 1e-3) -> dict:
+    """M, Mw, Nw at a configuration and their derivatives by central differences.
+
+    Height derivatives `Mh`, `Mwh`, `Nwh` = d/dh [per m] at constant lambda (the
+    wake moves with the body); attitude derivatives `H`, `Hw`, `HNw` (6, 3, 3) =
+    d/dlambda_k at constant height of the height point, through the homogeneous
+    extension of the ground plane {lambda . (r - r_h) = h} to non-unit lambda
+    (so d/dlambda_z = -h d/dh exactly). Steps are relative: h_step * h and
+    lam_step. Free air (ground None) has no derivatives.
+    """
+    base = apparent_mass(unit_solution(config))
+    out = dict(base)
+    if config.ground is None:
+        return out
+    g = config.ground
+    lam = np.asarray(g.lam, float)
+    dh = h_step * g.h
+    up, down = _at(config, h=g.h + dh), _at(config, h=g.h - dh)
+    for f in FAMILIES:
+        out[f + "h"] = (up[f] - down[f]) / (2 * dh)
+    for f in FAMILIES:
+        out["H" + ("" if f == "M" else ("w" if f == "Mw" else "Nw"))] = np.zeros((6, 3, 3))
+    for k in range(3):
+        e = np.zeros(3)
+        e[k] = lam_step
+        p, m = _at(config, lam=lam + e), _at(config, lam=lam - e)
+        for f, hname in (("M", "H"), ("Mw", "Hw"), ("Nw", "HNw")):
+            out[hname][:, :, k] = (p[f] - m[f]) / (2 * lam_step)
+    return out

@@ -261,6 +261,57 @@ def cmd_descent(a):
               f"{k['CL']:9.5f} {k['CD']:9.5f}")
 
 
+def cmd_tensors(a):
+    from aerodb import store
+    from aerodb.database import build_database, default_grid
+
+    lat, ref = _lattice_and_reference(a)
+    hs = a.h_over_c if a.h_over_c else default_grid().tolist()
+    bad = [h for h in hs if not (math.isfinite(h) and h > 0)]
+    if bad:
+        raise CommandError(f"--h-over-c values must be > 0, got {bad}")
+    hp = _point(a.height_at) or "trailing_edge"
+    lat.point(hp)
+
+    def progress(k, n, h):
+        print(f"[{k}/{n}] h/c = {h:g}: tensors and derivatives done", file=sys.stderr, flush=True)
+
+    ds = build_database(lat, hs, hp, origin=ref.moment_point, rho=a.rho, degree=a.degree, name=a.wing,
+                        progress=progress)
+    path = store.write(ds, a.output)
+    if int(ds.attrs["fit_degree"]) == 0:
+        print(f"{path}: {ds.attrs['fits']}")
+    else:
+        print(f"{path}: {len(hs)} heights, tau fits of degree {a.degree}")
+    return path
+
+
+def cmd_db_show(a):
+    from aerodb import store
+
+    try:
+        ds = store.load(a.file)
+    except store.DatabaseError as exc:
+        raise CommandError(str(exc)) from exc
+    s = store.summary(ds)
+    if a.json:
+        return _dump(s)
+    at = s["attrs"]
+    print(f"{a.file}: schema {at['schema_version']}, vehicle {at['vehicle']}, S {at['S']:.4g} m^2, b {at['b']:.4g} m, "
+          f"c_ref {at['c_ref']:.4g} m ({at['c_ref_definition']}), rho {at['rho']} kg/m^3")
+    print(f"  height point {at['height_point']} {at['height_point_coordinates']}, tensor origin {s['tensor_origin']}, "
+          f"{len(s['h_over_c'])} heights h/c {min(s['h_over_c']):g}..{max(s['h_over_c']):g}; fits: {at['fits']}")
+    for f, e in s["families"].items():
+        line = f"  {f:4s} largest |component| {e['largest_component']:.4g}"
+        if "residual_by_degree" in e:
+            line += ("  fit residual by degree " + ", ".join(f"{d}: {r:.2e}" for d, r in e["residual_by_degree"].items())
+                     + f"  (h/c 0.1..0.25: {e['residual_low_by_degree'].get(int(at['fit_degree']), float('nan')):.2e})"
+                     + ("" if e.get("fit_ok", True) else "  -> interpolated"))
+        print(line)
+    cc = s["check_cases"]
+    print(f"  check cases replayed: {len(cc['cases'])}, largest relative difference {cc['max_rel_diff']:.2e}")
+
+
 def cmd_validate(a):
     from . import validation
 
@@ -340,6 +391,18 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--impulsive-start", action="store_true", help="start from rest, not from the steady solution")
     d.add_argument("--min-clearance", type=_finite, default=0.01, help="minimum clearance over c_ref [0.01]")
     d.set_defaults(func=cmd_descent)
+    t = sub.add_parser("tensors", help="apparent-mass tensor database over heights, written to HDF5")
+    _add_wing_options(t)
+    t.add_argument("--h-over-c", type=_finite, nargs="+", default=None, help="heights over c_ref [default grid]")
+    t.add_argument("--degree", type=int, default=3, help="tau-polynomial degree (2: the paper's) [3]")
+    t.add_argument("-o", "--output", required=True, help="database file (.h5)")
+    t.set_defaults(func=cmd_tensors)
+    db = sub.add_parser("db", help="database files")
+    dbs = db.add_subparsers(dest="db_command", required=True, parser_class=_Parser)
+    show = dbs.add_parser("show", help="contents, fit quality, check cases replayed")
+    show.add_argument("file")
+    show.add_argument("--json", action="store_true")
+    show.set_defaults(func=cmd_db_show)
     v = sub.add_parser("validate", help="validations against experiments and theory")
     v.add_argument("case", choices=("polhamus", "damping", "ground-drag", "fig2"))
     v.add_argument("--case", dest="which", default="all", choices=("2a", "2b", "2e", "all"),

@@ -74,3 +74,17 @@ def test_errors_are_one_line(args, words):
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1, p.stderr
     assert words in lines[0] and "Traceback" not in p.stderr
+
+
+def test_tensors_and_db_show(tmp_path, capsys):
+    out = tmp_path / "d.h5"
+    assert main(["tensors", "--n-chord", "4", "--n-span", "8", "--h-over-c", "0.5", "1", "-o", str(out)]) == 0
+    assert "samples only" in capsys.readouterr().out
+    assert main(["db", "show", str(out), "--json"]) == 0
+    s = _strict(capsys.readouterr().out)
+    assert s["check_cases"]["max_rel_diff"] < 1e-10 and s["h_over_c"] == [0.5, 1.0]
+    bad = tmp_path / "bad.h5"
+    bad.write_text("not hdf5")
+    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "db", "show", str(bad)], capture_output=True, text=True)
+    lines = p.stderr.strip().splitlines()
+    assert p.returncode != 0 and len(lines) == 1 and str(bad) in lines[0] and "not a readable HDF5" in lines[0]
