@@ -25,13 +25,15 @@ from vlm import ground_from_attitude
 from vlm.forces import integrate_rings, segment_midpoints
 
 from . import fit as taufit
-from .tensors import FAMILIES, LABELS_I, LABELS_J, Configuration, apparent_mass, tensor_families, unit_solution
+from .tensors import (FAMILIES, LABELS_I, LABELS_J, Configuration, apparent_mass, remainder, tensor_families,
+                      unit_solution)
 
 SCHEMA_VERSION = "1.0"
 FIT_BAND = (0.25, 50.0)
 LOW_BAND = (0.1, 0.25)
 FIT_TOLERANCE = 5e-3
-DERIVED = {"M": ("Mh", "H"), "Mw": ("Mwh", "Hw"), "Nw": ("Nwh", "HNw")}
+DERIVED = {"M": ("Mh", "H"), "Mw": ("Mwh", "Hw"), "Nw": ("Nwh", "HNw"), "Ma": ("Mah", "Ha")}
+INTEGRATIONS = ("pressure_jump", "kutta_joukowski")
 UNITS_I = ["kg", "kg", "kg", "kg m", "kg m", "kg m"]
 LONG_NAMES = {
     "M": "body impulse tensor (apparent mass) M_ij, P = M^T nu",
@@ -40,9 +42,11 @@ LONG_NAMES = {
     "Mh": "height derivative dM/dh", "Mwh": "height derivative dMw/dh", "Nwh": "height derivative dNw/dh",
     "H": "attitude derivative dM/dlambda_k", "Hw": "attitude derivative dMw/dlambda_k",
     "HNw": "attitude derivative dNw/dlambda_k",
+    "Ma": "body angular impulse about the tensor origin Ma_ij", "Mah": "height derivative dMa/dh",
+    "Ha": "attitude derivative dMa/dlambda_k",
 }
 UNIT_SUFFIX = {"M": "", "Mw": " m-1", "Nw": "", "Mh": " m-1", "Mwh": " m-2", "Nwh": " m-1",
-               "H": "", "Hw": " m-1", "HNw": ""}
+               "H": "", "Hw": " m-1", "HNw": "", "Ma": " m", "Mah": "", "Ha": " m"}
 
 
 def default_grid() -> np.ndarray:
@@ -92,16 +96,24 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
     hp_name, hp = lattice.point(height_point)
     samples = {k: [] for k in FAMILIES + tuple(v for d in DERIVED.values() for v in d)}
     tensors_at = {}
+    k_samples = {}
     for n, h in enumerate(hs):
         g = ground_from_attitude(lattice, h * c, 0.0, 0.0, height_point)
         cfg = Configuration(lattice, g, origin, rho)
         fam = tensor_families(cfg)
         for k in samples:
             samples[k].append(fam[k])
-        tensors_at[h] = (fam, unit_solution(cfg))
+        unit = unit_solution(cfg)
+        tensors_at[h] = (fam, unit)
+        rem = remainder(unit)
+        for integ in INTEGRATIONS:
+            for kk in ("K_F", "K_Q"):
+                k_samples.setdefault(f"{kk}_{integ}", []).append(rem[integ][kk])
         if progress:
             progress(n + 1, len(hs), h)
-    free = apparent_mass(unit_solution(Configuration(lattice, None, origin, rho)))
+    free_unit = unit_solution(Configuration(lattice, None, origin, rho))
+    free = apparent_mass(free_unit)
+    free_rem = remainder(free_unit)
 
     coords = {"h_over_c": hs, "i": list(LABELS_I), "i2": list(LABELS_I), "j": list(LABELS_J),
               "k": list(LABELS_J), "units_i": ("i", UNITS_I)}
@@ -114,6 +126,14 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
     for k in FAMILIES:
         data[k + "_inf"] = xr.Variable(("i", "j"), free[k], {"long_name": LONG_NAMES[k] + ", free air",
                                                              "units": "per row: units_i" + UNIT_SUFFIX[k]})
+    for name, v in k_samples.items():
+        kind, integ = name[:3], name[4:]
+        what = "force [N per (m/s)^2]" if kind == "K_F" else "moment about the tensor origin [N m per (m/s)^2]"
+        data[name] = xr.Variable(("h_over_c", "i", "i2", "j"), np.array(v), {
+            "long_name": f"remainder tensor of the {integ} integration: solver {what} minus the steady tensor "
+                         "model, quadratic form over (i, i2), symmetric", "units": "kg m-1" if kind == "K_F" else "kg"})
+        data[name + "_inf"] = xr.Variable(("i", "i2", "j"), free_rem[integ][kind], {
+            "long_name": data[name].attrs["long_name"] + ", free air", "units": data[name].attrs["units"]})
     fits_done = int((hs >= fit_min).sum()) >= degree + 1
     fit_ok = []
     if fits_done:

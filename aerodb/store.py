@@ -45,6 +45,10 @@ def required_variables(ds_attrs) -> dict:
             req[f + "_residual"] = ("degree",)
             req[h + "_fit"] = ("power", "i", "j")
             req[att + "_fit"] = ("power", "i", "j", "k")
+    for integ in ("pressure_jump", "kutta_joukowski"):
+        for kk in ("K_F", "K_Q"):
+            req[f"{kk}_{integ}"] = ("h_over_c", "i", "i2", "j")
+            req[f"{kk}_{integ}_inf"] = ("i", "i2", "j")
     req["check_inputs"] = ("check", "check_input")
     req["check_expected"] = ("check", "check_output")
     return req
@@ -111,7 +115,7 @@ def replay_check_cases(ds: xr.Dataset) -> dict:
     worst = 0.0
     for k in range(ds.sizes["check"]):
         h, a_deg, speed = ds["check_inputs"].values[k]
-        t = {f: ds[f].sel(h_over_c=h, method="nearest").values for f in FAMILIES}
+        t = {f: ds[f].sel(h_over_c=h, method="nearest").values for f in ("M", "Mw", "Nw")}
         a = math.radians(a_deg)
         nu = speed * np.array([math.cos(a), 0.0, math.sin(a), 0.0, 0.0, 0.0])
         f, m = tensor_force(t, nu)

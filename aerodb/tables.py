@@ -32,7 +32,7 @@ class Tables:
     def from_dataset(cls, ds) -> "Tables":
         fams = list(ds["family"].values) if "family" in ds.coords else ["M", "Mw", "Nw"]
         samples = {f: np.ascontiguousarray(ds[f].values) for f in fams if f in ds}
-        free = {f: ds[f + "_inf"].values for f in ("M", "Mw", "Nw")}
+        free = {f: ds[f + "_inf"].values for f in ("M", "Mw", "Nw", "Ma") if f + "_inf" in ds}
         fits, ok = {}, {}
         for f in samples:
             if f + "_fit" in ds:
@@ -46,8 +46,8 @@ class Tables:
             self._splines[f] = PchipInterpolator(np.log(self.h_over_c), self.samples[f], axis=0, extrapolate=False)
         return self._splines[f]
 
-    def at(self, family: str, h_over_c: float) -> np.ndarray:
-        """Family value at one h/c [SI units of the family]."""
+    def at(self, family: str, h_over_c: float, use_fit: bool = True) -> np.ndarray:
+        """Family value at one h/c [SI units of the family]; use_fit=False interpolates the samples."""
         if family not in self.samples:
             raise KeyError(f"unknown family {family!r}; stored: {', '.join(self.samples)}")
         h = float(h_over_c)
@@ -58,7 +58,7 @@ class Tables:
         lo, hi = self.h_over_c[0], self.h_over_c[-1]
         if h < lo * (1 - 1e-12):
             raise ValueError(f"h/c = {h:g} is below the lowest sample {lo:g} of the database")
-        if family in self.fits and self.fit_ok.get(family, False) and h >= self.fit_min:
+        if use_fit and family in self.fits and self.fit_ok.get(family, False) and h >= self.fit_min:
             return taufit.evaluate(self.fits[family], h)
         if h > hi:
             raise ValueError(f"h/c = {h:g} is above the highest sample {hi:g} and {family} has no valid fit")

@@ -10,6 +10,7 @@ Tensors (first index the unit problem i, last the direction j; SI units,
 kg for the u, v, w rows and kg m for the p, q, r rows):
 
 - M_ij  = rho sum_rings Gamma_i (A n)_j                   body impulse P = M^T nu
+- Ma_ij = rho sum_rings Gamma_i [(1/3) loop x (x x dl)]_j  body angular impulse about r_o
 - Mw_ij = rho sum_strips Gamma_i,TE (ds x e_w)_j           impulse of a unit wake length
 - Nw_ij = rho sum_strips Gamma_i,TE [(r_s - r_o) x (ds x e_w)]_j   its moment about r_o
 
@@ -80,7 +81,23 @@ def apparent_mass(unit: UnitSolution) -> dict:
     mw = rho * g_te.T @ nds
     r_s = 0.5 * (lat.te_starboard + lat.te_port) - np.asarray(unit.config.origin, float)
     nw = rho * g_te.T @ np.cross(r_s, nds)
-    return {"M": m, "Mw": mw, "Nw": nw}
+    return {"M": m, "Mw": mw, "Nw": nw, "Ma": rho * g.T @ ring_angular_impulse(lat, unit.config.origin)}
+
+
+def ring_angular_impulse(lattice, origin) -> np.ndarray:
+    """(N, 3) angular impulse per unit circulation of each ring about origin, (1/3) loop x (x x dl) [m^3].
+
+    Exact for straight segments: int_0^1 x (x . d) - d (x . x) dt with x = a + t d
+    is a (a.d + d.d/2) - d (a.a + a.d/2).
+    """
+    c = lattice.corners - np.asarray(origin, float)
+    a = c
+    d = np.roll(c, -1, axis=1) - c
+    ad = np.einsum("rsk,rsk->rs", a, d)
+    dd = np.einsum("rsk,rsk->rs", d, d)
+    aa = np.einsum("rsk,rsk->rs", a, a)
+    seg = a * (ad + 0.5 * dd)[..., None] - d * (aa + 0.5 * ad)[..., None]
+    return seg.sum(axis=1) / 3.0
 
 
 def tensor_force(tensors: dict, nu) -> tuple[np.ndarray, np.ndarray]:
@@ -94,7 +111,8 @@ def tensor_force(tensors: dict, nu) -> tuple[np.ndarray, np.ndarray]:
     return f, q
 
 
-FAMILIES = ("M", "Mw", "Nw")
+FAMILIES = ("M", "Mw", "Nw", "Ma")
+ATTITUDE = {"M": "H", "Mw": "Hw", "Nw": "HNw", "Ma": "Ha"}
 
 
 def _at(config: Configuration, lam=None, h=None) -> dict:
@@ -125,12 +143,72 @@ def tensor_families(config: Configuration, h_step: float = 1e-3, lam_step: float
     up, down = _at(config, h=g.h + dh), _at(config, h=g.h - dh)
     for f in FAMILIES:
         out[f + "h"] = (up[f] - down[f]) / (2 * dh)
-    for f in FAMILIES:
-        out["H" + ("" if f == "M" else ("w" if f == "Mw" else "Nw"))] = np.zeros((6, 3, 3))
+    for hname in ATTITUDE.values():
+        out[hname] = np.zeros((6, 3, 3))
     for k in range(3):
         e = np.zeros(3)
         e[k] = lam_step
         p, m = _at(config, lam=lam + e), _at(config, lam=lam - e)
-        for f, hname in (("M", "H"), ("Mw", "Hw"), ("Nw", "HNw")):
+        for f, hname in ATTITUDE.items():
             out[hname][:, :, k] = (p[f] - m[f]) / (2 * lam_step)
     return out
+
+
+def remainder(unit: UnitSolution, moment_point=None) -> dict:
+    """Remainder tensors K (6, 6, 3): solver force minus steady tensor model, as quadratic forms.
+
+    With the body-x wake every solver force with the local velocity is an exact
+    quadratic form in nu: Gamma and the induced velocity are linear in nu. For
+    each integration ("pressure_jump", "kutta_joukowski") K_F and K_Q (moment about the
+    tensor origin) are symmetric in (i, i2), and at this configuration
+    F = -u Mw^T nu + nu_i nu_i2 K_F[i, i2] (likewise Q with -v x M^T nu - u Nw^T nu)
+    reproduce the solver to round-off, rate terms, backwash and suction included.
+    """
+    from vlm.forces import integrate_rings, segment_midpoints
+
+    lat = unit.system.lattice
+    origin = np.asarray(unit.config.origin, float)
+    rho = unit.config.rho
+    mids = segment_midpoints(lat)
+    rel = mids - origin
+    v_unit = []
+    for i in range(6):
+        if i < 3:
+            vk = np.broadcast_to(-np.eye(3)[i], mids.shape)
+        else:
+            vk = -np.cross(np.eye(3)[i - 3], rel)
+        v_unit.append(vk + unit.system.velocity(mids, unit.gamma[:, i]))
+    out = {}
+    t = apparent_mass(unit)
+    tf = np.zeros((6, 6, 3))
+    tq = np.zeros((6, 6, 3))
+    for i in range(6):  # the tensor model's bilinear form, symmetrised
+        tf[0, i] -= 0.5 * t["Mw"][i]
+        tf[i, 0] -= 0.5 * t["Mw"][i]
+        tq[0, i] -= 0.5 * t["Nw"][i]
+        tq[i, 0] -= 0.5 * t["Nw"][i]
+        for a in range(3):
+            c = -np.cross(np.eye(3)[a], t["M"][i])
+            tq[a, i] += 0.5 * c
+            tq[i, a] += 0.5 * c
+    for name, k in (("pressure_jump", 0), ("kutta_joukowski", 1)):
+        bf = np.zeros((6, 6, 3))
+        bq = np.zeros((6, 6, 3))
+        for i in range(6):
+            for i2 in range(6):
+                loads = integrate_rings(lat, unit.gamma[:, i], v_unit[i2], rho, origin)[k]
+                bf[i, i2] = loads.force
+                bq[i, i2] = loads.moment
+        out[name] = {"K_F": 0.5 * (bf + bf.transpose(1, 0, 2)) - tf,
+                     "K_Q": 0.5 * (bq + bq.transpose(1, 0, 2)) - tq}
+    return out
+
+
+def model_force(tensors: dict, k: dict | None, nu) -> tuple[np.ndarray, np.ndarray]:
+    """Steady tensor model plus the remainder quadratic form: (F, Q about the tensor origin)."""
+    f, q = tensor_force(tensors, nu)
+    if k is not None:
+        nu = np.asarray(nu, float)
+        f = f + np.einsum("i,k,ikj->j", nu, nu, k["K_F"])
+        q = q + np.einsum("i,k,ikj->j", nu, nu, k["K_Q"])
+    return f, q

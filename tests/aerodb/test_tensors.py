@@ -90,3 +90,54 @@ def test_symmetry_zeros(delta):
     assert t["M"][2, 2] > 0 and t["Mw"][2, 2] > 0   # apparent mass and wake impulse of heave are positive
     # the even couplings are there: pitch-heave and the pitching moment of the heave wake impulse
     assert abs(t["M"][4, 2]) > 1e-3 * t["M"][2, 2] and abs(t["Nw"][2, 1]) > 1e-3 * t["Mw"][2, 2]
+
+
+def _local_loads(lat, unit, nu, origin):
+    mids = segment_midpoints(lat)
+    v = -(nu[:3] + np.cross(nu[3:], mids - origin)) + unit.system.velocity(mids, unit.gamma @ nu)
+    return integrate_rings(lat, unit.gamma @ nu, v, RHO, origin)
+
+
+def test_remainder_makes_the_model_exact_off_plane(delta):
+    """Rotation centre off the wing plane, sideslip, all rates, tilted ground: the tensor model plus
+    K reproduces both integrations of the solver with the local velocity to 1e-10."""
+    from aerodb.tensors import model_force, remainder
+
+    g = ground_from_attitude(delta, 0.4, math.radians(5.0), math.radians(3.0))
+    origin = np.array(delta.reference_points["quarter_chord"]) + np.array([0.0, 0.0, 0.08])
+    unit = unit_solution(Configuration(delta, g, tuple(origin), RHO))
+    t, k = apparent_mass(unit), remainder(unit)
+    nu = np.array([9.8, 0.7, 1.6, 0.3, -0.4, 0.2])
+    for name, loads in zip(("pressure_jump", "kutta_joukowski"), _local_loads(delta, unit, nu, origin)):
+        f, q = model_force(t, k[name], nu)
+        assert np.max(np.abs(f - loads.force)) < 1e-10 * np.linalg.norm(loads.force)
+        assert np.max(np.abs(q - loads.moment)) < 1e-10 * np.linalg.norm(loads.moment)
+
+
+def test_yaw_damping_of_a_wing_with_fin():
+    """Cn_r of the Lippisch-type vehicle (wing, fin, T-tail) from tensors + K equals the full
+    Kutta-Joukowski integration, and the fin makes it damping (negative)."""
+    from conftest import DATA
+
+    from aerodb.tensors import model_force, remainder
+    from vlm import load_geometry
+
+    lat = load_geometry(DATA / "lippisch_wig.toml")
+    cg = np.array(lat.reference_points["cg"])
+    g = ground_from_attitude(lat, 0.8, math.radians(4.0), 0.0, "cg")
+    unit = unit_solution(Configuration(lat, g, tuple(cg), RHO))
+    t, k = apparent_mass(unit), remainder(unit)["kutta_joukowski"]
+    a = math.radians(4.0)
+    base = 20.0 * np.array([math.cos(a), 0.0, math.sin(a), 0.0, 0.0, 0.0])
+    dr = 0.2
+    n = []
+    for s in (1, -1):
+        nu = base + s * dr * np.eye(6)[5]
+        f, q = model_force(t, k, nu)
+        solver = _local_loads(lat, unit, nu, cg)[1]
+        assert np.max(np.abs(q - solver.moment)) < 1e-10 * np.linalg.norm(solver.moment)
+        n.append(q[2])
+    qs = 0.5 * RHO * 400.0 * lat.reference.S
+    cn_r = (n[0] - n[1]) / (2 * dr * lat.reference.b / 20.0) / (qs * lat.reference.b)
+    print("Cn_r (per r b / V) of the vehicle:", cn_r)
+    assert cn_r < 0
