@@ -37,6 +37,7 @@ import json
 import math
 
 import numpy as np
+from numba import njit
 
 from .tables import Tables
 
@@ -45,17 +46,118 @@ TENSORS = ("M", "Mw", "Nw", "Ma")
 DERIV_H = ("Mh", "Mwh", "Nwh", "Mah")
 ATT = ("H", "Hw", "HNw", "Ha")
 INTEGRATIONS = ("pressure_jump", "kutta_joukowski")
-LAMBDA0 = np.array([0.0, 0.0, 1.0])
 
 
-def ground_normal(theta: float, phi: float) -> np.ndarray:
-    return np.array([-math.sin(theta), math.sin(phi) * math.cos(theta), math.cos(phi) * math.cos(theta)])
+# offsets of the families in a stacked row, in this order (see Model.from_dataset)
+_ORDER = ("M", "Mw", "Nw", "Ma", "Mh", "Mwh", "Nwh", "Mah", "H", "Hw", "HNw", "Ha", "Hh")
+
+
+@njit(cache=True, fastmath=False)
+def _mat(row, o, i, j):  # (6, 3) family
+    return row[o + 3 * i + j]
+
+
+@njit(cache=True, fastmath=False)
+def _att(row, o, i, j, d):  # (6, 3, 3) family contracted with a lambda vector d
+    b = o + 9 * i + 3 * j
+    return row[b] * d[0] + row[b + 1] * d[1] + row[b + 2] * d[2]
+
+
+@njit(cache=True, fastmath=False)
+def _cross(a, b):
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+@njit(cache=True, fastmath=False)
+def _loads(row, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
+    """Force and moment [N, N m at V = 1 m/s] of the models from one interpolated row."""
+    o_m, o_mw, o_nw, o_mh, o_mah = off[0], off[1], off[2], off[4], off[7]
+    o_h, o_hw, o_hnw, o_hh = off[8], off[9], off[10], off[12]
+    u = nu[0]
+    v = nu[:3]
+    om = nu[3:]
+    p_imp = np.zeros(3)
+    f = np.zeros(3)
+    q = np.zeros(3)
+    for i in range(6):
+        for j in range(3):
+            m_ij = _mat(row, o_m, i, j) + _att(row, o_h, i, j, dlam)
+            p_imp[j] += m_ij * nu[i]
+            mw_ij = _mat(row, o_mw, i, j) + _att(row, o_hw, i, j, dlam)
+            nw_ij = _mat(row, o_nw, i, j) + _att(row, o_hnw, i, j, dlam)
+            mh_ij = _mat(row, o_mh, i, j)
+            if paper:
+                mh_ij += _att(row, o_hh, i, j, dlam)
+            f[j] -= (u * mw_ij + hdot * mh_ij + _att(row, o_h, i, j, lam_dot)) * nu[i]
+            q[j] -= (u * nw_ij + hdot * _mat(row, o_mah, i, j)) * nu[i]
+    q -= _cross(v, p_imp)
+    if paper:
+        f -= _cross(om, p_imp)
+    else:
+        for i in range(6):
+            for k in range(6):
+                w = nu[i] * nu[k]
+                b = 18 * i + 3 * k
+                for j in range(3):
+                    f[j] += w * row[okf + b + j]
+                    q[j] += w * row[okq + b + j]
+    return f, q
+
+
+@njit(cache=True, fastmath=False)
+def _interp_row(stack, log_h, x):
+    n = log_h.shape[0]
+    if x >= log_h[n - 1]:
+        return stack[n - 1].copy()
+    k = np.searchsorted(log_h, x) - 1
+    if k < 0:
+        k = 0
+    w = (x - log_h[k]) / (log_h[k + 1] - log_h[k])
+    return stack[k] * (1.0 - w) + stack[k + 1] * w
+
+
+@njit(cache=True, fastmath=False)
+def _evaluate(stack, log_h, free_row, off, okf, okq, h_over_c, alpha, beta, theta, phi, ph, qh, rh,
+              b, c, qs, paper, attitude_effect, quasi_steady):
+    """(CL, CD, CY, Cx, Cy, Cz, Cl, Cm, Cn, gamma) of one condition."""
+    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+    nu = np.array([ca * cb, sb, sa * cb, ph / b, qh / c, rh / b])
+    lam = np.array([-math.sin(theta), math.sin(phi) * math.cos(theta), math.cos(phi) * math.cos(theta)])
+    dlam = lam - np.array([0.0, 0.0, 1.0])
+    hdot = -(nu[0] * lam[0] + nu[1] * lam[1] + nu[2] * lam[2])
+    gamma = math.asin(max(-1.0, min(1.0, hdot)))
+    lam_dot = _cross(lam, nu[3:])
+    if not attitude_effect:
+        dlam[:] = 0.0
+        lam_dot[:] = 0.0
+    if quasi_steady:
+        hdot = 0.0
+        lam_dot[:] = 0.0
+    row = free_row if math.isinf(h_over_c) else _interp_row(stack, log_h, math.log(h_over_c))
+    f, q = _loads(row, off, okf, okq, nu, dlam, lam_dot, hdot, paper)
+    out = np.empty(10)
+    out[0] = -(f[0] * -sa + f[2] * ca) / qs
+    out[1] = -(f[0] * nu[0] + f[1] * nu[1] + f[2] * nu[2]) / qs
+    out[2] = (f[0] * -ca * sb + f[1] * cb + f[2] * -sa * sb) / qs
+    out[3] = f[0] / qs
+    out[4] = f[1] / qs
+    out[5] = f[2] / qs
+    out[6] = q[0] / (qs * b)
+    out[7] = q[1] / (qs * c)
+    out[8] = q[2] / (qs * b)
+    out[9] = gamma
+    return out
+
+
+_KEYS = ("CL", "CD", "CY", "Cx", "Cy", "Cz", "Cl", "Cm", "Cn", "gamma")
 
 
 class Model:
     """Database forces as plain arrays; `coefficients(...)` evaluates one condition."""
 
     def __init__(self, h_dense, stack, slices, shapes, free, S, b, c, rho, origin):
+        self._offsets = np.array([slices[n].start for n in _ORDER], dtype=np.int64)
+        self._k = {i: (slices[f"K_F_{i}"].start, slices[f"K_Q_{i}"].start) for i in INTEGRATIONS}
         self.log_h = np.log(h_dense)
         self.stack = stack
         self.slices = slices
@@ -63,6 +165,8 @@ class Model:
         self.free = free
         self.S, self.b, self.c, self.rho = S, b, c, rho
         self.origin = origin
+        self._qs = 0.5 * rho * S
+        self._free = self._free_row()
 
     @classmethod
     def from_dataset(cls, ds, dense: int = DENSE, use_fits: bool = True) -> "Model":
@@ -100,26 +204,12 @@ class Model:
         return cls(h_dense, stack, slices, shapes, free, float(ds.attrs["S"]), float(ds.attrs["b"]), c,
                    float(ds.attrs["rho"]), np.array(json.loads(ds.attrs["tensor_origin"])))
 
-    def _row(self, h_over_c):
-        if math.isinf(h_over_c):
-            return None
-        if not (math.isfinite(h_over_c) and h_over_c > 0):
-            raise ValueError(f"h/c must be > 0 (or inf for free air), got {h_over_c!r}")
-        x = math.log(h_over_c)
-        lh = self.log_h
-        if x < lh[0] - 1e-12:
-            raise ValueError(f"h/c = {h_over_c:g} is below the database's lowest height {math.exp(lh[0]):g}")
-        if x >= lh[-1]:
-            return self.stack[-1]
-        k = int(np.searchsorted(lh, x)) - 1
-        k = max(k, 0)
-        w = (x - lh[k]) / (lh[k + 1] - lh[k])
-        return self.stack[k] * (1 - w) + self.stack[k + 1] * w
-
-    def _get(self, row, name):
-        if row is None:
-            return self.free[name]
-        return row[self.slices[name]].reshape(self.shapes[name])
+    def _free_row(self):
+        """A stacked row holding the free-air values (h/c = inf)."""
+        row = np.zeros(self.stack.shape[1])
+        for name, sl in self.slices.items():
+            row[sl] = np.asarray(self.free[name]).reshape(-1)
+        return row
 
     def coefficients(self, h_over_c: float, alpha: float, beta: float = 0.0, theta: float | None = None,
                      phi: float = 0.0, p_hat: float = 0.0, q_hat: float = 0.0, r_hat: float = 0.0,
@@ -138,38 +228,12 @@ class Model:
             raise ValueError("non-finite input to the aerodynamic model")
         if theta is None:
             theta = alpha
-        ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
-        v = np.array([ca * cb, sb, sa * cb])  # V = 1 m/s: coefficients do not depend on V
-        om = np.array([p_hat / self.b, q_hat / self.c, r_hat / self.b])
-        nu = np.concatenate([v, om])
-        lam = ground_normal(theta, phi)
-        dlam = lam - LAMBDA0 if attitude_effect else np.zeros(3)
-        hdot = -float(v @ lam)                 # dh/dt [m/s per m/s]
-        gamma = math.asin(max(-1.0, min(1.0, hdot)))
-        if quasi_steady:
-            hdot = 0.0
-        row = self._row(h_over_c)
-        g = lambda n: self._get(row, n)  # noqa: E731
-        m = g("M") + g("H") @ dlam
-        mw = g("Mw") + g("Hw") @ dlam
-        nw = g("Nw") + g("HNw") @ dlam
-        lam_dot = np.zeros(3) if quasi_steady else np.cross(lam, om)
-        u = v[0]
-        p_imp = m.T @ nu
-        f_att_rate = -(g("H") @ lam_dot).T @ nu if attitude_effect else np.zeros(3)
-        if model == "paper":
-            mh = g("Mh") + (g("Hh") @ dlam if attitude_effect else 0.0)
-            f = -(hdot * mh + u * mw).T @ nu + f_att_rate - np.cross(om, p_imp)
-            q = -np.cross(v, p_imp) - u * nw.T @ nu - hdot * g("Mah").T @ nu
-        else:
-            kf, kq = g(f"K_F_{integration}"), g(f"K_Q_{integration}")
-            f = -u * mw.T @ nu + np.einsum("i,k,ikj->j", nu, nu, kf) - hdot * g("Mh").T @ nu + f_att_rate
-            q = (-np.cross(v, p_imp) - u * nw.T @ nu + np.einsum("i,k,ikj->j", nu, nu, kq)
-                 - hdot * g("Mah").T @ nu)
-        qs = 0.5 * self.rho * self.S
-        zw = np.array([-sa, 0.0, ca])
-        yw = np.array([-ca * sb, cb, -sa * sb])
-        return {"CL": float(-f @ zw / qs), "CD": float(-f @ v / qs), "CY": float(f @ yw / qs),
-                "Cx": float(f[0] / qs), "Cy": float(f[1] / qs), "Cz": float(f[2] / qs),
-                "Cl": float(q[0] / (qs * self.b)), "Cm": float(q[1] / (qs * self.c)),
-                "Cn": float(q[2] / (qs * self.b)), "gamma": gamma}
+        if not (h_over_c > 0):
+            raise ValueError(f"h/c must be > 0 (or inf for free air), got {h_over_c!r}")
+        if math.isfinite(h_over_c) and math.log(h_over_c) < self.log_h[0] - 1e-12:
+            raise ValueError(f"h/c = {h_over_c:g} is below the database's lowest height {math.exp(self.log_h[0]):g}")
+        k = self._k[integration]
+        out = _evaluate(self.stack, self.log_h, self._free, self._offsets, k[0], k[1], float(h_over_c), alpha,
+                        beta, theta, phi, p_hat, q_hat, r_hat, self.b, self.c, self._qs, model == "paper",
+                        attitude_effect, quasi_steady)
+        return dict(zip(_KEYS, out.tolist()))

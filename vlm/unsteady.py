@@ -411,7 +411,6 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         t0 = time.perf_counter()
         t = times[step]
         r, pos, theta, h = kin.pose(t)
-        te_e = to_earth(wake.body_nodes, r, pos)
         # shed: the previous row stays where it was (or was convected); a new row starts at the edge
         for wk in wakes:
             wk.shed(to_earth(wk.body_nodes, r, pos), gamma_prev[wk.rings])

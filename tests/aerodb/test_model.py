@@ -3,7 +3,6 @@ paper's model in level flight (16 x 32 cosine delta, h at the trailing edge)."""
 
 import math
 
-import numpy as np
 import pytest
 
 from aerodb.database import build_database
