@@ -191,7 +191,7 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
         "tensor_origin": json.dumps(list(origin)),
         "height_point": hp_name, "height_point_coordinates": json.dumps(hp.tolist()),
         "solver_settings": json.dumps({"wake": "body_x", "wake_length_over_c": 30.0, "core_radius_over_c": 1e-6,
-                                       "n_rings": int(lattice.n_rings), "h_step": 1e-3, "lambda_step": 1e-3}),
+                                       "n_rings": int(lattice.n_rings), "h_step": 1e-2, "lambda_step": 1e-2}),
         "source_geometry_sha256": lattice.source_hash,
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "tau_definition": taufit.TAU_DEFINITION,

@@ -123,7 +123,7 @@ def _at(config: Configuration, lam=None, h=None) -> dict:
                                                      config.settings)))
 
 
-def tensor_families(config: Configuration, h_step: float = 1e-3, lam_step: float = 1e-3) -> dict:
+def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float = 1e-2) -> dict:
     """M, Mw, Nw at a configuration and their derivatives by central differences.
 
     Height derivatives `Mh`, `Mwh`, `Nwh` = d/dh [per m] at constant lambda (the

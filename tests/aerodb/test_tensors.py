@@ -141,3 +141,65 @@ def test_yaw_damping_of_a_wing_with_fin():
     cn_r = (n[0] - n[1]) / (2 * dr * lat.reference.b / 20.0) / (qs * lat.reference.b)
     print("Cn_r (per r b / V) of the vehicle:", cn_r)
     assert cn_r < 0
+
+
+def test_symmetry_zeros_of_derivatives_and_remainders(delta):
+    """Odd lateral count vanishes in H (lambda direction y lateral), Ma (axial: x, z lateral) and
+    K (i, i2 unit problems; force y or moment x, z lateral)."""
+    from aerodb.tensors import remainder, tensor_families
+
+    g = ground_from_attitude(delta, 0.5, 0.0, 0.0)
+    cfg = Configuration(delta, g, tuple(delta.reference_points["apex"]), RHO)
+    fam = tensor_families(cfg)
+    li = np.array([0, 1, 0, 1, 0, 1])
+    force_j, moment_j = np.array([0, 1, 0]), np.array([1, 0, 1])
+    checks = {
+        "H": (li[:, None, None] + force_j[None, :, None] + force_j[None, None, :]) % 2 == 1,
+        "Ma": (li[:, None] + moment_j[None, :]) % 2 == 1,
+    }
+    for name, odd in checks.items():
+        a = fam[name]
+        assert np.max(np.abs(a[odd])) < 1e-12 * np.max(np.abs(a)), name
+    k = remainder(unit_solution(cfg))
+    for integ, parts in k.items():
+        for kk, j in (("K_F", force_j), ("K_Q", moment_j)):
+            odd = (li[:, None, None] + li[None, :, None] + j[None, None, :]) % 2 == 1
+            a = parts[kk]
+            print(integ, kk, "odd / largest:", np.max(np.abs(a[odd])) / np.max(np.abs(a)))
+            assert np.max(np.abs(a[odd])) < 1e-12 * np.max(np.abs(a))
+
+
+def test_dihedral_wing_roll_coupling_is_restoring():
+    """A delta with 5 deg dihedral: the roll attitude couples into the rolling moment (H over lambda_y)
+    and the moment restores: rolled right wing down near the ground, the lower wing lifts more."""
+    from aerodb.tensors import tensor_force
+
+    lat = delta_wing(aspect_ratio=1.456, n_chord=8, n_span=16, dihedral=math.radians(5.0))
+    origin = np.array(lat.reference_points["apex"])
+    a = math.radians(6.0)
+    nu = 10.0 * np.array([math.cos(a), 0.0, math.sin(a), 0.0, 0.0, 0.0])
+    rolls = {}
+    for phi in (-3.0, 3.0):
+        g = ground_from_attitude(lat, 0.3, a, math.radians(phi), "trailing_edge")
+        t = apparent_mass(unit_solution(Configuration(lat, g, tuple(origin), RHO)))
+        rolls[phi] = tensor_force(t, nu)[1][0]
+    fam = __import__("aerodb.tensors", fromlist=["tensor_families"]).tensor_families(
+        Configuration(lat, ground_from_attitude(lat, 0.3, 0.0, 0.0), tuple(origin), RHO))
+    print("rolling moment at phi = -3, +3 deg:", rolls, " |H[w, x, y]|:", abs(fam["Nw"][2, 0]), abs(fam["H"][2, 2, 1]))
+    assert rolls[3.0] < 0 < rolls[-3.0]
+    assert abs(rolls[3.0] + rolls[-3.0]) < 1e-9 * abs(rolls[3.0])
+
+
+def test_derivative_step_study(delta):
+    """Height and attitude derivatives are independent of the difference step to 0.1% (steps 1e-2 and
+    5e-3), and the homogeneous extension gives d/dlambda_z = -h d/dh."""
+    from aerodb.tensors import tensor_families
+
+    g = ground_from_attitude(delta, 0.5, 0.0, 0.0)
+    cfg = Configuration(delta, g, tuple(delta.reference_points["apex"]), RHO)
+    a, b = tensor_families(cfg, 1e-2, 1e-2), tensor_families(cfg, 5e-3, 5e-3)
+    for k in ("Mh", "Mwh", "Nwh", "Mah", "H", "Hw", "HNw", "Ha"):
+        change = np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))
+        print(k, "step change", f"{change:.1e}")
+        assert change < 1e-3
+    assert np.max(np.abs(a["H"][:, :, 2] + g.h * a["Mh"])) < 1e-3 * np.max(np.abs(a["Mh"])) * g.h
