@@ -334,6 +334,18 @@ def cmd_validate(a):
                       + ", ".join(f"{v:+.5f} at h/c {k}" for k, v in d.items()))
             print("  files: " + ", ".join(str(f) for f in files))
         return
+    if a.case == "sink-rate":
+        from .sink_rate import sink_rate_evidence
+
+        out = sink_rate_evidence()
+        if a.json:
+            return _dump(out)
+        print(out["case"])
+        print(f"{'h/c':>6} {'solver: dynamic - quasi-steady CL':>36} {'model: sink-rate terms CL':>28}")
+        for r in out["rows"]:
+            print(f"{r['h_over_c']:6.3g} {r['solver_dynamic_minus_quasi_steady']:+36.5f} "
+                  f"{r['model_sink_rate_terms']:+28.5f}")
+        return
     if a.case == "polhamus":
         out = validation.polhamus_delta(figure=a.plot or "validation_polhamus.png")
         if a.json:
@@ -404,7 +416,7 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--json", action="store_true")
     show.set_defaults(func=cmd_db_show)
     v = sub.add_parser("validate", help="validations against experiments and theory")
-    v.add_argument("case", choices=("polhamus", "damping", "ground-drag", "fig2"))
+    v.add_argument("case", choices=("polhamus", "damping", "ground-drag", "fig2", "sink-rate"))
     v.add_argument("--case", dest="which", default="all", choices=("2a", "2b", "2e", "all"),
                    help="Fig. 2 case [all]")
     v.add_argument("--reference", default=None, help="user reference CSV to overlay (Fig. 2)")
