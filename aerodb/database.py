@@ -81,8 +81,13 @@ def _check_cases(lattice, samples_h, tensors_at, height_point, origin, rho, alph
 
 def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
                    degree: int = 3, fit_min: float = 0.25, name: str = "wing", progress=None,
-                   package_version: str = "0.1.0") -> xr.Dataset:
+                   package_version: str = "0.1.0", pitch_nodes=None, roll_nodes=None) -> xr.Dataset:
     """The tensor database of `lattice` at level attitude over `h_over_c` (default grid).
+
+    pitch_nodes, roll_nodes [rad]: optional attitude nodes; at every height and
+    every (theta, phi) node M, Mw, Nw, Ma and K are sampled too (`*_att`
+    variables), and the full model interpolates them instead of going to first
+    order in lambda - lambda0.
 
     With fewer usable samples than degree + 1 the fits are left out (samples only)
     and the Dataset's attribute `fits` says so.
@@ -111,11 +116,31 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
                 k_samples.setdefault(f"{kk}_{integ}", []).append(rem[integ][kk])
         if progress:
             progress(n + 1, len(hs), h)
+    att = {}
+    if pitch_nodes is not None or roll_nodes is not None:
+        thetas = np.array(sorted(pitch_nodes if pitch_nodes is not None else [0.0]), float)
+        phis = np.array(sorted(roll_nodes if roll_nodes is not None else [0.0]), float)
+        for n, h in enumerate(hs):
+            for a, th in enumerate(thetas):
+                for b, ph in enumerate(phis):
+                    g = ground_from_attitude(lattice, h * c, th, ph, height_point)
+                    unit = unit_solution(Configuration(lattice, g, origin, rho))
+                    t = apparent_mass(unit)
+                    rem = remainder(unit)
+                    for f in FAMILIES:
+                        att.setdefault(f, np.zeros((len(hs), len(thetas), len(phis), 6, 3)))[n, a, b] = t[f]
+                    for integ in INTEGRATIONS:
+                        for kk in ("K_F", "K_Q"):
+                            att.setdefault(f"{kk}_{integ}", np.zeros((len(hs), len(thetas), len(phis), 6, 6, 3)))[
+                                n, a, b] = rem[integ][kk]
+            if progress:
+                progress(n + 1, len(hs), h)
     free_unit = unit_solution(Configuration(lattice, None, origin, rho))
     free = apparent_mass(free_unit)
     free_rem = remainder(free_unit)
 
-    coords = {"h_over_c": hs, "i": list(LABELS_I), "i2": list(LABELS_I), "j": list(LABELS_J),
+    coords = {"h_over_c": ("h_over_c", hs, {"units": "1", "long_name": "height of the height point over c_ref"}),
+              "i": list(LABELS_I), "i2": list(LABELS_I), "j": list(LABELS_J),
               "k": list(LABELS_J), "units_i": ("i", UNITS_I)}
     data = {}
     for k, v in samples.items():
@@ -134,6 +159,14 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
                          "model, quadratic form over (i, i2), symmetric", "units": "kg m-1" if kind == "K_F" else "kg"})
         data[name + "_inf"] = xr.Variable(("i", "i2", "j"), free_rem[integ][kind], {
             "long_name": data[name].attrs["long_name"] + ", free air", "units": data[name].attrs["units"]})
+    if att:
+        coords["theta"] = ("theta", thetas, {"units": "rad", "long_name": "pitch to the ground of the attitude nodes"})
+        coords["phi"] = ("phi", phis, {"units": "rad", "long_name": "roll to the ground of the attitude nodes"})
+        for name, arr in att.items():
+            base = data[name] if name in data else data[name]
+            dims = ("h_over_c", "theta", "phi") + base.dims[1:]
+            data[name + "_att"] = xr.Variable(dims, arr, {"long_name": base.attrs["long_name"] + ", at the attitude "
+                                                          "nodes (theta, phi)", "units": base.attrs["units"]})
     fits_done = int((hs >= fit_min).sum()) >= degree + 1
     fit_ok = []
     if fits_done:

@@ -20,7 +20,9 @@ Two models (DESIGN.md conventions: P = M^T nu, first index the unit problem):
 - ``model="full"`` (default, the corrected model): the steady tensor model plus
   the remainder quadratic form K of the chosen integration (backwash and
   sidewash of the images, rate terms, and for "kutta_joukowski" induced drag and
-  suction), attitude to first order through H, Hw, HNw, and the sink-rate terms
+  suction), attitude by interpolating the attitude samples where the database
+  has them (pitch and roll nodes; linear in theta and phi) and to first order
+  through H, Hw, HNw elsewhere, and the sink-rate terms
       F = -u Mw_lam^T nu + K_F nu nu - dh/dt Mh^T nu - [H dlam/dt]^T nu
       Q = -v x (M_lam^T nu) - u Nw_lam^T nu + K_Q nu nu - dh/dt Mah^T nu.
   At a sampled configuration (lambda0, quasi_steady=True) it reproduces the
@@ -118,7 +120,7 @@ def _interp_row(stack, log_h, x):
 
 @njit(cache=True, fastmath=False)
 def _evaluate(stack, log_h, free_row, off, okf, okq, h_over_c, alpha, beta, theta, phi, ph, qh, rh,
-              b, c, qs, paper, attitude_effect, quasi_steady):
+              b, c, qs, paper, attitude_effect, quasi_steady, att, thetas, phis, dest):
     """(CL, CD, CY, Cx, Cy, Cz, Cl, Cm, Cn, gamma) of one condition."""
     ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
     nu = np.array([ca * cb, sb, sa * cb, ph / b, qh / c, rh / b])
@@ -134,6 +136,9 @@ def _evaluate(stack, log_h, free_row, off, okf, okq, h_over_c, alpha, beta, thet
         hdot = 0.0
         lam_dot[:] = 0.0
     row = free_row if math.isinf(h_over_c) else _interp_row(stack, log_h, math.log(h_over_c))
+    if (not paper) and attitude_effect and dest.shape[0] > 0 and not math.isinf(h_over_c):
+        if _attitude_row(row, att, log_h, thetas, phis, dest, math.log(h_over_c), theta, phi):
+            dlam[:] = 0.0  # the tensors are sampled at this lambda: no first-order correction
     f, q = _loads(row, off, okf, okq, nu, dlam, lam_dot, hdot, paper)
     out = np.empty(10)
     out[0] = -(f[0] * -sa + f[2] * ca) / qs
@@ -150,6 +155,47 @@ def _evaluate(stack, log_h, free_row, off, okf, okq, h_over_c, alpha, beta, thet
 
 
 _KEYS = ("CL", "CD", "CY", "Cx", "Cy", "Cz", "Cl", "Cm", "Cn", "gamma")
+ATT_FAMILIES = TENSORS + tuple(f"{k}_{i}" for i in INTEGRATIONS for k in ("K_F", "K_Q"))
+
+
+@njit(cache=True, fastmath=False)
+def _bracket(nodes, x):
+    """(k, w) with nodes[k] <= x <= nodes[k+1], or k = -1 outside; a single node gives (0, 0)."""
+    n = nodes.shape[0]
+    if n == 1:
+        return (0, 0.0) if abs(x - nodes[0]) < 1e-12 else (-1, 0.0)
+    if x < nodes[0] - 1e-12 or x > nodes[n - 1] + 1e-12:
+        return -1, 0.0
+    k = min(max(np.searchsorted(nodes, x) - 1, 0), n - 2)
+    return k, (x - nodes[k]) / (nodes[k + 1] - nodes[k])
+
+
+@njit(cache=True, fastmath=False)
+def _attitude_row(row, att, log_h, thetas, phis, dest, x, theta, phi):
+    """Overwrite the tensors and K of `row` by their attitude samples at (theta, phi);
+    returns False (row untouched) outside the node box."""
+    ka, wa = _bracket(thetas, theta)
+    kb, wb = _bracket(phis, phi)
+    if ka < 0 or kb < 0:
+        return False
+    n = log_h.shape[0]
+    if x >= log_h[n - 1]:
+        kh, wh = n - 2, 1.0
+    else:
+        kh = min(max(np.searchsorted(log_h, x) - 1, 0), n - 2)
+        wh = (x - log_h[kh]) / (log_h[kh + 1] - log_h[kh])
+    na, nb = thetas.shape[0], phis.shape[0]
+    for m in range(dest.shape[0]):
+        acc = 0.0
+        for dh in range(2):
+            fh = wh if dh else 1.0 - wh
+            for da in range(2 if na > 1 else 1):
+                fa = (wa if da else 1.0 - wa) if na > 1 else 1.0
+                for db in range(2 if nb > 1 else 1):
+                    fb = (wb if db else 1.0 - wb) if nb > 1 else 1.0
+                    acc += fh * fa * fb * att[kh + dh, ka + da, kb + db, m]
+        row[dest[m]] = acc
+    return True
 
 
 class Model:
@@ -167,6 +213,11 @@ class Model:
         self.origin = origin
         self._qs = 0.5 * rho * S
         self._free = self._free_row()
+        # attitude samples (none: first order in lambda - lambda0 through H)
+        self._att = np.zeros((1, 1, 1, 1))
+        self._thetas = np.zeros(1)
+        self._phis = np.zeros(1)
+        self._dest = np.zeros(0, dtype=np.int64)
 
     @classmethod
     def from_dataset(cls, ds, dense: int = DENSE, use_fits: bool = True) -> "Model":
@@ -201,8 +252,23 @@ class Model:
             free[k] = ds[k + "_inf"].values
         for name in DERIV_H + ATT + ("Hh",):
             free[name] = np.zeros(shapes[name])
-        return cls(h_dense, stack, slices, shapes, free, float(ds.attrs["S"]), float(ds.attrs["b"]), c,
-                   float(ds.attrs["rho"]), np.array(json.loads(ds.attrs["tensor_origin"])))
+        model = cls(h_dense, stack, slices, shapes, free, float(ds.attrs["S"]), float(ds.attrs["b"]), c,
+                    float(ds.attrs["rho"]), np.array(json.loads(ds.attrs["tensor_origin"])))
+        if "M_att" in ds:
+            from scipy.interpolate import PchipInterpolator
+
+            parts, dest = [], []
+            for name in ATT_FAMILIES:
+                a = ds[name + "_att"].values
+                parts.append(a.reshape(a.shape[:3] + (-1,)))
+                dest.append(np.arange(slices[name].start, slices[name].stop))
+            samples = np.concatenate(parts, axis=3)
+            spline = PchipInterpolator(np.log(ds["h_over_c"].values), samples, axis=0)
+            model._att = np.ascontiguousarray(spline(np.log(h_dense)))
+            model._thetas = ds["theta"].values.astype(float)
+            model._phis = ds["phi"].values.astype(float)
+            model._dest = np.concatenate(dest).astype(np.int64)
+        return model
 
     def _free_row(self):
         """A stacked row holding the free-air values (h/c = inf)."""
@@ -235,5 +301,5 @@ class Model:
         k = self._k[integration]
         out = _evaluate(self.stack, self.log_h, self._free, self._offsets, k[0], k[1], float(h_over_c), alpha,
                         beta, theta, phi, p_hat, q_hat, r_hat, self.b, self.c, self._qs, model == "paper",
-                        attitude_effect, quasi_steady)
+                        attitude_effect, quasi_steady, self._att, self._thetas, self._phis, self._dest)
         return dict(zip(_KEYS, out.tolist()))

@@ -276,8 +276,13 @@ def cmd_tensors(a):
     def progress(k, n, h):
         print(f"[{k}/{n}] h/c = {h:g}: tensors and derivatives done", file=sys.stderr, flush=True)
 
+    nodes = {}
+    if a.pitch_nodes:
+        nodes["pitch_nodes"] = [math.radians(x) for x in a.pitch_nodes]
+    if a.roll_nodes:
+        nodes["roll_nodes"] = [math.radians(x) for x in a.roll_nodes]
     ds = build_database(lat, hs, hp, origin=ref.moment_point, rho=a.rho, degree=a.degree, name=a.wing,
-                        progress=progress)
+                        progress=progress, **nodes)
     path = store.write(ds, a.output)
     if int(ds.attrs["fit_degree"]) == 0:
         print(f"{path}: {ds.attrs['fits']}")
@@ -407,6 +412,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_wing_options(t)
     t.add_argument("--h-over-c", type=_finite, nargs="+", default=None, help="heights over c_ref [default grid]")
     t.add_argument("--degree", type=int, default=3, help="tau-polynomial degree (2: the paper's) [3]")
+    t.add_argument("--pitch-nodes", type=_finite, nargs="+", default=None,
+                   help="attitude nodes in pitch to the ground [deg] (the full model interpolates them)")
+    t.add_argument("--roll-nodes", type=_finite, nargs="+", default=None, help="attitude nodes in roll [deg]")
     t.add_argument("-o", "--output", required=True, help="database file (.h5)")
     t.set_defaults(func=cmd_tensors)
     db = sub.add_parser("db", help="database files")

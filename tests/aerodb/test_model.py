@@ -3,6 +3,8 @@ paper's model in level flight (16 x 32 cosine delta, h at the trailing edge)."""
 
 import math
 
+import numpy as np
+
 import pytest
 
 from aerodb.database import build_database
@@ -94,3 +96,26 @@ def test_flight_path_angle_is_returned(setup):
         model.coefficients(0.05, a)
     with pytest.raises(ValueError, match="non-finite"):
         model.coefficients(1.0, math.nan)
+
+
+def test_attitude_nodes_replace_the_first_order_expansion(tmp_path):
+    """With pitch and roll nodes in the database the full model interpolates the sampled tensors and K:
+    level flight at alpha = theta = 12 deg, h/c 0.25 (a node), and theta = phi = 2.5 deg between nodes
+    agree with the solver within 0.1% in CL, where the first-order expansion misses by more."""
+    from aerodb import store
+
+    lat = delta_wing(aspect_ratio=1.456, n_chord=8, n_span=16)
+    hs = [0.2, 0.25, 0.35, 0.5, 0.7, 1.0, 2.0, 4.0, 8.0, 16.0, 50.0]
+    ds = build_database(lat, hs, "trailing_edge", pitch_nodes=np.radians([0.0, 4.0, 8.0, 12.0]),
+                        roll_nodes=np.radians([-5.0, 0.0, 5.0]))
+    ds = store.load(store.write(ds, tmp_path / "att.h5"))
+    sampled = Model.from_dataset(ds)
+    first = Model.from_dataset(ds.drop_vars([v for v in ds.data_vars if v.endswith("_att")]))
+    a = math.radians(12.0)
+    for h, th, ph in ((0.25, a, 0.0), (0.35, math.radians(2.5), math.radians(2.5))):
+        s = _solver(lat, h, a, th, ph)["CL"]
+        e_att = sampled.coefficients(h, a, theta=th, phi=ph, quasi_steady=True)["CL"] / s - 1
+        e_1st = first.coefficients(h, a, theta=th, phi=ph, quasi_steady=True)["CL"] / s - 1
+        print(f"h/c {h} theta {math.degrees(th):.1f} phi {math.degrees(ph):.1f}: attitude nodes "
+              f"{100 * e_att:+.3f}%, first order {100 * e_1st:+.3f}%")
+        assert abs(e_att) < 1e-3 and abs(e_att) < abs(e_1st)
