@@ -233,5 +233,6 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
         "fits": "tau polynomials" if fits_done else f"samples only: fewer than {degree + 1} samples with h/c >= {fit_min}",
         "conventions": "body axes x forward, y starboard, z down; first index unit problem, last direction; "
                        "lambda0 = (0, 0, 1)",
+        "attitude_nodes": int(bool(att)),
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -51,6 +51,12 @@ def required_variables(ds_attrs) -> dict:
             req[f"{kk}_{integ}_inf"] = ("i", "i2", "j")
     req["check_inputs"] = ("check", "check_input")
     req["check_expected"] = ("check", "check_output")
+    if ds_attrs.get("attitude_nodes"):
+        for f in FAMILIES:
+            req[f + "_att"] = ("h_over_c", "theta", "phi", "i", "j")
+        for integ in ("pressure_jump", "kutta_joukowski"):
+            for kk in ("K_F", "K_Q"):
+                req[f"{kk}_{integ}_att"] = ("h_over_c", "theta", "phi", "i", "i2", "j")
     return req
 
 
