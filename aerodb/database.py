@@ -94,7 +94,7 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
     """
     ref = lattice.reference
     c = ref.c_ref
-    hs = np.array(sorted(default_grid() if h_over_c is None else h_over_c), float)
+    hs = np.unique(np.asarray(default_grid() if h_over_c is None else h_over_c, float))
     if np.any(~np.isfinite(hs)) or np.any(hs <= 0):
         raise ValueError(f"h/c samples must be finite and > 0, got {hs.tolist()}")
     origin = tuple(np.asarray(lattice.reference_points["apex"] if origin is None else origin, float))
@@ -151,21 +151,21 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
     for k in FAMILIES:
         data[k + "_inf"] = xr.Variable(("i", "j"), free[k], {"long_name": LONG_NAMES[k] + ", free air",
                                                              "units": "per row: units_i" + UNIT_SUFFIX[k]})
-    for name, v in k_samples.items():
-        kind, integ = name[:3], name[4:]
+    for kname, v in k_samples.items():
+        kind, integ = kname[:3], kname[4:]
         what = "force [N per (m/s)^2]" if kind == "K_F" else "moment about the tensor origin [N m per (m/s)^2]"
-        data[name] = xr.Variable(("h_over_c", "i", "i2", "j"), np.array(v), {
+        data[kname] = xr.Variable(("h_over_c", "i", "i2", "j"), np.array(v), {
             "long_name": f"remainder tensor of the {integ} integration: solver {what} minus the steady tensor "
                          "model, quadratic form over (i, i2), symmetric", "units": "kg m-1" if kind == "K_F" else "kg"})
-        data[name + "_inf"] = xr.Variable(("i", "i2", "j"), free_rem[integ][kind], {
-            "long_name": data[name].attrs["long_name"] + ", free air", "units": data[name].attrs["units"]})
+        data[kname + "_inf"] = xr.Variable(("i", "i2", "j"), free_rem[integ][kind], {
+            "long_name": data[kname].attrs["long_name"] + ", free air", "units": data[kname].attrs["units"]})
     if att:
         coords["theta"] = ("theta", thetas, {"units": "rad", "long_name": "pitch to the ground of the attitude nodes"})
         coords["phi"] = ("phi", phis, {"units": "rad", "long_name": "roll to the ground of the attitude nodes"})
-        for name, arr in att.items():
-            base = data[name] if name in data else data[name]
+        for aname, arr in att.items():
+            base = data[aname]
             dims = ("h_over_c", "theta", "phi") + base.dims[1:]
-            data[name + "_att"] = xr.Variable(dims, arr, {"long_name": base.attrs["long_name"] + ", at the attitude "
+            data[aname + "_att"] = xr.Variable(dims, arr, {"long_name": base.attrs["long_name"] + ", at the attitude "
                                                           "nodes (theta, phi)", "units": base.attrs["units"]})
     fits_done = int((hs >= fit_min).sum()) >= degree + 1
     fit_ok = []

@@ -3,7 +3,9 @@
 Inputs: h/c of the database's height point, alpha, beta, pitch theta and roll
 phi to the ground [rad], dimensionless rates p-hat = p b/V, q-hat = q c/V,
 r-hat = r b/V. The flight-path angle follows from v . lambda and is returned:
-sin(gamma) = -v . lambda / V, the sink rate -dh/dt = V sin(-gamma).
+sin(gamma) = -v . lambda / V. The height rate in the sink-rate terms is that of
+the height point, dh/dt = -lambda . (v + omega x (r_h - r_o)). Above the
+highest sample the families go to their free-air values linearly in tau.
 
 Two models (DESIGN.md conventions: P = M^T nu, first index the unit problem):
 
@@ -11,11 +13,11 @@ Two models (DESIGN.md conventions: P = M^T nu, first index the unit problem):
   lambda - lambda0, with Nw in place of the paper's (r_ac - r_cg) x F:
       F = -[dh/dt (Mh + Hh dlam) + u (Mw + Hw dlam)]^T nu - [H dlam/dt]^T nu
           - omega x [(M + H dlam)^T nu]
-      Q = -v x [(M + H dlam)^T nu] - u (Nw + HNw dlam)^T nu - dh/dt (Mah)^T nu
+      Q = -v x [(M + H dlam)^T nu] - u (Nw + HNw dlam)^T nu - dh/dt (Mah)^T nu - [Ha dlam/dt]^T nu
   with dlam = lambda - lambda0, dlam/dt = lambda x omega (a fixed Earth vertical
-  seen from the rotating body), Hh = dH/dh. The last moment term (the height
-  rate of the body angular impulse) is this project's: the paper's r_ac x F
-  has no equivalent for it. ``attitude_effect=False`` sets H = 0 (the paper's
+  seen from the rotating body), Hh = dH/dh. The last two moment terms (the
+  height and attitude rates of the body angular impulse Ma) are this
+  project's: the paper's r_ac x F has no equivalent for them. ``attitude_effect=False`` sets H = 0 (the paper's
   dashed curves).
 - ``model="full"`` (default, the corrected model): the steady tensor model plus
   the remainder quadratic form K of the chosen integration (backwash and
@@ -24,7 +26,7 @@ Two models (DESIGN.md conventions: P = M^T nu, first index the unit problem):
   has them (pitch and roll nodes; linear in theta and phi) and to first order
   through H, Hw, HNw elsewhere, and the sink-rate terms
       F = -u Mw_lam^T nu + K_F nu nu - dh/dt Mh^T nu - [H dlam/dt]^T nu
-      Q = -v x (M_lam^T nu) - u Nw_lam^T nu + K_Q nu nu - dh/dt Mah^T nu.
+      Q = -v x (M_lam^T nu) - u Nw_lam^T nu + K_Q nu nu - dh/dt Mah^T nu - [Ha dlam/dt]^T nu.
   At a sampled configuration (lambda0, quasi_steady=True) it reproduces the
   steady solver's force with the local velocity to round-off.
 
@@ -74,7 +76,7 @@ def _cross(a, b):
 def _loads(row, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
     """Force and moment [N, N m at V = 1 m/s] of the models from one interpolated row."""
     o_m, o_mw, o_nw, o_mh, o_mah = off[0], off[1], off[2], off[4], off[7]
-    o_h, o_hw, o_hnw, o_hh = off[8], off[9], off[10], off[12]
+    o_h, o_hw, o_hnw, o_ha, o_hh = off[8], off[9], off[10], off[11], off[12]
     u = nu[0]
     v = nu[:3]
     om = nu[3:]
@@ -91,7 +93,7 @@ def _loads(row, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
             if paper:
                 mh_ij += _att(row, o_hh, i, j, dlam)
             f[j] -= (u * mw_ij + hdot * mh_ij + _att(row, o_h, i, j, lam_dot)) * nu[i]
-            q[j] -= (u * nw_ij + hdot * _mat(row, o_mah, i, j)) * nu[i]
+            q[j] -= (u * nw_ij + hdot * _mat(row, o_mah, i, j) + _att(row, o_ha, i, j, lam_dot)) * nu[i]
     q -= _cross(v, p_imp)
     if paper:
         f -= _cross(om, p_imp)
@@ -120,14 +122,16 @@ def _interp_row(stack, log_h, x):
 
 @njit(cache=True, fastmath=False)
 def _evaluate(stack, log_h, free_row, off, okf, okq, h_over_c, alpha, beta, theta, phi, ph, qh, rh,
-              b, c, qs, paper, attitude_effect, quasi_steady, att, thetas, phis, dest):
+              b, c, qs, paper, attitude_effect, quasi_steady, att, thetas, phis, dest, r_hp):
     """(CL, CD, CY, Cx, Cy, Cz, Cl, Cm, Cn, gamma) of one condition."""
     ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
     nu = np.array([ca * cb, sb, sa * cb, ph / b, qh / c, rh / b])
     lam = np.array([-math.sin(theta), math.sin(phi) * math.cos(theta), math.cos(phi) * math.cos(theta)])
     dlam = lam - np.array([0.0, 0.0, 1.0])
-    hdot = -(nu[0] * lam[0] + nu[1] * lam[1] + nu[2] * lam[2])
-    gamma = math.asin(max(-1.0, min(1.0, hdot)))
+    gamma = math.asin(max(-1.0, min(1.0, -(nu[0] * lam[0] + nu[1] * lam[1] + nu[2] * lam[2]))))
+    # height rate of the height point (the families' d/dh are taken there), rotation included
+    vh = nu[:3] + _cross(nu[3:], r_hp)
+    hdot = -(vh[0] * lam[0] + vh[1] * lam[1] + vh[2] * lam[2])
     lam_dot = _cross(lam, nu[3:])
     if not attitude_effect:
         dlam[:] = 0.0
@@ -135,7 +139,15 @@ def _evaluate(stack, log_h, free_row, off, okf, okq, h_over_c, alpha, beta, thet
     if quasi_steady:
         hdot = 0.0
         lam_dot[:] = 0.0
-    row = free_row if math.isinf(h_over_c) else _interp_row(stack, log_h, math.log(h_over_c))
+    if math.isinf(h_over_c):
+        row = free_row
+    elif math.log(h_over_c) > log_h[-1]:
+        # above the highest sample: toward free air, linearly in tau
+        h_top = math.exp(log_h[-1])
+        w = (math.sqrt(1 + 4 * h_over_c ** 2) - 2 * h_over_c) / (math.sqrt(1 + 4 * h_top ** 2) - 2 * h_top)
+        row = free_row + w * (stack[-1] - free_row)
+    else:
+        row = _interp_row(stack, log_h, math.log(h_over_c))
     if (not paper) and attitude_effect and dest.shape[0] > 0 and not math.isinf(h_over_c):
         if _attitude_row(row, att, log_h, thetas, phis, dest, math.log(h_over_c), theta, phi):
             dlam[:] = 0.0  # the tensors are sampled at this lambda: no first-order correction
@@ -212,6 +224,7 @@ class Model:
         self.S, self.b, self.c, self.rho = S, b, c, rho
         self.origin = origin
         self._qs = 0.5 * rho * S
+        self._r_hp = np.zeros(3)
         self._free = self._free_row()
         # attitude samples (none: first order in lambda - lambda0 through H)
         self._att = np.zeros((1, 1, 1, 1))
@@ -254,6 +267,7 @@ class Model:
             free[name] = np.zeros(shapes[name])
         model = cls(h_dense, stack, slices, shapes, free, float(ds.attrs["S"]), float(ds.attrs["b"]), c,
                     float(ds.attrs["rho"]), np.array(json.loads(ds.attrs["tensor_origin"])))
+        model._r_hp = np.array(json.loads(ds.attrs["height_point_coordinates"])) - model.origin
         if "M_att" in ds:
             from scipy.interpolate import PchipInterpolator
 
@@ -301,5 +315,5 @@ class Model:
         k = self._k[integration]
         out = _evaluate(self.stack, self.log_h, self._free, self._offsets, k[0], k[1], float(h_over_c), alpha,
                         beta, theta, phi, p_hat, q_hat, r_hat, self.b, self.c, self._qs, model == "paper",
-                        attitude_effect, quasi_steady, self._att, self._thetas, self._phis, self._dest)
+                        attitude_effect, quasi_steady, self._att, self._thetas, self._phis, self._dest, self._r_hp)
         return dict(zip(_KEYS, out.tolist()))

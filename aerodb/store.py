@@ -25,6 +25,8 @@ from .database import DERIVED, SCHEMA_VERSION
 from .tensors import FAMILIES, tensor_force
 
 ENGINE = "h5netcdf"
+REQUIRED_ATTRS = ("schema_version", "vehicle", "S", "b", "c_ref", "rho", "tensor_origin", "height_point",
+                  "height_point_coordinates", "fit_degree", "fit_min_h_over_c", "tau_definition")
 
 
 class DatabaseError(ValueError):
@@ -43,6 +45,7 @@ def required_variables(ds_attrs) -> dict:
         if int(ds_attrs.get("fit_degree", 0)) > 0:
             req[f + "_fit"] = ("power", "i", "j")
             req[f + "_residual"] = ("degree",)
+            req[f + "_residual_low"] = ("degree",)
             req[h + "_fit"] = ("power", "i", "j")
             req[att + "_fit"] = ("power", "i", "j", "k")
     for integ in ("pressure_jump", "kutta_joukowski"):
@@ -81,6 +84,8 @@ def write(ds: xr.Dataset, path) -> Path:
 def load(path) -> xr.Dataset:
     """Load and check a database file; raises `DatabaseError` with the reason."""
     path = Path(path)
+    if path.is_dir():
+        raise DatabaseError(f"{path}: is a folder, not a database file")
     if not path.is_file():
         raise DatabaseError(f"{path}: no such file")
     try:
@@ -93,8 +98,14 @@ def load(path) -> xr.Dataset:
     for c, n in (("i", 6), ("i2", 6), ("j", 3), ("k", 3)):
         if c not in ds.coords or ds.sizes.get(c) != n:
             raise DatabaseError(f"{path}: coordinate {c!r} missing or not of length {n}")
-    if "h_over_c" not in ds.coords or not np.all(np.isfinite(ds["h_over_c"].values)):
-        raise DatabaseError(f"{path}: coordinate 'h_over_c' missing or not finite")
+    if "h_over_c" not in ds.coords:
+        raise DatabaseError(f"{path}: coordinate 'h_over_c' missing")
+    h = ds["h_over_c"].values
+    if h.size == 0 or not np.all(np.isfinite(h)) or np.any(h <= 0) or np.any(np.diff(h) <= 0):
+        raise DatabaseError(f"{path}: coordinate 'h_over_c' must be finite, > 0 and strictly increasing")
+    for att in REQUIRED_ATTRS:
+        if att not in ds.attrs:
+            raise DatabaseError(f"{path}: attribute {att!r} missing")
     for name, dims in required_variables(ds.attrs).items():
         if name not in ds:
             raise DatabaseError(f"{path}: variable {name!r} missing")

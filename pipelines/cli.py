@@ -184,6 +184,7 @@ def cmd_steady(a):
 
 
 def cmd_sweep_height(a):
+    _check_output(a.plot, "--plot")
     case = _case(a)
     hs = a.h_over_c
     bad = [h for h in hs if not (math.isfinite(h) and h > 0)]
@@ -218,6 +219,7 @@ def cmd_descent(a):
         raise CommandError("--le-separation: the leading-edge sheet is experimental and not validated (its vortex lift is a third of Polhamus' measurements); attached flow only for now")
     if a.alpha is not None and a.pitch is not None:
         raise CommandError("--alpha and --pitch are mutually exclusive")
+    _refuse_unused(a, ("beta", "rates", "rates_hat", "rotation_centre", "wake_length", "wake_direction"), "descent")
     lat, ref = _lattice_and_reference(a)
     gamma = math.radians(a.gamma)
     if a.pitch is not None:
@@ -261,9 +263,38 @@ def cmd_descent(a):
               f"{k['CL']:9.5f} {k['CD']:9.5f}")
 
 
+def _check_output(path_text, what):
+    """Refuse an output path that cannot be written, before any computing."""
+    p = Path(path_text)
+    if p.is_dir():
+        raise CommandError(f"{what} {p} is a folder; give a file name")
+    parent = p.parent if str(p.parent) else Path(".")
+    if parent.exists() and not parent.is_dir():
+        raise CommandError(f"{what} {p}: {parent} is not a folder")
+
+
+_FLIGHT_DEFAULTS = {"beta": 0.0, "rates": None, "rates_hat": None, "rotation_centre": None,
+                    "wake_length": 30.0, "wake_direction": "freestream"}
+
+
+def _refuse_unused(a, names, command):
+    used = [n for n in names if getattr(a, n) != _FLIGHT_DEFAULTS.get(n)]
+    if used:
+        opts = ", ".join("--" + n.replace("_", "-") for n in used)
+        raise CommandError(f"wig {command} does not use {opts}")
+
+
 def cmd_tensors(a):
     from aerodb import store
     from aerodb.database import build_database, default_grid
+
+    if a.degree < 1:
+        raise CommandError(f"--degree must be >= 1, got {a.degree}")
+    _refuse_unused(a, ("beta", "rates", "rates_hat", "rotation_centre", "wake_length", "wake_direction"), "tensors")
+    if a.alpha != 10.0 or a.pitch is not None or a.roll != 0.0:
+        raise CommandError("wig tensors samples level attitude (and --pitch-nodes/--roll-nodes): "
+                           "--alpha, --pitch and --roll are not used")
+    _check_output(a.output, "output")
 
     lat, ref = _lattice_and_reference(a)
     hs = a.h_over_c if a.h_over_c else default_grid().tolist()
@@ -287,7 +318,7 @@ def cmd_tensors(a):
     if int(ds.attrs["fit_degree"]) == 0:
         print(f"{path}: {ds.attrs['fits']}")
     else:
-        print(f"{path}: {len(hs)} heights, tau fits of degree {a.degree}")
+        print(f"{path}: {ds.sizes['h_over_c']} heights, tau fits of degree {a.degree}")
     return path
 
 
@@ -444,7 +475,7 @@ def main(argv=None) -> int:
     except CommandError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    except (VLMError, FileNotFoundError, ValueError) as exc:
+    except (VLMError, OSError, ValueError) as exc:
         msg = str(exc).replace("\n", " ")
         print(f"error: {msg}", file=sys.stderr)
         return 2

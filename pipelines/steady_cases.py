@@ -106,6 +106,8 @@ def plot_height_sweep(rows, path, title: str = "", free_air: dict | None = None)
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     path = Path(path)
+    if not path.suffix:
+        path = path.with_suffix(".png")
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)

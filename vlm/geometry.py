@@ -116,6 +116,15 @@ class Reference:
     moment_point: tuple[float, float, float]
     moment_point_name: str = "given"
 
+    def __post_init__(self):
+        for k in ("S", "b", "c_ref"):
+            v = getattr(self, k)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise GeometryError(f"reference {k} must be a finite number > 0, got {v!r}")
+        p = np.asarray(self.moment_point, dtype=float)
+        if p.shape != (3,) or not np.all(np.isfinite(p)):
+            raise GeometryError(f"reference moment point must be 3 finite coordinates [m], got {self.moment_point!r}")
+
     def with_moment_point(self, point, name="given") -> "Reference":
         p = np.asarray(point, dtype=float)
         if p.shape != (3,) or not np.all(np.isfinite(p)):
@@ -569,6 +578,10 @@ def rectangular_wing(aspect_ratio: float = 6.0, chord: float = 1.0, n_chord: int
     return build_lattice([surf], ref, source=src)
 
 
+def _why(exc) -> str:
+    return f"missing key {exc}" if isinstance(exc, KeyError) else str(exc)
+
+
 def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
                   spacing_override: str | None = None) -> Lattice:
     """Multi-surface geometry from a TOML file (format: data/README.md).
@@ -603,7 +616,7 @@ def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
                 sharp_leading_edge=bool(sd.get("sharp_leading_edge", True)),
             ))
         except (KeyError, TypeError, ValueError) as exc:
-            raise GeometryError(f"{path}: surface {name!r}: {exc!r}") from exc
+            raise GeometryError(f"{path}: surface {name!r}: {_why(exc)}") from exc
     if not surfaces:
         raise GeometryError(f"{path}: no [[surface]] tables")
     ref = None
@@ -613,7 +626,7 @@ def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
             ref = Reference(float(r["S"]), float(r["b"]), float(r["c_ref"]), str(r.get("c_ref_definition", "given")),
                             tuple(float(x) for x in r["moment_point"]), str(r.get("moment_point_name", "given")))
         except (KeyError, TypeError, ValueError) as exc:
-            raise GeometryError(f"{path}: [reference]: {exc!r}") from exc
+            raise GeometryError(f"{path}: [reference]: {_why(exc)}") from exc
     pts = {k: v for k, v in doc.get("points", {}).items()}
     return build_lattice(surfaces, ref, pts, source={"file": path.name, "doc": doc,
                                                      "n_chord": n_chord, "n_span": n_span})

@@ -32,6 +32,7 @@ def test_round_trip(db):
         assert "units" in var.attrs and "long_name" in var.attrs, name
     for v in ds.attrs.values():
         assert isinstance(v, (str, int, float, np.integer, np.floating))
+    assert ds.attrs["vehicle"] == "delta AR 1.456 (8x16)"
 
 
 def test_check_cases_replay_to_round_off(db):
@@ -90,6 +91,11 @@ def test_refusals(db, tmp_path):
     store.write(bad, tmp_path / "nan.h5")
     _expect_refusal(tmp_path / "nan.h5", r"variable 'Nw' has a non-finite value at index \[3, 2, 1\]")
     _expect_refusal(tmp_path / "none.h5", "no such file")
+    _expect_refusal(tmp_path, "is a folder")
+    noattr = ds.copy()
+    del noattr.attrs["tensor_origin"]
+    store.write(noattr, tmp_path / "noattr.h5")
+    _expect_refusal(tmp_path / "noattr.h5", "attribute 'tensor_origin' missing")
 
 
 def test_interrupted_write_keeps_old_file(db, tmp_path, monkeypatch):

@@ -11,7 +11,7 @@ from vlm import (FlightCondition, GeometryError, Ground, GroundContactError, Inp
 
 def test_height_must_be_positive(delta8):
     for h in (0.0, -0.1, math.nan, math.inf):
-        with pytest.raises(InputError, match="h"):
+        with pytest.raises(InputError, match=r"\bh must be finite"):
             ground_from_attitude(delta8, h, 0.1)
 
 

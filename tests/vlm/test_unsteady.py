@@ -40,17 +40,24 @@ def test_impulsive_start_settles_to_steady(coarse, with_ground):
 
 
 def test_kelvin_shed_rings_carry_previous_te_strength(coarse):
+    """Each wake row carries the trailing-edge strength of the step that shed it, and the wake grid the
+    kernels see has on each inner row edge a spanwise vortex (port -> starboard) equal to minus the
+    change of that strength over the step (Kelvin), to round-off."""
+    from vlm.unsteady import _Wake
+
     kin = Kinematics(10.0, 0.0, A10, h_start=0.5, distance=2.0)
     res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, impulsive_start=True))
     te = res.gamma_history[:, coarse.te_ring]
     w = res.wake_strength  # row 0 newest
     n = te.shape[0]
-    # row k was shed k+1 steps before the last one, with the TE strength of that step
     assert np.array_equal(w[: n - 1], te[n - 2::-1])
-    # net spanwise vortex between rows = minus the change of the TE strength over that step
-    spanwise = w[:-1] - w[1:]
-    change = te[n - 2:0:-1] - te[n - 3::-1][: n - 2]
-    assert np.max(np.abs(spanwise + (-change))) <= 1e-15 * np.max(np.abs(te))
+    wake = _Wake(coarse.te_port, coarse.te_starboard, coarse.te_ring)
+    wake.nodes, wake.strength = res.wake_nodes, res.wake_strength
+    _, span_g, _ = wake.grid()
+    change = te[1:] - te[:-1]              # change of the TE strength over each step, oldest first
+    shed = span_g[1:n - 1][::-1]            # inner row edges, oldest first
+    assert np.max(np.abs(shed + change[: n - 2])) <= 1e-14 * np.max(np.abs(te))
+    assert np.max(np.abs(change)) > 1e-3 * np.max(np.abs(te))   # the strengths did change
 
 
 def test_steady_start_has_no_transient(coarse):
@@ -66,15 +73,28 @@ def test_steady_start_has_no_transient(coarse):
 
 
 def test_free_wake_stays_above_ground_and_image_mirrors(coarse):
-    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), math.radians(30.0), h_start=0.8, h_end=0.3,
-                                height_point="trailing_edge")
-    res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True), keep_wake_history=True)
-    from vlm.kernels import reflect_points
-    from vlm.unsteady import GROUND_PLANE
-    for ((nodes, _),) in res.wake_history:
-        assert np.all(-nodes[..., 2] > 0.0)
-        img = reflect_points(nodes, GROUND_PLANE)
-        assert np.array_equal(img[..., :2], nodes[..., :2]) and np.array_equal(img[..., 2], -nodes[..., 2])
+    """A free wake flying at h/c 0.12 (trailing edge), where the downwash carries it toward the ground,
+    stays above the ground by itself (the floor set to 1e-12 c never acts: the image cancels the
+    normal velocity on the plane), and on the ground plane the final wake and its image induce no
+    normal velocity."""
+    from vlm.kernels import grid_velocity, reflect_points
+    from vlm.unsteady import GROUND_PLANE, _Wake
+
+    kin = Kinematics(10.0, 0.0, A10, h_start=0.12, distance=3.0)
+    res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, wake_floor_over_c=1e-12),
+                keep_wake_history=True)
+    lowest = min(float(np.min(-nodes[..., 2])) for ((nodes, _),) in res.wake_history)
+    print("lowest free-wake node above the ground [c]:", lowest)
+    assert 1e-6 < lowest < 0.1   # it came close, and did not cross
+    wake = _Wake(coarse.te_port, coarse.te_starboard, coarse.te_ring)
+    wake.nodes, wake.strength = res.wake_nodes, res.wake_strength
+    nodes, sg, cg = wake.grid()
+    rng = np.random.default_rng(5)
+    x0 = res.series[-1]["t"] * 10.0
+    pts = np.column_stack([rng.uniform(x0 - 4.0, x0 + 1.0, 100), rng.uniform(-1, 1, 100), np.zeros(100)])
+    v = grid_velocity(pts, nodes, sg, cg, wake.port, wake.star, 1e-6)
+    v -= grid_velocity(pts, reflect_points(nodes, GROUND_PLANE), sg, cg, wake.port, wake.star, 1e-6)
+    assert np.max(np.abs(v[:, 2])) < 1e-12 * np.max(np.abs(v))
     # the free wake moved: it is not where a prescribed one would be
     pres = march(coarse, kin, UnsteadySettings(steps_per_chord=8))
     shed = len(res.series)  # rows shed during the march, newest first, in both
