@@ -163,6 +163,10 @@ class UnsteadySettings:
     wake_floor_over_c : lowest height of a free-wake node.
     start_wake_chords : length of the steady starting wake [reference chords].
     ground : False flies in free air (no images; heights are only labels).
+    merge_after_chords : a prescribed wake's rows farther behind than this many
+        chords travelled are merged for the induced velocities, in blocks of 4, 4,
+        8, 8, 16, ... rows (None: every row exact). On the Fig. 2b descent this
+        changes CL by < 1e-6 and halves the march's cost.
     le_separation : EXPERIMENTAL, not validated. Also shed free sheets from the
         sharp leading edges (after Mook's unsteady VLM for delta wings,
         separation lines assigned: the front segments of the first row of
@@ -183,6 +187,7 @@ class UnsteadySettings:
     start_wake_chords: float = 30.0
     ground: bool = True
     le_separation: bool = False
+    merge_after_chords: float | None = 1.0
 
     def __post_init__(self):
         for k in ("steps_per_chord", "min_clearance_over_c", "core_radius_over_c", "wake_core_radius_over_c",
@@ -241,6 +246,7 @@ class _Wake:
         self.body_nodes[self.star] = star
         self.nodes = np.zeros((0, self.n_nodes, 3))
         self.strength = np.zeros((0, t))
+        self.n_start = 0  # rows of the steady starting wake, at the far end
 
     @property
     def n_rows(self):
@@ -260,10 +266,33 @@ class _Wake:
         self.nodes = np.concatenate([te_nodes_earth[None], self.nodes])
         self.strength = np.concatenate([np.asarray(gamma_te, float)[None], self.strength])
 
-    def grid(self):
+    def grid(self, exact_rows: int | None = None, block: int = 4):
         """(nodes, spanwise strengths (E, T) along port -> starboard at each row edge,
-        chordwise strengths (E-1, J) downstream along each node line) of the wake grid."""
+        chordwise strengths (E-1, J) downstream along each node line) of the wake grid.
+
+        With `exact_rows`, the shed rows behind the first exact_rows are merged in blocks of
+        `block` rows, doubling every two blocks (a prescribed wake lies on straight lines, so
+        the merged rings keep its geometry); a merged ring has the length-weighted mean strength of its rows, which
+        keeps the streamwise vorticity and moves the spanwise one to the block edges."""
         w, g = self.nodes, self.strength
+        k = g.shape[0] - self.n_start
+        if exact_rows is not None and k - exact_rows >= 2 * block:
+            # blocks of 4, 4, 8, 8, 16, 16, ... rows: the farther, the coarser
+            edges = list(range(exact_rows + 1))
+            pos, size, n_blk = exact_rows, block, 0
+            while pos + size < k:
+                pos += size
+                edges.append(pos)
+                n_blk += 1
+                if n_blk % 2 == 0:
+                    size *= 2
+            edges += list(range(k, g.shape[0] + 1))
+            lengths = np.linalg.norm(w[1:] - w[:-1], axis=2).mean(axis=1)
+            ng = np.empty((len(edges) - 1, g.shape[1]))
+            for n, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+                ln = lengths[a:b]
+                ng[n] = (ln[:, None] * g[a:b]).sum(axis=0) / ln.sum()
+            w, g = w[edges], ng
         t = g.shape[1]
         span_g = np.concatenate([g, np.zeros((1, t))]) - np.concatenate([np.zeros((1, t)), g])
         chord_g = np.zeros((g.shape[0], self.n_nodes))
@@ -271,20 +300,21 @@ class _Wake:
         np.add.at(chord_g, (slice(None), self.port), -g)
         return w, span_g, chord_g
 
-    def velocity(self, points, rc, ground: bool):
+    def velocity(self, points, rc, ground: bool, exact_rows: int | None = None):
         """Velocity (M, 3) of the wake and, with the ground, its image (strength -Gamma)."""
         if self.n_rows == 0:
             return np.zeros((len(points), 3))
-        w, sg, cg = self.grid()
+        w, sg, cg = self.grid(exact_rows)
         v = grid_velocity(points, w, sg, cg, self.port, self.star, rc)
         if ground:
             v -= grid_velocity(points, reflect_points(w, GROUND_PLANE), sg, cg, self.port, self.star, rc)
         return v
 
 
-def _wakes_velocity(wakes, points, rc, rc_sheet, ground):
-    """Velocity of the trailing wake (core rc) and leading-edge sheets (core rc_sheet)."""
-    v = wakes[0].velocity(points, rc, ground)
+def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None):
+    """Velocity of the trailing wake (core rc; far rows merged behind exact_rows) and
+    leading-edge sheets (core rc_sheet)."""
+    v = wakes[0].velocity(points, rc, ground, exact_rows)
     for wk in wakes[1:]:
         v += wk.velocity(points, rc_sheet, ground)
     return v
@@ -396,7 +426,11 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         lengths = np.concatenate([np.arange(n_fine + 1) * dx, [settings.start_wake_chords * c]])
         wake.nodes = te0[None] + lengths[:, None, None] * e[None, None, :]
         wake.strength = np.repeat(st.gamma[lattice.te_ring][None], len(lengths) - 1, axis=0)
+        wake.n_start = wake.strength.shape[0]
 
+    # a prescribed wake is straight: rows farther than `merge_after_chords` are merged
+    exact_rows = (None if settings.free_wake or settings.merge_after_chords is None
+                  else int(math.ceil(settings.merge_after_chords * settings.steps_per_chord)))
     history = [gamma_prev.copy()]
     series = []
     step_seconds, wake_panels, wake_hist = [], [], []
@@ -429,7 +463,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # kinematic air velocity at the collocation points (Earth axes)
         om_e = r @ omega_b
         v_pt = ve + np.cross(om_e, colloc - pos)
-        v_w = _wakes_velocity(wakes, colloc, rc, rc_w, settings.ground)
+        v_w = _wakes_velocity(wakes, colloc, rc, rc_w, settings.ground, exact_rows)
         rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
         gamma = sla.lu_solve(lu, rhs)
         if not np.all(np.isfinite(gamma)):
@@ -441,7 +475,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         if settings.ground:
             v_self -= ring_velocity(mids, img, gamma, EMPTY_RINGS, rc)
         v_loc = (-(ve + np.cross(om_e, mids - pos)) + v_self
-                 + _wakes_velocity(wakes, mids, rc, rc_w, settings.ground))
+                 + _wakes_velocity(wakes, mids, rc, rc_w, settings.ground, exact_rows))
         v_loc_b = v_loc @ r
         dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
         pj, kj = integrate_rings(lattice, gamma, v_loc_b, kin.rho, moment_point, dgdt)

@@ -176,3 +176,15 @@ def test_leading_edge_sheet_mechanics(coarse):
     assert over.sum() > 10 and np.all(body[over, 2] < 1e-9)
     attached = res.series[0]["CL"]
     assert res.series[-1]["CL"] > 1.1 * attached
+
+
+def test_far_wake_merging_changes_nothing_measurable(coarse):
+    """Merging the prescribed wake's far rows (blocks of 4, 4, 8, ...) beyond one chord leaves the
+    descent's coefficients within 1e-5 of the exact wake."""
+    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=2.0, h_end=0.4)
+    exact = march(coarse, kin, UnsteadySettings(steps_per_chord=8, merge_after_chords=None))
+    merged = march(coarse, kin, UnsteadySettings(steps_per_chord=8))
+    worst = max(max(abs(a[k] / b[k] - 1) for k in ("CL", "CD", "Cm")) for a, b in zip(merged.series, exact.series))
+    print("largest relative change from merging:", worst)
+    assert worst < 1e-5
+    assert merged.series[-1]["CL"] != exact.series[-1]["CL"]  # it did merge
