@@ -103,20 +103,30 @@ def _soa_points(points):
 BLOCK = 128  # targets per task of the velocity kernels (vectorised over targets)
 
 
+@njit(inline="always", cache=True)
+def _block(p, blk):
+    """Block blk of the (3, M) targets: first index, size, copies of x, y, z, and zeroed sums."""
+    i0 = blk * BLOCK
+    nb = min(p.shape[1], i0 + BLOCK) - i0
+    return (i0, nb, p[0, i0:i0 + nb].copy(), p[1, i0:i0 + nb].copy(), p[2, i0:i0 + nb].copy(),
+            np.zeros(nb), np.zeros(nb), np.zeros(nb))
+
+
+@njit(inline="always", cache=True)
+def _put(out, i0, su, sv, sw):
+    nb = su.shape[0]
+    out[0, i0:i0 + nb] = su
+    out[1, i0:i0 + nb] = sv
+    out[2, i0:i0 + nb] = sw
+
+
 @njit(**_JIT)
 def _segment_velocity(p, sa, sb, gamma, rc):
     m = p.shape[1]
     out = np.zeros((3, m))
     nblk = (m + BLOCK - 1) // BLOCK
     for blk in prange(nblk):
-        i0 = blk * BLOCK
-        nb = min(m, i0 + BLOCK) - i0
-        px = p[0, i0:i0 + nb].copy()
-        py = p[1, i0:i0 + nb].copy()
-        pz = p[2, i0:i0 + nb].copy()
-        su = np.zeros(nb)
-        sv = np.zeros(nb)
-        sw = np.zeros(nb)
+        i0, nb, px, py, pz, su, sv, sw = _block(p, blk)
         for s in range(sa.shape[1]):
             ax, ay, az = sa[0, s], sa[1, s], sa[2, s]
             bx, by, bz = sb[0, s], sb[1, s], sb[2, s]
@@ -134,9 +144,7 @@ def _segment_velocity(p, sa, sb, gamma, rc):
                 su[i] += g * u
                 sv[i] += g * v
                 sw[i] += g * w
-        out[0, i0:i0 + nb] = su
-        out[1, i0:i0 + nb] = sv
-        out[2, i0:i0 + nb] = sw
+        _put(out, i0, su, sv, sw)
     return out
 
 
@@ -177,9 +185,7 @@ def _ring_velocity(p, c, gamma, ci, has_image, rc):
                     su[i] -= g * u
                     sv[i] -= g * v
                     sw[i] -= g * w
-        out[0, i0:i0 + nb] = su
-        out[1, i0:i0 + nb] = sv
-        out[2, i0:i0 + nb] = sw
+        _put(out, i0, su, sv, sw)
     return out
 
 
@@ -213,14 +219,7 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
     out = np.zeros((3, m))
     nblk = (m + BLOCK - 1) // BLOCK
     for blk in prange(nblk):
-        i0 = blk * BLOCK
-        nb = min(m, i0 + BLOCK) - i0
-        px = p[0, i0:i0 + nb].copy()
-        py = p[1, i0:i0 + nb].copy()
-        pz = p[2, i0:i0 + nb].copy()
-        su = np.zeros(nb)
-        sv = np.zeros(nb)
-        sw = np.zeros(nb)
+        i0, nb, px, py, pz, su, sv, sw = _block(p, blk)
         # node vectors of the current and previous row edge, one array per quantity
         cx = np.empty((nj, nb))
         cy = np.empty((nj, nb))
@@ -280,9 +279,7 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
             cz, qz = qz, cz
             cn, qn = qn, cn
             ci, qi = qi, ci
-        out[0, i0:i0 + nb] = su
-        out[1, i0:i0 + nb] = sv
-        out[2, i0:i0 + nb] = sw
+        _put(out, i0, su, sv, sw)
     return out
 
 
