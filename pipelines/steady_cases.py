@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vlm import FlightCondition, SteadySettings, ground_from_attitude, solve_steady
+from vlm import FlightCondition, GroundContactError, SteadySettings, ground_from_attitude, solve_steady
 
 
 def level_pitch(alpha: float, beta: float = 0.0, roll: float = 0.0) -> float:
@@ -71,7 +71,10 @@ def height_sweep(case: SteadyCase, h_over_c_list, progress=None) -> list[dict]:
     """Records of `run_steady` at each h/c; `progress(k, n, h)` is called after each."""
     rows = []
     for k, h in enumerate(h_over_c_list):
-        rows.append(run_steady(case, h))
+        try:
+            rows.append(run_steady(case, h))
+        except GroundContactError as exc:
+            raise GroundContactError(f"at h/c = {h:g}: {exc}") from exc
         if progress:
             progress(k + 1, len(h_over_c_list), h)
     return rows
