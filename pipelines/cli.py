@@ -23,7 +23,8 @@ import numpy as np
 from vlm import SteadySettings, VLMError, delta_wing, load_geometry, rectangular_wing
 from vlm.steady import FlightCondition
 
-from .steady_cases import SteadyCase, height_sweep, level_pitch, plot_height_sweep, reference_dict, run_steady
+from .steady_cases import (SteadyCase, height_sweep, level_pitch, plot_descent, plot_height_sweep, reference_dict,
+                           run_steady)
 
 
 class CommandError(Exception):
@@ -228,6 +229,8 @@ def cmd_descent(a):
         theta = math.radians(a.alpha if a.alpha is not None else 10.0) + gamma
     c = ref.c_ref
     hp = _point(a.height_at) or "trailing_edge"
+    if a.plot:
+        _check_output(a.plot, "--plot")
     kin = Kinematics(a.speed, gamma, theta, a.h_start_over_c * c, None if gamma == 0 else a.h_end_over_c * c,
                      hp, math.radians(a.roll), 0.0, a.distance_over_c * c if gamma == 0 else None, a.rho)
     spc = a.steps_per_chord
@@ -250,8 +253,16 @@ def cmd_descent(a):
     inputs = _inputs(a)
     inputs.update({"theta_deg": math.degrees(theta), "alpha_to_path_deg": math.degrees(theta - gamma),
                    "steps_per_chord": spc, "dt": res.dt})
+    png = None
+    if a.plot:
+        title = (f"{a.wing} descent: theta {math.degrees(theta):.2f} deg, gamma {a.gamma} deg, alpha to the path "
+                 f"{math.degrees(theta - gamma):.2f} deg, h at {ref_d['height_point']['name']}, c_ref = "
+                 f"{ref.c_ref_definition}, moments about {ref.moment_point_name}, "
+                 f"{'free' if a.free_wake else 'prescribed'} wake")
+        png = plot_descent(series, a.plot, title)
     if a.json:
-        return _dump({"inputs": inputs, "reference": ref_d, "series": series})
+        return _dump({"inputs": inputs, "reference": ref_d, "series": series,
+                      **({"figure": str(png)} if png else {})})
     print(f"descent: {lat.n_rings} rings, theta {math.degrees(theta):.3f} deg, gamma {a.gamma} deg, "
           f"alpha to the path {math.degrees(theta - gamma):.3f} deg, dt {res.dt:.4g} s, {len(series) - 1} steps, "
           f"{'free' if a.free_wake else 'prescribed'} wake")
@@ -261,6 +272,8 @@ def cmd_descent(a):
         k = r["kutta_joukowski"]
         print(f"{r['t']:9.4f} {r['h_over_c']:8.4f} {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f}   "
               f"{k['CL']:9.5f} {k['CD']:9.5f}")
+    if png:
+        print(f"figure: {png}")
 
 
 def _check_output(path_text, what):
@@ -438,6 +451,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--le-separation", action="store_true", help="shed from the sharp leading edges (to come)")
     d.add_argument("--impulsive-start", action="store_true", help="start from rest, not from the steady solution")
     d.add_argument("--min-clearance", type=_finite, default=0.01, help="minimum clearance over c_ref [0.01]")
+    d.add_argument("--plot", default=None, help="PNG of CL, CD, Cm vs h/c along the descent")
     d.set_defaults(func=cmd_descent)
     t = sub.add_parser("tensors", help="apparent-mass tensor database over heights, written to HDF5")
     _add_wing_options(t)

@@ -115,3 +115,32 @@ def plot_height_sweep(rows, path, title: str = "", free_air: dict | None = None)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def plot_descent(series, path, title: str = "") -> Path:
+    """CL, CD, Cm vs h/c along a time-marched descent, both integrations; the start marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    h = np.array([r["h_over_c"] for r in series])
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+    for ax, key in zip(axes, ("CL", "CD", "Cm")):
+        ax.plot(h, [r[key] for r in series], "-", label="pressure jump")
+        ax.plot(h, [r["kutta_joukowski"][key] for r in series], "--", label="full Kutta-Joukowski")
+        ax.plot(h[:1], [series[0][key]], "ko", ms=4, label="steady start")
+        ax.invert_xaxis()
+        ax.set_xlabel("h / c (descending to the right)")
+        ax.set_ylabel(key)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(title, fontsize=8)
+    fig.tight_layout()
+    path = Path(path)
+    if not path.suffix:
+        path = path.with_suffix(".png")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -11,9 +11,11 @@ from pipelines import fig2
 from pipelines.cli import main
 
 
-def test_descent_json(capsys):
+def test_descent_json(capsys, tmp_path):
+    png = tmp_path / "descent.png"
     rc = main(["descent", "--wing", "delta", "--aspect-ratio", "1.456", "--pitch", "10", "--gamma", "-20",
-               "--n-chord", "8", "--n-span", "16", "--spacing", "uniform", "--h-start-over-c", "1.5", "--json"])
+               "--n-chord", "8", "--n-span", "16", "--spacing", "uniform", "--h-start-over-c", "1.5", "--json",
+               "--plot", str(png)])
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     s = out["series"]
@@ -23,6 +25,7 @@ def test_descent_json(capsys):
     for r in s:
         assert set(r["kutta_joukowski"]) >= {"CL", "CD", "Cm"}
     assert s[-1]["CL"] > s[0]["CL"]  # ground effect builds up during the descent
+    assert out["figure"] == str(png) and png.stat().st_size > 20_000
 
 
 @pytest.mark.parametrize("args, words", [
