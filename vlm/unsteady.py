@@ -174,7 +174,11 @@ class UnsteadySettings:
         delta (16 x 32, 16 steps per chord, sheet core 0.02 c) it gives CL
         0.108, 0.211, 0.305, 0.389 at alpha 5, 10, 15, 20 deg where the
         experiment has 0.128, 0.305, 0.486, 0.708: the vortex lift is a third
-        of the measured one, so the command line does not offer it yet.
+        of the measured one, so the command line does not offer it yet. The
+        force is not the cause (the rate of change of the total vortex impulse
+        gives the same lift), nor the sheet's core (cutoff or smooth 0.02-0.04 c
+        alike), its first direction or a frozen (straight) sheet: the shed
+        strength, tied to the first-row rings, stays attached-like.
     """
 
     steps_per_chord: float = 16.0
