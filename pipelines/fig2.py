@@ -60,24 +60,23 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=16.0, h_start=3.0
             alpha = theta - g
             base = {"aspect_ratio": ar, "gamma_deg": gd, "theta_deg": math.degrees(theta),
                     "alpha_deg": math.degrees(alpha)}
-            for h in _heights(h_start, h_end):
-                st = solve_steady(lat, FlightCondition(speed, alpha),
-                                  ground_from_attitude(lat, h, alpha, 0.0, p["height_at"])).coefficients[
+            def row(variant, h, c):
+                return {**base, "variant": variant, "h_over_c": h, "CL": c["CL"], "CD": c["CD"], "Cm": c["Cm"],
+                        "CL_inf": free["CL"]}
+
+            def steady(h, pitch):
+                return solve_steady(lat, FlightCondition(speed, alpha),
+                                    ground_from_attitude(lat, h, pitch, 0.0, p["height_at"])).coefficients[
                     "pressure_jump"]
-                rows.append({**base, "variant": "static", "h_over_c": h, "CL": st["CL"], "CD": st["CD"],
-                             "Cm": st["Cm"], "CL_inf": free["CL"]})
+
+            for h in _heights(h_start, h_end):
+                rows.append(row("static", h, steady(h, alpha)))
                 if gd != 0.0:
-                    qs = solve_steady(lat, FlightCondition(speed, alpha),
-                                      ground_from_attitude(lat, h, theta, 0.0, p["height_at"])).coefficients[
-                        "pressure_jump"]
-                    rows.append({**base, "variant": "quasi_steady", "h_over_c": h, "CL": qs["CL"], "CD": qs["CD"],
-                                 "Cm": qs["Cm"], "CL_inf": free["CL"]})
+                    rows.append(row("quasi_steady", h, steady(h, theta)))
             if gd != 0.0:
                 kin = Kinematics(speed, g, theta, h_start=h_start, h_end=h_end, height_point=p["height_at"])
                 res = march(lat, kin, UnsteadySettings(steps_per_chord=steps_per_chord), progress=progress)
-                for rec in res.series:
-                    rows.append({**base, "variant": "dynamic", "h_over_c": rec["h_over_c"], "CL": rec["CL"],
-                                 "CD": rec["CD"], "Cm": rec["Cm"], "CL_inf": free["CL"]})
+                rows.extend(row("dynamic", rec["h_over_c"], rec) for rec in res.series)
                 summary.append(_sink_rate_effect(rows, ar, gd))
     return {"case": name, "preset": p, "convention": convention, "rows": rows, "sink_rate_effect": summary,
             "lattice": {"n_chord": n_chord, "n_span": n_span, "chord_spacing": "uniform", "span_spacing": "cosine",

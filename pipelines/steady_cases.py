@@ -5,6 +5,8 @@
 - `run_steady(case, h_over_c)`: the JSON-ready record of one solve.
 - `height_sweep(case, h_over_c_list, progress)`: records over heights.
 - `plot_height_sweep(rows, path, title)`: CL, CD, Cm vs h/c.
+- `plot_descent(series, path, title)`: CL, CD, Cm along a descent.
+- `save_figure(fig, axes, path, title, size)`: the shared finish of those figures.
 """
 
 from __future__ import annotations
@@ -105,16 +107,7 @@ def plot_height_sweep(rows, path, title: str = "", free_air: dict | None = None)
         ax.set_xlabel("h / c")
         ax.set_ylabel(key)
         ax.grid(alpha=0.3, which="both")
-    axes[0].legend(fontsize=8)
-    fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
-    path = Path(path)
-    if not path.suffix:
-        path = path.with_suffix(".png")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, axes, path, title, 9)
 
 
 def plot_descent(series, path, title: str = "") -> Path:
@@ -134,8 +127,15 @@ def plot_descent(series, path, title: str = "") -> Path:
         ax.set_xlabel("h / c (descending to the right)")
         ax.set_ylabel(key)
         ax.grid(alpha=0.3)
+    return save_figure(fig, axes, path, title, 8)
+
+
+def save_figure(fig, axes, path, title: str, title_size: int) -> Path:
+    """Legend on the first panel, title, PNG written to `path` (.png added if no suffix), closed."""
+    import matplotlib.pyplot as plt
+
     axes[0].legend(fontsize=8)
-    fig.suptitle(title, fontsize=8)
+    fig.suptitle(title, fontsize=title_size)
     fig.tight_layout()
     path = Path(path)
     if not path.suffix:

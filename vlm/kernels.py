@@ -204,6 +204,16 @@ def ring_velocity(points, corners, gamma, image_corners, rc):
     return out.T.copy()
 
 
+@njit(inline="always", fastmath=False, cache=True)
+def _add_segment(g, ax, ay, az, an, ai, bx, by, bz, bn, bi, rc, su, sv, sw):
+    """Add g times the velocity of the segment a -> b (node vectors of a block of targets) to the sums."""
+    for i in range(su.shape[0]):
+        u, v, w = _seg(ax[i], ay[i], az[i], an[i], ai[i], bx[i], by[i], bz[i], bn[i], bi[i], rc)
+        su[i] += g * u
+        sv[i] += g * v
+        sw[i] += g * w
+
+
 @njit(**_JIT)
 def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
     """Velocity (3, M) of a vortex grid: nodes (E, J, 3) in rows (row edges e = 0..E-1),
@@ -255,25 +265,14 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
                     continue
                 a = port[t]
                 b = star[t]
-                ax, ay, az, an, ai = cx[a], cy[a], cz[a], cn[a], ci[a]
-                bx, by, bz, bn, bi = cx[b], cy[b], cz[b], cn[b], ci[b]
-                for i in range(nb):
-                    u, v, w = _seg(ax[i], ay[i], az[i], an[i], ai[i], bx[i], by[i], bz[i], bn[i], bi[i], rc)
-                    su[i] += g * u
-                    sv[i] += g * v
-                    sw[i] += g * w
+                _add_segment(g, cx[a], cy[a], cz[a], cn[a], ci[a], cx[b], cy[b], cz[b], cn[b], ci[b], rc, su, sv, sw)
             if e > 0:
                 for j in range(nj):
                     g = chord_g[e - 1, j]
                     if g == 0.0:
                         continue
-                    ax, ay, az, an, ai = qx[j], qy[j], qz[j], qn[j], qi[j]
-                    bx, by, bz, bn, bi = cx[j], cy[j], cz[j], cn[j], ci[j]
-                    for i in range(nb):
-                        u, v, w = _seg(ax[i], ay[i], az[i], an[i], ai[i], bx[i], by[i], bz[i], bn[i], bi[i], rc)
-                        su[i] += g * u
-                        sv[i] += g * v
-                        sw[i] += g * w
+                    _add_segment(g, qx[j], qy[j], qz[j], qn[j], qi[j], cx[j], cy[j], cz[j], cn[j], ci[j], rc,
+                                 su, sv, sw)
             cx, qx = qx, cx
             cy, qy = qy, cy
             cz, qz = qz, cz
