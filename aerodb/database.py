@@ -55,13 +55,16 @@ def default_grid() -> np.ndarray:
                                               np.geomspace(25.0, 50.0, 3)]), 10))
 
 
-def _check_cases(lattice, samples_h, tensors_at, height_point, origin, rho, alphas=(2.0, 8.0)):
+def _check_heights(samples_h):
+    """The sampled heights whose unit solutions become check cases."""
+    return [samples_h[len(samples_h) // 4], samples_h[len(samples_h) // 2]]
+
+
+def _check_cases(lattice, units, origin, rho, alphas=(2.0, 8.0)):
     """Solver-computed linearised pressure-jump coefficients at sampled heights (DAVE-ML habit)."""
     ref = lattice.reference
     rows_in, rows_out = [], []
-    picks = [samples_h[len(samples_h) // 4], samples_h[len(samples_h) // 2]]
-    for h in picks:
-        t, unit = tensors_at[h]
+    for h, unit in units.items():
         for a_deg in alphas:
             a = math.radians(a_deg)
             speed = 10.0
@@ -100,16 +103,18 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
     origin = tuple(np.asarray(lattice.reference_points["apex"] if origin is None else origin, float))
     hp_name, hp = lattice.point(height_point)
     samples = {k: [] for k in FAMILIES + tuple(v for d in DERIVED.values() for v in d)}
-    tensors_at = {}
+    check_h = _check_heights(hs)
+    check_units = {}
     k_samples = {}
     for n, h in enumerate(hs):
         g = ground_from_attitude(lattice, h * c, 0.0, 0.0, height_point)
         cfg = Configuration(lattice, g, origin, rho)
-        fam = tensor_families(cfg)
+        unit = unit_solution(cfg)
+        fam = tensor_families(cfg, unit=unit)
         for k in samples:
             samples[k].append(fam[k])
-        unit = unit_solution(cfg)
-        tensors_at[h] = (fam, unit)
+        if h in check_h:
+            check_units[h] = unit
         rem = remainder(unit)
         for integ in INTEGRATIONS:
             for kk in ("K_F", "K_Q"):
@@ -206,7 +211,7 @@ def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=
             "long_name": f"1 where the default-degree fit holds within {FIT_TOLERANCE:g} of the largest "
                          f"component over h/c {FIT_BAND[0]}..{FIT_BAND[1]}; elsewhere and below h/c {fit_min} the "
                          "samples are interpolated (monotone spline in log h/c)", "units": "1"})
-    ci, co = _check_cases(lattice, hs, tensors_at, height_point, origin, rho)
+    ci, co = _check_cases(lattice, check_units, origin, rho)
     coords["check"] = np.arange(len(ci))
     coords["check_input"] = ["h_over_c", "alpha_deg", "speed"]
     coords["check_output"] = ["CL", "CD", "Cm"]

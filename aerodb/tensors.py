@@ -123,7 +123,8 @@ def _at(config: Configuration, lam=None, h=None) -> dict:
                                                      config.settings)))
 
 
-def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float = 1e-2) -> dict:
+def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float = 1e-2,
+                    unit: UnitSolution | None = None) -> dict:
     """M, Mw, Nw at a configuration and their derivatives by central differences.
 
     Height derivatives `Mh`, `Mwh`, `Nwh` = d/dh [per m] at constant lambda (the
@@ -133,7 +134,7 @@ def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float
     (so d/dlambda_z = -h d/dh exactly). Steps are relative: h_step * h and
     lam_step. Free air (ground None) has no derivatives.
     """
-    base = apparent_mass(unit_solution(config))
+    base = apparent_mass(unit if unit is not None else unit_solution(config))
     out = dict(base)
     if config.ground is None:
         return out
