@@ -177,8 +177,20 @@ class UnsteadySettings:
         of the measured one, so the command line does not offer it yet. The
         force is not the cause (the rate of change of the total vortex impulse
         gives the same lift), nor the sheet's core (cutoff or smooth 0.02-0.04 c
-        alike), its first direction or a frozen (straight) sheet: the shed
-        strength, tied to the first-row rings, stays attached-like.
+        alike), its first direction or a frozen (straight) sheet. Two defects of
+        this layout are known (2026-12-13): (1) in the boundary condition the
+        sheet's edge row has the sheet core while the rings' front segments have
+        the lattice core, so within 0.02 c of the edge (all of the outer strips'
+        first collocation points) the front segments act uncancelled, as bound
+        vortices of attached flow; (2) both sheets leave the apex node, so their
+        inner free edges coincide and cancel: the two sheets form one tent over
+        the wing, with no free edge to roll up around, and a constant doublet on
+        wing + sheets + trailing wake becomes a (near-)null mode. Mending (1)
+        alone (exact cancellation, or the newest sheet ring carrying the current
+        strength) lets that mode grow each step; mending (2) too (no shedding
+        from the apex strips) keeps the system solvable but the march diverges,
+        and a steady relaxation of the same sheets (cores 0.02-0.1 c) does not
+        converge to the measured lift (CL 0.33 at 15 deg, core 0.1 c).
     """
 
     steps_per_chord: float = 16.0
