@@ -50,7 +50,7 @@ from threadpoolctl import threadpool_limits
 from .errors import GroundContactError, InputError
 from .forces import coefficients, integrate_rings, segment_midpoints
 from .ground import Ground
-from .kernels import grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity
+from .kernels import segment_velocity, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity
 from .steady import FlightCondition, SteadySettings, solve_steady
 
 GROUND_PLANE = np.array([0.0, 0.0, 1.0, 0.0])
@@ -170,27 +170,21 @@ class UnsteadySettings:
     le_separation : EXPERIMENTAL, not validated. Also shed free sheets from the
         sharp leading edges (after Mook's unsteady VLM for delta wings,
         separation lines assigned: the front segments of the first row of
-        rings); needs free_wake. Measured against Polhamus (1966) on the AR-1
-        delta (16 x 32, 16 steps per chord, sheet core 0.02 c) it gives CL
-        0.108, 0.211, 0.305, 0.389 at alpha 5, 10, 15, 20 deg where the
-        experiment has 0.128, 0.305, 0.486, 0.708: the vortex lift is a third
-        of the measured one, so the command line does not offer it yet. The
-        force is not the cause (the rate of change of the total vortex impulse
-        gives the same lift), nor the sheet's core (cutoff or smooth 0.02-0.04 c
-        alike), its first direction or a frozen (straight) sheet. Two defects of
-        this layout are known (2026-12-13): (1) in the boundary condition the
-        sheet's edge row has the sheet core while the rings' front segments have
-        the lattice core, so within 0.02 c of the edge (all of the outer strips'
-        first collocation points) the front segments act uncancelled, as bound
-        vortices of attached flow; (2) both sheets leave the apex node, so their
-        inner free edges coincide and cancel: the two sheets form one tent over
-        the wing, with no free edge to roll up around, and a constant doublet on
-        wing + sheets + trailing wake becomes a (near-)null mode. Mending (1)
-        alone (exact cancellation, or the newest sheet ring carrying the current
-        strength) lets that mode grow each step; mending (2) too (no shedding
-        from the apex strips) keeps the system solvable but the march diverges,
-        and a steady relaxation of the same sheets (cores 0.02-0.1 c) does not
-        converge to the measured lift (CL 0.33 at 15 deg, core 0.1 c).
+        rings, except the rings touching the symmetry plane); needs free_wake.
+        Two defects of the first layout are mended: the sheet's edge row is seen
+        with the lattice core where the lattice is (so it cancels the front
+        segments exactly; with the sheet core they acted, within 0.02 c of the
+        edge, as the bound vortices of attached flow), and no sheet leaves the
+        apex strips (both sheets sharing the apex node joined into one tent over
+        the wing with no free edge to roll up around; a constant doublet on wing,
+        sheets and wake then induced nothing and grew without bound). On the
+        AR-1 delta (16 x 32 uniform, 16 steps per chord, sheet core 0.02 c, mean
+        CL over the 4th chord after an impulsive start): 0.130, 0.320, 0.430,
+        0.525 at alpha 5, 10, 15, 20 deg where Polhamus (1966) has 0.128, 0.305,
+        0.49, 0.71 (the first layout gave 0.108, 0.211, 0.305, 0.389 on a 16 x 32 lattice). The vortex
+        lift is there, but the lift jumps from step to step (10 deg: 0.26-0.43;
+        20 deg: -0.38-1.76) as rolled-up sheet nodes pass through the cutoff
+        cores near collocation points, so the command line does not offer it yet.
     """
 
     steps_per_chord: float = 16.0
@@ -223,7 +217,8 @@ class UnsteadyResult:
     pressure-jump coefficients (plain names) and `kutta_joukowski`.
     gamma_history : (n_steps+1, N) ring strengths; te_history: the trailing-edge ones.
     wake_nodes, wake_strength : final wake grid (rows, nodes, 3) [m, Earth] and (rows, strips).
-    sheet_nodes, sheet_strength : the leading-edge sheet likewise (with le_separation).
+    sheet_nodes, sheet_strength : the leading-edge sheet likewise (with le_separation);
+        sheet_rings : the leading-edge rings its strips continue.
     wake_history : per step, (nodes, strengths) of every wake (with keep_wake_history).
     step_seconds, wake_panels : cost of each step and the wake size it had.
     """
@@ -238,6 +233,7 @@ class UnsteadyResult:
     dt: float = 0.0
     sheet_nodes: np.ndarray | None = None
     sheet_strength: np.ndarray | None = None
+    sheet_rings: np.ndarray | None = None
 
 
 class _Wake:
@@ -327,12 +323,23 @@ class _Wake:
         return v
 
 
-def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None):
+def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_core=None):
     """Velocity of the trailing wake (core rc; far rows merged behind exact_rows) and
-    leading-edge sheets (core rc_sheet)."""
+    leading-edge sheets (core rc_sheet).
+
+    With `edge_core`, each sheet's edge row (its newest spanwise segments, which lie on the
+    rings' front segments) is seen with that core instead: it must cancel the front segments
+    exactly where the lattice is seen, else within rc_sheet of the edge they act as the bound
+    vortices of attached flow."""
     v = wakes[0].velocity(points, rc, ground, exact_rows)
     for wk in wakes[1:]:
         v += wk.velocity(points, rc_sheet, ground)
+        if edge_core is not None and wk.n_rows:
+            a, b, g = wk.nodes[0][wk.port], wk.nodes[0][wk.star], wk.strength[0]
+            v += segment_velocity(points, a, b, g, edge_core) - segment_velocity(points, a, b, g, rc_sheet)
+            if ground:
+                a, b = reflect_points(a, GROUND_PLANE), reflect_points(b, GROUND_PLANE)
+                v -= segment_velocity(points, a, b, g, edge_core) - segment_velocity(points, a, b, g, rc_sheet)
     return v
 
 
@@ -406,7 +413,12 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     wakes = [wake]
     if settings.le_separation:
         sharp = np.array([lattice.sharp_leading_edge[k] for k in lattice.surface])
-        le = np.flatnonzero((lattice.chord_index == 0) & sharp)
+        # no sheet from a ring touching the symmetry plane of a mirrored surface: the two sheets
+        # would share the apex node, join into one tent over the wing with no free edge to roll
+        # up around, and a constant doublet on wing, sheets and wake would induce nothing
+        mirrored = np.array([lattice.surfaces[k].mirrored if lattice.surfaces else True for k in lattice.surface])
+        off_plane = np.abs(lattice.corners[:, :2, 1]).min(axis=1) > 1e-9 * lattice.reference.b
+        le = np.flatnonzero((lattice.chord_index == 0) & sharp & (off_plane | ~mirrored))
         # the sheet continues each leading-edge ring's front segment A -> B, run B -> A
         wakes.append(_Wake(lattice.corners[le, 1], lattice.corners[le, 0], le))
         shed = lattice.shed.copy()
@@ -479,7 +491,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # kinematic air velocity at the collocation points (Earth axes)
         om_e = r @ omega_b
         v_pt = ve + np.cross(om_e, colloc - pos)
-        v_w = _wakes_velocity(wakes, colloc, rc, rc_w, settings.ground, exact_rows)
+        v_w = _wakes_velocity(wakes, colloc, rc, rc_w, settings.ground, exact_rows, edge_core=rc)
         rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
         gamma = sla.lu_solve(lu, rhs)
         if not np.all(np.isfinite(gamma)):
@@ -491,7 +503,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         if settings.ground:
             v_self -= ring_velocity(mids, img, gamma, EMPTY_RINGS, rc)
         v_loc = (-(ve + np.cross(om_e, mids - pos)) + v_self
-                 + _wakes_velocity(wakes, mids, rc, rc_w, settings.ground, exact_rows))
+                 + _wakes_velocity(wakes, mids, rc, rc_w, settings.ground, exact_rows, edge_core=rc))
         v_loc_b = v_loc @ r
         dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
         pj, kj = integrate_rings(lattice, gamma, v_loc_b, kin.rho, moment_point, dgdt)
@@ -535,4 +547,5 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                          wake_panels, dt)
     if len(wakes) > 1:
         out.sheet_nodes, out.sheet_strength = wakes[1].nodes, wakes[1].strength
+        out.sheet_rings = wakes[1].rings
     return out

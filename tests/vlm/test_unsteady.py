@@ -164,7 +164,11 @@ def test_leading_edge_sheet_mechanics(coarse):
     with pytest.raises(InputError, match="needs a free wake"):
         UnsteadySettings(le_separation=True)
     res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, le_separation=True, ground=False))
-    le = np.flatnonzero(coarse.chord_index == 0)
+    le = res.sheet_rings
+    # every leading-edge ring sheds except those touching the symmetry plane (the apex strips)
+    first_row = np.flatnonzero(coarse.chord_index == 0)
+    on_plane = np.abs(coarse.corners[first_row][:, :2, 1]).min(axis=1) < 1e-12
+    assert np.array_equal(le, first_row[~on_plane]) and on_plane.sum() == 2
     hist = res.gamma_history[:, le]
     assert np.array_equal(res.sheet_strength[0], hist[-2])
     assert np.array_equal(res.sheet_strength[1], hist[-3])
@@ -188,3 +192,33 @@ def test_far_wake_merging_changes_nothing_measurable(coarse):
     print("largest relative change from merging:", worst)
     assert worst < 1e-5
     assert merged.series[-1]["CL"] != exact.series[-1]["CL"]  # it did merge
+
+
+def test_sheet_edge_row_cancels_the_front_segments(coarse):
+    """Where the lattice is seen (boundary condition, loads), a leading-edge sheet's edge row and the
+    rings' front segments it continues cancel to round-off even within the sheet's core of the edge;
+    seen with the sheet's own core they would not (the first layout's defect)."""
+    from vlm.kernels import segment_velocity
+    from vlm.unsteady import _Wake, _wakes_velocity
+
+    le = np.flatnonzero(coarse.chord_index == 0)
+    a, b = coarse.corners[le, 0], coarse.corners[le, 1]
+    sheet = _Wake(b, a, le)
+    g = np.linspace(0.5, 1.5, len(le))
+    sheet.shed(sheet.body_nodes, g)
+    sheet.shed(sheet.body_nodes + np.array([-0.05, 0.0, -0.02]), g)  # edge row back on the edge
+    sheet.nodes = sheet.nodes[::-1].copy()
+    sheet.nodes[0] = sheet.body_nodes
+    sheet.strength[0] = g
+    # points 0.002-0.01 c from the front segments' midpoints, well inside the 0.02 c sheet core
+    rng = np.random.default_rng(3)
+    pts = 0.5 * (a + b) + rng.uniform(-0.01, 0.01, size=(len(le), 3))
+    empty = _Wake(coarse.te_port[:0], coarse.te_starboard[:0], le[:0])
+    front = segment_velocity(pts, a, b, g, 1e-6)
+    edge_row = segment_velocity(pts, b, a, g, 1e-6)  # the sheet's edge row alone, B -> A
+    assert np.abs(front + edge_row).max() < 1e-12 * np.abs(front).max()
+    full = _wakes_velocity([empty, sheet], pts, 1e-6, 0.02, False, edge_core=1e-6)
+    plain = _wakes_velocity([empty, sheet], pts, 1e-6, 0.02, False)
+    rest = sheet.velocity(pts, 0.02, False) - segment_velocity(pts, b, a, g, 0.02)  # sheet without edge row
+    assert np.abs(full + front - rest).max() < 1e-12 * np.abs(front).max()
+    assert np.abs(plain + front - rest).max() > 0.5 * np.abs(front).max()
