@@ -181,8 +181,8 @@ class UnsteadySettings:
         AR-1 delta (16 x 32 uniform, 16 steps per chord, sheet core 0.02 c, mean
         CL over the 4th chord after an impulsive start): 0.130, 0.320, 0.430,
         0.525 at alpha 5, 10, 15, 20 deg where Polhamus (1966) has 0.128, 0.305,
-        0.49, 0.71 (the first layout gave 0.108, 0.211, 0.305, 0.389 on a 16 x 32 lattice). The vortex
-        lift is there, but the lift jumps from step to step (10 deg: 0.26-0.43;
+        0.49, 0.71 (the first layout gave 0.108, 0.211, 0.305, 0.389 on a
+        16 x 32 lattice). The vortex lift is there, but the lift jumps from step to step (10 deg: 0.26-0.43;
         20 deg: -0.38-1.76) as rolled-up sheet nodes pass through the cutoff
         cores near collocation points, so the command line does not offer it yet.
     """
@@ -336,10 +336,11 @@ def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_c
         v += wk.velocity(points, rc_sheet, ground)
         if edge_core is not None and wk.n_rows:
             a, b, g = wk.nodes[0][wk.port], wk.nodes[0][wk.star], wk.strength[0]
-            v += segment_velocity(points, a, b, g, edge_core) - segment_velocity(points, a, b, g, rc_sheet)
-            if ground:
-                a, b = reflect_points(a, GROUND_PLANE), reflect_points(b, GROUND_PLANE)
-                v -= segment_velocity(points, a, b, g, edge_core) - segment_velocity(points, a, b, g, rc_sheet)
+            rows = [(a, b, g)]
+            if ground:  # the image row, strength -g
+                rows.append((reflect_points(a, GROUND_PLANE), reflect_points(b, GROUND_PLANE), -g))
+            for a, b, g in rows:
+                v += segment_velocity(points, a, b, g, edge_core) - segment_velocity(points, a, b, g, rc_sheet)
     return v
 
 
