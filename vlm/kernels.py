@@ -12,8 +12,20 @@ eq. 10.115)
 
 with r0 formed as r1 - r2 and every dot product taken directly (the
 shortcut (|r1| + |r2|)/(|r1||r2|(|r1||r2| + r1.r2)) loses digits beside long
-segments). Inside the core radius rc (distance to the line below rc, or to an
-end point) the velocity is set to zero: a segment induces nothing on itself.
+segments). Two vortex cores of radius rc:
+
+- "cutoff" (the lattice, prescribed wakes): inside the core (distance to the
+  line below rc, or to an end point) the velocity is set to zero, so a segment
+  induces nothing on itself;
+- "smooth" (free vortex sheets): the denominator becomes |r1 x r2|^2 +
+  rc^2 |r0|^2, i.e. the singular law times h^2 / (h^2 + rc^2) at distance h
+  from the line (the Scully / Vatistas n = 1 core: an infinite line induces
+  Gamma h / (2 pi (h^2 + rc^2)), largest, Gamma / (4 pi rc), at h = rc). A node
+  of a rolling-up sheet that passes near a point then changes its velocity
+  continuously, not by a jump to zero.
+
+Inside the numba kernels a smooth core is passed as a negative radius -rc; the
+public functions take `core="cutoff"` or `"smooth"` and a positive rc.
 
 The ground plane is {r : lambda . r = d} in body axes (lambda pointing into
 the ground, any length: the homogeneous extension used by the attitude
@@ -48,8 +60,9 @@ def _seg(r1x, r1y, r1z, n1, i1, r2x, r2y, r2z, n2, i2, rc):
     """Velocity per unit circulation of the segment with end vectors r1 = P - A, r2 = P - B.
 
     n1, n2 are |r1|, |r2| and i1, i2 their inverses (taken with |r| >= rc).
-    Branch-free, so that loops over rings or targets vectorise; the cutoff is
-    a select, not a branch, and never divides by zero.
+    Branch-free in the targets, so that loops over rings or targets vectorise;
+    the cutoff is a select, not a branch, and never divides by zero. rc < 0
+    selects the smooth core of radius -rc (the same for every call of a kernel).
     """
     cx = r1y * r2z - r1z * r2y
     cy = r1z * r2x - r1x * r2z
@@ -60,8 +73,13 @@ def _seg(r1x, r1y, r1z, n1, i1, r2x, r2y, r2z, n2, i2, rc):
     r0z = r1z - r2z
     l2 = r0x * r0x + r0y * r0y + r0z * r0z
     num = (r0x * r1x + r0y * r1y + r0z * r1z) * i1 - (r0x * r2x + r0y * r2y + r0z * r2z) * i2
-    ok = (c2 > rc * rc * l2) & (n1 > rc) & (n2 > rc)
-    den = c2 if ok else 1.0
+    if rc >= 0.0:
+        ok = (c2 > rc * rc * l2) & (n1 > rc) & (n2 > rc)
+        den = c2 if ok else 1.0
+    else:
+        den = c2 + rc * rc * l2
+        ok = den > 0.0
+        den = den if ok else 1.0
     k = FOUR_PI_INV * num / den
     k = k if ok else 0.0
     return k * cx, k * cy, k * cz
@@ -74,7 +92,7 @@ def _corner(px, py, pz, c, k, r, rc):
     y = py - c[3 * k + 1, r]
     z = pz - c[3 * k + 2, r]
     n = math.sqrt(x * x + y * y + z * z)
-    return x, y, z, n, 1.0 / max(n, rc)
+    return x, y, z, n, 1.0 / max(n, rc, 1e-300)
 
 
 @njit(inline="always", fastmath=False, cache=True)
@@ -140,7 +158,8 @@ def _segment_velocity(p, sa, sb, gamma, rc):
                 r2z = pz[i] - bz
                 n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
                 n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-                u, v, w = _seg(r1x, r1y, r1z, n1, 1.0 / max(n1, rc), r2x, r2y, r2z, n2, 1.0 / max(n2, rc), rc)
+                u, v, w = _seg(r1x, r1y, r1z, n1, 1.0 / max(n1, rc, 1e-300), r2x, r2y, r2z, n2,
+                               1.0 / max(n2, rc, 1e-300), rc)
                 su[i] += g * u
                 sv[i] += g * v
                 sw[i] += g * w
@@ -148,10 +167,23 @@ def _segment_velocity(p, sa, sb, gamma, rc):
     return out
 
 
-def segment_velocity(points, seg_a, seg_b, gamma, rc):
+CORES = ("cutoff", "smooth")
+
+
+def _core_radius(rc, core):
+    """The kernels' signed core radius: rc for the cutoff core, -rc for the smooth one."""
+    rc = float(rc)
+    if core not in CORES:
+        raise ValueError(f"unknown vortex core {core!r}; valid: {', '.join(CORES)}")
+    if not (math.isfinite(rc) and rc > 0.0):
+        raise ValueError(f"core radius must be finite and > 0, got {rc!r}")
+    return rc if core == "cutoff" else -rc
+
+
+def segment_velocity(points, seg_a, seg_b, gamma, rc, core="cutoff"):
     """Velocity (M, 3) [m/s] at points (M, 3) of segments seg_a -> seg_b (K, 3) of circulation gamma (K,)."""
     out = _segment_velocity(_soa_points(points), _soa_points(seg_a), _soa_points(seg_b),
-                            np.ascontiguousarray(gamma, dtype=np.float64), float(rc))
+                            np.ascontiguousarray(gamma, dtype=np.float64), _core_radius(rc, core))
     return out.T.copy()
 
 
@@ -189,7 +221,7 @@ def _ring_velocity(p, c, gamma, ci, has_image, rc):
     return out
 
 
-def ring_velocity(points, corners, gamma, image_corners, rc):
+def ring_velocity(points, corners, gamma, image_corners, rc, core="cutoff"):
     """Velocity (M, 3) [m/s] at points of rings (R, 4, 3) of strength gamma (R,) and their images.
 
     `image_corners` is (R, 4, 3) (images of strength -gamma) or (0, 4, 3) for free air.
@@ -200,7 +232,7 @@ def ring_velocity(points, corners, gamma, image_corners, rc):
     has_image = len(image_corners) == len(corners) and len(corners) > 0
     ci = _soa(image_corners) if has_image else c
     out = _ring_velocity(_soa_points(points), c, np.ascontiguousarray(gamma, dtype=np.float64), ci,
-                         has_image, float(rc))
+                         has_image, _core_radius(rc, core))
     return out.T.copy()
 
 
@@ -258,7 +290,7 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
                     ry[i] = y
                     rz[i] = z
                     rn[i] = n
-                    ri[i] = 1.0 / max(n, rc)
+                    ri[i] = 1.0 / max(n, rc, 1e-300)
             for t in range(nt):
                 g = span_g[e, t]
                 if g == 0.0:
@@ -282,21 +314,21 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
     return out
 
 
-def grid_velocity(points, nodes, span_g, chord_g, port, star, rc):
+def grid_velocity(points, nodes, span_g, chord_g, port, star, rc, core="cutoff"):
     """Velocity (M, 3) [m/s] at points of a vortex grid (a wake): see `_grid_velocity`."""
     out = _grid_velocity(_soa_points(points), np.ascontiguousarray(nodes, dtype=np.float64),
                          np.ascontiguousarray(span_g, dtype=np.float64), np.ascontiguousarray(chord_g, dtype=np.float64),
                          np.ascontiguousarray(port, dtype=np.int64), np.ascontiguousarray(star, dtype=np.int64),
-                         float(rc))
+                         _core_radius(rc, core))
     return out.T.copy()
 
 
-def grid_velocity_numpy(points, nodes, span_g, chord_g, port, star, rc):
+def grid_velocity_numpy(points, nodes, span_g, chord_g, port, star, rc, core="cutoff"):
     """numpy twin of `grid_velocity` (through the segment twin)."""
     a = np.concatenate([nodes[:, port].reshape(-1, 3), nodes[:-1].reshape(-1, 3)])
     b = np.concatenate([nodes[:, star].reshape(-1, 3), nodes[1:].reshape(-1, 3)])
     g = np.concatenate([np.asarray(span_g).reshape(-1), np.asarray(chord_g).reshape(-1)])
-    return segment_velocity_numpy(points, a, b, g, rc)
+    return segment_velocity_numpy(points, a, b, g, rc, core)
 
 
 @njit(**_JIT)
@@ -335,7 +367,7 @@ def ring_normalwash_matrix(points, normals, corners, image_corners, column, n_co
     has_image = len(image_corners) == len(corners) and len(corners) > 0
     ci = _soa(image_corners) if has_image else c
     column = np.asarray(column, dtype=np.int64)
-    rows = _normalwash_rows(_soa_points(points), _soa_points(normals), c, ci, has_image, float(rc))
+    rows = _normalwash_rows(_soa_points(points), _soa_points(normals), c, ci, has_image, _core_radius(rc, "cutoff"))
     direct = min(int(n_cols), len(column))
     if direct == n_cols and np.array_equal(column[:direct], np.arange(direct)):
         at = rows[:direct]
@@ -371,7 +403,7 @@ def reflect_points(points, plane):
 # numpy twins (reference implementations for the tests; K&P's textbook form)
 
 
-def segment_velocity_numpy(points, seg_a, seg_b, gamma, rc):
+def segment_velocity_numpy(points, seg_a, seg_b, gamma, rc, core="cutoff"):
     """numpy twin of `segment_velocity`."""
     p = np.asarray(points, float)[:, None, :]
     a = np.asarray(seg_a, float)[None]
@@ -384,9 +416,15 @@ def segment_velocity_numpy(points, seg_a, seg_b, gamma, rc):
     n1 = np.linalg.norm(r1, axis=-1)
     n2 = np.linalg.norm(r2, axis=-1)
     l2 = np.sum(r0 * r0, axis=-1)
-    bad = (c2 <= rc * rc * l2) | (n1 <= rc) | (n2 <= rc)
+    if core == "smooth":
+        den = c2 + rc * rc * l2
+        bad = den <= 0.0
+        n1, n2 = np.maximum(n1, 1e-300), np.maximum(n2, 1e-300)
+    else:
+        den = c2
+        bad = (c2 <= rc * rc * l2) | (n1 <= rc) | (n2 <= rc)
     with np.errstate(divide="ignore", invalid="ignore"):
-        k = np.sum(r0 * (r1 / n1[..., None] - r2 / n2[..., None]), axis=-1) / (4 * np.pi * c2)
+        k = np.sum(r0 * (r1 / n1[..., None] - r2 / n2[..., None]), axis=-1) / (4 * np.pi * den)
     k = np.where(bad, 0.0, k) * np.asarray(gamma, float)[None]
     return np.sum(k[..., None] * np.where(bad[..., None], 0.0, cr), axis=1)
 
@@ -398,14 +436,14 @@ def _ring_segments(corners):
     return a.reshape(-1, 3), b.reshape(-1, 3)
 
 
-def ring_velocity_numpy(points, corners, gamma, image_corners, rc):
+def ring_velocity_numpy(points, corners, gamma, image_corners, rc, core="cutoff"):
     """numpy twin of `ring_velocity`."""
     a, b = _ring_segments(corners)
     g = np.repeat(np.asarray(gamma, float), 4)
-    v = segment_velocity_numpy(points, a, b, g, rc)
+    v = segment_velocity_numpy(points, a, b, g, rc, core)
     if len(image_corners) == len(corners):
         ai, bi = _ring_segments(image_corners)
-        v -= segment_velocity_numpy(points, ai, bi, g, rc)
+        v -= segment_velocity_numpy(points, ai, bi, g, rc, core)
     return v
 
 

@@ -89,6 +89,47 @@ def test_influence_matrix_matches_numpy(case, with_image):
     assert _rel_err(got, ref) < 1e-12
 
 
+def test_smooth_core_kernels_match_numpy(case):
+    """The smooth core (free sheets) in the segment, ring and grid kernels against the numpy twin,
+    at points anywhere, also within the core and on the segments' lines."""
+    rng, rings, images, _, _, _ = case
+    rc = 0.05
+    pts = np.concatenate([rng.uniform(-1.5, 1.5, size=(120, 3)), rings[:10].reshape(-1, 3),
+                          0.5 * (rings[:10, 0] + rings[:10, 1]) + 0.3 * rc * rng.normal(size=(10, 3))])
+    a = rings.reshape(-1, 3)
+    b = np.roll(rings, -1, axis=1).reshape(-1, 3)
+    g = rng.normal(size=len(a))
+    got = K.segment_velocity(pts, a, b, g, rc, core="smooth")
+    assert np.all(np.isfinite(got))
+    assert _rel_err(got, K.segment_velocity_numpy(pts, a, b, g, rc, core="smooth")) < 1e-12
+    gr = rng.normal(size=len(rings))
+    got = K.ring_velocity(pts, rings, gr, images, rc, core="smooth")
+    assert _rel_err(got, K.ring_velocity_numpy(pts, rings, gr, images, rc, core="smooth")) < 1e-12
+    nodes = rng.uniform(-1, 1, size=(5, 4, 3))
+    port, star = np.array([0, 1, 2]), np.array([1, 2, 3])
+    sg, cg = rng.normal(size=(5, 3)), rng.normal(size=(4, 4))
+    got = K.grid_velocity(pts, nodes, sg, cg, port, star, rc, core="smooth")
+    assert _rel_err(got, K.grid_velocity_numpy(pts, nodes, sg, cg, port, star, rc, core="smooth")) < 1e-12
+    with pytest.raises(ValueError, match="unknown vortex core"):
+        K.segment_velocity(pts, a, b, g, rc, core="rankine")
+
+
+def test_smooth_core_line_profile():
+    """A long segment with the smooth core induces Gamma h / (2 pi (h^2 + rc^2)): zero on the line,
+    largest, Gamma / (4 pi rc), at h = rc, and within (rc / h)^2 of the cutoff kernel far away."""
+    rc = 0.02
+    a = np.array([[-1e4, 0.0, 0.0]])
+    b = np.array([[1e4, 0.0, 0.0]])
+    h = np.array([0.0, 0.3 * rc, rc, 3 * rc, 50 * rc])
+    pts = np.stack([np.zeros_like(h), np.zeros_like(h), -h], axis=1)
+    v = K.segment_velocity(pts, a, b, np.ones(1), rc, core="smooth")[:, 1]
+    assert v[0] == 0.0
+    assert np.allclose(v, h / (2 * math.pi * (h * h + rc * rc)), rtol=1e-8, atol=0.0)
+    assert v[2] == pytest.approx(1.0 / (4 * math.pi * rc), rel=1e-8) and v[2] == v.max()
+    cut = K.segment_velocity(pts[-1:], a, b, np.ones(1), rc)[0, 1]
+    assert abs(v[-1] / cut - 1.0) < 1.01 * (rc / h[-1]) ** 2
+
+
 def test_segment_inside_core_induces_nothing():
     a = np.array([[0.0, 0, 0]])
     b = np.array([[1.0, 0, 0]])
