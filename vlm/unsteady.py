@@ -50,7 +50,7 @@ from threadpoolctl import threadpool_limits
 from .errors import GroundContactError, InputError
 from .forces import coefficients, integrate_rings, segment_midpoints
 from .ground import Ground
-from .kernels import segment_velocity, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity
+from .kernels import CORES, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity, segment_velocity
 from .steady import FlightCondition, SteadySettings, solve_steady
 
 GROUND_PLANE = np.array([0.0, 0.0, 1.0, 0.0])
@@ -159,7 +159,8 @@ class UnsteadySettings:
     impulsive_start : start from rest instead of the steady solution.
     min_clearance_over_c : no lattice point may come closer to the ground.
     core_radius_over_c : Biot-Savart cutoff of the lattice and prescribed wake.
-    wake_core_radius_over_c : cutoff used for free-wake convection velocities.
+    wake_core_radius_over_c : core radius of the free-wake convection velocities and of the
+        leading-edge sheets.
     wake_floor_over_c : lowest height of a free-wake node.
     start_wake_chords : length of the steady starting wake [reference chords].
     ground : False flies in free air (no images; heights are only labels).
@@ -170,21 +171,37 @@ class UnsteadySettings:
     le_separation : EXPERIMENTAL, not validated. Also shed free sheets from the
         sharp leading edges (after Mook's unsteady VLM for delta wings,
         separation lines assigned: the front segments of the first row of
-        rings, except the rings touching the symmetry plane); needs free_wake.
-        Two defects of the first layout are mended: the sheet's edge row is seen
-        with the lattice core where the lattice is (so it cancels the front
-        segments exactly; with the sheet core they acted, within 0.02 c of the
-        edge, as the bound vortices of attached flow), and no sheet leaves the
-        apex strips (both sheets sharing the apex node joined into one tent over
-        the wing with no free edge to roll up around; a constant doublet on wing,
-        sheets and wake then induced nothing and grew without bound). On the
-        AR-1 delta (16 x 32 uniform, 16 steps per chord, sheet core 0.02 c, mean
-        CL over the 4th chord after an impulsive start): 0.130, 0.320, 0.430,
-        0.525 at alpha 5, 10, 15, 20 deg where Polhamus (1966) has 0.128, 0.305,
-        0.49, 0.71 (the first layout gave 0.108, 0.211, 0.305, 0.389 on a
-        16 x 32 lattice). The vortex lift is there, but the lift jumps from step to step (10 deg: 0.26-0.43;
-        20 deg: -0.38-1.76) as rolled-up sheet nodes pass through the cutoff
-        cores near collocation points, so the command line does not offer it yet.
+        rings outboard of `le_sheet_start`); needs free_wake. The sheet's edge
+        row is seen with the lattice core where the lattice is (boundary
+        condition, loads), so it cancels the front segments it continues
+        exactly; elsewhere the sheets are seen through the smooth core
+        (`sheet_core`), as is the lattice by the wake and sheet nodes, so that
+        nodes rolling up past collocation points change the velocities there
+        continuously (with the cutoff core the lift jumped by 0.9 from step to
+        step on an 8 x 16 AR-1 delta at 15 deg; smooth: 0.03). Measured with
+        `pipelines.validation.le_separation_delta` (16 x 32 uniform, 16 steps
+        per chord, mean CL over the 10th chord after an impulsive start, free
+        air), against Polhamus' experiments (TN D-3767): AR 1 at 5, 10, 15,
+        20 deg: +14%, +10%, +16%, +7% (0.3-7% above his suction analogy);
+        AR 2 at 6, 9, 12, 15 deg: +50%, +45%, +26%, +30%, with the lift
+        varying by up to 0.24 within the chord. Not converged in the
+        modelling parameters either: a sheet core of 0.04 c instead of 0.02 c
+        gives AR 1 at 15 deg CL 0.34 instead of 0.56, and halving the step
+        +5%; the lift still creeps up by about 1% a chord after 6 chords. Hence
+        the command line refuses it.
+    le_sheet_start : no sheet leaves the leading-edge rings inboard of this
+        fraction of the semispan (their inner front corner closer to the
+        symmetry plane). Near the apex a strip lattice cannot resolve the
+        leading-edge vortex: there the first-row rings span much of the local
+        semispan and carry strengths like those outboard, and the two sheets'
+        inner free edges, a few strips apart, form a vortex pair strong enough to
+        drive each other down through the wing (AR-1 delta, 16 x 32, 20 deg, sheets
+        from the second strip: CL jumps by 2.4 in the 5th chord); starting at 0.1
+        of the semispan removes it. The vortex that real wings carry there is
+        small.
+    sheet_core : vortex core of the leading-edge sheets ("smooth" or "cutoff",
+        radius wake_core_radius_over_c), also used for the lattice seen by the
+        free-wake nodes when the sheets are on.
     """
 
     steps_per_chord: float = 16.0
@@ -198,6 +215,8 @@ class UnsteadySettings:
     ground: bool = True
     le_separation: bool = False
     merge_after_chords: float | None = 1.0
+    le_sheet_start: float = 0.1
+    sheet_core: str = "smooth"
 
     def __post_init__(self):
         for k in ("steps_per_chord", "min_clearance_over_c", "core_radius_over_c", "wake_core_radius_over_c",
@@ -205,6 +224,10 @@ class UnsteadySettings:
             v = getattr(self, k)
             if not (math.isfinite(v) and v > 0):
                 raise InputError(f"unsteady settings: {k} must be finite and > 0, got {v!r}")
+        if not (math.isfinite(self.le_sheet_start) and 0.0 <= self.le_sheet_start < 1.0):
+            raise InputError(f"unsteady settings: le_sheet_start must lie in [0, 1), got {self.le_sheet_start!r}")
+        if self.sheet_core not in CORES:
+            raise InputError(f"unsteady settings: sheet_core must be one of {', '.join(CORES)}, got {self.sheet_core!r}")
         if self.le_separation and not self.free_wake:
             raise InputError("leading-edge separation needs a free wake (free_wake=True)")
 
@@ -312,20 +335,20 @@ class _Wake:
         np.add.at(chord_g, (slice(None), self.port), -g)
         return w, span_g, chord_g
 
-    def velocity(self, points, rc, ground: bool, exact_rows: int | None = None):
+    def velocity(self, points, rc, ground: bool, exact_rows: int | None = None, core: str = "cutoff"):
         """Velocity (M, 3) of the wake and, with the ground, its image (strength -Gamma)."""
         if self.n_rows == 0:
             return np.zeros((len(points), 3))
         w, sg, cg = self.grid(exact_rows)
-        v = grid_velocity(points, w, sg, cg, self.port, self.star, rc)
+        v = grid_velocity(points, w, sg, cg, self.port, self.star, rc, core)
         if ground:
-            v -= grid_velocity(points, reflect_points(w, GROUND_PLANE), sg, cg, self.port, self.star, rc)
+            v -= grid_velocity(points, reflect_points(w, GROUND_PLANE), sg, cg, self.port, self.star, rc, core)
         return v
 
 
-def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_core=None):
-    """Velocity of the trailing wake (core rc; far rows merged behind exact_rows) and
-    leading-edge sheets (core rc_sheet).
+def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_core=None, sheet_core="cutoff"):
+    """Velocity of the trailing wake (cutoff core rc; far rows merged behind exact_rows) and
+    leading-edge sheets (core rc_sheet of kind sheet_core).
 
     With `edge_core`, each sheet's edge row (its newest spanwise segments, which lie on the
     rings' front segments) is seen with that core instead: it must cancel the front segments
@@ -333,14 +356,15 @@ def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_c
     vortices of attached flow."""
     v = wakes[0].velocity(points, rc, ground, exact_rows)
     for wk in wakes[1:]:
-        v += wk.velocity(points, rc_sheet, ground)
+        v += wk.velocity(points, rc_sheet, ground, core=sheet_core)
         if edge_core is not None and wk.n_rows:
             a, b, g = wk.nodes[0][wk.port], wk.nodes[0][wk.star], wk.strength[0]
             rows = [(a, b, g)]
             if ground:  # the image row, strength -g
                 rows.append((reflect_points(a, GROUND_PLANE), reflect_points(b, GROUND_PLANE), -g))
             for a, b, g in rows:
-                v += segment_velocity(points, a, b, g, edge_core) - segment_velocity(points, a, b, g, rc_sheet)
+                v += (segment_velocity(points, a, b, g, edge_core)
+                      - segment_velocity(points, a, b, g, rc_sheet, sheet_core))
     return v
 
 
@@ -407,6 +431,8 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
 
     rc = settings.core_radius_over_c * c
     rc_w = settings.wake_core_radius_over_c * c
+    # with leading-edge sheets, the sheets and the lattice seen by the wake nodes take the sheet core
+    s_core = settings.sheet_core if settings.le_separation else "cutoff"
     _, hp = lattice.point(kin.height_point)
     mids_b = segment_midpoints(lattice)
     n = lattice.n_rings
@@ -416,9 +442,11 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         sharp = np.array([lattice.sharp_leading_edge[k] for k in lattice.surface])
         # no sheet from a ring touching the symmetry plane of a mirrored surface: the two sheets
         # would share the apex node, join into one tent over the wing with no free edge to roll
-        # up around, and a constant doublet on wing, sheets and wake would induce nothing
+        # up around, and a constant doublet on wing, sheets and wake would induce nothing;
+        # none either within le_sheet_start of it (see UnsteadySettings)
         mirrored = np.array([lattice.surfaces[k].mirrored if lattice.surfaces else True for k in lattice.surface])
-        off_plane = np.abs(lattice.corners[:, :2, 1]).min(axis=1) > 1e-9 * lattice.reference.b
+        inboard = max(settings.le_sheet_start * 0.5, 1e-9) * lattice.reference.b
+        off_plane = np.abs(lattice.corners[:, :2, 1]).min(axis=1) > inboard
         le = np.flatnonzero((lattice.chord_index == 0) & sharp & (off_plane | ~mirrored))
         # the sheet continues each leading-edge ring's front segment A -> B, run B -> A
         wakes.append(_Wake(lattice.corners[le, 1], lattice.corners[le, 0], le))
@@ -492,7 +520,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # kinematic air velocity at the collocation points (Earth axes)
         om_e = r @ omega_b
         v_pt = ve + np.cross(om_e, colloc - pos)
-        v_w = _wakes_velocity(wakes, colloc, rc, rc_w, settings.ground, exact_rows, edge_core=rc)
+        v_w = _wakes_velocity(wakes, colloc, rc, rc_w, settings.ground, exact_rows, edge_core=rc, sheet_core=s_core)
         rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
         gamma = sla.lu_solve(lu, rhs)
         if not np.all(np.isfinite(gamma)):
@@ -504,7 +532,8 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         if settings.ground:
             v_self -= ring_velocity(mids, img, gamma, EMPTY_RINGS, rc)
         v_loc = (-(ve + np.cross(om_e, mids - pos)) + v_self
-                 + _wakes_velocity(wakes, mids, rc, rc_w, settings.ground, exact_rows, edge_core=rc))
+                 + _wakes_velocity(wakes, mids, rc, rc_w, settings.ground, exact_rows, edge_core=rc,
+                                   sheet_core=s_core))
         v_loc_b = v_loc @ r
         dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
         pj, kj = integrate_rings(lattice, gamma, v_loc_b, kin.rho, moment_point, dgdt)
@@ -524,8 +553,8 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                     moved.append(None)
                     continue
                 pts = wk.nodes.reshape(-1, 3)
-                u = ring_velocity(pts, corners, gamma, img, rc_w) + _wakes_velocity(wakes, pts, rc_w, rc_w,
-                                                                                      settings.ground)
+                u = (ring_velocity(pts, corners, gamma, img, rc_w, s_core)
+                     + _wakes_velocity(wakes, pts, rc_w, rc_w, settings.ground, sheet_core=s_core))
                 new = pts + u * dt
                 if settings.ground:
                     floor = settings.wake_floor_over_c * c

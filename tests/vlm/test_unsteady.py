@@ -165,10 +165,15 @@ def test_leading_edge_sheet_mechanics(coarse):
         UnsteadySettings(le_separation=True)
     res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, le_separation=True, ground=False))
     le = res.sheet_rings
-    # every leading-edge ring sheds except those touching the symmetry plane (the apex strips)
+    # every leading-edge ring sheds except those within 0.1 semispan of the symmetry plane
+    # (here the apex strips, which touch it)
     first_row = np.flatnonzero(coarse.chord_index == 0)
-    on_plane = np.abs(coarse.corners[first_row][:, :2, 1]).min(axis=1) < 1e-12
-    assert np.array_equal(le, first_row[~on_plane]) and on_plane.sum() == 2
+    inboard = np.abs(coarse.corners[first_row][:, :2, 1]).min(axis=1) < 0.1 * 0.5 * coarse.reference.b
+    assert np.array_equal(le, first_row[~inboard]) and inboard.sum() == 2
+    with pytest.raises(InputError, match="le_sheet_start"):
+        UnsteadySettings(free_wake=True, le_separation=True, le_sheet_start=1.0)
+    with pytest.raises(InputError, match="sheet_core"):
+        UnsteadySettings(free_wake=True, le_separation=True, sheet_core="rankine")
     hist = res.gamma_history[:, le]
     assert np.array_equal(res.sheet_strength[0], hist[-2])
     assert np.array_equal(res.sheet_strength[1], hist[-3])
@@ -180,6 +185,24 @@ def test_leading_edge_sheet_mechanics(coarse):
     assert over.sum() > 10 and np.all(body[over, 2] < 1e-9)
     attached = res.series[0]["CL"]
     assert res.series[-1]["CL"] > 1.1 * attached
+
+
+def test_smooth_sheet_core_calms_the_lift():
+    """Seen through the smooth core, the leading-edge sheets' nodes no longer jump through cutoffs as
+    they roll up past collocation points: on the AR-1 delta (8 x 16 uniform, 15 deg, free air, third
+    chord after an impulsive start) the lift varies from step to step by less than a third of what
+    the cutoff core gives, and by less than 10% of its mean."""
+    lat = delta_wing(aspect_ratio=1.0, n_chord=8, n_span=16, chord_spacing="uniform", span_spacing="uniform")
+    kin = Kinematics(1.0, 0.0, math.radians(15.0), h_start=10.0, distance=3.0, height_point="apex")
+    spread = {}
+    for core in ("smooth", "cutoff"):
+        res = march(lat, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, le_separation=True, ground=False,
+                                               sheet_core=core))
+        cl = np.array([r["CL"] for r in res.series[-8:]])
+        spread[core] = (cl.max() - cl.min(), cl.mean())
+    print("CL range / mean over the last chord:", {k: (round(a, 4), round(b, 4)) for k, (a, b) in spread.items()})
+    assert spread["smooth"][0] < spread["cutoff"][0] / 3
+    assert spread["smooth"][0] < 0.1 * spread["smooth"][1]
 
 
 def test_far_wake_merging_changes_nothing_measurable(coarse):
