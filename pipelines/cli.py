@@ -4,7 +4,9 @@ Commands
 --------
 wig steady        one steady solve (free air or ground), table or --json
 wig sweep-height  steady solves over h/c, table, PNG of CL, CD, Cm, or --json
-wig validate      polhamus | damping | ground-drag: validations with tables and figures
+wig descent       time-marched descent toward the ground (unsteady lattice), table or --json
+wig validate      polhamus | damping | ground-drag | fig2 | sink-rate | le-separation:
+                  validations with tables and figures
 
 Angles on the command line are degrees, lengths metres, rates rad/s.
 Errors print one line on stderr and exit with status 2.
@@ -217,7 +219,9 @@ def cmd_descent(a):
     from vlm.unsteady import Kinematics, UnsteadySettings, march
 
     if a.le_separation:
-        raise CommandError("--le-separation: the leading-edge sheet is experimental and not validated (its vortex lift is a third of Polhamus' measurements); attached flow only for now")
+        raise CommandError("--le-separation: the leading-edge sheets are experimental and not validated (CL 7-16% above "
+                           "Polhamus' measurements on the AR-1 delta, 26-50% on AR 2: wig validate le-separation); "
+                           "attached flow only for now")
     if a.alpha is not None and a.pitch is not None:
         raise CommandError("--alpha and --pitch are mutually exclusive")
     _refuse_unused(a, ("beta", "rates", "rates_hat", "rotation_centre", "wake_length", "wake_direction"), "descent")
@@ -395,6 +399,28 @@ def cmd_validate(a):
             print(f"{r['h_over_c']:6.3g} {r['solver_dynamic_minus_quasi_steady']:+36.5f} "
                   f"{r['model_sink_rate_terms']:+28.5f}")
         return
+    if a.case == "le-separation":
+        def progress(r):
+            print(f"  AR {r['aspect_ratio']:g}, alpha {r['alpha_deg']:g} deg: CL {r['CL']:.4f} "
+                  f"(measured {r['CL_measured']:.4f}, {100 * r['rel_error']:+.1f}%)", file=sys.stderr, flush=True)
+
+        print("leading-edge separation (experimental): 8 marches of the AR 1 and 2 deltas, about 40 s each ...",
+              file=sys.stderr, flush=True)
+        out = validation.le_separation_delta(chords=a.chords, figure=a.plot or "validation_le_separation.png",
+                                             csv_path=a.csv or "validation_le_separation.csv", progress=progress)
+        if a.json:
+            return _dump(out)
+        print(out["reference"])
+        print(out["method"])
+        print(f"{'AR':>4} {'alpha':>6} {'CL':>8} {'min':>8} {'max':>8} {'measured':>9} {'error':>7} "
+              f"{'analogy':>8} {'attached':>9}")
+        for r in out["rows"]:
+            print(f"{r['aspect_ratio']:4g} {r['alpha_deg']:6g} {r['CL']:8.4f} {r['CL_min']:8.4f} {r['CL_max']:8.4f} "
+                  f"{r['CL_measured']:9.4f} {100 * r['rel_error']:+6.1f}% {r['CL_analogy']:8.4f} "
+                  f"{r['CL_attached']:9.4f}")
+        print(f"worst |error| {100 * out['worst_rel_error']:.1f}% (tolerance {100 * out['tolerance']:g}%)")
+        print(f"files: {out['csv']}, {out['figure']}")
+        return
     if a.case == "polhamus":
         out = validation.polhamus_delta(figure=a.plot or "validation_polhamus.png")
         if a.json:
@@ -448,7 +474,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--steps-per-chord", type=_finite, default=None,
                    help="time steps per reference chord travelled [largest allowed step]")
     d.add_argument("--free-wake", action="store_true", help="convect the wake with the local velocity")
-    d.add_argument("--le-separation", action="store_true", help="shed from the sharp leading edges (to come)")
+    d.add_argument("--le-separation", action="store_true", help="shed from the sharp leading edges (refused until validated)")
     d.add_argument("--impulsive-start", action="store_true", help="start from rest, not from the steady solution")
     d.add_argument("--min-clearance", type=_finite, default=0.01, help="minimum clearance over c_ref [0.01]")
     d.add_argument("--plot", default=None, help="PNG of CL, CD, Cm vs h/c along the descent")
@@ -469,14 +495,16 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("--json", action="store_true")
     show.set_defaults(func=cmd_db_show)
     v = sub.add_parser("validate", help="validations against experiments and theory")
-    v.add_argument("case", choices=("polhamus", "damping", "ground-drag", "fig2", "sink-rate"))
+    v.add_argument("case", choices=("polhamus", "damping", "ground-drag", "fig2", "sink-rate", "le-separation"))
     v.add_argument("--case", dest="which", default="all", choices=("2a", "2b", "2e", "all"),
                    help="Fig. 2 case [all]")
     v.add_argument("--reference", default=None, help="user reference CSV to overlay (Fig. 2)")
     v.add_argument("--attitude-convention", choices=("path", "pitch-to-ground"), default="path",
                    help="read the quoted angle to the flight path (the paper) or as pitch [path]")
     v.add_argument("--outdir", default="fig2", help="folder of the Fig. 2 CSVs and figures [fig2]")
-    v.add_argument("--plot", default=None, help="figure path (polhamus)")
+    v.add_argument("--plot", default=None, help="figure path (polhamus, le-separation)")
+    v.add_argument("--csv", default=None, help="table path (le-separation) [validation_le_separation.csv]")
+    v.add_argument("--chords", type=float, default=10.0, help="chords travelled (le-separation) [10]")
     v.add_argument("--json", action="store_true")
     v.set_defaults(func=cmd_validate)
     return p

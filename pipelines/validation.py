@@ -9,6 +9,8 @@ returns a table (plain dicts, JSON-ready) and optionally writes a figure.
   lifting-line theory with Jones' edge correction (`pipelines.theory`).
 - `ground_induced_drag(...)`: induced drag in ground effect against
   Wieselsberger's factor.
+- `le_separation_delta(...)`: the unsteady solver's leading-edge sheets
+  (experimental) on the AR 1 and 2 deltas against the same Polhamus points.
 """
 
 from __future__ import annotations
@@ -45,6 +47,15 @@ def analogy_CL(alpha, Kp: float, Kv: float):
     return Kp * np.sin(a) * np.cos(a) ** 2 + Kv * np.cos(a) * np.sin(a) ** 2
 
 
+def polhamus_constants(lattice, sweep: float, alpha_small: float, speed: float = 10.0) -> tuple[float, float]:
+    """Polhamus' Kp and Kv of a delta lattice (leading-edge sweep [rad]) from one steady solve at a
+    small alpha [rad]: Kp = CL / (sin a cos^2 a), Kv = C_T / (cos sweep sin^2 a)."""
+    res = solve_steady(lattice, FlightCondition(speed, alpha_small))
+    Kp = res.coefficients["pressure_jump"]["CL"] / (math.sin(alpha_small) * math.cos(alpha_small) ** 2)
+    Kv = res.CS_suction / (math.cos(sweep) * math.sin(alpha_small) ** 2)
+    return Kp, Kv
+
+
 def polhamus_delta(aspect_ratios=(0.5, 1.0, 2.0), n_chord=16, n_span=32, alpha_small_deg=2.0,
                    alpha_range=(8.0, 15.0), figure: str | Path | None = None, speed=10.0) -> dict:
     """Kp, Kv of the attached-flow lattice and the analogy's CL against the measured points.
@@ -61,10 +72,8 @@ def polhamus_delta(aspect_ratios=(0.5, 1.0, 2.0), n_chord=16, n_span=32, alpha_s
     curves = {}
     for ar in aspect_ratios:
         lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span)
-        res = solve_steady(lat, FlightCondition(speed, a_s))
         sweep = math.atan(4.0 / ar)
-        Kp = res.coefficients["pressure_jump"]["CL"] / (math.sin(a_s) * math.cos(a_s) ** 2)
-        Kv = res.CS_suction / (math.cos(sweep) * math.sin(a_s) ** 2)
+        Kp, Kv = polhamus_constants(lat, sweep, a_s, speed)
         pts = data[ar]
         sel = pts[(pts[:, 0] >= alpha_range[0]) & (pts[:, 0] <= alpha_range[1])]
         rows = []
@@ -168,3 +177,106 @@ def ground_induced_drag(aspect_ratio=8.0, h_over_b=(0.1, 0.15, 0.2, 0.3, 0.4, 0.
         rows.append({"h_over_b": hb, "CDi_ratio": ratio, "wieselsberger": w, "rel_error": ratio / w - 1})
     return {"aspect_ratio": aspect_ratio, "alpha_deg": alpha_deg, "rows": rows,
             "reference": "Wieselsberger (1922) / Prandtl: 1 - sigma, sigma = (1 - 1.32 h/b)/(1.05 + 7.4 h/b)"}
+
+
+LE_CASES = ((1.0, (5.0, 10.0, 15.0, 20.0)), (2.0, (6.0, 9.0, 12.0, 15.0)))
+
+
+def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, steps_per_chord=16.0,
+                        tolerance=0.12, figure: str | Path | None = None, csv_path: str | Path | None = None,
+                        progress=None, speed=1.0) -> dict:
+    """Leading-edge separation of the unsteady solver (EXPERIMENTAL) against Polhamus' experiments.
+
+    Each wing (flat delta, uniform n_chord x n_span lattice, free air) starts
+    impulsively at constant alpha and travels `chords` root chords with free
+    wake and leading-edge sheets (`vlm.unsteady.UnsteadySettings`); its CL is the
+    mean of the pressure-jump CL over the last chord travelled, with that chord's
+    smallest and largest values (the step-to-step noise). The measured CL at
+    that alpha is interpolated linearly between the digitized points of
+    TN D-3767 Fig. 12; beside it, the attached steady lattice and Polhamus'
+    suction analogy with the lattice's own Kp, Kv. `within_tolerance` is
+    |CL / CL_measured - 1| < tolerance (issue 3 asks 12%).
+    """
+    from vlm.unsteady import Kinematics, UnsteadySettings, march
+
+    data = read_polhamus()
+    rows, curves = [], {}
+    settings = UnsteadySettings(steps_per_chord=steps_per_chord, free_wake=True, le_separation=True, ground=False)
+    for ar, alphas in cases:
+        lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
+                         span_spacing="uniform")
+        sweep = math.atan(4.0 / ar)
+        Kp, Kv = polhamus_constants(delta_wing(aspect_ratio=ar, n_chord=16, n_span=32), sweep, math.radians(2.0))
+        pts = data[ar]
+        for a_deg in alphas:
+            a = math.radians(a_deg)
+            kin = Kinematics(speed, 0.0, a, h_start=10.0 * lat.reference.c_ref,
+                             distance=chords * lat.reference.c_ref, height_point="apex")
+            res = march(lat, kin, settings)
+            cl = np.array([r["CL"] for r in res.series])
+            last = cl[-int(round(steps_per_chord)):]
+            measured = float(np.interp(a_deg, pts[:, 0], pts[:, 1]))
+            attached = solve_steady(lat, FlightCondition(speed, a)).coefficients["pressure_jump"]["CL"]
+            row = {"aspect_ratio": ar, "alpha_deg": a_deg, "CL": float(last.mean()), "CL_min": float(last.min()),
+                   "CL_max": float(last.max()), "CL_measured": measured, "rel_error": float(last.mean()) / measured - 1,
+                   "CL_attached": float(attached), "CL_analogy": float(analogy_CL(a, Kp, Kv))}
+            row["within_tolerance"] = bool(abs(row["rel_error"]) < tolerance)
+            rows.append(row)
+            if progress:
+                progress(row)
+        curves[ar] = (Kp, Kv, pts)
+    out = {"reference": "Polhamus, NASA TN D-3767 (1966), Fig. 12, experiments (digitized)",
+           "method": (f"unsteady lattice, leading-edge sheets, free wake, impulsive start, {chords:g} chords, "
+                      f"{steps_per_chord:g} steps per chord; CL: mean over the last chord"),
+           "lattice": {"n_chord": n_chord, "n_span": n_span, "spacing": "uniform"},
+           "settings": {"le_sheet_start": settings.le_sheet_start, "sheet_core": settings.sheet_core,
+                        "wake_core_radius_over_c": settings.wake_core_radius_over_c},
+           "tolerance": tolerance, "rows": rows,
+           "worst_rel_error": max(abs(r["rel_error"]) for r in rows)}
+    if csv_path is not None:
+        Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
+        keys = list(rows[0])
+        with open(csv_path, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=keys)
+            w.writeheader()
+            w.writerows(rows)
+        out["csv"] = str(csv_path)
+    if figure is not None:
+        _le_separation_figure(rows, curves, figure, tolerance, out["method"])
+        out["figure"] = str(figure)
+    return out
+
+
+def _le_separation_figure(rows, curves, path, tolerance, method):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(curves), figsize=(4.6 * len(curves), 4.2))
+    a = np.linspace(0, 25, 101)
+    ar_ = np.radians(a)
+    for ax, (ar, (Kp, Kv, pts)) in zip(np.atleast_1d(axes), curves.items()):
+        mine = [r for r in rows if r["aspect_ratio"] == ar]
+        x = np.array([r["alpha_deg"] for r in mine])
+        y = np.array([r["CL"] for r in mine])
+        err = np.array([[r["CL"] - r["CL_min"] for r in mine], [r["CL_max"] - r["CL"] for r in mine]])
+        meas = np.array([r["CL_measured"] for r in mine])
+        ax.fill_between(x, (1 - tolerance) * meas, (1 + tolerance) * meas, color="k", alpha=0.08,
+                        label=f"measured $\\pm${100 * tolerance:g}%")
+        ax.plot(pts[:, 0], pts[:, 1], "ko", ms=4, label="Polhamus 1966 (exp.)")
+        ax.plot(a, analogy_CL(ar_, Kp, Kv), "r-", lw=1, label="suction analogy (steady lattice)")
+        ax.plot(x, [r["CL_attached"] for r in mine], "bs--", ms=3, label="steady lattice, attached")
+        ax.errorbar(x, y, yerr=err, fmt="gD-", ms=5, capsize=3,
+                    label="unsteady lattice, LE sheets (mean, min-max of last chord)")
+        ax.set_title(f"delta AR {ar:g}")
+        ax.set_xlabel("alpha [deg]")
+        ax.set_ylabel("CL")
+        ax.set_xlim(0, 25)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right")
+    fig.suptitle("Leading-edge separation (EXPERIMENTAL), flat deltas in free air\n" + method, fontsize=8)
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

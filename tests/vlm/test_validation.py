@@ -1,4 +1,5 @@
-"""Steady lattice against experiments (Polhamus 1966) and textbook theory.
+"""Steady lattice against experiments (Polhamus 1966) and textbook theory; the unsteady solver's
+experimental leading-edge sheets against the same experiments.
 
 References: Polhamus, NASA TN D-3767 (1966), Fig. 12 (data/validation/);
 Prandtl lifting line by Glauert's series with R. T. Jones' edge-velocity
@@ -8,6 +9,7 @@ factor 1 - sigma. Implementations of the theories: pipelines/theory.py.
 
 import math
 
+import numpy as np
 import pytest
 
 from pipelines.theory import lifting_line_rectangular, wieselsberger_factor
@@ -83,3 +85,24 @@ def test_ground_induced_drag_follows_wieselsberger():
               f"({100 * row['rel_error']:+.1f}%)")
         assert abs(row["rel_error"]) < 0.10
     assert float(wieselsberger_factor(0.1)) == pytest.approx(0.5151, abs=1e-4)
+
+
+def test_le_separation_validation_table(tmp_path):
+    """The leading-edge-separation validation on a small case (AR-1 delta, 8 x 16, 15 deg, 3 chords):
+    its measured CL is Polhamus' points interpolated, the sheets' lift lies above the attached
+    lattice's by at least half the suction analogy's vortex lift, and the CSV and figure are written."""
+    from pipelines.validation import le_separation_delta, read_polhamus
+
+    out = le_separation_delta(cases=((1.0, (15.0,)),), n_chord=8, n_span=16, chords=3.0, steps_per_chord=8.0,
+                              figure=tmp_path / "le.png", csv_path=tmp_path / "le.csv")
+    (r,) = out["rows"]
+    pts = read_polhamus()[1.0]
+    assert r["CL_measured"] == pytest.approx(np.interp(15.0, pts[:, 0], pts[:, 1]), rel=1e-12)
+    print(f"CL {r['CL']:.4f} (min {r['CL_min']:.4f}, max {r['CL_max']:.4f}), attached {r['CL_attached']:.4f}, "
+          f"analogy {r['CL_analogy']:.4f}, measured {r['CL_measured']:.4f}")
+    assert r["CL_min"] <= r["CL"] <= r["CL_max"]
+    assert r["CL"] - r["CL_attached"] > 0.5 * (r["CL_analogy"] - r["CL_attached"]) > 0
+    assert r["within_tolerance"] == (abs(r["CL"] / r["CL_measured"] - 1) < 0.12)
+    lines = (tmp_path / "le.csv").read_text().splitlines()
+    assert lines[0].startswith("aspect_ratio,alpha_deg,CL,") and len(lines) == 2
+    assert (tmp_path / "le.png").stat().st_size > 20_000
