@@ -253,7 +253,7 @@ def _le_separation_figure(rows, curves, path, tolerance, method):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(curves), figsize=(4.6 * len(curves), 4.2))
+    fig, axes = plt.subplots(1, len(curves), figsize=(4.6 * len(curves), 4.6))
     a = np.linspace(0, 25, 101)
     ar_ = np.radians(a)
     for ax, (ar, (Kp, Kv, pts)) in zip(np.atleast_1d(axes), curves.items()):
@@ -274,9 +274,10 @@ def _le_separation_figure(rows, curves, path, tolerance, method):
         ax.set_ylabel("CL")
         ax.set_xlim(0, 25)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="lower right")
+    handles, labels = np.atleast_1d(axes)[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
     fig.suptitle("Leading-edge separation (EXPERIMENTAL), flat deltas in free air\n" + method, fontsize=8)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
