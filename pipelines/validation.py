@@ -193,11 +193,23 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
     mean of the pressure-jump CL over the last chord travelled, with that chord's
     smallest and largest values (the step-to-step noise). The measured CL at
     that alpha is interpolated linearly between the digitized points of
-    TN D-3767 Fig. 12; beside it, the attached steady lattice and Polhamus'
-    suction analogy with the lattice's own Kp, Kv. `within_tolerance` is
-    |CL / CL_measured - 1| < tolerance (issue 3 asks 12%).
+    TN D-3767 Fig. 12; beside it, the steady solution of the same lattice
+    (attached flow) and Polhamus' suction analogy with the Kp, Kv of the
+    16 x 32 cosine lattice (as `polhamus_delta`). `within_tolerance` is
+    |CL / CL_measured - 1| < tolerance (issue 3 asks 12%). The CSV and the
+    figure are written to a temporary file first, then renamed.
+
+    Raises InputError for fewer than 1 chord or a non-integral steps_per_chord.
     """
+    from vlm.errors import InputError
     from vlm.unsteady import Kinematics, UnsteadySettings, march
+
+    if not (math.isfinite(chords) and chords >= 1.0):
+        raise InputError(f"le-separation validation: chords travelled must be finite and >= 1 (the CL is the "
+                         f"mean over the last chord), got {chords!r}")
+    if not (math.isfinite(steps_per_chord) and steps_per_chord >= 1 and float(steps_per_chord).is_integer()):
+        raise InputError(f"le-separation validation: steps_per_chord must be a whole number >= 1, "
+                         f"got {steps_per_chord!r}")
 
     data = read_polhamus()
     rows, curves = [], {}
@@ -214,7 +226,7 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
                              distance=chords * lat.reference.c_ref, height_point="apex")
             res = march(lat, kin, settings)
             cl = np.array([r["CL"] for r in res.series])
-            last = cl[-int(round(steps_per_chord)):]
+            last = cl[-int(steps_per_chord):]
             measured = float(np.interp(a_deg, pts[:, 0], pts[:, 1]))
             attached = solve_steady(lat, FlightCondition(speed, a)).coefficients["pressure_jump"]["CL"]
             row = {"aspect_ratio": ar, "alpha_deg": a_deg, "CL": float(last.mean()), "CL_min": float(last.min()),
@@ -234,13 +246,15 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
            "tolerance": tolerance, "rows": rows,
            "worst_rel_error": max(abs(r["rel_error"]) for r in rows)}
     if csv_path is not None:
-        Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
-        keys = list(rows[0])
-        with open(csv_path, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=keys)
+        path = Path(csv_path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(path.name + ".tmp")
+        with tmp.open("w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
-        out["csv"] = str(csv_path)
+        tmp.replace(path)
+        out["csv"] = str(path)
     if figure is not None:
         _le_separation_figure(rows, curves, figure, tolerance, out["method"])
         out["figure"] = str(figure)
@@ -278,6 +292,9 @@ def _le_separation_figure(rows, curves, path, tolerance, method):
     fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
     fig.suptitle("Leading-edge separation (EXPERIMENTAL), flat deltas in free air\n" + method, fontsize=8)
     fig.tight_layout(rect=(0, 0.1, 1, 1))
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
+    tmp.replace(path)

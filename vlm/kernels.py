@@ -405,6 +405,7 @@ def reflect_points(points, plane):
 
 def segment_velocity_numpy(points, seg_a, seg_b, gamma, rc, core="cutoff"):
     """numpy twin of `segment_velocity`."""
+    _core_radius(rc, core)
     p = np.asarray(points, float)[:, None, :]
     a = np.asarray(seg_a, float)[None]
     b = np.asarray(seg_b, float)[None]

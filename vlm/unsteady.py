@@ -191,7 +191,7 @@ class UnsteadySettings:
         the command line refuses it.
     le_sheet_start : no sheet leaves the leading-edge rings inboard of this
         fraction of the semispan (their inner front corner closer to the
-        symmetry plane). Near the apex a strip lattice cannot resolve the
+        symmetry plane; a corner exactly there sheds), nor the rings touching it. Near the apex a strip lattice cannot resolve the
         leading-edge vortex: there the first-row rings span much of the local
         semispan and carry strengths like those outboard, and the two sheets'
         inner free edges, a few strips apart, form a vortex pair strong enough to
@@ -445,8 +445,9 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # up around, and a constant doublet on wing, sheets and wake would induce nothing;
         # none either within le_sheet_start of it (see UnsteadySettings)
         mirrored = np.array([lattice.surfaces[k].mirrored if lattice.surfaces else True for k in lattice.surface])
-        inboard = max(settings.le_sheet_start * 0.5, 1e-9) * lattice.reference.b
-        off_plane = np.abs(lattice.corners[:, :2, 1]).min(axis=1) > inboard
+        y_in = np.abs(lattice.corners[:, :2, 1]).min(axis=1)
+        b = lattice.reference.b
+        off_plane = (y_in > 1e-9 * b) & (y_in >= (0.5 * settings.le_sheet_start - 1e-9) * b)
         le = np.flatnonzero((lattice.chord_index == 0) & sharp & (off_plane | ~mirrored))
         # the sheet continues each leading-edge ring's front segment A -> B, run B -> A
         wakes.append(_Wake(lattice.corners[le, 1], lattice.corners[le, 0], le))

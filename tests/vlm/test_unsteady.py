@@ -170,6 +170,16 @@ def test_leading_edge_sheet_mechanics(coarse):
     first_row = np.flatnonzero(coarse.chord_index == 0)
     inboard = np.abs(coarse.corners[first_row][:, :2, 1]).min(axis=1) < 0.1 * 0.5 * coarse.reference.b
     assert np.array_equal(le, first_row[~inboard]) and inboard.sum() == 2
+    # le_sheet_start: on a uniform 8 x 16 lattice the strips start at 0, 1/8, 2/8, ... of the semispan;
+    # from 0.3 the sheets leave the strips from 3/8 outward, from exactly 0.25 those from 2/8
+    uni = delta_wing(aspect_ratio=1.0, n_chord=4, n_span=16, chord_spacing="uniform", span_spacing="uniform")
+    first = np.flatnonzero(uni.chord_index == 0)
+    y_in = np.abs(uni.corners[first][:, :2, 1]).min(axis=1) / (0.5 * uni.reference.b)
+    short = Kinematics(1.0, 0.0, A10, h_start=10.0, distance=0.25, height_point="apex")
+    for start, first_strip in ((0.3, 3), (0.25, 2), (0.0, 1)):
+        r = march(uni, short, UnsteadySettings(steps_per_chord=4, free_wake=True, le_separation=True, ground=False,
+                                              le_sheet_start=start))
+        assert np.array_equal(r.sheet_rings, first[y_in > (first_strip - 0.5) / 8])
     with pytest.raises(InputError, match="le_sheet_start"):
         UnsteadySettings(free_wake=True, le_separation=True, le_sheet_start=1.0)
     with pytest.raises(InputError, match="sheet_core"):
@@ -190,8 +200,8 @@ def test_leading_edge_sheet_mechanics(coarse):
 def test_smooth_sheet_core_calms_the_lift():
     """Seen through the smooth core, the leading-edge sheets' nodes no longer jump through cutoffs as
     they roll up past collocation points: on the AR-1 delta (8 x 16 uniform, 15 deg, free air, third
-    chord after an impulsive start) the lift varies from step to step by less than a third of what
-    the cutoff core gives, and by less than 10% of its mean."""
+    chord after an impulsive start) the lift's range (largest minus smallest) over that chord is less
+    than a third of what the cutoff core gives, and less than 10% of its mean."""
     lat = delta_wing(aspect_ratio=1.0, n_chord=8, n_span=16, chord_spacing="uniform", span_spacing="uniform")
     kin = Kinematics(1.0, 0.0, math.radians(15.0), h_start=10.0, distance=3.0, height_point="apex")
     spread = {}

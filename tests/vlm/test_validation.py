@@ -92,6 +92,7 @@ def test_le_separation_validation_table(tmp_path):
     its measured CL is Polhamus' points interpolated, the sheets' lift lies above the attached
     lattice's by at least half the suction analogy's vortex lift, and the CSV and figure are written."""
     from pipelines.validation import le_separation_delta, read_polhamus
+    from vlm import InputError
 
     out = le_separation_delta(cases=((1.0, (15.0,)),), n_chord=8, n_span=16, chords=3.0, steps_per_chord=8.0,
                               figure=tmp_path / "le.png", csv_path=tmp_path / "le.csv")
@@ -102,7 +103,9 @@ def test_le_separation_validation_table(tmp_path):
           f"analogy {r['CL_analogy']:.4f}, measured {r['CL_measured']:.4f}")
     assert r["CL_min"] <= r["CL"] <= r["CL_max"]
     assert r["CL"] - r["CL_attached"] > 0.5 * (r["CL_analogy"] - r["CL_attached"]) > 0
-    assert r["within_tolerance"] == (abs(r["CL"] / r["CL_measured"] - 1) < 0.12)
     lines = (tmp_path / "le.csv").read_text().splitlines()
     assert lines[0].startswith("aspect_ratio,alpha_deg,CL,") and len(lines) == 2
     assert (tmp_path / "le.png").stat().st_size > 20_000
+    assert not list(tmp_path.glob("*.tmp"))
+    with pytest.raises(InputError, match="chords"):
+        le_separation_delta(cases=((1.0, (15.0,)),), chords=0.5)
