@@ -219,9 +219,9 @@ def cmd_descent(a):
     from vlm.unsteady import Kinematics, UnsteadySettings, march
 
     if a.le_separation:
-        raise CommandError("--le-separation: the leading-edge sheets are experimental and not validated (CL 7-16% above "
-                           "Polhamus' measurements on the AR-1 delta, 26-50% on AR 2: wig validate le-separation); "
-                           "attached flow only for now")
+        raise CommandError("--le-separation: the leading-edge sheets are experimental and not validated (CL 7-16% "
+                           "above Polhamus' measurements on the AR-1 delta, 26-50% on AR 2: wig validate "
+                           "le-separation); attached flow only for now")
     if a.alpha is not None and a.pitch is not None:
         raise CommandError("--alpha and --pitch are mutually exclusive")
     _refuse_unused(a, ("beta", "rates", "rates_hat", "rotation_centre", "wake_length", "wake_direction"), "descent")

@@ -188,10 +188,11 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
     """Leading-edge separation of the unsteady solver (EXPERIMENTAL) against Polhamus' experiments.
 
     Each wing (flat delta, uniform n_chord x n_span lattice, free air) starts
-    impulsively at constant alpha and travels `chords` root chords with free
-    wake and leading-edge sheets (`vlm.unsteady.UnsteadySettings`); its CL is the
-    mean of the pressure-jump CL over the last chord travelled, with that chord's
-    smallest and largest values (the step-to-step noise). The measured CL at
+    from its steady attached solution at constant alpha (the march's default)
+    and travels `chords` root chords with free wake and leading-edge sheets
+    (`vlm.unsteady.UnsteadySettings`); its CL is the mean of the pressure-jump
+    CL over the last chord travelled, with that chord's smallest and largest
+    values (the step-to-step noise). The measured CL at
     that alpha is interpolated linearly between the digitized points of
     TN D-3767 Fig. 12; beside it, the steady solution of the same lattice
     (attached flow) and Polhamus' suction analogy with the Kp, Kv of the
@@ -238,8 +239,8 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
                 progress(row)
         curves[ar] = (Kp, Kv, pts)
     out = {"reference": "Polhamus, NASA TN D-3767 (1966), Fig. 12, experiments (digitized)",
-           "method": (f"unsteady lattice, leading-edge sheets, free wake, impulsive start, {chords:g} chords, "
-                      f"{steps_per_chord:g} steps per chord; CL: mean over the last chord"),
+           "method": (f"unsteady lattice, leading-edge sheets, free wake, from the steady attached solution, "
+                      f"{chords:g} chords, {steps_per_chord:g} steps per chord; CL: mean over the last chord"),
            "lattice": {"n_chord": n_chord, "n_span": n_span, "spacing": "uniform"},
            "settings": {"le_sheet_start": settings.le_sheet_start, "sheet_core": settings.sheet_core,
                         "wake_core_radius_over_c": settings.wake_core_radius_over_c},

@@ -180,7 +180,7 @@ class UnsteadySettings:
         continuously (with the cutoff core the lift jumped by 0.9 from step to
         step on an 8 x 16 AR-1 delta at 15 deg; smooth: 0.03). Measured with
         `pipelines.validation.le_separation_delta` (16 x 32 uniform, 16 steps
-        per chord, mean CL over the 10th chord after an impulsive start, free
+        per chord, mean CL over the 10th chord after the steady attached start, free
         air), against Polhamus' experiments (TN D-3767): AR 1 at 5, 10, 15,
         20 deg: +14%, +10%, +16%, +7% (0.3-7% above his suction analogy);
         AR 2 at 6, 9, 12, 15 deg: +50%, +45%, +26%, +30%, with the lift
@@ -200,7 +200,8 @@ class UnsteadySettings:
         condition that fixes the doublet level at the leading edge is missing.
     le_sheet_start : no sheet leaves the leading-edge rings inboard of this
         fraction of the semispan (their inner front corner closer to the
-        symmetry plane; a corner exactly there sheds), nor the rings touching it. Near the apex a strip lattice cannot resolve the
+        symmetry plane; a corner exactly there sheds), nor the rings touching
+        it. Near the apex a strip lattice cannot resolve the
         leading-edge vortex: there the first-row rings span much of the local
         semispan and carry strengths like those outboard, and the two sheets'
         inner free edges, a few strips apart, form a vortex pair strong enough to
@@ -236,7 +237,8 @@ class UnsteadySettings:
         if not (math.isfinite(self.le_sheet_start) and 0.0 <= self.le_sheet_start < 1.0):
             raise InputError(f"unsteady settings: le_sheet_start must lie in [0, 1), got {self.le_sheet_start!r}")
         if self.sheet_core not in CORES:
-            raise InputError(f"unsteady settings: sheet_core must be one of {', '.join(CORES)}, got {self.sheet_core!r}")
+            raise InputError(f"unsteady settings: sheet_core must be one of {', '.join(CORES)}, "
+                             f"got {self.sheet_core!r}")
         if self.le_separation and not self.free_wake:
             raise InputError("leading-edge separation needs a free wake (free_wake=True)")
 

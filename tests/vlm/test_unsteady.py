@@ -200,7 +200,7 @@ def test_leading_edge_sheet_mechanics(coarse):
 def test_smooth_sheet_core_calms_the_lift():
     """Seen through the smooth core, the leading-edge sheets' nodes no longer jump through cutoffs as
     they roll up past collocation points: on the AR-1 delta (8 x 16 uniform, 15 deg, free air, third
-    chord after an impulsive start) the lift's range (largest minus smallest) over that chord is less
+    chord from the steady attached start) the lift's range (largest minus smallest) over that chord is less
     than a third of what the cutoff core gives, and less than 10% of its mean."""
     lat = delta_wing(aspect_ratio=1.0, n_chord=8, n_span=16, chord_spacing="uniform", span_spacing="uniform")
     kin = Kinematics(1.0, 0.0, math.radians(15.0), h_start=10.0, distance=3.0, height_point="apex")
