@@ -188,16 +188,18 @@ class UnsteadySettings:
         modelling parameters either: a sheet core of 0.04 c instead of 0.02 c
         gives AR 1 at 15 deg CL 0.34 instead of 0.56, and halving the step
         +5%; the lift still creeps up by about 1% a chord after 6 chords. Hence
-        the command line refuses it. The likely cause: a constant doublet on a
-        strip that continues into its sheet and its trailing-wake strip induces
-        almost nothing once the leading-edge bound vortex is cancelled (only the
-        sheets' inner free edges and far ends see it), so the march drifts into
-        it: after 8 chords the rings of a strip carry nearly one value from the
-        leading to the trailing edge (AR 2, 6 deg, y = 0.33 c: 0.42 everywhere,
-        attached 0.014-0.054; AR 1, 15 deg, y = 0.21 c: 0.29-0.30, attached
-        0.013-0.055), growing with the lift (AR 2, 6 deg: mean leading-edge ring
-        strength 0.15, 0.27, 0.33, 0.35 after 1, 2.5, 4.5, 8 chords). A
-        condition that fixes the doublet level at the leading edge is missing.
+        the command line refuses it. What goes wrong shows in the ring
+        strengths: after 8 chords the rings of a strip carry nearly one value
+        from the leading to the trailing edge (AR 2, 6 deg, y = 0.33 c: 0.42
+        everywhere, attached 0.014-0.054; AR 1, 15 deg, y = 0.21 c: 0.29-0.30,
+        attached 0.013-0.055), growing with the lift (AR 2, 6 deg: mean
+        leading-edge ring strength 0.15, 0.27, 0.33, 0.35 after 1, 2.5, 4.5, 8
+        chords), about twice the vortex circulation a slender-body estimate
+        gives. A suspect: a constant doublet on a strip, its sheet and its wake
+        strip induces almost nothing once the leading-edge bound vortex is
+        cancelled, so nothing holds the doublet level at the leading edge.
+        Pinning it at the apex alone (sheets from every ring, Gamma = 0 on the
+        two apex rings) did not cure it (AR 2, 6 deg: still +37%).
     le_sheet_start : no sheet leaves the leading-edge rings inboard of this
         fraction of the semispan (their inner front corner closer to the
         symmetry plane; a corner exactly there sheds), nor the rings touching
