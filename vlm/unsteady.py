@@ -466,6 +466,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         wakes.append(_Wake(lattice.corners[le, 1], lattice.corners[le, 0], le))
         shed = lattice.shed.copy()
         shed[le, 0] = True  # its circulation passes into the sheet: no bound force on it
+        lattice_no_sheet = lattice  # for the loads before the first sheet row exists
         lattice = replace(lattice, shed=shed)
     ve = kin.velocity_earth()
     q_rate = kin.pitch_rate
@@ -550,7 +551,9 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                                    sheet_core=s_core))
         v_loc_b = v_loc @ r
         dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
-        pj, kj = integrate_rings(lattice, gamma, v_loc_b, kin.rho, moment_point, dgdt)
+        # until a sheet row exists (the first record) the leading-edge vortex is still bound
+        lat_loads = lattice if len(wakes) == 1 or wakes[1].n_rows else lattice_no_sheet
+        pj, kj = integrate_rings(lat_loads, gamma, v_loc_b, kin.rho, moment_point, dgdt)
         alpha, beta = _aero_angles(r.T @ ve, kin.speed)
         cpj = coefficients(pj, ref, kin.speed, alpha, beta, kin.rho)
         ckj = coefficients(kj, ref, kin.speed, alpha, beta, kin.rho)

@@ -195,6 +195,11 @@ def test_leading_edge_sheet_mechanics(coarse):
     assert over.sum() > 10 and np.all(body[over, 2] < 1e-9)
     attached = res.series[0]["CL"]
     assert res.series[-1]["CL"] > 1.1 * attached
+    # the first record is the steady attached start: no sheet row yet, the leading-edge vortex bound
+    att = march(coarse, Kinematics(10.0, 0.0, A10, h_start=1.0, distance=0.3),
+                UnsteadySettings(steps_per_chord=8, free_wake=True, ground=False))
+    for key in ("CL", "CD", "Cm"):
+        assert res.series[0][key] == pytest.approx(att.series[0][key], rel=1e-12, abs=1e-15)
 
 
 def test_smooth_sheet_core_calms_the_lift():
