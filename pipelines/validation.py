@@ -213,7 +213,7 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
                          f"got {steps_per_chord!r}")
 
     data = read_polhamus()
-    rows, curves = [], {}
+    rows, curves, histories = [], {}, []
     settings = UnsteadySettings(steps_per_chord=steps_per_chord, free_wake=True, le_separation=True, ground=False)
     for ar, alphas in cases:
         lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
@@ -235,6 +235,9 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
                    "CL_attached": float(attached), "CL_analogy": float(analogy_CL(a, Kp, Kv))}
             row["within_tolerance"] = bool(abs(row["rel_error"]) < tolerance)
             rows.append(row)
+            histories.append({"aspect_ratio": ar, "alpha_deg": a_deg,
+                              "chords": [r["t"] * speed / lat.reference.c_ref for r in res.series],
+                              "CL": cl.tolist()})
             if progress:
                 progress(row)
         curves[ar] = (Kp, Kv, pts)
@@ -244,7 +247,7 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
            "lattice": {"n_chord": n_chord, "n_span": n_span, "spacing": "uniform"},
            "settings": {"le_sheet_start": settings.le_sheet_start, "sheet_core": settings.sheet_core,
                         "wake_core_radius_over_c": settings.wake_core_radius_over_c},
-           "tolerance": tolerance, "rows": rows,
+           "tolerance": tolerance, "rows": rows, "cl_history": histories,
            "worst_rel_error": max(abs(r["rel_error"]) for r in rows)}
     if csv_path is not None:
         path = Path(csv_path)
@@ -257,21 +260,22 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
         tmp.replace(path)
         out["csv"] = str(path)
     if figure is not None:
-        _le_separation_figure(rows, curves, figure, tolerance, out["method"])
+        _le_separation_figure(rows, curves, histories, figure, tolerance, out["method"])
         out["figure"] = str(figure)
     return out
 
 
-def _le_separation_figure(rows, curves, path, tolerance, method):
+def _le_separation_figure(rows, curves, histories, path, tolerance, method):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(curves), figsize=(4.6 * len(curves), 4.6))
+    fig, grid = plt.subplots(2, len(curves), figsize=(4.6 * len(curves), 8.0), squeeze=False)
+    axes = grid[0]
     a = np.linspace(0, 25, 101)
     ar_ = np.radians(a)
-    for ax, (ar, (Kp, Kv, pts)) in zip(np.atleast_1d(axes), curves.items()):
+    for ax, (ar, (Kp, Kv, pts)) in zip(axes, curves.items()):
         mine = [r for r in rows if r["aspect_ratio"] == ar]
         x = np.array([r["alpha_deg"] for r in mine])
         y = np.array([r["CL"] for r in mine])
@@ -289,10 +293,24 @@ def _le_separation_figure(rows, curves, path, tolerance, method):
         ax.set_ylabel("CL")
         ax.set_xlim(0, 25)
         ax.grid(alpha=0.3)
-    handles, labels = np.atleast_1d(axes)[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=7, frameon=False)
+    handles, labels = axes[0].get_legend_handles_labels()
+    # below: how each march got there (a settled value shows as a flat line in the last chord)
+    for ax, ar in zip(grid[1], curves):
+        mine = [(h, r) for h, r in zip(histories, rows) if h["aspect_ratio"] == ar]
+        ax.axhspan(1 - tolerance, 1 + tolerance, color="k", alpha=0.08)
+        for k, (h, r) in enumerate(mine):
+            ax.plot(h["chords"], np.array(h["CL"]) / r["CL_measured"], color=f"C{k}", lw=1,
+                    label=f"alpha {r['alpha_deg']:g} deg")
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set_xlabel("chords travelled")
+        ax.set_ylabel("CL / CL measured")
+        ax.set_title(f"delta AR {ar:g}: CL during the march", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right")
+    # the lower right of the last CL(alpha) panel is empty: the data rise to the upper right
+    axes[-1].legend(handles, labels, loc="lower right", fontsize=6.5)
     fig.suptitle("Leading-edge separation (EXPERIMENTAL), flat deltas in free air\n" + method, fontsize=8)
-    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    fig.tight_layout(h_pad=2.0)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
