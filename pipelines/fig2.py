@@ -26,6 +26,8 @@ import numpy as np
 from vlm import FlightCondition, delta_wing, ground_from_attitude, solve_steady
 from vlm.unsteady import Kinematics, UnsteadySettings, march
 
+from .paths import replacing
+
 PRESETS = {
     "2a": {"aspect_ratios": (1.456,), "alpha_deg": 22.1, "gammas_deg": (-10.0,), "height_at": "root_chord_midpoint",
            "quantity": "delta_CL", "title": "Fig. 2a: delta AR 1.456, alpha 22.1 deg, gamma -10 deg"},
@@ -127,15 +129,13 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
         if not sel:
             continue
         path = outdir / f"fig{name}_{v}.csv"
-        tmp = path.with_suffix(".csv.tmp")
-        with tmp.open("w", newline="") as f:
+        with replacing(path) as tmp, tmp.open("w", newline="") as f:
             f.write(f"# Fig. {name} {v}; alpha read {'to the flight path' if result['convention'] == 'path' else 'as pitch to the ground'}; "
                     f"c_ref root chord; moments about the apex; h at {result['reference']['height_point']}\n")
             w = csv.DictWriter(f, fieldnames=["aspect_ratio", "gamma_deg", "theta_deg", "alpha_deg", "h_over_c",
                                               "CL", "CD", "Cm"], extrasaction="ignore")
             w.writeheader()
             w.writerows(sel)
-        tmp.replace(path)
         written.append(path)
     ref = read_reference_csv(reference_csv) if reference_csv else None
     p = result["preset"]

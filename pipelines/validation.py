@@ -23,7 +23,7 @@ import numpy as np
 
 from vlm import FlightCondition, delta_wing, ground_from_attitude, rectangular_wing, solve_steady
 
-from .paths import data_dir
+from .paths import data_dir, replacing
 from .theory import lifting_line_rectangular, wieselsberger_factor
 
 POLHAMUS_FILE = "validation/polhamus1966_delta_CL_oge.csv"
@@ -250,15 +250,11 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
            "tolerance": tolerance, "rows": rows, "cl_history": histories,
            "worst_rel_error": max(abs(r["rel_error"]) for r in rows)}
     if csv_path is not None:
-        path = Path(csv_path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".tmp")
-        with tmp.open("w", newline="") as f:
+        with replacing(csv_path) as tmp, tmp.open("w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
-        tmp.replace(path)
-        out["csv"] = str(path)
+        out["csv"] = str(csv_path)
     if figure is not None:
         _le_separation_figure(rows, curves, histories, figure, tolerance, out["method"])
         out["figure"] = str(figure)
@@ -311,9 +307,6 @@ def _le_separation_figure(rows, curves, histories, path, tolerance, method):
     axes[-1].legend(handles, labels, loc="lower right", fontsize=6.5)
     fig.suptitle("Leading-edge separation (EXPERIMENTAL), flat deltas in free air\n" + method, fontsize=8)
     fig.tight_layout(h_pad=2.0)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    fig.savefig(tmp, dpi=110, format="png")
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
-    tmp.replace(path)
