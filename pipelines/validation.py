@@ -192,9 +192,8 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
     and travels `chords` root chords with free wake and leading-edge sheets
     (`vlm.unsteady.UnsteadySettings`); its CL is the mean of the pressure-jump
     CL over the last chord travelled, with that chord's smallest and largest
-    values (the step-to-step noise). The measured CL at
-    that alpha is interpolated linearly between the digitized points of
-    TN D-3767 Fig. 12; beside it, the steady solution of the same lattice
+    values (the step-to-step noise). The measured CL at that alpha is
+    interpolated linearly between the digitized points of TN D-3767 Fig. 12; beside it, the steady solution of the same lattice
     (attached flow) and Polhamus' suction analogy with the Kp, Kv of the
     16 x 32 cosine lattice (as `polhamus_delta`). `within_tolerance` is
     |CL / CL_measured - 1| < tolerance (issue 3 asks 12%). The CSV and the
