@@ -9,8 +9,9 @@ returns a table (plain dicts, JSON-ready) and optionally writes a figure.
   lifting-line theory with Jones' edge correction (`pipelines.theory`).
 - `ground_induced_drag(...)`: induced drag in ground effect against
   Wieselsberger's factor.
-- `le_separation_delta(...)`: the unsteady solver's leading-edge sheets
-  (experimental) on the AR 1 and 2 deltas against the same Polhamus points.
+- `le_separation_delta(...)`: the unsteady solver's leading-edge separation
+  (suction analogy; or the experimental sheets) on the AR 1 and 2 deltas
+  against the same Polhamus points.
 """
 
 from __future__ import annotations
@@ -182,28 +183,39 @@ def ground_induced_drag(aspect_ratio=8.0, h_over_b=(0.1, 0.15, 0.2, 0.3, 0.4, 0.
 LE_CASES = ((1.0, (5.0, 10.0, 15.0, 20.0)), (2.0, (6.0, 9.0, 12.0, 15.0)))
 
 
-def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, steps_per_chord=16.0,
+def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, steps_per_chord=16.0,
                         tolerance=0.12, figure: str | Path | None = None, csv_path: str | Path | None = None,
-                        progress=None, speed=1.0) -> dict:
-    """Leading-edge separation of the unsteady solver (EXPERIMENTAL) against Polhamus' experiments.
+                        progress=None, speed=1.0, model: str = "suction_analogy") -> dict:
+    """Leading-edge separation of the unsteady solver against Polhamus' experiments.
 
     Each wing (flat delta, uniform n_chord x n_span lattice, free air) starts
     from its steady attached solution at constant alpha (the march's default)
-    and travels `chords` root chords with free wake and leading-edge sheets
-    (`vlm.unsteady.UnsteadySettings`); its CL is the mean of the pressure-jump
-    CL over the last chord travelled, with that chord's smallest and largest
-    values (the step-to-step noise). The measured CL at that alpha is
-    interpolated linearly between the digitized points of TN D-3767 Fig. 12; beside it, the steady solution of the same lattice
-    (attached flow) and Polhamus' suction analogy with the Kp, Kv of the
-    16 x 32 cosine lattice (as `polhamus_delta`). `within_tolerance` is
-    |CL / CL_measured - 1| < tolerance (issue 3 asks 12%). The CSV and the
-    figure are written to a temporary file first, then renamed.
+    and travels `chords` root chords (default 2 for the analogy, 10 for the
+    sheets) with the leading-edge model `model` of `vlm.unsteady.UnsteadySettings`:
+    "suction_analogy" (prescribed wake, Polhamus' vortex lift at every step) or
+    "free_sheets" (EXPERIMENTAL: free wake and leading-edge sheets). Its CL is the
+    mean of the pressure-jump CL over the last chord travelled, with that chord's
+    smallest and largest values (the step-to-step noise). The measured CL at that
+    alpha is interpolated linearly between the digitized points of TN D-3767
+    Fig. 12; beside it, the steady solution of the same lattice, attached and with
+    the suction analogy (`SteadySettings.le_separation`), and Polhamus' closed
+    form Kp sin a cos^2 a + Kv cos a sin^2 a with the Kp, Kv of the 16 x 32 cosine
+    lattice (as `polhamus_delta`). `within_tolerance` is |CL / CL_measured - 1| <
+    tolerance (issue 3 asks 12%). The CSV and the figure are written to a
+    temporary file first, then renamed.
 
-    Raises InputError for fewer than 1 chord or a non-integral steps_per_chord.
+    Raises InputError for fewer than 1 chord, a non-integral steps_per_chord or an
+    unknown model.
     """
     from vlm.errors import InputError
+    from vlm.steady import SteadySettings
     from vlm.unsteady import Kinematics, UnsteadySettings, march
 
+    if model not in ("suction_analogy", "free_sheets"):
+        raise InputError(f"le-separation validation: model must be 'suction_analogy' or 'free_sheets', "
+                         f"got {model!r}")
+    if chords is None:
+        chords = 2.0 if model == "suction_analogy" else 10.0
     if not (math.isfinite(chords) and chords >= 1.0):
         raise InputError(f"le-separation validation: chords travelled must be finite and >= 1 (the CL is the "
                          f"mean over the last chord), got {chords!r}")
@@ -213,7 +225,8 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
 
     data = read_polhamus()
     rows, curves, histories = [], {}, []
-    settings = UnsteadySettings(steps_per_chord=steps_per_chord, free_wake=True, le_separation=True, ground=False)
+    sheets = model == "free_sheets"
+    settings = UnsteadySettings(steps_per_chord=steps_per_chord, free_wake=sheets, le_separation=model, ground=False)
     for ar, alphas in cases:
         lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
                          span_spacing="uniform")
@@ -229,9 +242,12 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
             last = cl[-int(steps_per_chord):]
             measured = float(np.interp(a_deg, pts[:, 0], pts[:, 1]))
             attached = solve_steady(lat, FlightCondition(speed, a)).coefficients["pressure_jump"]["CL"]
+            separated = solve_steady(lat, FlightCondition(speed, a), settings=SteadySettings(
+                le_separation="suction_analogy")).coefficients["pressure_jump"]["CL"]
             row = {"aspect_ratio": ar, "alpha_deg": a_deg, "CL": float(last.mean()), "CL_min": float(last.min()),
                    "CL_max": float(last.max()), "CL_measured": measured, "rel_error": float(last.mean()) / measured - 1,
-                   "CL_attached": float(attached), "CL_analogy": float(analogy_CL(a, Kp, Kv))}
+                   "CL_attached": float(attached), "CL_steady_analogy": float(separated),
+                   "CL_analogy_closed_form": float(analogy_CL(a, Kp, Kv))}
             row["within_tolerance"] = bool(abs(row["rel_error"]) < tolerance)
             rows.append(row)
             histories.append({"aspect_ratio": ar, "alpha_deg": a_deg,
@@ -241,11 +257,13 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
                 progress(row)
         curves[ar] = (Kp, Kv, pts)
     out = {"reference": "Polhamus, NASA TN D-3767 (1966), Fig. 12, experiments (digitized)",
-           "method": (f"unsteady lattice, leading-edge sheets, free wake, from the steady attached solution, "
+           "model": model,
+           "method": (f"unsteady lattice, {_LE_LABEL[model]}, from the steady attached solution, "
                       f"{chords:g} chords, {steps_per_chord:g} steps per chord; CL: mean over the last chord"),
            "lattice": {"n_chord": n_chord, "n_span": n_span, "spacing": "uniform"},
-           "settings": {"le_sheet_start": settings.le_sheet_start, "sheet_core": settings.sheet_core,
-                        "wake_core_radius_over_c": settings.wake_core_radius_over_c},
+           "settings": ({"le_sheet_start": settings.le_sheet_start, "sheet_core": settings.sheet_core,
+                         "wake_core_radius_over_c": settings.wake_core_radius_over_c} if sheets else
+                        {"wake": "prescribed"}),
            "tolerance": tolerance, "rows": rows, "cl_history": histories,
            "worst_rel_error": max(abs(r["rel_error"]) for r in rows)}
     if csv_path is not None:
@@ -255,12 +273,16 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=10.0, step
             w.writerows(rows)
         out["csv"] = str(csv_path)
     if figure is not None:
-        _le_separation_figure(rows, curves, histories, figure, tolerance, out["method"])
+        _le_separation_figure(rows, curves, histories, figure, tolerance, out["method"], model)
         out["figure"] = str(figure)
     return out
 
 
-def _le_separation_figure(rows, curves, histories, path, tolerance, method):
+_LE_LABEL = {"suction_analogy": "suction analogy at every step, prescribed wake",
+             "free_sheets": "leading-edge sheets (EXPERIMENTAL), free wake"}
+
+
+def _le_separation_figure(rows, curves, histories, path, tolerance, method, model):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -279,10 +301,12 @@ def _le_separation_figure(rows, curves, histories, path, tolerance, method):
         ax.fill_between(x, (1 - tolerance) * meas, (1 + tolerance) * meas, color="k", alpha=0.08,
                         label=f"measured $\\pm${100 * tolerance:g}%")
         ax.plot(pts[:, 0], pts[:, 1], "ko", ms=4, label="Polhamus 1966 (exp.)")
-        ax.plot(a, analogy_CL(ar_, Kp, Kv), "r-", lw=1, label="suction analogy (steady lattice)")
+        ax.plot(a, analogy_CL(ar_, Kp, Kv), "r-", lw=1, label="Kp sin a cos$^2$a + Kv cos a sin$^2$a")
         ax.plot(x, [r["CL_attached"] for r in mine], "bs--", ms=3, label="steady lattice, attached")
+        ax.plot(x, [r["CL_steady_analogy"] for r in mine], "r^", ms=5, mfc="none",
+                label="steady lattice, suction analogy")
         ax.errorbar(x, y, yerr=err, fmt="gD-", ms=5, capsize=3,
-                    label="unsteady lattice, LE sheets (mean, min-max of last chord)")
+                    label=f"unsteady lattice, {_LE_LABEL[model].split(',')[0]} (last chord)")
         ax.set_title(f"delta AR {ar:g}")
         ax.set_xlabel("alpha [deg]")
         ax.set_ylabel("CL")
@@ -302,9 +326,9 @@ def _le_separation_figure(rows, curves, histories, path, tolerance, method):
         ax.set_title(f"delta AR {ar:g}: CL during the march", fontsize=9)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="lower right")
-    # the lower right of the last CL(alpha) panel is empty: the data rise to the upper right
-    axes[-1].legend(handles, labels, loc="lower right", fontsize=6.5)
-    fig.suptitle("Leading-edge separation (EXPERIMENTAL), flat deltas in free air\n" + method, fontsize=8)
+    # the upper left of the first CL(alpha) panel is empty: the data rise to the upper right
+    axes[0].legend(handles, labels, loc="upper left", fontsize=6.5)
+    fig.suptitle("Leading-edge separation, flat deltas in free air\n" + method, fontsize=8)
     fig.tight_layout(h_pad=2.0)
     with replacing(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")

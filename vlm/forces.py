@@ -17,6 +17,10 @@ Contents
 --------
 - `Loads`: force and moment [N, N m] of one integration, and coefficients.
 - `integrate_rings(lattice, gamma, seg_velocity, rho, moment_point, dgamma_dt)`.
+- `leading_edge_suction(lattice, gamma, seg_velocity, rho)`: the in-plane force of
+  each strip along the normal of its sharp leading edge (Lamar's suction distribution).
+- `suction_analogy(lattice, gamma, seg_velocity, rho, moment_point)`: Polhamus'
+  leading-edge-separated loads: the suction rotated onto the wing's normal.
 - `wind_axes(alpha, beta)`, `coefficients(loads, ...)`.
 - `trefftz_drag(...)`: induced drag from the Trefftz plane, images included.
 """
@@ -101,11 +105,8 @@ def integrate_rings(lattice, gamma, seg_velocity, rho: float, moment_point,
     (pressure_jump, kutta_joukowski) : `Loads` about `moment_point`.
     """
     gamma = np.asarray(gamma, float)
-    idx = lattice.ring_segments
-    dl = (lattice.seg_b - lattice.seg_a)[idx] * lattice.ring_segment_sign[..., None]
-    mid = segment_midpoints(lattice)[idx]
-    f = rho * gamma[:, None, None] * np.cross(seg_velocity[idx], dl)
-    f[lattice.shed] = 0.0
+    mid = segment_midpoints(lattice)[lattice.ring_segments]
+    f = _segment_forces(lattice, gamma, seg_velocity, rho)
     n = lattice.ring_normal
     fp = np.einsum("rsk,rk->rs", f, n)[..., None] * n[:, None, :]
     r = mid - np.asarray(moment_point, float)
@@ -121,6 +122,102 @@ def integrate_rings(lattice, gamma, seg_velocity, rho: float, moment_point,
         kj_f, kj_m, pj_f, pj_m = kj_f + fu, kj_m + mu, pj_f + fu, pj_m + mu
     mp = np.asarray(moment_point, float)
     return Loads(pj_f, pj_m, mp), Loads(kj_f, kj_m, mp)
+
+
+def add_loads(a: Loads, b: Loads) -> Loads:
+    """Sum of two loads (b's moment transferred to a's point)."""
+    b = b.about(a.moment_point)
+    return Loads(a.force + b.force, a.moment + b.moment, a.moment_point)
+
+
+def _segment_forces(lattice, gamma, seg_velocity, rho):
+    """Kutta-Joukowski forces (N, 4, 3) rho Gamma V x dl of the rings' bound segments [N]."""
+    idx = lattice.ring_segments
+    dl = (lattice.seg_b - lattice.seg_a)[idx] * lattice.ring_segment_sign[..., None]
+    f = rho * np.asarray(gamma, float)[:, None, None] * np.cross(seg_velocity[idx], dl)
+    f[lattice.shed] = 0.0
+    return f
+
+
+@dataclass(frozen=True)
+class EdgeSuction:
+    """Leading-edge suction of each strip of the sharp-edged surfaces.
+
+    ring : (T,) leading-edge ring of the strip; force : (T,) suction [N], acting along
+    `direction`; direction : (T, 3) unit in-plane normal of the leading edge, pointing
+    forward out of the wing; normal : (T, 3) unit normal of the leading-edge ring;
+    point : (T, 3) midpoint of the leading-edge segment [m], where the suction acts.
+    """
+
+    ring: np.ndarray
+    force: np.ndarray
+    direction: np.ndarray
+    normal: np.ndarray
+    point: np.ndarray
+
+
+def leading_edge_suction(lattice, gamma, seg_velocity, rho: float) -> EdgeSuction:
+    """Suction of each strip along its sharp leading edge (body axes, SI).
+
+    A vortex lattice carries the leading-edge singularity's suction as the
+    in-plane part of its bound segments' Kutta-Joukowski forces, spread over the
+    strip (Lamar, NASA TN D-7921, 1975). The strip's thrust (that in-plane
+    force along the body x axis, laid in the ring's plane) divided by the cosine
+    of the local sweep is its suction, normal to the edge: the chordwise segments
+    carry in-plane side forces of their own (normalwash across a streamwise
+    vortex), which the thrust leaves out and a projection on the edge normal,
+    nearly spanwise on a slender wing, would not (26% more suction on the AR-1
+    delta). Edges within 3 deg of streamwise, and strips of surfaces whose leading
+    edge is rounded (`sharp_leading_edge` False), carry none.
+    """
+    f = _segment_forces(lattice, gamma, seg_velocity, rho).sum(axis=1)
+    n = lattice.ring_normal
+    f_plane = f - np.einsum("rk,rk->r", f, n)[:, None] * n
+    sharp = np.array(lattice.sharp_leading_edge, bool)[lattice.surface]
+    key = lattice.surface.astype(np.int64) * (int(lattice.span_index.max()) + 1) + lattice.span_index
+    le = np.flatnonzero((lattice.chord_index == 0) & sharp)
+    strip_of = {int(k): i for i, k in enumerate(key[le])}
+    total = np.zeros((len(le), 3))
+    sel = np.isin(key, key[le])
+    np.add.at(total, np.array([strip_of[int(k)] for k in key[sel]], dtype=np.int64), f_plane[sel])
+    a, b = lattice.corners[le, 0], lattice.corners[le, 1]
+    t = np.cross(b - a, n[le])
+    t /= np.linalg.norm(t, axis=1)[:, None]
+    # forward: from the ring's collocation point towards its front segment
+    t *= np.sign(np.einsum("rk,rk->r", t, 0.5 * (a + b) - lattice.collocation[le]))[:, None]
+    # body x laid in the ring's plane: the thrust direction
+    ex = np.array([1.0, 0.0, 0.0]) - n[le][:, 0:1] * n[le]
+    ex /= np.linalg.norm(ex, axis=1)[:, None]
+    cos_sweep = np.einsum("rk,rk->r", t, ex)
+    ok = cos_sweep > math.sin(math.radians(3.0))
+    force = np.where(ok, np.einsum("rk,rk->r", total, ex) / np.where(ok, cos_sweep, 1.0), 0.0)
+    return EdgeSuction(le, force, t, n[le], 0.5 * (a + b))
+
+
+def suction_analogy(lattice, gamma, seg_velocity, rho: float, moment_point) -> tuple[Loads, Loads]:
+    """Increments (pressure jump, Kutta-Joukowski) of Polhamus' leading-edge-separated loads [N, N m].
+
+    Polhamus' analogy (NASA TN D-3767, 1966): with a sharp leading edge the flow
+    separates into a vortex whose normal force equals the suction that attached
+    flow would have had there. Each strip's suction (`leading_edge_suction`,
+    negative values, an aft-pointing in-plane force, taken as none) is rotated onto
+    the leading-edge ring's normal, on the side of the strip's own normal load,
+    and acts at the edge. The pressure-jump integration has no suction and gains
+    this normal force; the Kutta-Joukowski one also loses the suction itself.
+    Evaluated with the instantaneous suction, the vortex lift follows the attached
+    solution without lag (quasi-steady vortex), ground images included.
+    """
+    es = leading_edge_suction(lattice, gamma, seg_velocity, rho)
+    s = np.maximum(es.force, 0.0)
+    # the strip's normal load lifts along -n for a positive leading-edge ring strength
+    side = -np.sign(np.asarray(gamma, float)[es.ring])[:, None] * es.normal
+    f_v = s[:, None] * side
+    f_s = s[:, None] * es.direction
+    r = es.point - np.asarray(moment_point, float)
+    mp = np.asarray(moment_point, float)
+    pj = Loads(f_v.sum(axis=0), np.cross(r, f_v).sum(axis=0), mp)
+    kj = Loads((f_v - f_s).sum(axis=0), np.cross(r, f_v - f_s).sum(axis=0), mp)
+    return pj, kj
 
 
 def trefftz_drag(lattice, gamma, wake_direction, ground, rho: float, speed: float) -> float:

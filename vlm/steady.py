@@ -30,11 +30,15 @@ import numpy as np
 import scipy.linalg as sla
 
 from .errors import InputError
-from .forces import Loads, coefficients, integrate_rings, segment_midpoints, trefftz_drag
+from .forces import Loads, add_loads, coefficients, integrate_rings, segment_midpoints, suction_analogy, trefftz_drag
 from .ground import Ground, check_clearance
 from .kernels import ring_normalwash_matrix, ring_velocity
 
 EMPTY_RINGS = np.zeros((0, 4, 3))
+
+
+#: leading-edge flow models of the steady solver (None: attached)
+STEADY_LE_MODELS = (None, "suction_analogy")
 
 
 @dataclass(frozen=True)
@@ -45,11 +49,16 @@ class SteadySettings:
     wake_direction : "freestream" (parallel to the free stream) or "body_x"
         (along body -x).
     core_radius_over_c : Biot-Savart cutoff radius in reference chords.
+    le_separation : None (attached flow) or "suction_analogy": the flow separates
+        at the sharp leading edges and the loads (pressure jump and Kutta-Joukowski,
+        local velocity) take Polhamus' vortex lift (`vlm.forces.suction_analogy`).
+        The ring strengths and the linearised loads stay those of attached flow.
     """
 
     wake_length_over_c: float = 30.0
     wake_direction: str = "freestream"
     core_radius_over_c: float = 1e-6
+    le_separation: str | None = None
 
     def __post_init__(self):
         if not (math.isfinite(self.wake_length_over_c) and self.wake_length_over_c > 0):
@@ -58,6 +67,9 @@ class SteadySettings:
             raise InputError(f"wake_direction must be 'freestream' or 'body_x', got {self.wake_direction!r}")
         if not (math.isfinite(self.core_radius_over_c) and self.core_radius_over_c > 0):
             raise InputError(f"core_radius_over_c must be finite and > 0, got {self.core_radius_over_c!r}")
+        if self.le_separation not in STEADY_LE_MODELS:
+            raise InputError(f"le_separation must be one of {', '.join(map(repr, STEADY_LE_MODELS))}, "
+                             f"got {self.le_separation!r}")
 
 
 @dataclass(frozen=True)
@@ -251,7 +263,8 @@ class SteadyResult:
     gamma : (N,) ring strengths [m^2/s]; pressure_jump, kutta_joukowski : `Loads`
     with the local velocity; linear_pressure_jump, linear_kutta_joukowski : the
     same with the kinematic velocity only; suction : full KJ minus pressure jump
-    (the leading-edge suction force, body axes [N]); coefficients of each under
+    (the leading-edge suction force, body axes [N]; with le_separation it has
+    become normal force in both and this is about zero); coefficients of each under
     `coefficients[name]`; wake : `Wake`; ground : `Ground` or None.
     """
 
@@ -295,13 +308,17 @@ class SteadyResult:
         return out
 
 
-def loads_from_gamma(system: SteadySystem, flight: FlightCondition, gamma, moment_point):
-    """The four loads (pressure jump and KJ, local and kinematic velocity) of strengths gamma."""
+def loads_from_gamma(system: SteadySystem, flight: FlightCondition, gamma, moment_point, le_separation=None):
+    """The four loads (pressure jump and KJ, local and kinematic velocity) of strengths gamma;
+    with le_separation="suction_analogy" the first two include the vortex lift."""
     lat = system.lattice
     mids = segment_midpoints(lat)
     v_kin = flight.kinematic_velocity(mids)
     v_loc = v_kin + system.velocity(mids, gamma)
     pj, kj = integrate_rings(lat, gamma, v_loc, flight.rho, moment_point)
+    if le_separation == "suction_analogy":
+        dpj, dkj = suction_analogy(lat, gamma, v_loc, flight.rho, moment_point)
+        pj, kj = add_loads(pj, dpj), add_loads(kj, dkj)
     lpj, lkj = integrate_rings(lat, gamma, v_kin, flight.rho, moment_point)
     return pj, kj, lpj, lkj
 
@@ -328,7 +345,7 @@ def solve_steady(lattice, flight: FlightCondition, ground: Ground | None = None,
     gamma = system.solve(system.rhs_flight(flight))
     if not np.all(np.isfinite(gamma)):
         raise InputError("the lattice system is singular for this configuration (non-finite ring strengths)")
-    loads = loads_from_gamma(system, flight, gamma, np.asarray(ref.moment_point, float))
+    loads = loads_from_gamma(system, flight, gamma, np.asarray(ref.moment_point, float), settings.le_separation)
     names = ("pressure_jump", "kutta_joukowski", "linear_pressure_jump", "linear_kutta_joukowski")
     coeffs = {k: coefficients(ld, ref, flight.speed, flight.alpha, flight.beta, flight.rho)
               for k, ld in zip(names, loads)}

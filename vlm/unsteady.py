@@ -48,7 +48,7 @@ import scipy.linalg as sla
 from threadpoolctl import threadpool_limits
 
 from .errors import GroundContactError, InputError
-from .forces import coefficients, integrate_rings, segment_midpoints
+from .forces import add_loads, coefficients, integrate_rings, segment_midpoints, suction_analogy
 from .ground import Ground
 from .kernels import CORES, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity, segment_velocity
 from .steady import FlightCondition, SteadySettings, solve_steady
@@ -149,6 +149,10 @@ class Kinematics:
         return body_to_earth(theta, self.roll), pos, theta, -pos[2]
 
 
+#: leading-edge flow models of the march (None: attached)
+LE_MODELS = (None, "suction_analogy", "free_sheets")
+
+
 @dataclass(frozen=True)
 class UnsteadySettings:
     """Settings of the time march.
@@ -168,7 +172,14 @@ class UnsteadySettings:
         chords travelled are merged for the induced velocities, in blocks of 4, 4,
         8, 8, 16, ... rows (None: every row exact). On the Fig. 2b descent this
         changes CL by < 1e-6 and halves the march's cost.
-    le_separation : EXPERIMENTAL, not validated. Also shed free sheets from the
+    le_separation : flow at the sharp leading edges. None: attached.
+        "suction_analogy": separated, with Polhamus' vortex lift, the suction of
+        the instantaneous solution rotated onto the normal at each step
+        (`vlm.forces.suction_analogy`; quasi-steady vortex, images included); the
+        ring strengths and the wake are those of attached flow. Validated with
+        `pipelines.validation.le_separation_delta` against Polhamus' measurements:
+        AR 1 and AR 2 deltas within 4-9% for 5-20 deg.
+        "free_sheets": EXPERIMENTAL, not validated. Also shed free sheets from the
         sharp leading edges (after Mook's unsteady VLM for delta wings,
         separation lines assigned: the front segments of the first row of
         rings outboard of `le_sheet_start`); needs free_wake. The sheet's edge
@@ -225,7 +236,7 @@ class UnsteadySettings:
     wake_floor_over_c: float = 1e-3
     start_wake_chords: float = 30.0
     ground: bool = True
-    le_separation: bool = False
+    le_separation: str | None = None
     merge_after_chords: float | None = 1.0
     le_sheet_start: float = 0.1
     sheet_core: str = "smooth"
@@ -241,8 +252,11 @@ class UnsteadySettings:
         if self.sheet_core not in CORES:
             raise InputError(f"unsteady settings: sheet_core must be one of {', '.join(CORES)}, "
                              f"got {self.sheet_core!r}")
-        if self.le_separation and not self.free_wake:
-            raise InputError("leading-edge separation needs a free wake (free_wake=True)")
+        if self.le_separation not in LE_MODELS:
+            raise InputError(f"unsteady settings: le_separation must be one of {', '.join(map(repr, LE_MODELS))}, "
+                             f"got {self.le_separation!r}")
+        if self.le_separation == "free_sheets" and not self.free_wake:
+            raise InputError("leading-edge sheets need a free wake (free_wake=True)")
 
 
 @dataclass
@@ -253,7 +267,7 @@ class UnsteadyResult:
     pressure-jump coefficients (plain names) and `kutta_joukowski`.
     gamma_history : (n_steps+1, N) ring strengths; te_history: the trailing-edge ones.
     wake_nodes, wake_strength : final wake grid (rows, nodes, 3) [m, Earth] and (rows, strips).
-    sheet_nodes, sheet_strength : the leading-edge sheet likewise (with le_separation);
+    sheet_nodes, sheet_strength : the leading-edge sheet likewise (with le_separation="free_sheets");
         sheet_rings : the leading-edge rings its strips continue.
     wake_history : per step, (nodes, strengths) of every wake (with keep_wake_history).
     step_seconds, wake_panels : cost of each step and the wake size it had.
@@ -445,13 +459,14 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     rc = settings.core_radius_over_c * c
     rc_w = settings.wake_core_radius_over_c * c
     # with leading-edge sheets, the sheets and the lattice seen by the wake nodes take the sheet core
-    s_core = settings.sheet_core if settings.le_separation else "cutoff"
+    sheets = settings.le_separation == "free_sheets"
+    s_core = settings.sheet_core if sheets else "cutoff"
     _, hp = lattice.point(kin.height_point)
     mids_b = segment_midpoints(lattice)
     n = lattice.n_rings
     wake = _Wake(lattice.te_port, lattice.te_starboard, lattice.te_ring)
     wakes = [wake]
-    if settings.le_separation:
+    if sheets:
         sharp = np.array([lattice.sharp_leading_edge[k] for k in lattice.surface])
         # no sheet from a ring touching the symmetry plane of a mirrored surface: the two sheets
         # would share the apex node, join into one tent over the wing with no free edge to roll
@@ -554,6 +569,9 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # until a sheet row exists (the first record) the leading-edge vortex is still bound
         lat_loads = lattice if len(wakes) == 1 or wakes[1].n_rows else lattice_no_sheet
         pj, kj = integrate_rings(lat_loads, gamma, v_loc_b, kin.rho, moment_point, dgdt)
+        if settings.le_separation == "suction_analogy":
+            dpj, dkj = suction_analogy(lattice, gamma, v_loc_b, kin.rho, moment_point)
+            pj, kj = add_loads(pj, dpj), add_loads(kj, dkj)
         alpha, beta = _aero_angles(r.T @ ve, kin.speed)
         cpj = coefficients(pj, ref, kin.speed, alpha, beta, kin.rho)
         ckj = coefficients(kj, ref, kin.speed, alpha, beta, kin.rho)

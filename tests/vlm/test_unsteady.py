@@ -161,9 +161,9 @@ def test_leading_edge_sheet_mechanics(coarse):
     the sheet leaves the wing upward (above it, z < 0 in body axes near the apex), and it adds lift.
     (Its vortex lift is not validated: see UnsteadySettings.le_separation.)"""
     kin = Kinematics(10.0, 0.0, A10, h_start=1.0, distance=1.5)
-    with pytest.raises(InputError, match="needs a free wake"):
-        UnsteadySettings(le_separation=True)
-    res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, le_separation=True, ground=False))
+    with pytest.raises(InputError, match="need a free wake"):
+        UnsteadySettings(le_separation="free_sheets")
+    res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, le_separation="free_sheets", ground=False))
     le = res.sheet_rings
     # every leading-edge ring sheds except those within 0.1 semispan of the symmetry plane
     # (here the apex strips, which touch it)
@@ -177,13 +177,13 @@ def test_leading_edge_sheet_mechanics(coarse):
     y_in = np.abs(uni.corners[first][:, :2, 1]).min(axis=1) / (0.5 * uni.reference.b)
     short = Kinematics(1.0, 0.0, A10, h_start=10.0, distance=0.25, height_point="apex")
     for start, first_strip in ((0.3, 3), (0.25, 2), (0.0, 1)):
-        r = march(uni, short, UnsteadySettings(steps_per_chord=4, free_wake=True, le_separation=True, ground=False,
+        r = march(uni, short, UnsteadySettings(steps_per_chord=4, free_wake=True, le_separation="free_sheets", ground=False,
                                               le_sheet_start=start))
         assert np.array_equal(r.sheet_rings, first[y_in > (first_strip - 0.5) / 8])
     with pytest.raises(InputError, match="le_sheet_start"):
-        UnsteadySettings(free_wake=True, le_separation=True, le_sheet_start=1.0)
+        UnsteadySettings(free_wake=True, le_separation="free_sheets", le_sheet_start=1.0)
     with pytest.raises(InputError, match="sheet_core"):
-        UnsteadySettings(free_wake=True, le_separation=True, sheet_core="rankine")
+        UnsteadySettings(free_wake=True, le_separation="free_sheets", sheet_core="rankine")
     hist = res.gamma_history[:, le]
     assert np.array_equal(res.sheet_strength[0], hist[-2])
     assert np.array_equal(res.sheet_strength[1], hist[-3])
@@ -211,7 +211,7 @@ def test_smooth_sheet_core_calms_the_lift():
     kin = Kinematics(1.0, 0.0, math.radians(15.0), h_start=10.0, distance=3.0, height_point="apex")
     spread = {}
     for core in ("smooth", "cutoff"):
-        res = march(lat, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, le_separation=True, ground=False,
+        res = march(lat, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, le_separation="free_sheets", ground=False,
                                                sheet_core=core))
         cl = np.array([r["CL"] for r in res.series[-8:]])
         spread[core] = (cl.max() - cl.min(), cl.mean())

@@ -88,24 +88,27 @@ def test_ground_induced_drag_follows_wieselsberger():
 
 
 def test_le_separation_validation_table(tmp_path):
-    """The leading-edge-separation validation on a small case (AR-1 delta, 8 x 16, 15 deg, 3 chords):
-    its measured CL is Polhamus' points interpolated, the sheets' lift lies above the attached
-    lattice's by at least half the suction analogy's vortex lift, and the CSV and figure are written."""
+    """The leading-edge-separation validation with the experimental sheets on a small case (AR-1 delta,
+    8 x 16, 15 deg, 3 chords): its measured CL is Polhamus' points interpolated, the sheets' lift lies
+    above the attached lattice's by at least half the suction analogy's vortex lift, and the CSV and
+    figure are written."""
     from pipelines.validation import le_separation_delta, read_polhamus
     from vlm import InputError
 
     out = le_separation_delta(cases=((1.0, (15.0,)),), n_chord=8, n_span=16, chords=3.0, steps_per_chord=8.0,
-                              figure=tmp_path / "le.png", csv_path=tmp_path / "le.csv")
+                              figure=tmp_path / "le.png", csv_path=tmp_path / "le.csv", model="free_sheets")
     (r,) = out["rows"]
     pts = read_polhamus()[1.0]
     assert r["CL_measured"] == pytest.approx(np.interp(15.0, pts[:, 0], pts[:, 1]), rel=1e-12)
     print(f"CL {r['CL']:.4f} (min {r['CL_min']:.4f}, max {r['CL_max']:.4f}), attached {r['CL_attached']:.4f}, "
-          f"analogy {r['CL_analogy']:.4f}, measured {r['CL_measured']:.4f}")
+          f"analogy {r['CL_analogy_closed_form']:.4f}, measured {r['CL_measured']:.4f}")
     assert r["CL_min"] <= r["CL"] <= r["CL_max"]
-    assert r["CL"] - r["CL_attached"] > 0.5 * (r["CL_analogy"] - r["CL_attached"]) > 0
+    assert r["CL"] - r["CL_attached"] > 0.5 * (r["CL_analogy_closed_form"] - r["CL_attached"]) > 0
     lines = (tmp_path / "le.csv").read_text().splitlines()
     assert lines[0].startswith("aspect_ratio,alpha_deg,CL,") and len(lines) == 2
     assert (tmp_path / "le.png").stat().st_size > 20_000
     assert not list(tmp_path.glob("*.tmp"))
     with pytest.raises(InputError, match="chords"):
         le_separation_delta(cases=((1.0, (15.0,)),), chords=0.5)
+    with pytest.raises(InputError, match="model"):
+        le_separation_delta(cases=((1.0, (15.0,)),), model="bubble")

@@ -1,0 +1,116 @@
+"""Leading-edge separation by Polhamus' suction analogy (vlm.forces.suction_analogy):
+the strip suctions add up to the lattice's thrust, the vortex lift has the analogy's
+form and sign, rounded edges get none, and the steady and unsteady solvers meet
+Polhamus' measurements (NASA TN D-3767, Fig. 12) within the 12% of issue 3.
+"""
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from vlm import FlightCondition, SteadySettings, assemble, delta_wing, ground_from_attitude, solve_steady
+from vlm.forces import leading_edge_suction, segment_midpoints
+from vlm.steady import wake_direction
+
+V = 10.0
+SEPARATED = SteadySettings(le_separation="suction_analogy")
+
+
+@pytest.fixture(scope="module")
+def delta1():
+    return delta_wing(aspect_ratio=1.0, n_chord=12, n_span=24, chord_spacing="uniform", span_spacing="uniform")
+
+
+def _local_velocity(lat, flight, ground=None):
+    system = assemble(lat, ground, wake_direction(flight, "freestream"))
+    gamma = system.solve(system.rhs_flight(flight))
+    mids = segment_midpoints(lat)
+    return gamma, flight.kinematic_velocity(mids) + system.velocity(mids, gamma)
+
+
+def test_strip_suctions_add_up_to_the_lattice_thrust(delta1):
+    """Sum over strips of suction x cos(local sweep) = (F_KJ - F_PJ) . x, the thrust Lamar takes
+    as the suction, to round-off; the suction vectors of the two halves cancel sideways; each acts
+    forward, normal to its edge (AR-1 delta: 76 deg sweep)."""
+    flight = FlightCondition(V, math.radians(8.0))
+    gamma, v = _local_velocity(delta1, flight)
+    es = leading_edge_suction(delta1, gamma, v, flight.rho)
+    thrust = solve_steady(delta1, flight).suction[0]
+    vec = (es.force[:, None] * es.direction).sum(axis=0)
+    print(f"thrust {thrust:.6e} N, from the strips {vec[0]:.6e} N, sideways {vec[1]:.2e} N")
+    assert vec[0] == pytest.approx(thrust, rel=1e-12)
+    assert abs(vec[1]) < 1e-12 * abs(thrust)
+    assert np.all(es.force > 0)
+    sweep = np.degrees(np.arccos(es.direction[:, 0]))
+    assert np.allclose(sweep, math.degrees(math.atan(4.0)), atol=0.5)
+
+
+def test_vortex_lift_has_the_analogy_form_and_sign(delta1):
+    """Separated minus attached CL = Kv sin^2 a cos a with one Kv from 2 to 10 deg (within 1%),
+    Kv near pi (Polhamus' Fig. 6: 3.1-3.4 for slender deltas), and the loads are odd in alpha
+    (CL, Cm) and even (CD): the vortex forms on the suction side either way."""
+    kv = []
+    for a_deg in (2.0, 6.0, 10.0):
+        a = math.radians(a_deg)
+        att = solve_steady(delta1, FlightCondition(V, a)).coefficients["pressure_jump"]
+        sep = solve_steady(delta1, FlightCondition(V, a), settings=SEPARATED).coefficients["pressure_jump"]
+        kv.append((sep["CL"] - att["CL"]) / (math.sin(a) ** 2 * math.cos(a)))
+        neg = solve_steady(delta1, FlightCondition(V, -a), settings=SEPARATED).coefficients["pressure_jump"]
+        assert neg["CL"] == pytest.approx(-sep["CL"], rel=1e-10)
+        assert neg["Cm"] == pytest.approx(-sep["Cm"], rel=1e-10)
+        assert neg["CD"] == pytest.approx(sep["CD"], rel=1e-10)
+    print("Kv at 2, 6, 10 deg:", [round(k, 4) for k in kv])
+    assert max(kv) / min(kv) - 1 < 0.01
+    assert 3.0 < kv[0] < 3.4
+
+
+def test_rounded_leading_edge_has_no_vortex_lift(delta1):
+    """A surface marked with a rounded leading edge keeps its suction: separated = attached."""
+    rounded = replace(delta1, sharp_leading_edge=(False,))
+    flight = FlightCondition(V, math.radians(10.0))
+    att = solve_steady(rounded, flight).coefficients
+    sep = solve_steady(rounded, flight, settings=SEPARATED).coefficients
+    for k in ("pressure_jump", "kutta_joukowski"):
+        assert sep[k]["CL"] == att[k]["CL"] and sep[k]["CD"] == att[k]["CD"]
+
+
+def test_both_integrations_agree_once_the_suction_is_rotated(delta1):
+    """Attached flow: the full Kutta-Joukowski force has the suction the pressure jump lacks (CD differs
+    by about CS). Separated: the suction is normal force in both; on a flat wing in symmetric flight the
+    strips' suction is the whole in-plane force, so the two agree to round-off, in free air and in
+    ground effect (h/c = 0.3, images); the ground raises the vortex lift."""
+    flight = FlightCondition(V, math.radians(12.0))
+    dcl = []
+    for g in (None, ground_from_attitude(delta1, 0.3, math.radians(12.0), 0.0, "trailing_edge")):
+        sep = solve_steady(delta1, flight, g, SEPARATED).coefficients
+        att = solve_steady(delta1, flight, g).coefficients
+        pj, kj = sep["pressure_jump"], sep["kutta_joukowski"]
+        print(f"ground {g is not None}: CL {pj['CL']:.5f} / {kj['CL']:.5f}, CD {pj['CD']:.5f} / {kj['CD']:.5f}; "
+              f"attached CD {att['pressure_jump']['CD']:.5f} / {att['kutta_joukowski']['CD']:.5f}")
+        assert kj["CL"] == pytest.approx(pj["CL"], rel=1e-10)
+        assert kj["CD"] == pytest.approx(pj["CD"], rel=1e-10)
+        assert att["pressure_jump"]["CD"] - att["kutta_joukowski"]["CD"] > 0.02
+        dcl.append(pj["CL"] - att["pressure_jump"]["CL"])
+    assert dcl[1] > dcl[0] > 0
+
+
+def test_le_separation_meets_polhamus_within_12_percent(tmp_path):
+    """Issue 3's must-show: the unsteady march with the suction analogy (16 x 32 uniform, 2 chords from
+    the steady start, free air) gives CL within 12% of Polhamus' measured points for the AR-1 delta at
+    5-20 deg and the AR-2 delta at 6-15 deg, the same as the steady solver with the analogy (the march
+    settles), while attached flow stays below the data."""
+    from pipelines.validation import le_separation_delta
+
+    out = le_separation_delta(figure=tmp_path / "le.png", csv_path=tmp_path / "le.csv")
+    for r in out["rows"]:
+        print(f"AR {r['aspect_ratio']:g} {r['alpha_deg']:4.1f} deg: CL {r['CL']:.4f} measured {r['CL_measured']:.4f} "
+              f"({100 * r['rel_error']:+.1f}%), attached {r['CL_attached']:.4f}")
+        assert r["within_tolerance"] and abs(r["rel_error"]) < 0.12
+        assert r["CL"] == pytest.approx(r["CL_steady_analogy"], rel=1e-3)
+        assert r["CL_max"] - r["CL_min"] < 1e-3 * r["CL"]
+        assert r["CL_attached"] < r["CL_measured"]
+    assert {r["aspect_ratio"] for r in out["rows"]} == {1.0, 2.0}
+    assert min(r["alpha_deg"] for r in out["rows"]) <= 6.0 and max(r["alpha_deg"] for r in out["rows"]) >= 20.0
+    assert (tmp_path / "le.png").stat().st_size > 20_000
