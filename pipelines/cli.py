@@ -77,6 +77,8 @@ def _add_wing_options(p, alpha_default=10.0):
     s.add_argument("--wake-length", type=_finite, default=30.0, help="rigid wake length [reference chords] [30]")
     s.add_argument("--wake-direction", choices=("freestream", "body_x"), default="freestream",
                    help="rigid wake along the free stream or body -x [freestream]")
+    s.add_argument("--le-separation", action="store_true",
+                   help="flow separated at the sharp leading edges: Polhamus' vortex lift (suction analogy)")
     p.add_argument("--json", action="store_true", help="print one strict JSON object")
 
 
@@ -131,7 +133,8 @@ def _case(a) -> SteadyCase:
         rates = tuple(a.rates) if a.rates is not None else (0.0, 0.0, 0.0)
     centre = tuple(a.rotation_centre) if a.rotation_centre is not None else tuple(ref.moment_point)
     flight = FlightCondition(a.speed, alpha, beta, rates, centre, a.rho)
-    settings = SteadySettings(wake_length_over_c=a.wake_length, wake_direction=a.wake_direction)
+    settings = SteadySettings(wake_length_over_c=a.wake_length, wake_direction=a.wake_direction,
+                              le_separation="suction_analogy" if a.le_separation else None)
     hp = _point(a.height_at) or "trailing_edge"
     lat.point(hp)  # an unknown name fails here, before any solve
     return SteadyCase(lat, flight, pitch, roll, hp, settings, ref)
@@ -218,10 +221,6 @@ def cmd_sweep_height(a):
 def cmd_descent(a):
     from vlm.unsteady import Kinematics, UnsteadySettings, march
 
-    if a.le_separation:
-        raise CommandError("--le-separation: the leading-edge sheets are experimental and not validated (CL 7-16% "
-                           "above Polhamus' measurements on the AR-1 delta, 26-50% on AR 2: wig validate "
-                           "le-separation); attached flow only for now")
     if a.alpha is not None and a.pitch is not None:
         raise CommandError("--alpha and --pitch are mutually exclusive")
     _refuse_unused(a, ("beta", "rates", "rates_hat", "rotation_centre", "wake_length", "wake_direction"), "descent")
@@ -242,7 +241,8 @@ def cmd_descent(a):
         te = max(np.linalg.norm(g[-1] - g[-2], axis=-1).max() for g in lat.grids)
         spc = math.ceil(c / te - 1e-9)
     settings = UnsteadySettings(steps_per_chord=spc, free_wake=a.free_wake, impulsive_start=a.impulsive_start,
-                                min_clearance_over_c=a.min_clearance)
+                                min_clearance_over_c=a.min_clearance,
+                                le_separation="suction_analogy" if a.le_separation else None)
 
     def progress(k, n, rec):
         if k % 20 == 0 or k == n:
@@ -262,14 +262,16 @@ def cmd_descent(a):
         title = (f"{a.wing} descent: theta {math.degrees(theta):.2f} deg, gamma {a.gamma} deg, alpha to the path "
                  f"{math.degrees(theta - gamma):.2f} deg, h at {ref_d['height_point']['name']}, c_ref = "
                  f"{ref.c_ref_definition}, moments about {ref.moment_point_name}, "
-                 f"{'free' if a.free_wake else 'prescribed'} wake")
+                 f"{'free' if a.free_wake else 'prescribed'} wake, "
+                 f"{'LE separated (suction analogy)' if a.le_separation else 'attached flow'}")
         png = plot_descent(series, a.plot, title)
     if a.json:
         return _dump({"inputs": inputs, "reference": ref_d, "series": series,
                       **({"figure": str(png)} if png else {})})
     print(f"descent: {lat.n_rings} rings, theta {math.degrees(theta):.3f} deg, gamma {a.gamma} deg, "
           f"alpha to the path {math.degrees(theta - gamma):.3f} deg, dt {res.dt:.4g} s, {len(series) - 1} steps, "
-          f"{'free' if a.free_wake else 'prescribed'} wake")
+          f"{'free' if a.free_wake else 'prescribed'} wake, "
+          f"{'leading edges separated (suction analogy)' if a.le_separation else 'attached flow'}")
     print(f"{'t [s]':>9} {'h/c':>8} {'CL':>9} {'CD':>9} {'Cm':>9}   {'CL_KJ':>9} {'CD_KJ':>9}")
     step = max(1, len(series) // 25)
     for r in series[::step] + ([series[-1]] if (len(series) - 1) % step else []):
@@ -291,7 +293,7 @@ def _check_output(path_text, what):
 
 
 _FLIGHT_DEFAULTS = {"beta": 0.0, "rates": None, "rates_hat": None, "rotation_centre": None,
-                    "wake_length": 30.0, "wake_direction": "freestream"}
+                    "wake_length": 30.0, "wake_direction": "freestream", "le_separation": False}
 
 
 def _refuse_unused(a, names, command):
@@ -307,7 +309,9 @@ def cmd_tensors(a):
 
     if a.degree < 1:
         raise CommandError(f"--degree must be >= 1, got {a.degree}")
-    _refuse_unused(a, ("beta", "rates", "rates_hat", "rotation_centre", "wake_length", "wake_direction"), "tensors")
+    # the apparent-mass tensors are potential-flow quantities of the attached lattice
+    _refuse_unused(a, ("beta", "rates", "rates_hat", "rotation_centre", "wake_length", "wake_direction",
+                       "le_separation"), "tensors")
     if a.alpha != 10.0 or a.pitch is not None or a.roll != 0.0:
         raise CommandError("wig tensors samples level attitude (and --pitch-nodes/--roll-nodes): "
                            "--alpha, --pitch and --roll are not used")
@@ -400,24 +404,29 @@ def cmd_validate(a):
                   f"{r['model_sink_rate_terms']:+28.5f}")
         return
     if a.case == "le-separation":
+        model = a.model.replace("-", "_")
+
         def progress(r):
             print(f"  AR {r['aspect_ratio']:g}, alpha {r['alpha_deg']:g} deg: CL {r['CL']:.4f} "
                   f"(measured {r['CL_measured']:.4f}, {100 * r['rel_error']:+.1f}%)", file=sys.stderr, flush=True)
 
-        print("leading-edge separation (experimental): 8 marches of the AR 1 and 2 deltas, about 40 s each ...",
+        cost = "about 0.5 s each" if model == "suction_analogy" else "EXPERIMENTAL, about 40 s each"
+        print(f"leading-edge separation ({a.model}): 8 marches of the AR 1 and 2 deltas, {cost} ...",
               file=sys.stderr, flush=True)
         out = validation.le_separation_delta(chords=a.chords, figure=a.plot or "validation_le_separation.png",
-                                             csv_path=a.csv or "validation_le_separation.csv", progress=progress)
+                                             csv_path=a.csv or "validation_le_separation.csv", progress=progress,
+                                             model=model)
         if a.json:
             return _dump(out)
         print(out["reference"])
         print(out["method"])
         print(f"{'AR':>4} {'alpha':>6} {'CL':>8} {'min':>8} {'max':>8} {'measured':>9} {'error':>7} "
-              f"{'analogy':>8} {'attached':>9}")
+              f"{'steady':>8} {'attached':>9}")
         for r in out["rows"]:
             print(f"{r['aspect_ratio']:4g} {r['alpha_deg']:6g} {r['CL']:8.4f} {r['CL_min']:8.4f} {r['CL_max']:8.4f} "
-                  f"{r['CL_measured']:9.4f} {100 * r['rel_error']:+6.1f}% {r['CL_analogy']:8.4f} "
+                  f"{r['CL_measured']:9.4f} {100 * r['rel_error']:+6.1f}% {r['CL_steady_analogy']:8.4f} "
                   f"{r['CL_attached']:9.4f}")
+        print("steady: the steady lattice with the suction analogy; attached: the same without it")
         print(f"worst |error| {100 * out['worst_rel_error']:.1f}% (tolerance {100 * out['tolerance']:g}%)")
         print(f"files: {out['csv']}, {out['figure']}")
         return
@@ -474,7 +483,6 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--steps-per-chord", type=_finite, default=None,
                    help="time steps per reference chord travelled [largest allowed step]")
     d.add_argument("--free-wake", action="store_true", help="convect the wake with the local velocity")
-    d.add_argument("--le-separation", action="store_true", help="shed from the sharp leading edges (refused until validated)")
     d.add_argument("--impulsive-start", action="store_true", help="start from rest, not from the steady solution")
     d.add_argument("--min-clearance", type=_finite, default=0.01, help="minimum clearance over c_ref [0.01]")
     d.add_argument("--plot", default=None, help="PNG of CL, CD, Cm vs h/c along the descent")
@@ -504,7 +512,10 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--outdir", default="fig2", help="folder of the Fig. 2 CSVs and figures [fig2]")
     v.add_argument("--plot", default=None, help="figure path (polhamus, le-separation)")
     v.add_argument("--csv", default=None, help="table path (le-separation) [validation_le_separation.csv]")
-    v.add_argument("--chords", type=float, default=10.0, help="chords travelled (le-separation) [10]")
+    v.add_argument("--chords", type=float, default=None,
+                   help="chords travelled (le-separation) [2; free-sheets 10]")
+    v.add_argument("--model", choices=("suction-analogy", "free-sheets"), default="suction-analogy",
+                   help="leading-edge model (le-separation; free-sheets is experimental) [suction-analogy]")
     v.add_argument("--json", action="store_true")
     v.set_defaults(func=cmd_validate)
     return p

@@ -5,6 +5,7 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from pipelines import fig2
@@ -28,11 +29,31 @@ def test_descent_json(capsys, tmp_path):
     assert out["figure"] == str(png) and png.stat().st_size > 20_000
 
 
+def test_descent_with_leading_edge_separation(capsys):
+    """--le-separation (suction analogy): the same descent with vortex lift on top at every step,
+    starting at the steady solver's separated solution (`wig steady --le-separation`, same pose and
+    height), and the increment grows toward the ground, as the suction it comes from does."""
+    base = ["descent", "--aspect-ratio", "1.456", "--alpha", "10", "--gamma", "-20", "--n-chord", "8",
+            "--n-span", "16", "--spacing", "uniform", "--h-start-over-c", "1.5", "--json"]
+    runs = []
+    for extra in ([], ["--le-separation"]):
+        assert main(base + extra) == 0
+        runs.append(json.loads(capsys.readouterr().out)["series"])
+    att, sep = (np.array([r["CL"] for r in s]) for s in runs)
+    dcl = sep - att
+    assert main(["steady", "--aspect-ratio", "1.456", "--alpha", "10", "--pitch", "-10", "--n-chord", "8",
+                 "--n-span", "16", "--spacing", "uniform", "--h-over-c", "1.5", "--json"] + ["--le-separation"]) == 0
+    steady = json.loads(capsys.readouterr().out)
+    print(f"vortex lift {dcl[0]:.4f} at h/c 1.5 -> {dcl[-1]:.4f} at 0.4; start {sep[0]:.5f}, steady {steady['CL']:.5f}")
+    assert sep[0] == pytest.approx(steady["CL"], rel=5e-3)
+    assert dcl.min() > 0.02
+    assert dcl[-1] > dcl[0]
+
+
 @pytest.mark.parametrize("args, words", [
     (["--alpha", "10", "--pitch", "0"], "mutually exclusive"),
     (["--steps-per-chord", "4"], "time step too large"),
     (["--pitch", "-10", "--h-end-over-c", "0.15"], "descent stopped"),
-    (["--le-separation"], "not validated"),
 ])
 def test_descent_errors_are_one_line(args, words):
     p = subprocess.run([sys.executable, "-m", "pipelines.cli", "descent", "--n-chord", "8", "--n-span", "16",
