@@ -378,7 +378,8 @@ def cmd_validate(a):
         cases = list(fig2.PRESETS) if a.which == "all" else [a.which]
         conv = "path" if a.attitude_convention == "path" else "pitch-to-ground"
         for name in cases:
-            print(f"Fig. {name}: running static, quasi-steady and dynamic ...", file=sys.stderr, flush=True)
+            print(f"Fig. {name}: running static, quasi-steady and dynamic, attached and leading-edge separated ...",
+                  file=sys.stderr, flush=True)
             res = fig2.run_case(name, convention=conv)
             files = fig2.write_case(res, a.outdir, a.reference)
             if a.json:
@@ -387,7 +388,8 @@ def cmd_validate(a):
             print(fig2.PRESETS[name]["title"])
             for srow in res["sink_rate_effect"]:
                 d = srow["dynamic_minus_quasi_steady"]
-                print(f"  AR {srow['aspect_ratio']:g}, gamma {srow['gamma_deg']:g}: dynamic minus quasi-steady CL "
+                print(f"  AR {srow['aspect_ratio']:g}, gamma {srow['gamma_deg']:g}, {srow['flow'].replace('_', ' ')}: "
+                      "dynamic minus quasi-steady CL "
                       + ", ".join(f"{v:+.5f} at h/c {k}" for k, v in d.items()))
             print("  files: " + ", ".join(str(f) for f in files))
         return

@@ -6,24 +6,28 @@ Each case runs three ways (../shared/validation/README.md):
   theta = alpha + gamma, free-stream wake (along the flight path);
 - dynamic: the time-marched descent (prescribed wake, steady start).
 The headline of each case is dynamic minus quasi-steady: the sink-rate effect alone.
+Each variant runs twice: attached flow, and with the flow separated at the sharp
+leading edges (Polhamus' suction analogy, `le_separation="suction_analogy"`, the
+model validated against Polhamus' deltas within 3.5-7.6%).
 
 Presets read alpha as the paper does, to the flight path (theta = alpha +
 gamma); `convention="pitch-to-ground"` reads the quoted angle as theta.
 Reference chord: the root chord; moments about the apex.
 
 - `PRESETS`: the case table; `run_case(name, ...)`: the three variants as rows;
-- `write_case(result, outdir, reference_csv)`: CSV per variant and the figure.
+- `write_case(result, outdir, reference_csv)`: CSV per variant and flow, and the figure.
 """
 
 from __future__ import annotations
 
 import csv
 import math
+import textwrap
 from pathlib import Path
 
 import numpy as np
 
-from vlm import FlightCondition, delta_wing, ground_from_attitude, solve_steady
+from vlm import FlightCondition, SteadySettings, delta_wing, ground_from_attitude, solve_steady
 from vlm.unsteady import Kinematics, UnsteadySettings, march
 
 from .paths import replacing
@@ -39,13 +43,22 @@ PRESETS = {
 }
 
 
+_FLOW_LABEL = {"attached": "attached flow",
+               "le_separated": "leading edges separated (suction analogy)"}
+
+
 def _heights(h_start, h_end, n=24):
     return np.geomspace(h_start, h_end, n)
 
 
+#: the flows each variant runs in, and the leading-edge model of each
+FLOWS = {"attached": None, "le_separated": "suction_analogy"}
+
+
 def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=16.0, h_start=3.0, h_end=0.4,
              convention="path", speed=10.0, progress=None) -> dict:
-    """Rows of (variant, AR, gamma, h/c, CL, CD, Cm) for the three variants of a preset."""
+    """Rows of (flow, variant, AR, gamma, h/c, CL, CD, Cm) for the three variants of a preset,
+    attached and leading-edge separated."""
     if name not in PRESETS:
         raise ValueError(f"unknown Fig. 2 case {name!r}; valid: {', '.join(PRESETS)}")
     p = PRESETS[name]
@@ -55,43 +68,47 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=16.0, h_start=3.0
     for ar in p["aspect_ratios"]:
         lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
                          span_spacing="cosine")
-        free = solve_steady(lat, FlightCondition(speed, quoted)).coefficients["pressure_jump"]
-        for gd in p["gammas_deg"]:
-            g = math.radians(gd)
-            theta = quoted + g if convention == "path" else quoted
-            alpha = theta - g
-            base = {"aspect_ratio": ar, "gamma_deg": gd, "theta_deg": math.degrees(theta),
-                    "alpha_deg": math.degrees(alpha)}
-            def row(variant, h, c):
-                return {**base, "variant": variant, "h_over_c": h, "CL": c["CL"], "CD": c["CD"], "Cm": c["Cm"],
-                        "CL_inf": free["CL"]}
+        for flow, model in FLOWS.items():
+            settings = SteadySettings(le_separation=model)
+            free = solve_steady(lat, FlightCondition(speed, quoted), settings=settings).coefficients["pressure_jump"]
+            for gd in p["gammas_deg"]:
+                g = math.radians(gd)
+                theta = quoted + g if convention == "path" else quoted
+                alpha = theta - g
+                base = {"flow": flow, "aspect_ratio": ar, "gamma_deg": gd, "theta_deg": math.degrees(theta),
+                        "alpha_deg": math.degrees(alpha)}
 
-            def steady(h, pitch):
-                return solve_steady(lat, FlightCondition(speed, alpha),
-                                    ground_from_attitude(lat, h, pitch, 0.0, p["height_at"])).coefficients[
-                    "pressure_jump"]
+                def row(variant, h, c):
+                    return {**base, "variant": variant, "h_over_c": h, "CL": c["CL"], "CD": c["CD"], "Cm": c["Cm"],
+                            "CL_inf": free["CL"]}
 
-            for h in _heights(h_start, h_end):
-                rows.append(row("static", h, steady(h, alpha)))
+                def steady(h, pitch):
+                    return solve_steady(lat, FlightCondition(speed, alpha),
+                                        ground_from_attitude(lat, h, pitch, 0.0, p["height_at"]),
+                                        settings).coefficients["pressure_jump"]
+
+                for h in _heights(h_start, h_end):
+                    rows.append(row("static", h, steady(h, alpha)))
+                    if gd != 0.0:
+                        rows.append(row("quasi_steady", h, steady(h, theta)))
                 if gd != 0.0:
-                    rows.append(row("quasi_steady", h, steady(h, theta)))
-            if gd != 0.0:
-                kin = Kinematics(speed, g, theta, h_start=h_start, h_end=h_end, height_point=p["height_at"])
-                res = march(lat, kin, UnsteadySettings(steps_per_chord=steps_per_chord), progress=progress)
-                rows.extend(row("dynamic", rec["h_over_c"], rec) for rec in res.series)
-                summary.append(_sink_rate_effect(rows, ar, gd))
+                    kin = Kinematics(speed, g, theta, h_start=h_start, h_end=h_end, height_point=p["height_at"])
+                    res = march(lat, kin, UnsteadySettings(steps_per_chord=steps_per_chord, le_separation=model),
+                                progress=progress)
+                    rows.extend(row("dynamic", rec["h_over_c"], rec) for rec in res.series)
+                    summary.append(_sink_rate_effect(rows, ar, gd, flow))
     return {"case": name, "preset": p, "convention": convention, "rows": rows, "sink_rate_effect": summary,
             "lattice": {"n_chord": n_chord, "n_span": n_span, "chord_spacing": "uniform", "span_spacing": "cosine",
                         "steps_per_chord": steps_per_chord},
             "reference": {"c_ref": "root chord", "moment_point": "apex", "height_point": p["height_at"]}}
 
 
-def _sink_rate_effect(rows, ar, gd, at=(0.5, 1.0)):
+def _sink_rate_effect(rows, ar, gd, flow="attached", at=(0.5, 1.0)):
     """Dynamic minus quasi-steady CL at chosen heights (interpolated in h/c)."""
-    out = {"aspect_ratio": ar, "gamma_deg": gd}
+    out = {"flow": flow, "aspect_ratio": ar, "gamma_deg": gd}
     for v in ("dynamic", "quasi_steady"):
         sel = sorted((r["h_over_c"], r["CL"]) for r in rows
-                     if r["variant"] == v and r["aspect_ratio"] == ar and r["gamma_deg"] == gd)
+                     if r["variant"] == v and r["aspect_ratio"] == ar and r["gamma_deg"] == gd and r["flow"] == flow)
         hh, cl = np.array(sel).T
         out[v] = {f"{h:g}": float(np.interp(h, hh, cl)) for h in at}
     out["dynamic_minus_quasi_steady"] = {k: out["dynamic"][k] - out["quasi_steady"][k] for k in out["dynamic"]}
@@ -124,13 +141,14 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
     name = result["case"]
     rows = result["rows"]
     written = []
-    for v in ("static", "quasi_steady", "dynamic"):
-        sel = [r for r in rows if r["variant"] == v]
+    for flow, v in ((f, v) for f in FLOWS for v in ("static", "quasi_steady", "dynamic")):
+        sel = [r for r in rows if r["variant"] == v and r["flow"] == flow]
         if not sel:
             continue
-        path = outdir / f"fig{name}_{v}.csv"
+        path = outdir / (f"fig{name}_{v}.csv" if flow == "attached" else f"fig{name}_{v}_{flow}.csv")
         with replacing(path) as tmp, tmp.open("w", newline="") as f:
-            f.write(f"# Fig. {name} {v}; alpha read {'to the flight path' if result['convention'] == 'path' else 'as pitch to the ground'}; "
+            f.write(f"# Fig. {name} {v}, {_FLOW_LABEL[flow]}; alpha read "
+                    f"{'to the flight path' if result['convention'] == 'path' else 'as pitch to the ground'}; "
                     f"c_ref root chord; moments about the apex; h at {result['reference']['height_point']}\n")
             w = csv.DictWriter(f, fieldnames=["aspect_ratio", "gamma_deg", "theta_deg", "alpha_deg", "h_over_c",
                                               "CL", "CD", "Cm"], extrasaction="ignore")
@@ -140,16 +158,18 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
     ref = read_reference_csv(reference_csv) if reference_csv else None
     p = result["preset"]
     keys = ["delta_CL"] if p["quantity"] == "delta_CL" else ["CL", "CD", "Cm"]
-    fig, axes = plt.subplots(1, len(keys), figsize=(max(7.0, 4.3 * len(keys)), 4.2), squeeze=False)
+    flows = [f for f in FLOWS if any(r["flow"] == f for r in rows)]
+    fig, axes = plt.subplots(len(flows), len(keys), figsize=(max(7.0, 4.3 * len(keys)), 3.9 * len(flows)),
+                             squeeze=False)
     styles = {"static": "-", "quasi_steady": "--", "dynamic": "-"}
-    for ax, key in zip(axes[0], keys):
+    for ax, (flow, key) in zip(axes.flat, ((f, k) for f in flows for k in keys)):
         for k_ar, ar in enumerate(p["aspect_ratios"]):
             for gd in p["gammas_deg"]:
                 for v in ("static", "quasi_steady", "dynamic"):
                     if v == "static" and gd != p["gammas_deg"][0] and len(p["gammas_deg"]) > 1:
                         continue
-                    sel = sorted((r["h_over_c"], r) for r in rows
-                                 if r["variant"] == v and r["aspect_ratio"] == ar and r["gamma_deg"] == gd)
+                    sel = sorted((r["h_over_c"], r) for r in rows if r["variant"] == v and r["flow"] == flow
+                                 and r["aspect_ratio"] == ar and r["gamma_deg"] == gd)
                     if not sel:
                         continue
                     h = np.array([s[0] for s in sel])
@@ -167,12 +187,15 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel("h / c_root")
         ax.set_ylabel("CL(h) - CL(inf)" if key == "delta_CL" else key)
+        ax.set_title(_FLOW_LABEL[flow], fontsize=8)
         ax.grid(alpha=0.3, which="both")
     axes[0][0].legend(fontsize=6)
     conv = "alpha to the flight path (theta = alpha + gamma)" if result["convention"] == "path" else \
         "quoted angle = pitch to the ground"
-    fig.suptitle(f"{p['title']}\n{conv}; c_ref = root chord; moments about the apex; h at {p['height_at']}; "
-                 "attached flow, prescribed wake", fontsize=8)
+    # a one-panel figure is narrow: wrap the conventions line to its width (about 15 characters an inch)
+    notes = textwrap.fill(f"{conv}; c_ref = root chord; moments about the apex; h at {p['height_at']}; "
+                          "prescribed wake", width=int(15 * fig.get_figwidth()))
+    fig.suptitle(f"{p['title']}\n{notes}", fontsize=8)
     fig.tight_layout()
     png = outdir / f"fig{name}.png"
     fig.savefig(png, dpi=110)

@@ -29,8 +29,10 @@ def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5)) -> d
     model = Model.from_dataset(build_database(lat, grid, "trailing_edge"))
     alpha, theta = math.radians(10.0), math.radians(-10.0)
     rows = []
-    dyn = sorted((r["h_over_c"], r["CL"]) for r in case["rows"] if r["variant"] == "dynamic")
-    qs = sorted((r["h_over_c"], r["CL"]) for r in case["rows"] if r["variant"] == "quasi_steady")
+    # the model's sink-rate terms are those of the attached (potential) flow
+    att = [r for r in case["rows"] if r["flow"] == "attached"]
+    dyn = sorted((r["h_over_c"], r["CL"]) for r in att if r["variant"] == "dynamic")
+    qs = sorted((r["h_over_c"], r["CL"]) for r in att if r["variant"] == "quasi_steady")
     hd, cd = np.array(dyn).T
     hq, cq = np.array(qs).T
     for h in heights:
