@@ -184,7 +184,8 @@ def cmd_steady(a):
         return
     print(f"steady lattice: {case.lattice.n_rings} rings, alpha {a.alpha} deg, beta {a.beta} deg, "
           f"pitch {math.degrees(case.pitch):.3f} deg, roll {a.roll} deg, V {a.speed} m/s")
-    print("pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ), leading-edge suction CS")
+    print("pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ), leading-edge suction CS"
+          + ("; leading edges separated: the suction is vortex lift (Polhamus' analogy)" if a.le_separation else ""))
     print(_HEADER)
     print(_row_line(rec))
 
@@ -205,7 +206,7 @@ def cmd_sweep_height(a):
     title = (f"{a.wing} AR {case.reference.b ** 2 / case.reference.S:.4g}, alpha {a.alpha} deg, "
              f"pitch {math.degrees(case.pitch):.2f} deg, h at {case.reference_dict()['height_point']['name']}, "
              f"c_ref = {case.reference.c_ref_definition}, moments about {case.reference.moment_point_name}, "
-             f"{case.lattice.n_rings} rings")
+             f"{case.lattice.n_rings} rings" + (", LE separated (suction analogy)" if a.le_separation else ""))
     png = plot_height_sweep(rows, a.plot, title, free)
     if a.json:
         _dump({"inputs": _inputs(a), "reference": case.reference_dict(), "rows": rows, "free_air": free,
