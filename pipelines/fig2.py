@@ -8,7 +8,7 @@ Each case runs three ways (../shared/validation/README.md):
 The headline of each case is dynamic minus quasi-steady: the sink-rate effect alone.
 Each variant runs twice: attached flow, and with the flow separated at the sharp
 leading edges (Polhamus' suction analogy, `le_separation="suction_analogy"`, the
-model validated against Polhamus' deltas within 3.5-7.6%).
+model validated against Polhamus' deltas: 3.4-7.6% above his points).
 
 Presets read alpha as the paper does, to the flight path (theta = alpha +
 gamma); `convention="pitch-to-ground"` reads the quoted angle as theta.

@@ -185,15 +185,16 @@ LE_CASES = ((1.0, (5.0, 10.0, 15.0, 20.0)), (2.0, (6.0, 9.0, 12.0, 15.0)))
 
 def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, steps_per_chord=16.0,
                         tolerance=0.12, figure: str | Path | None = None, csv_path: str | Path | None = None,
-                        progress=None, speed=1.0, model: str = "suction_analogy") -> dict:
+                        progress=None, speed=1.0, model: str = "suction_analogy", free_wake: bool = True) -> dict:
     """Leading-edge separation of the unsteady solver against Polhamus' experiments.
 
     Each wing (flat delta, uniform n_chord x n_span lattice, free air) starts
     from its steady attached solution at constant alpha (the march's default)
     and travels `chords` root chords (default 2 for the analogy, 10 for the
     sheets) with the leading-edge model `model` of `vlm.unsteady.UnsteadySettings`:
-    "suction_analogy" (prescribed wake, Polhamus' vortex lift at every step) or
-    "free_sheets" (EXPERIMENTAL: free wake and leading-edge sheets). Its CL is the
+    "suction_analogy" (Polhamus' vortex lift at every step) or "free_sheets"
+    (EXPERIMENTAL: leading-edge sheets), with a free wake (the analogy also with the
+    prescribed one: free_wake=False). Its CL is the
     mean of the pressure-jump CL over the last chord travelled, with that chord's
     smallest and largest values (the step-to-step noise). The measured CL at that
     alpha is interpolated linearly between the digitized points of TN D-3767
@@ -226,7 +227,8 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, step
     data = read_polhamus()
     rows, curves, histories = [], {}, []
     sheets = model == "free_sheets"
-    settings = UnsteadySettings(steps_per_chord=steps_per_chord, free_wake=sheets, le_separation=model, ground=False)
+    settings = UnsteadySettings(steps_per_chord=steps_per_chord, free_wake=free_wake or sheets, le_separation=model,
+                                ground=False)
     for ar, alphas in cases:
         lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
                          span_spacing="uniform")
@@ -258,12 +260,13 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, step
         curves[ar] = (Kp, Kv, pts)
     out = {"reference": "Polhamus, NASA TN D-3767 (1966), Fig. 12, experiments (digitized)",
            "model": model,
-           "method": (f"unsteady lattice, {_LE_LABEL[model]}, from the steady attached solution, "
+           "method": (f"unsteady lattice, {_LE_LABEL[model]}, {'free' if settings.free_wake else 'prescribed'} wake, "
+                      f"from the steady attached solution, "
                       f"{chords:g} chords, {steps_per_chord:g} steps per chord; CL: mean over the last chord"),
            "lattice": {"n_chord": n_chord, "n_span": n_span, "spacing": "uniform"},
            "settings": ({"le_sheet_start": settings.le_sheet_start, "sheet_core": settings.sheet_core,
                          "wake_core_radius_over_c": settings.wake_core_radius_over_c} if sheets else
-                        {"wake": "prescribed"}),
+                        {"wake": "free" if settings.free_wake else "prescribed"}),
            "tolerance": tolerance, "rows": rows, "cl_history": histories,
            "worst_rel_error": max(abs(r["rel_error"]) for r in rows)}
     if csv_path is not None:
@@ -278,8 +281,7 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, step
     return out
 
 
-_LE_LABEL = {"suction_analogy": "suction analogy at every step, prescribed wake",
-             "free_sheets": "leading-edge sheets (EXPERIMENTAL), free wake"}
+_LE_LABEL = {"suction_analogy": "suction analogy at every step", "free_sheets": "leading-edge sheets (EXPERIMENTAL)"}
 
 
 def _le_separation_figure(rows, curves, histories, path, tolerance, method, model):
@@ -306,7 +308,7 @@ def _le_separation_figure(rows, curves, histories, path, tolerance, method, mode
         ax.plot(x, [r["CL_steady_analogy"] for r in mine], "r^", ms=5, mfc="none",
                 label="steady lattice, suction analogy")
         ax.errorbar(x, y, yerr=err, fmt="gD-", ms=5, capsize=3,
-                    label=f"unsteady lattice, {_LE_LABEL[model].split(',')[0]} (last chord)")
+                    label=f"unsteady lattice, {_LE_LABEL[model]} (last chord)")
         ax.set_title(f"delta AR {ar:g}")
         ax.set_xlabel("alpha [deg]")
         ax.set_ylabel("CL")

@@ -178,7 +178,7 @@ class UnsteadySettings:
         (`vlm.forces.suction_analogy`; quasi-steady vortex, images included); the
         ring strengths and the wake are those of attached flow. Validated with
         `pipelines.validation.le_separation_delta` against Polhamus' measurements:
-        AR 1 and AR 2 deltas within 4-9% for 5-20 deg.
+        AR 1 (5-20 deg) and AR 2 (6-15 deg) deltas 3.4-7.6% above them.
         "free_sheets": EXPERIMENTAL, not validated. Also shed free sheets from the
         sharp leading edges (after Mook's unsteady VLM for delta wings,
         separation lines assigned: the front segments of the first row of
