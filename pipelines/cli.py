@@ -78,7 +78,8 @@ def _add_wing_options(p, alpha_default=10.0):
     s.add_argument("--wake-direction", choices=("freestream", "body_x"), default="freestream",
                    help="rigid wake along the free stream or body -x [freestream]")
     s.add_argument("--le-separation", action="store_true",
-                   help="flow separated at the sharp leading edges: Polhamus' vortex lift (suction analogy)")
+                   help="flow separated at the sharp leading edges (swept 45 deg or more): Polhamus' vortex "
+                        "lift (suction analogy)")
     p.add_argument("--json", action="store_true", help="print one strict JSON object")
 
 

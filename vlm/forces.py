@@ -139,6 +139,10 @@ def _segment_forces(lattice, gamma, seg_velocity, rho):
     return f
 
 
+#: least leading-edge sweep [deg] the suction analogy is applied to
+MIN_ANALOGY_SWEEP_DEG = 45.0
+
+
 @dataclass(frozen=True)
 class EdgeSuction:
     """Leading-edge suction of each strip of the sharp-edged surfaces.
@@ -146,7 +150,8 @@ class EdgeSuction:
     ring : (T,) leading-edge ring of the strip; force : (T,) suction [N], acting along
     `direction`; direction : (T, 3) unit in-plane normal of the leading edge, pointing
     forward out of the wing; normal : (T, 3) unit normal of the leading-edge ring;
-    point : (T, 3) midpoint of the leading-edge segment [m], where the suction acts.
+    point : (T, 3) midpoint of the leading-edge segment [m], where the suction acts;
+    sweep_deg : (T,) sweep of the edge from the body y axis, in the ring's plane [deg].
     """
 
     ring: np.ndarray
@@ -154,6 +159,7 @@ class EdgeSuction:
     direction: np.ndarray
     normal: np.ndarray
     point: np.ndarray
+    sweep_deg: np.ndarray
 
 
 def leading_edge_suction(lattice, gamma, seg_velocity, rho: float) -> EdgeSuction:
@@ -176,10 +182,11 @@ def leading_edge_suction(lattice, gamma, seg_velocity, rho: float) -> EdgeSuctio
     sharp = np.array(lattice.sharp_leading_edge, bool)[lattice.surface]
     key = lattice.surface.astype(np.int64) * (int(lattice.span_index.max()) + 1) + lattice.span_index
     le = np.flatnonzero((lattice.chord_index == 0) & sharp)
-    strip_of = {int(k): i for i, k in enumerate(key[le])}
+    order = np.argsort(key[le])
+    ks = key[le][order]
+    sel = np.isin(key, ks)
     total = np.zeros((len(le), 3))
-    sel = np.isin(key, key[le])
-    np.add.at(total, np.array([strip_of[int(k)] for k in key[sel]], dtype=np.int64), f_plane[sel])
+    np.add.at(total, order[np.searchsorted(ks, key[sel])], f_plane[sel])
     a, b = lattice.corners[le, 0], lattice.corners[le, 1]
     t = np.cross(b - a, n[le])
     t /= np.linalg.norm(t, axis=1)[:, None]
@@ -191,7 +198,7 @@ def leading_edge_suction(lattice, gamma, seg_velocity, rho: float) -> EdgeSuctio
     cos_sweep = np.einsum("rk,rk->r", t, ex)
     ok = cos_sweep > math.sin(math.radians(3.0))
     force = np.where(ok, np.einsum("rk,rk->r", total, ex) / np.where(ok, cos_sweep, 1.0), 0.0)
-    return EdgeSuction(le, force, t, n[le], 0.5 * (a + b))
+    return EdgeSuction(le, force, t, n[le], 0.5 * (a + b), np.degrees(np.arccos(np.clip(cos_sweep, -1.0, 1.0))))
 
 
 def suction_analogy(lattice, gamma, seg_velocity, rho: float, moment_point) -> tuple[Loads, Loads]:
@@ -206,8 +213,22 @@ def suction_analogy(lattice, gamma, seg_velocity, rho: float, moment_point) -> t
     this normal force; the Kutta-Joukowski one also loses the suction itself.
     Evaluated with the instantaneous suction, the vortex lift follows the attached
     solution without lag (quasi-steady vortex), ground images included.
+
+    The analogy holds where the separated sheet rolls up into a vortex that stays
+    over the wing: highly swept sharp edges (validated here on deltas of 63 and
+    76 deg sweep). A sharp edge swept less than `MIN_ANALOGY_SWEEP_DEG` is refused
+    (InputError) rather than given a vortex lift it would not have; mark that
+    surface's leading edge rounded, or run attached flow.
     """
     es = leading_edge_suction(lattice, gamma, seg_velocity, rho)
+    low = es.sweep_deg < MIN_ANALOGY_SWEEP_DEG
+    if np.any(low):
+        k = int(np.argmin(es.sweep_deg))
+        name = lattice.surface_names[int(lattice.surface[es.ring[k]])]
+        raise InputError(
+            f"leading-edge separation (suction analogy) needs sharp edges swept {MIN_ANALOGY_SWEEP_DEG:g} deg or "
+            f"more; surface {name!r} has a sharp leading edge swept {es.sweep_deg[k]:.1f} deg: mark it rounded "
+            f"(sharp_leading_edge = false) or run attached flow")
     s = np.maximum(es.force, 0.0)
     # the strip's normal load lifts along -n for a positive leading-edge ring strength
     side = -np.sign(np.asarray(gamma, float)[es.ring])[:, None] * es.normal

@@ -114,3 +114,19 @@ def test_le_separation_meets_polhamus_within_12_percent(tmp_path):
     assert {r["aspect_ratio"] for r in out["rows"]} == {1.0, 2.0}
     assert min(r["alpha_deg"] for r in out["rows"]) <= 6.0 and max(r["alpha_deg"] for r in out["rows"]) >= 20.0
     assert (tmp_path / "le.png").stat().st_size > 20_000
+
+
+def test_low_sweep_sharp_edge_is_refused():
+    """The analogy is for highly swept edges: an unswept sharp leading edge (rectangular wing) is refused
+    with its sweep named, in the steady solver and the march, rather than given vortex lift."""
+    from vlm import InputError, rectangular_wing
+    from vlm.unsteady import Kinematics, UnsteadySettings, march
+
+    rect = rectangular_wing(aspect_ratio=4.0, n_chord=4, n_span=8)
+    with pytest.raises(InputError, match="swept 0.0 deg"):
+        solve_steady(rect, FlightCondition(V, math.radians(5.0)), settings=SEPARATED)
+    with pytest.raises(InputError, match="swept 45 deg or more"):
+        march(rect, Kinematics(V, 0.0, math.radians(5.0), h_start=1.0, distance=0.5),
+              UnsteadySettings(steps_per_chord=8, le_separation="suction_analogy"))
+    rounded = replace(rect, sharp_leading_edge=(False,))
+    assert solve_steady(rounded, FlightCondition(V, math.radians(5.0)), settings=SEPARATED).gamma.size == 32
