@@ -414,7 +414,7 @@ def cmd_validate(a):
             print(f"  AR {r['aspect_ratio']:g}, alpha {r['alpha_deg']:g} deg: CL {r['CL']:.4f} "
                   f"(measured {r['CL_measured']:.4f}, {100 * r['rel_error']:+.1f}%)", file=sys.stderr, flush=True)
 
-        cost = "about 0.5 s each" if model == "suction_analogy" else "EXPERIMENTAL, about 40 s each"
+        cost = "about 1.5 s each" if model == "suction_analogy" else "EXPERIMENTAL, about 40 s each"
         print(f"leading-edge separation ({a.model}): 8 marches of the AR 1 and 2 deltas, {cost} ...",
               file=sys.stderr, flush=True)
         out = validation.le_separation_delta(chords=a.chords, figure=a.plot or "validation_le_separation.png",

@@ -43,24 +43,24 @@ PRESETS = {
 }
 
 
-_FLOW_LABEL = {"attached": "attached flow",
-               "le_separated": "leading edges separated (suction analogy)"}
-
-
 def _heights(h_start, h_end, n=24):
     return np.geomspace(h_start, h_end, n)
 
 
-#: the flows each variant runs in, and the leading-edge model of each
-FLOWS = {"attached": None, "le_separated": "suction_analogy"}
+#: the flows each variant runs in: the leading-edge model of each and its label
+FLOWS = {"attached": (None, "attached flow"),
+         "le_separated": ("suction_analogy", "leading edges separated (suction analogy)")}
 
 
 def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=16.0, h_start=3.0, h_end=0.4,
-             convention="path", speed=10.0, progress=None) -> dict:
+             convention="path", speed=10.0, progress=None, flows=tuple(FLOWS)) -> dict:
     """Rows of (flow, variant, AR, gamma, h/c, CL, CD, Cm) for the three variants of a preset,
-    attached and leading-edge separated."""
+    in each of `flows` (default: attached and leading-edge separated)."""
     if name not in PRESETS:
         raise ValueError(f"unknown Fig. 2 case {name!r}; valid: {', '.join(PRESETS)}")
+    unknown = [f for f in flows if f not in FLOWS]
+    if unknown or not flows:
+        raise ValueError(f"Fig. 2 flows must be some of {', '.join(FLOWS)}, got {flows!r}")
     p = PRESETS[name]
     quoted = math.radians(p["alpha_deg"])
     rows = []
@@ -68,7 +68,8 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=16.0, h_start=3.0
     for ar in p["aspect_ratios"]:
         lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
                          span_spacing="cosine")
-        for flow, model in FLOWS.items():
+        for flow in flows:
+            model = FLOWS[flow][0]
             settings = SteadySettings(le_separation=model)
             free = solve_steady(lat, FlightCondition(speed, quoted), settings=settings).coefficients["pressure_jump"]
             for gd in p["gammas_deg"]:
@@ -147,7 +148,7 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
             continue
         path = outdir / (f"fig{name}_{v}.csv" if flow == "attached" else f"fig{name}_{v}_{flow}.csv")
         with replacing(path) as tmp, tmp.open("w", newline="") as f:
-            f.write(f"# Fig. {name} {v}, {_FLOW_LABEL[flow]}; alpha read "
+            f.write(f"# Fig. {name} {v}, {FLOWS[flow][1]}; alpha read "
                     f"{'to the flight path' if result['convention'] == 'path' else 'as pitch to the ground'}; "
                     f"c_ref root chord; moments about the apex; h at {result['reference']['height_point']}\n")
             w = csv.DictWriter(f, fieldnames=["aspect_ratio", "gamma_deg", "theta_deg", "alpha_deg", "h_over_c",
@@ -187,7 +188,7 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel("h / c_root")
         ax.set_ylabel("CL(h) - CL(inf)" if key == "delta_CL" else key)
-        ax.set_title(_FLOW_LABEL[flow], fontsize=8)
+        ax.set_title(FLOWS[flow][1], fontsize=8)
         ax.grid(alpha=0.3, which="both")
     axes[0][0].legend(fontsize=6)
     conv = "alpha to the flight path (theta = alpha + gamma)" if result["convention"] == "path" else \

@@ -22,17 +22,16 @@ from . import fig2
 
 
 def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5)) -> dict:
-    case = fig2.run_case("2b", n_chord=n_chord, n_span=n_span, steps_per_chord=float(n_chord))
+    # the model's sink-rate terms are those of the attached (potential) flow
+    case = fig2.run_case("2b", n_chord=n_chord, n_span=n_span, steps_per_chord=float(n_chord), flows=("attached",))
     lat = delta_wing(aspect_ratio=1.456, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
                      span_spacing="cosine")
     grid = sorted(set(np.round(np.geomspace(0.3, 50, 18), 6)) | set(heights))
     model = Model.from_dataset(build_database(lat, grid, "trailing_edge"))
     alpha, theta = math.radians(10.0), math.radians(-10.0)
     rows = []
-    # the model's sink-rate terms are those of the attached (potential) flow
-    att = [r for r in case["rows"] if r["flow"] == "attached"]
-    dyn = sorted((r["h_over_c"], r["CL"]) for r in att if r["variant"] == "dynamic")
-    qs = sorted((r["h_over_c"], r["CL"]) for r in att if r["variant"] == "quasi_steady")
+    dyn = sorted((r["h_over_c"], r["CL"]) for r in case["rows"] if r["variant"] == "dynamic")
+    qs = sorted((r["h_over_c"], r["CL"]) for r in case["rows"] if r["variant"] == "quasi_steady")
     hd, cd = np.array(dyn).T
     hq, cq = np.array(qs).T
     for h in heights:

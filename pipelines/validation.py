@@ -194,7 +194,7 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, step
     sheets) with the leading-edge model `model` of `vlm.unsteady.UnsteadySettings`:
     "suction_analogy" (Polhamus' vortex lift at every step) or "free_sheets"
     (EXPERIMENTAL: leading-edge sheets), with a free wake (the analogy also with the
-    prescribed one: free_wake=False). Its CL is the
+    prescribed one: free_wake=False; the sheets always need the free wake). Its CL is the
     mean of the pressure-jump CL over the last chord travelled, with that chord's
     smallest and largest values (the step-to-step noise). The measured CL at that
     alpha is interpolated linearly between the digitized points of TN D-3767
@@ -210,11 +210,11 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, step
     """
     from vlm.errors import InputError
     from vlm.steady import SteadySettings
-    from vlm.unsteady import Kinematics, UnsteadySettings, march
+    from vlm.unsteady import LE_MODELS, Kinematics, UnsteadySettings, march
 
-    if model not in ("suction_analogy", "free_sheets"):
-        raise InputError(f"le-separation validation: model must be 'suction_analogy' or 'free_sheets', "
-                         f"got {model!r}")
+    if model not in [m for m in LE_MODELS if m]:
+        raise InputError(f"le-separation validation: model must be one of "
+                         f"{', '.join(repr(m) for m in LE_MODELS if m)}, got {model!r}")
     if chords is None:
         chords = 2.0 if model == "suction_analogy" else 10.0
     if not (math.isfinite(chords) and chords >= 1.0):

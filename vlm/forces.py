@@ -130,6 +130,15 @@ def add_loads(a: Loads, b: Loads) -> Loads:
     return Loads(a.force + b.force, a.moment + b.moment, a.moment_point)
 
 
+def with_le_separation(model, lattice, gamma, seg_velocity, rho: float, pj: Loads, kj: Loads) -> tuple[Loads, Loads]:
+    """The loads (pj, kj) of attached flow, or with the leading edges separated under `model`
+    ("suction_analogy": `suction_analogy` added to both; None: unchanged)."""
+    if model != "suction_analogy":
+        return pj, kj
+    dpj, dkj = suction_analogy(lattice, gamma, seg_velocity, rho, pj.moment_point)
+    return add_loads(pj, dpj), add_loads(kj, dkj)
+
+
 def _segment_forces(lattice, gamma, seg_velocity, rho):
     """Kutta-Joukowski forces (N, 4, 3) rho Gamma V x dl of the rings' bound segments [N]."""
     idx = lattice.ring_segments
@@ -212,7 +221,13 @@ def suction_analogy(lattice, gamma, seg_velocity, rho: float, moment_point) -> t
     and acts at the edge. The pressure-jump integration has no suction and gains
     this normal force; the Kutta-Joukowski one also loses the suction itself.
     Evaluated with the instantaneous suction, the vortex lift follows the attached
-    solution without lag (quasi-steady vortex), ground images included.
+    solution without lag (quasi-steady vortex), ground images included. Validated
+    in symmetric flight only: in sideslip each edge keeps its own suction (AR-1
+    delta, beta 5 deg: the lattice gives the leeward edge about 1% more, so the
+    vortex lift lowers |Cl| by 2%; experiments on deltas show the windward vortex
+    gaining, not checked here). The Kutta-Joukowski integration loses each strip's
+    suction along the edge normal; the rest of its in-plane force (side forces of
+    the chordwise segments) stays.
 
     The analogy holds where the separated sheet rolls up into a vortex that stays
     over the wing: highly swept sharp edges (validated here on deltas of 63 and

@@ -80,8 +80,9 @@ class Surface:
     mirrored : reflect about y = 0 (sections given with y >= 0).
     dihedral : rotation of the sections about the x axis through the root
         leading edge, tips up for positive values [rad] (mirrored surfaces).
-    sharp_leading_edge : whether the leading edge is sharp (its suction
-        becomes vortex lift) or rounded; recorded for the force reports.
+    sharp_leading_edge : whether the leading edge is sharp or rounded; with
+        leading-edge separation the suction of a sharp one becomes vortex lift
+        (`vlm.forces.suction_analogy`), a rounded one keeps it.
     """
 
     name: str

@@ -30,7 +30,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .errors import InputError
-from .forces import Loads, add_loads, coefficients, integrate_rings, segment_midpoints, suction_analogy, trefftz_drag
+from .forces import Loads, coefficients, integrate_rings, segment_midpoints, trefftz_drag, with_le_separation
 from .ground import Ground, check_clearance
 from .kernels import ring_normalwash_matrix, ring_velocity
 
@@ -67,6 +67,8 @@ class SteadySettings:
             raise InputError(f"wake_direction must be 'freestream' or 'body_x', got {self.wake_direction!r}")
         if not (math.isfinite(self.core_radius_over_c) and self.core_radius_over_c > 0):
             raise InputError(f"core_radius_over_c must be finite and > 0, got {self.core_radius_over_c!r}")
+        if self.le_separation is False:  # the natural "off"
+            object.__setattr__(self, "le_separation", None)
         if self.le_separation not in STEADY_LE_MODELS:
             raise InputError(f"le_separation must be one of {', '.join(map(repr, STEADY_LE_MODELS))}, "
                              f"got {self.le_separation!r}")
@@ -264,7 +266,8 @@ class SteadyResult:
     with the local velocity; linear_pressure_jump, linear_kutta_joukowski : the
     same with the kinematic velocity only; suction : full KJ minus pressure jump
     (the leading-edge suction force, body axes [N]; with le_separation it has
-    become normal force in both and this is about zero); coefficients of each under
+    become normal force in both: zero on a flat wing in symmetric flight, the
+    chordwise segments' side forces otherwise); coefficients of each under
     `coefficients[name]`; wake : `Wake`; ground : `Ground` or None.
     """
 
@@ -315,10 +318,8 @@ def loads_from_gamma(system: SteadySystem, flight: FlightCondition, gamma, momen
     mids = segment_midpoints(lat)
     v_kin = flight.kinematic_velocity(mids)
     v_loc = v_kin + system.velocity(mids, gamma)
-    pj, kj = integrate_rings(lat, gamma, v_loc, flight.rho, moment_point)
-    if le_separation == "suction_analogy":
-        dpj, dkj = suction_analogy(lat, gamma, v_loc, flight.rho, moment_point)
-        pj, kj = add_loads(pj, dpj), add_loads(kj, dkj)
+    pj, kj = with_le_separation(le_separation, lat, gamma, v_loc, flight.rho,
+                                *integrate_rings(lat, gamma, v_loc, flight.rho, moment_point))
     lpj, lkj = integrate_rings(lat, gamma, v_kin, flight.rho, moment_point)
     return pj, kj, lpj, lkj
 

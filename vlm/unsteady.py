@@ -48,7 +48,7 @@ import scipy.linalg as sla
 from threadpoolctl import threadpool_limits
 
 from .errors import GroundContactError, InputError
-from .forces import add_loads, coefficients, integrate_rings, segment_midpoints, suction_analogy
+from .forces import coefficients, integrate_rings, segment_midpoints, with_le_separation
 from .ground import Ground
 from .kernels import CORES, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity, segment_velocity
 from .steady import FlightCondition, SteadySettings, solve_steady
@@ -252,6 +252,8 @@ class UnsteadySettings:
         if self.sheet_core not in CORES:
             raise InputError(f"unsteady settings: sheet_core must be one of {', '.join(CORES)}, "
                              f"got {self.sheet_core!r}")
+        if self.le_separation is False:  # the natural "off"
+            object.__setattr__(self, "le_separation", None)
         if self.le_separation not in LE_MODELS:
             raise InputError(f"unsteady settings: le_separation must be one of {', '.join(map(repr, LE_MODELS))}, "
                              f"got {self.le_separation!r}")
@@ -568,10 +570,8 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
         # until a sheet row exists (the first record) the leading-edge vortex is still bound
         lat_loads = lattice if len(wakes) == 1 or wakes[1].n_rows else lattice_no_sheet
-        pj, kj = integrate_rings(lat_loads, gamma, v_loc_b, kin.rho, moment_point, dgdt)
-        if settings.le_separation == "suction_analogy":
-            dpj, dkj = suction_analogy(lattice, gamma, v_loc_b, kin.rho, moment_point)
-            pj, kj = add_loads(pj, dpj), add_loads(kj, dkj)
+        pj, kj = with_le_separation(settings.le_separation, lattice, gamma, v_loc_b, kin.rho,
+                                    *integrate_rings(lat_loads, gamma, v_loc_b, kin.rho, moment_point, dgdt))
         alpha, beta = _aero_angles(r.T @ ve, kin.speed)
         cpj = coefficients(pj, ref, kin.speed, alpha, beta, kin.rho)
         ckj = coefficients(kj, ref, kin.speed, alpha, beta, kin.rho)

@@ -50,6 +50,20 @@ def test_descent_with_leading_edge_separation(capsys):
     assert dcl[-1] > dcl[0]
 
 
+def test_le_separation_on_the_steady_commands(capsys, tmp_path):
+    """--le-separation reaches the steady commands (vortex lift at every height of the sweep) and is
+    refused, on one line, where it has no meaning (the potential-flow tensor database)."""
+    common = ["--aspect-ratio", "1.456", "--n-chord", "8", "--n-span", "16", "--h-over-c", "0.5", "1", "--json"]
+    out = []
+    for extra in ([], ["--le-separation"]):
+        assert main(["sweep-height", *common, "--plot", str(tmp_path / "s.png"), *extra]) == 0
+        out.append([r["CL"] for r in json.loads(capsys.readouterr().out)["rows"]])
+    assert all(s - a > 0.05 for a, s in zip(*out))
+    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "tensors", "--le-separation", "-o",
+                        str(tmp_path / "x.h5")], capture_output=True, text=True)
+    assert p.returncode != 0 and len(p.stderr.strip().splitlines()) == 1 and "--le-separation" in p.stderr
+
+
 @pytest.mark.parametrize("args, words", [
     (["--alpha", "10", "--pitch", "0"], "mutually exclusive"),
     (["--steps-per-chord", "4"], "time step too large"),

@@ -94,6 +94,32 @@ def test_both_integrations_agree_once_the_suction_is_rotated(delta1):
         assert att["pressure_jump"]["CD"] - att["kutta_joukowski"]["CD"] > 0.02
         dcl.append(pj["CL"] - att["pressure_jump"]["CL"])
     assert dcl[1] > dcl[0] > 0
+    # sideslip: the suction leaves along each edge's own normal, so the two integrations still agree
+    # on the side force (an edge normal pointing inboard would move the KJ one by about 25%)
+    sep = solve_steady(delta1, FlightCondition(V, math.radians(12.0), math.radians(5.0)), settings=SEPARATED)
+    cy = [sep.coefficients[k]["CY"] for k in ("pressure_jump", "kutta_joukowski")]
+    print("beta 5 deg: CY", cy)
+    assert cy[1] == pytest.approx(cy[0], rel=0.03)
+
+
+def test_vortex_lift_acts_near_two_thirds_of_the_root_chord(delta1):
+    """Conical flow puts the leading-edge suction, and so the vortex lift, at 2/3 of the root chord from
+    the apex (Polhamus); the lattice's trailing-edge Kutta condition unloads the rear, so it lies a little
+    ahead: 0.58-0.667 c (measured 0.60 at 12 x 24, 0.62 at 32 x 64), beside the potential lift's centre."""
+    flight = FlightCondition(V, math.radians(10.0))
+    att = solve_steady(delta1, flight).coefficients["pressure_jump"]
+    sep = solve_steady(delta1, flight, settings=SEPARATED).coefficients["pressure_jump"]
+    a = flight.alpha
+
+    def normal(c):
+        return c["CL"] * math.cos(a) + c["CD"] * math.sin(a)
+
+    # moments about the apex, nose up positive: a normal force N at x = -d gives Cm = -d N / c
+    x_v = (sep["Cm"] - att["Cm"]) / (normal(sep) - normal(att))
+    x_p = att["Cm"] / normal(att)
+    print(f"vortex lift at {-x_v:.4f} c, potential lift at {-x_p:.4f} c behind the apex")
+    assert 0.58 < -x_v < 2.0 / 3.0
+    assert abs(x_v - x_p) < 0.05
 
 
 def test_le_separation_meets_polhamus_within_12_percent(tmp_path):
@@ -130,3 +156,8 @@ def test_low_sweep_sharp_edge_is_refused():
               UnsteadySettings(steps_per_chord=8, le_separation="suction_analogy"))
     rounded = replace(rect, sharp_leading_edge=(False,))
     assert solve_steady(rounded, FlightCondition(V, math.radians(5.0)), settings=SEPARATED).gamma.size == 32
+    # False reads as attached flow; anything else unknown is refused
+    assert SteadySettings(le_separation=False).le_separation is None
+    assert UnsteadySettings(le_separation=False).le_separation is None
+    with pytest.raises(InputError, match="le_separation must be one of"):
+        UnsteadySettings(le_separation=True)
