@@ -210,7 +210,15 @@ class UnsteadySettings:
         strip induces almost nothing once the leading-edge bound vortex is
         cancelled, so nothing holds the doublet level at the leading edge.
         Pinning it at the apex alone (sheets from every ring, Gamma = 0 on the
-        two apex rings) did not cure it (AR 2, 6 deg: still +37%).
+        two apex rings) did not cure it (AR 2, 6 deg: still +37%). Across the
+        span the strengths rise outboard on every row (AR 1, 15 deg, 12 x 24,
+        8 chords, trailing-edge row 0.195 at the centre to 0.240 near the tip;
+        attached 0.109 to 0.029), the signature of a vortex lying on the wing;
+        and along the edge the shed level saturates instead of growing like x
+        as conical flow has it (first shedding strip, x = 0.2 c: 0.142, against
+        0.25 outboard), so the sheet's inner free edge carries a strong vortex
+        down to the wing. Not an input error: a modelling gap (the measured
+        model is "suction_analogy").
     le_sheet_start : no sheet leaves the leading-edge rings inboard of this
         fraction of the semispan (their inner front corner closer to the
         symmetry plane; a corner exactly there sheds), nor the rings touching
