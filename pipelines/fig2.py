@@ -43,8 +43,16 @@ PRESETS = {
 }
 
 
+#: heights [h/c] of the headline numbers (dynamic minus quasi-steady)
+SUMMARY_HEIGHTS = (0.5, 1.0)
+
+
 def _heights(h_start, h_end, n=24):
-    return np.geomspace(h_start, h_end, n)
+    """Steady heights: geometric from start to end, plus the summary heights (so that the headline
+    compares with a quasi-steady solution there, not an interpolation between two)."""
+    lo, hi = sorted((h_start, h_end))
+    extra = [h for h in SUMMARY_HEIGHTS if lo < h < hi]
+    return np.array(sorted(set(np.geomspace(h_start, h_end, n)) | set(extra)), float)[::-1]
 
 
 #: the flows each variant runs in: the leading-edge model of each and its label
@@ -104,7 +112,7 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=16.0, h_start=3.0
             "reference": {"c_ref": "root chord", "moment_point": "apex", "height_point": p["height_at"]}}
 
 
-def _sink_rate_effect(rows, ar, gd, flow="attached", at=(0.5, 1.0)):
+def _sink_rate_effect(rows, ar, gd, flow="attached", at=SUMMARY_HEIGHTS):
     """Dynamic minus quasi-steady CL at chosen heights (interpolated in h/c)."""
     out = {"flow": flow, "aspect_ratio": ar, "gamma_deg": gd}
     for v in ("dynamic", "quasi_steady"):
@@ -129,13 +137,48 @@ def read_reference_csv(path) -> dict:
     return {k: np.array(v) for k, v in cols.items()}
 
 
+def _height_axis(ax):
+    import matplotlib.ticker
+
+    ax.set_xscale("log")
+    ax.set_xticks([0.4, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0])
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.set_xlabel("h / c_root")
+    ax.grid(alpha=0.3, which="both")
+
+
+def _sink_rate_panel(ax, rows, preset, flow):
+    """Dynamic minus quasi-steady CL along each descent, at the quasi-steady heights (the finely
+    stepped dynamic curve interpolated there: the coarse quasi-steady one would add its own
+    interpolation error to a small difference)."""
+    for k_ar, ar in enumerate(preset["aspect_ratios"]):
+        for gd in preset["gammas_deg"]:
+            if gd == 0.0:
+                continue
+            curve = {}
+            for v in ("dynamic", "quasi_steady"):
+                curve[v] = np.array(sorted((r["h_over_c"], r["CL"]) for r in rows if r["variant"] == v
+                                           and r["flow"] == flow and r["aspect_ratio"] == ar
+                                           and r["gamma_deg"] == gd)).T
+            hd, cd = curve["dynamic"]
+            hq, cq = curve["quasi_steady"]
+            inside = (hq >= hd.min()) & (hq <= hd.max())
+            ax.plot(hq[inside], np.interp(hq[inside], hd, cd) - cq[inside], "o-", ms=2.5, color=f"C{k_ar}",
+                    lw=1.5, label=f"AR {ar:g}, gamma {gd:g}")
+    ax.axhline(0.0, color="k", lw=0.8)
+    _height_axis(ax)
+    ax.set_ylabel("CL dynamic - CL quasi-steady")
+    ax.set_title(f"sink-rate effect alone, {FLOWS[flow][1]}", fontsize=8)
+    ax.legend(fontsize=6)
+
+
 def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
     """CSV per variant (h/c, CL, CD, Cm) and one figure in the layout of the paper's panels."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import matplotlib.ticker
 
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -158,12 +201,16 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
         written.append(path)
     ref = read_reference_csv(reference_csv) if reference_csv else None
     p = result["preset"]
-    keys = ["delta_CL"] if p["quantity"] == "delta_CL" else ["CL", "CD", "Cm"]
+    # the paper's panels, then the headline: dynamic minus quasi-steady CL (the sink-rate effect alone)
+    keys = (["delta_CL"] if p["quantity"] == "delta_CL" else ["CL", "CD", "Cm"]) + ["sink_rate"]
     flows = [f for f in FLOWS if any(r["flow"] == f for r in rows)]
     fig, axes = plt.subplots(len(flows), len(keys), figsize=(max(7.0, 4.3 * len(keys)), 3.9 * len(flows)),
                              squeeze=False)
     styles = {"static": "-", "quasi_steady": "--", "dynamic": "-"}
     for ax, (flow, key) in zip(axes.flat, ((f, k) for f in flows for k in keys)):
+        if key == "sink_rate":
+            _sink_rate_panel(ax, rows, p, flow)
+            continue
         for k_ar, ar in enumerate(p["aspect_ratios"]):
             for gd in p["gammas_deg"]:
                 for v in ("static", "quasi_steady", "dynamic"):
@@ -182,14 +229,9 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
             col = "CL" if key == "delta_CL" else key
             if col in ref:
                 ax.plot(ref["h_over_c"], ref[col], "ko", ms=4, label=f"reference ({Path(reference_csv).name})")
-        ax.set_xscale("log")
-        ax.set_xticks([0.4, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0])
-        ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
-        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-        ax.set_xlabel("h / c_root")
+        _height_axis(ax)
         ax.set_ylabel("CL(h) - CL(inf)" if key == "delta_CL" else key)
         ax.set_title(FLOWS[flow][1], fontsize=8)
-        ax.grid(alpha=0.3, which="both")
     axes[0][0].legend(fontsize=6)
     conv = "alpha to the flight path (theta = alpha + gamma)" if result["convention"] == "path" else \
         "quoted angle = pitch to the ground"
