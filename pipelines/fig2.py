@@ -60,10 +60,16 @@ FLOWS = {"attached": (None, "attached flow"),
          "le_separated": ("suction_analogy", "leading edges separated (suction analogy)")}
 
 
-def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=16.0, h_start=3.0, h_end=0.4,
+def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0, h_end=0.4,
              convention="path", speed=10.0, progress=None, flows=tuple(FLOWS)) -> dict:
     """Rows of (flow, variant, AR, gamma, h/c, CL, CD, Cm) for the three variants of a preset,
-    in each of `flows` (default: attached and leading-edge separated)."""
+    in each of `flows` (default: attached and leading-edge separated).
+
+    The headline, dynamic minus quasi-steady CL, is a rate effect and converges in the time
+    step more slowly than CL itself (first order: the shed vortex lags a step). Fig. 2b,
+    attached, h/c = 0.5, 16 / 32 / 64 steps per chord: CL 0.31215 / 0.31269 / -, headline
+    +0.00267 / +0.00321 / +0.00341; hence 32 steps per chord by default (about 6% below
+    the converged headline)."""
     if name not in PRESETS:
         raise ValueError(f"unknown Fig. 2 case {name!r}; valid: {', '.join(PRESETS)}")
     unknown = [f for f in flows if f not in FLOWS]
