@@ -66,10 +66,10 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0
     in each of `flows` (default: attached and leading-edge separated).
 
     The headline, dynamic minus quasi-steady CL, is a rate effect and converges in the time
-    step more slowly than CL itself (first order: the shed vortex lags a step). Fig. 2b,
-    attached, h/c = 0.5, 16 / 32 / 64 steps per chord: CL 0.31215 / 0.31269 / -, headline
-    +0.00267 / +0.00321 / +0.00341; hence 32 steps per chord by default (about 6% below
-    the converged headline)."""
+    step more slowly than CL itself (the shed vortex lags a step). Fig. 2b, attached,
+    h/c = 0.5, 16 / 32 / 64 steps per chord: headline +0.00295 / +0.00336 / +0.00349
+    (differences falling 3.2 times a halving, so about +0.00355 in the limit), while CL
+    moves by 0.1-0.2%; hence 32 steps per chord by default (about 5% below the limit)."""
     if name not in PRESETS:
         raise ValueError(f"unknown Fig. 2 case {name!r}; valid: {', '.join(PRESETS)}")
     unknown = [f for f in flows if f not in FLOWS]

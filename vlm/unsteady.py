@@ -20,7 +20,8 @@ optionally ramped at a constant rate) and roll phi. At every step:
 3. the lattice strengths solve zero normal flow at the collocation points
    with the wake and every image known;
 4. forces by the two integrations of the steady solver with the local
-   velocity, each with its rho dGamma/dt A n term per ring;
+   velocity, each with its rho dGamma/dt A n term per ring (dGamma/dt by the
+   second-order backward difference from the third step on);
 5. a free wake convects its nodes with the local velocity (lattice, wake and
    images); a prescribed wake stays where it was shed (convected with the free
    stream). A free-wake node never goes below `wake_floor_over_c` above the ground.
@@ -575,7 +576,15 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                  + _wakes_velocity(wakes, mids, rc, rc_w, settings.ground, exact_rows, edge_core=rc,
                                    sheet_core=s_core))
         v_loc_b = v_loc @ r
-        dgdt = (gamma - gamma_prev) / dt if (step > 0 or settings.impulsive_start) else np.zeros(n)
+        # dGamma/dt at this step: second-order backward difference once two earlier steps exist
+        # (the first-order one lags by dt / 2; on the Fig. 2b descent it put the sink-rate effect
+        # at h/c 0.5 25% low at 16 steps per chord, the second-order one 17%)
+        if step == 0:
+            dgdt = gamma / dt if settings.impulsive_start else np.zeros(n)
+        elif step == 1:
+            dgdt = (gamma - gamma_prev) / dt
+        else:
+            dgdt = (3.0 * gamma - 4.0 * gamma_prev + history[-2]) / (2.0 * dt)
         # until a sheet row exists (the first record) the leading-edge vortex is still bound
         lat_loads = lattice if len(wakes) == 1 or wakes[1].n_rows else lattice_no_sheet
         pj, kj = with_le_separation(settings.le_separation, lattice, gamma, v_loc_b, kin.rho,
