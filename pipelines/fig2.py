@@ -47,11 +47,11 @@ PRESETS = {
 SUMMARY_HEIGHTS = (0.5, 1.0)
 
 
-def _heights(h_start, h_end, n=24):
+def _heights(h_start, h_end, summary_heights=SUMMARY_HEIGHTS, n=24):
     """Steady heights: geometric from start to end, plus the summary heights (so that the headline
     compares with a quasi-steady solution there, not an interpolation between two)."""
     lo, hi = sorted((h_start, h_end))
-    extra = [h for h in SUMMARY_HEIGHTS if lo < h < hi]
+    extra = [h for h in summary_heights if lo < h < hi]
     return np.array(sorted(set(np.geomspace(h_start, h_end, n)) | set(extra)), float)[::-1]
 
 
@@ -61,9 +61,11 @@ FLOWS = {"attached": (None, "attached flow"),
 
 
 def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0, h_end=0.4,
-             convention="path", speed=10.0, progress=None, flows=tuple(FLOWS)) -> dict:
+             convention="path", speed=10.0, progress=None, flows=tuple(FLOWS),
+             summary_heights=SUMMARY_HEIGHTS) -> dict:
     """Rows of (flow, variant, AR, gamma, h/c, CL, CD, Cm) for the three variants of a preset,
-    in each of `flows` (default: attached and leading-edge separated).
+    in each of `flows` (default: attached and leading-edge separated), and the headline
+    dynamic minus quasi-steady CL at `summary_heights` [h/c] (`sink_rate_effect`).
 
     The headline, dynamic minus quasi-steady CL, is a rate effect and converges in the time
     step more slowly than CL itself (the shed vortex lags a step). Fig. 2b, attached,
@@ -102,7 +104,7 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0
                                         ground_from_attitude(lat, h, pitch, 0.0, p["height_at"]),
                                         settings).coefficients["pressure_jump"]
 
-                for h in _heights(h_start, h_end):
+                for h in _heights(h_start, h_end, summary_heights):
                     rows.append(row("static", h, steady(h, alpha)))
                     if gd != 0.0:
                         rows.append(row("quasi_steady", h, steady(h, theta)))
@@ -111,7 +113,7 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0
                     res = march(lat, kin, UnsteadySettings(steps_per_chord=steps_per_chord, le_separation=model),
                                 progress=progress)
                     rows.extend(row("dynamic", rec["h_over_c"], rec) for rec in res.series)
-                    summary.append(_sink_rate_effect(rows, ar, gd, flow))
+                    summary.append(_sink_rate_effect(rows, ar, gd, flow, summary_heights))
     return {"case": name, "preset": p, "convention": convention, "rows": rows, "sink_rate_effect": summary,
             "lattice": {"n_chord": n_chord, "n_span": n_span, "chord_spacing": "uniform", "span_spacing": "cosine",
                         "steps_per_chord": steps_per_chord},

@@ -22,23 +22,20 @@ from . import fig2
 
 
 def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5)) -> dict:
-    # the model's sink-rate terms are those of the attached (potential) flow
-    case = fig2.run_case("2b", n_chord=n_chord, n_span=n_span, steps_per_chord=float(n_chord), flows=("attached",))
+    # the model's sink-rate terms are those of the attached (potential) flow; the solver's at the
+    # presets' time step (its sink-rate effect converges more slowly than CL: `fig2.run_case`)
+    case = fig2.run_case("2b", n_chord=n_chord, n_span=n_span, flows=("attached",), summary_heights=heights)
+    solver = case["sink_rate_effect"][0]["dynamic_minus_quasi_steady"]
     lat = delta_wing(aspect_ratio=1.456, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
                      span_spacing="cosine")
     grid = sorted(set(np.round(np.geomspace(0.3, 50, 18), 6)) | set(heights))
     model = Model.from_dataset(build_database(lat, grid, "trailing_edge"))
     alpha, theta = math.radians(10.0), math.radians(-10.0)
     rows = []
-    dyn = sorted((r["h_over_c"], r["CL"]) for r in case["rows"] if r["variant"] == "dynamic")
-    qs = sorted((r["h_over_c"], r["CL"]) for r in case["rows"] if r["variant"] == "quasi_steady")
-    hd, cd = np.array(dyn).T
-    hq, cq = np.array(qs).T
     for h in heights:
-        solver = float(np.interp(h, hd, cd) - np.interp(h, hq, cq))
         full = model.coefficients(h, alpha, theta=theta)
         frozen = model.coefficients(h, alpha, theta=theta, quasi_steady=True)
-        rows.append({"h_over_c": h, "solver_dynamic_minus_quasi_steady": solver,
+        rows.append({"h_over_c": h, "solver_dynamic_minus_quasi_steady": solver[f"{h:g}"],
                      "model_sink_rate_terms": full["CL"] - frozen["CL"], "gamma_deg": math.degrees(full["gamma"])})
     return {"case": "2b descent, alpha 10 deg to the path, gamma -20 deg, theta -10 deg, h at the trailing edge",
             "rows": rows}
