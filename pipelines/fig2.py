@@ -177,7 +177,7 @@ def _sink_rate_panel(ax, rows, preset, flow):
     ax.axhline(0.0, color="k", lw=0.8)
     _height_axis(ax)
     ax.set_ylabel("CL dynamic - CL quasi-steady")
-    ax.set_title(f"sink-rate effect alone, {FLOWS[flow][1]}", fontsize=8)
+    ax.set_title("sink-rate effect alone (this row's flow)", fontsize=8)
     ax.legend(fontsize=6)
 
 
