@@ -62,10 +62,11 @@ FLOWS = {"attached": (None, "attached flow"),
 
 def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0, h_end=0.4,
              convention="path", speed=10.0, progress=None, flows=tuple(FLOWS),
-             summary_heights=SUMMARY_HEIGHTS) -> dict:
+             summary_heights=None) -> dict:
     """Rows of (flow, variant, AR, gamma, h/c, CL, CD, Cm) for the three variants of a preset,
     in each of `flows` (default: attached and leading-edge separated), and the headline
-    dynamic minus quasi-steady CL at `summary_heights` [h/c] (`sink_rate_effect`).
+    dynamic minus quasi-steady CL at `summary_heights` [h/c] (`sink_rate_effect`; default:
+    those of SUMMARY_HEIGHTS within the descent; given ones must lie within it).
 
     The headline, dynamic minus quasi-steady CL, is a rate effect and converges in the time
     step more slowly than CL itself (the shed vortex lags a step). Fig. 2b, attached,
@@ -77,6 +78,14 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0
     unknown = [f for f in flows if f not in FLOWS]
     if unknown or not flows:
         raise ValueError(f"Fig. 2 flows must be some of {', '.join(FLOWS)}, got {flows!r}")
+    lo, hi = sorted((h_start, h_end))
+    if summary_heights is None:
+        summary_heights = tuple(h for h in SUMMARY_HEIGHTS if lo <= h <= hi)
+    outside = [h for h in summary_heights if not lo <= h <= hi]
+    if outside:
+        raise ValueError(f"summary heights {outside} lie outside the descent h/c {lo:g}-{hi:g}")
+    if len({f"{h:g}" for h in summary_heights}) != len(summary_heights):
+        raise ValueError(f"summary heights must differ in their first 6 digits, got {summary_heights!r}")
     p = PRESETS[name]
     quoted = math.radians(p["alpha_deg"])
     rows = []

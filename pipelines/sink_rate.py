@@ -24,7 +24,8 @@ from . import fig2
 def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5)) -> dict:
     # the model's sink-rate terms are those of the attached (potential) flow; the solver's at the
     # presets' time step (its sink-rate effect converges more slowly than CL: `fig2.run_case`)
-    case = fig2.run_case("2b", n_chord=n_chord, n_span=n_span, flows=("attached",), summary_heights=heights)
+    case = fig2.run_case("2b", n_chord=n_chord, n_span=n_span, steps_per_chord=max(32.0, float(n_chord)),
+                         flows=("attached",), summary_heights=heights)
     solver = case["sink_rate_effect"][0]["dynamic_minus_quasi_steady"]
     lat = delta_wing(aspect_ratio=1.456, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
                      span_spacing="cosine")

@@ -578,7 +578,8 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         v_loc_b = v_loc @ r
         # dGamma/dt at this step: second-order backward difference once two earlier steps exist
         # (the first-order one lags by dt / 2; on the Fig. 2b descent it put the sink-rate effect
-        # at h/c 0.5 25% low at 16 steps per chord, the second-order one 17%)
+        # at h/c 0.5 25% low at 16 steps per chord, the second-order one 17%); it weighs a jump
+        # in Gamma 1.5 times as much, e.g. where the first leading-edge sheet row appears
         if step == 0:
             dgdt = gamma / dt if settings.impulsive_start else np.zeros(n)
         elif step == 1:

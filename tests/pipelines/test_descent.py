@@ -117,3 +117,8 @@ def test_fig2_reference_csv_overlay(tmp_path):
     assert list(data["h_over_c"]) == [0.5, 1.0]
     with pytest.raises(ValueError, match="unknown Fig. 2 case"):
         fig2.run_case("2z")
+    # a headline height outside the descent would be an extrapolation: refused before any solve
+    with pytest.raises(ValueError, match="outside the descent"):
+        fig2.run_case("2b", h_start=1.5, summary_heights=(2.0,))
+    with pytest.raises(ValueError, match="flows"):
+        fig2.run_case("2b", flows=("bubbly",))

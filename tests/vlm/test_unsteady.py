@@ -260,3 +260,30 @@ def test_sheet_edge_row_cancels_the_front_segments(coarse):
     rest = sheet.velocity(pts, 0.02, False) - segment_velocity(pts, b, a, g, 0.02)  # sheet without edge row
     assert np.abs(full + front - rest).max() < 1e-12 * np.abs(front).max()
     assert np.abs(plain + front - rest).max() > 0.5 * np.abs(front).max()
+
+
+def test_dgamma_dt_is_the_second_order_backward_difference(coarse, monkeypatch):
+    """The unsteady Bernoulli term takes dGamma/dt of the strengths the march solved: nothing at a
+    steady start, G0/dt after an impulsive one, first order at step 1, then (3 G_n - 4 G_n-1 + G_n-2) / 2 dt
+    (the strengths of the recorded steps, not the start's)."""
+    import vlm.unsteady as unsteady
+
+    seen = []
+    real = unsteady.integrate_rings
+
+    def spy(lat, gamma, v, rho, mp, dgdt):
+        seen.append(np.array(dgdt, float))
+        return real(lat, gamma, v, rho, mp, dgdt)
+
+    monkeypatch.setattr(unsteady, "integrate_rings", spy)
+    kin = Kinematics(10.0, math.radians(-20.0), math.radians(-10.0), h_start=1.0, h_end=0.8,
+                     height_point="trailing_edge")
+    for impulsive in (False, True):
+        seen.clear()
+        res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, impulsive_start=impulsive))
+        g, dt = res.gamma_history, res.dt
+        expected = [g[0] / dt if impulsive else 0 * g[0], (g[1] - g[0]) / dt]
+        expected += [(3 * g[k] - 4 * g[k - 1] + g[k - 2]) / (2 * dt) for k in range(2, len(g))]
+        assert len(seen) == len(g) >= 4
+        for k, (a, b) in enumerate(zip(seen, expected)):
+            assert np.allclose(a, b, rtol=1e-12, atol=1e-12 * np.abs(b).max()), k
