@@ -130,6 +130,16 @@ def add_loads(a: Loads, b: Loads) -> Loads:
     return Loads(a.force + b.force, a.moment + b.moment, a.moment_point)
 
 
+def checked_le_model(value, allowed, where: str):
+    """The leading-edge model `value` if it is one of `allowed` (None: attached; False reads as
+    None, the natural "off"), else InputError naming `where`."""
+    if value is False:
+        return None
+    if value not in allowed:
+        raise InputError(f"{where}: le_separation must be one of {', '.join(map(repr, allowed))}, got {value!r}")
+    return value
+
+
 def with_le_separation(model, lattice, gamma, seg_velocity, rho: float, pj: Loads, kj: Loads) -> tuple[Loads, Loads]:
     """The loads (pj, kj) of attached flow, or with the leading edges separated under `model`
     ("suction_analogy": `suction_analogy` added to both; None: unchanged)."""

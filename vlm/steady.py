@@ -30,7 +30,8 @@ import numpy as np
 import scipy.linalg as sla
 
 from .errors import InputError
-from .forces import Loads, coefficients, integrate_rings, segment_midpoints, trefftz_drag, with_le_separation
+from .forces import (Loads, checked_le_model, coefficients, integrate_rings, segment_midpoints, trefftz_drag,
+                     with_le_separation)
 from .ground import Ground, check_clearance
 from .kernels import ring_normalwash_matrix, ring_velocity
 
@@ -67,11 +68,8 @@ class SteadySettings:
             raise InputError(f"wake_direction must be 'freestream' or 'body_x', got {self.wake_direction!r}")
         if not (math.isfinite(self.core_radius_over_c) and self.core_radius_over_c > 0):
             raise InputError(f"core_radius_over_c must be finite and > 0, got {self.core_radius_over_c!r}")
-        if self.le_separation is False:  # the natural "off"
-            object.__setattr__(self, "le_separation", None)
-        if self.le_separation not in STEADY_LE_MODELS:
-            raise InputError(f"le_separation must be one of {', '.join(map(repr, STEADY_LE_MODELS))}, "
-                             f"got {self.le_separation!r}")
+        object.__setattr__(self, "le_separation",
+                           checked_le_model(self.le_separation, STEADY_LE_MODELS, "steady settings"))
 
 
 @dataclass(frozen=True)

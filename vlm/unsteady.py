@@ -49,7 +49,7 @@ import scipy.linalg as sla
 from threadpoolctl import threadpool_limits
 
 from .errors import GroundContactError, InputError
-from .forces import coefficients, integrate_rings, segment_midpoints, with_le_separation
+from .forces import checked_le_model, coefficients, integrate_rings, segment_midpoints, with_le_separation
 from .ground import Ground
 from .kernels import CORES, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity, segment_velocity
 from .steady import FlightCondition, SteadySettings, solve_steady
@@ -261,11 +261,8 @@ class UnsteadySettings:
         if self.sheet_core not in CORES:
             raise InputError(f"unsteady settings: sheet_core must be one of {', '.join(CORES)}, "
                              f"got {self.sheet_core!r}")
-        if self.le_separation is False:  # the natural "off"
-            object.__setattr__(self, "le_separation", None)
-        if self.le_separation not in LE_MODELS:
-            raise InputError(f"unsteady settings: le_separation must be one of {', '.join(map(repr, LE_MODELS))}, "
-                             f"got {self.le_separation!r}")
+        object.__setattr__(self, "le_separation",
+                           checked_le_model(self.le_separation, LE_MODELS, "unsteady settings"))
         if self.le_separation == "free_sheets" and not self.free_wake:
             raise InputError("leading-edge sheets need a free wake (free_wake=True)")
 
