@@ -123,6 +123,15 @@ def _lattice_and_reference(a):
     return lat, ref
 
 
+def _le_model(a):
+    """The leading-edge model of --le-separation (None: attached flow)."""
+    return "suction_analogy" if a.le_separation else None
+
+
+def _flow_label(a):
+    return "leading edges separated (suction analogy)" if a.le_separation else "attached flow"
+
+
 def _case(a) -> SteadyCase:
     lat, ref = _lattice_and_reference(a)
     alpha, beta, roll = math.radians(a.alpha), math.radians(a.beta), math.radians(a.roll)
@@ -135,7 +144,7 @@ def _case(a) -> SteadyCase:
     centre = tuple(a.rotation_centre) if a.rotation_centre is not None else tuple(ref.moment_point)
     flight = FlightCondition(a.speed, alpha, beta, rates, centre, a.rho)
     settings = SteadySettings(wake_length_over_c=a.wake_length, wake_direction=a.wake_direction,
-                              le_separation="suction_analogy" if a.le_separation else None)
+                              le_separation=_le_model(a))
     hp = _point(a.height_at) or "trailing_edge"
     lat.point(hp)  # an unknown name fails here, before any solve
     return SteadyCase(lat, flight, pitch, roll, hp, settings, ref)
@@ -207,7 +216,7 @@ def cmd_sweep_height(a):
     title = (f"{a.wing} AR {case.reference.b ** 2 / case.reference.S:.4g}, alpha {a.alpha} deg, "
              f"pitch {math.degrees(case.pitch):.2f} deg, h at {case.reference_dict()['height_point']['name']}, "
              f"c_ref = {case.reference.c_ref_definition}, moments about {case.reference.moment_point_name}, "
-             f"{case.lattice.n_rings} rings" + (", LE separated (suction analogy)" if a.le_separation else ""))
+             f"{case.lattice.n_rings} rings, {_flow_label(a)}")
     png = plot_height_sweep(rows, a.plot, title, free)
     if a.json:
         _dump({"inputs": _inputs(a), "reference": case.reference_dict(), "rows": rows, "free_air": free,
@@ -243,8 +252,7 @@ def cmd_descent(a):
         te = max(np.linalg.norm(g[-1] - g[-2], axis=-1).max() for g in lat.grids)
         spc = math.ceil(c / te - 1e-9)
     settings = UnsteadySettings(steps_per_chord=spc, free_wake=a.free_wake, impulsive_start=a.impulsive_start,
-                                min_clearance_over_c=a.min_clearance,
-                                le_separation="suction_analogy" if a.le_separation else None)
+                                min_clearance_over_c=a.min_clearance, le_separation=_le_model(a))
 
     def progress(k, n, rec):
         if k % 20 == 0 or k == n:
@@ -264,16 +272,14 @@ def cmd_descent(a):
         title = (f"{a.wing} descent: theta {math.degrees(theta):.2f} deg, gamma {a.gamma} deg, alpha to the path "
                  f"{math.degrees(theta - gamma):.2f} deg, h at {ref_d['height_point']['name']}, c_ref = "
                  f"{ref.c_ref_definition}, moments about {ref.moment_point_name}, "
-                 f"{'free' if a.free_wake else 'prescribed'} wake, "
-                 f"{'LE separated (suction analogy)' if a.le_separation else 'attached flow'}")
+                 f"{'free' if a.free_wake else 'prescribed'} wake, {_flow_label(a)}")
         png = plot_descent(series, a.plot, title)
     if a.json:
         return _dump({"inputs": inputs, "reference": ref_d, "series": series,
                       **({"figure": str(png)} if png else {})})
     print(f"descent: {lat.n_rings} rings, theta {math.degrees(theta):.3f} deg, gamma {a.gamma} deg, "
           f"alpha to the path {math.degrees(theta - gamma):.3f} deg, dt {res.dt:.4g} s, {len(series) - 1} steps, "
-          f"{'free' if a.free_wake else 'prescribed'} wake, "
-          f"{'leading edges separated (suction analogy)' if a.le_separation else 'attached flow'}")
+          f"{'free' if a.free_wake else 'prescribed'} wake, {_flow_label(a)}")
     print(f"{'t [s]':>9} {'h/c':>8} {'CL':>9} {'CD':>9} {'Cm':>9}   {'CL_KJ':>9} {'CD_KJ':>9}")
     step = max(1, len(series) // 25)
     for r in series[::step] + ([series[-1]] if (len(series) - 1) % step else []):
