@@ -165,7 +165,7 @@ def remainder(unit: UnitSolution, moment_point=None) -> dict:
     F = -u Mw^T nu + nu_i nu_i2 K_F[i, i2] (likewise Q with -v x M^T nu - u Nw^T nu)
     reproduce the solver to round-off, rate terms, backwash and suction included.
     """
-    from vlm.forces import integrate_rings, segment_midpoints
+    from vlm.forces import integrate_rings_bilinear, segment_midpoints
 
     lat = unit.system.lattice
     origin = np.asarray(unit.config.origin, float)
@@ -192,14 +192,9 @@ def remainder(unit: UnitSolution, moment_point=None) -> dict:
             c = -np.cross(np.eye(3)[a], t["M"][i])
             tq[a, i] += 0.5 * c
             tq[i, a] += 0.5 * c
-    for name, k in (("pressure_jump", 0), ("kutta_joukowski", 1)):
-        bf = np.zeros((6, 6, 3))
-        bq = np.zeros((6, 6, 3))
-        for i in range(6):
-            for i2 in range(6):
-                loads = integrate_rings(lat, unit.gamma[:, i], v_unit[i2], rho, origin)[k]
-                bf[i, i2] = loads.force
-                bq[i, i2] = loads.moment
+    bil = integrate_rings_bilinear(lat, unit.gamma, np.stack(v_unit), rho, origin)
+    for name, key in (("pressure_jump", "pj"), ("kutta_joukowski", "kj")):
+        bf, bq = bil[key + "_force"], bil[key + "_moment"]
         out[name] = {"K_F": 0.5 * (bf + bf.transpose(1, 0, 2)) - tf,
                      "K_Q": 0.5 * (bq + bq.transpose(1, 0, 2)) - tq}
     return out

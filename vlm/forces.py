@@ -16,12 +16,13 @@ forces. Moments are taken about a stated point.
 Contents
 --------
 - `Loads`: force and moment [N, N m] of one integration, and coefficients.
-- `integrate_rings(lattice, gamma, seg_velocity, rho, moment_point, dgamma_dt)`.
+- `integrate_rings(lattice, gamma, seg_velocity, rho, moment_point, dgamma_dt)`;
+  `integrate_rings_bilinear(...)`: the same for many strength sets and velocity fields at once.
 - `leading_edge_suction(lattice, gamma, seg_velocity, rho)`: the in-plane force of
   each strip along the normal of its sharp leading edge (Lamar's suction distribution).
 - `suction_analogy(lattice, gamma, seg_velocity, rho, moment_point)`: Polhamus'
   leading-edge-separated loads: the suction rotated onto the wing's normal.
-- `wind_axes(alpha, beta)`, `coefficients(loads, ...)`.
+- `coefficients(loads, ...)` (wind axes from `frames`).
 - `trefftz_drag(...)`: induced drag from the Trefftz plane, images included.
 """
 
@@ -31,6 +32,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from frames import wind_coefficients
 
 from .errors import InputError
 
@@ -52,12 +55,6 @@ class Loads:
         return Loads(self.force, self.moment + np.cross(self.moment_point - p, self.force), p)
 
 
-def wind_axes(alpha: float, beta: float) -> np.ndarray:
-    """Rows x_w (along the vehicle velocity), y_w, z_w of the wind axes in body axes."""
-    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
-    return np.array([[ca * cb, sb, sa * cb], [-ca * sb, cb, -sa * sb], [-sa, 0.0, ca]])
-
-
 def coefficients(loads: Loads, reference, speed: float, alpha: float, beta: float, rho: float) -> dict:
     """Coefficients of `loads`: wind-axis CL, CD, CY; body-axis Cx, Cy, Cz; Cl, Cm, Cn.
 
@@ -66,21 +63,8 @@ def coefficients(loads: Loads, reference, speed: float, alpha: float, beta: floa
     Cn = N / (q S b), q = rho V^2 / 2.
     """
     ld = loads.about(reference.moment_point)
-    q = 0.5 * rho * speed * speed
-    qs = q * reference.S
-    w = wind_axes(alpha, beta)
-    f, m = ld.force, ld.moment
-    return {
-        "CL": float(-f @ w[2] / qs),
-        "CD": float(-f @ w[0] / qs),
-        "CY": float(f @ w[1] / qs),
-        "Cl": float(m[0] / (qs * reference.b)),
-        "Cm": float(m[1] / (qs * reference.c_ref)),
-        "Cn": float(m[2] / (qs * reference.b)),
-        "Cx": float(f[0] / qs),
-        "Cy": float(f[1] / qs),
-        "Cz": float(f[2] / qs),
-    }
+    qs = 0.5 * rho * speed * speed * reference.S
+    return wind_coefficients(ld.force, ld.moment, alpha, beta, qs, reference.b, reference.c_ref)
 
 
 def segment_midpoints(lattice) -> np.ndarray:
@@ -122,6 +106,31 @@ def integrate_rings(lattice, gamma, seg_velocity, rho: float, moment_point,
         kj_f, kj_m, pj_f, pj_m = kj_f + fu, kj_m + mu, pj_f + fu, pj_m + mu
     mp = np.asarray(moment_point, float)
     return Loads(pj_f, pj_m, mp), Loads(kj_f, kj_m, mp)
+
+
+def integrate_rings_bilinear(lattice, gammas, seg_velocities, rho: float, moment_point) -> dict:
+    """`integrate_rings` for every pair of m strength sets and k velocity fields at once.
+
+    The bound Kutta-Joukowski force rho Gamma V x dl is bilinear in (Gamma, V), so the loads of
+    strengths gammas[:, a] (N, m) in the velocity field seg_velocities[b] (k, S, 3) are arrays
+    (m, k, 3): {"pj_force", "pj_moment", "kj_force", "kj_moment"} about `moment_point`, equal to
+    m * k calls of `integrate_rings` (without dGamma/dt) to round-off.
+    """
+    g = np.asarray(gammas, float)
+    w = np.asarray(seg_velocities, float)
+    idx = lattice.ring_segments
+    dl = (lattice.seg_b - lattice.seg_a)[idx] * lattice.ring_segment_sign[..., None]
+    dl = np.where(lattice.shed[..., None], 0.0, dl)
+    c = np.cross(w[:, idx], dl[None])                       # (k, N, 4, 3): V x dl per segment
+    n = lattice.ring_normal
+    r = segment_midpoints(lattice)[idx] - np.asarray(moment_point, float)
+    cn = np.einsum("krsj,rj->kr", c, n)                     # normal part of each ring's force
+    kj_m = np.cross(r[None], c).sum(axis=2)                 # (k, N, 3)
+    pj_m = np.einsum("krs,rsj->krj", np.einsum("krsj,rj->krs", c, n), np.cross(r, n[:, None, :]))
+    return {"kj_force": rho * np.einsum("ra,krsj->akj", g, c),
+            "kj_moment": rho * np.einsum("ra,krj->akj", g, kj_m),
+            "pj_force": rho * np.einsum("ra,kr,rj->akj", g, cn, n),
+            "pj_moment": rho * np.einsum("ra,krj->akj", g, pj_m)}
 
 
 def add_loads(a: Loads, b: Loads) -> Loads:

@@ -9,7 +9,7 @@ point is h - lambda . (r - r_h).
 
 Contents
 --------
-- `ground_normal(pitch, roll)`: lambda from the attitude [rad].
+- `ground_normal(pitch, roll)`: lambda from the attitude [rad] (from `frames`).
 - `Ground`: lambda, h and the height point; `plane`, `heights`, `images`.
 - `ground_from_attitude(lattice, h, pitch, roll, height_point)`.
 - `check_clearance(lattice, ground, min_clearance)`.
@@ -22,13 +22,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from frames import ground_normal
+
 from .errors import GroundContactError, InputError
 from .kernels import reflect_points
 
 
-def ground_normal(pitch: float, roll: float) -> np.ndarray:
-    """Ground normal lambda in body axes for pitch theta and roll phi to the ground [rad]."""
-    return np.array([-math.sin(pitch), math.sin(roll) * math.cos(pitch), math.cos(roll) * math.cos(pitch)])
 
 
 @dataclass(frozen=True)

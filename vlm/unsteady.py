@@ -48,6 +48,8 @@ import numpy as np
 import scipy.linalg as sla
 from threadpoolctl import threadpool_limits
 
+from frames import body_to_earth
+
 from .errors import GroundContactError, InputError
 from .forces import checked_le_model, coefficients, integrate_rings, segment_midpoints, with_le_separation
 from .ground import Ground
@@ -56,14 +58,6 @@ from .steady import FlightCondition, SteadySettings, solve_steady
 
 GROUND_PLANE = np.array([0.0, 0.0, 1.0, 0.0])
 EMPTY_RINGS = np.zeros((0, 4, 3))  # Earth axes: the plane z = 0, lambda pointing down
-
-
-def body_to_earth(pitch: float, roll: float) -> np.ndarray:
-    """Rotation matrix R (body -> Earth) for pitch theta and roll phi (heading 0) [rad]."""
-    ct, st, cp, sp = math.cos(pitch), math.sin(pitch), math.cos(roll), math.sin(roll)
-    ry = np.array([[ct, 0, st], [0, 1, 0], [-st, 0, ct]])
-    rx = np.array([[1, 0, 0], [0, cp, -sp], [0, sp, cp]])
-    return ry @ rx
 
 
 @dataclass(frozen=True)

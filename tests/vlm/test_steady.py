@@ -116,3 +116,23 @@ def test_wake_meets_ground_and_is_truncated(delta16):
     assert np.max(np.abs(g.heights(far))) < 1e-12
     level = solve_steady(lat, FlightCondition(V, ALPHA10), g)
     assert not level.wake.truncated
+
+
+def test_bilinear_integration_is_the_loop_of_single_integrations(delta8):
+    """integrate_rings_bilinear equals integrate_rings for every (strength, velocity) pair to
+    round-off, both integrations, force and moment (a wrong shed mask or moment arm fails it)."""
+    from vlm.forces import integrate_rings, integrate_rings_bilinear, segment_midpoints
+
+    rng = np.random.default_rng(3)
+    lat = delta8
+    n_seg = segment_midpoints(lat).shape[0]
+    gammas = rng.normal(size=(lat.n_rings, 3))
+    vels = rng.normal(size=(2, n_seg, 3))
+    point = np.array([0.3, -0.1, 0.05])
+    bil = integrate_rings_bilinear(lat, gammas, vels, 1.2, point)
+    for a in range(3):
+        for k in range(2):
+            pj, kj = integrate_rings(lat, gammas[:, a], vels[k], 1.2, point)
+            for got, want in ((bil["pj_force"][a, k], pj.force), (bil["pj_moment"][a, k], pj.moment),
+                              (bil["kj_force"][a, k], kj.force), (bil["kj_moment"][a, k], kj.moment)):
+                assert np.allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
