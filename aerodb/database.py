@@ -1,58 +1,120 @@
-"""Build the tensor database of a lattice over a grid of heights, as an xarray Dataset.
+"""Build the tensor database of a lattice over heights and attitude nodes, as an xarray Dataset.
 
 At every h/c of the grid (level attitude, lambda0 = (0, 0, 1), h at the stated
-height point) the six unit problems give M, Mw, Nw, their height derivatives
-and attitude derivatives H, Hw, HNw (`aerodb.tensors.tensor_families`); free
-air gives M_inf, Mw_inf, Nw_inf. Every family is fitted in tau
-(`aerodb.fit`), its residual study (degrees 2-5) stored; check cases (the
-solver's linearised pressure-jump coefficients at sampled heights and angles)
-are stored with their inputs so that the file can be replayed.
+height point) the six unit problems give M, Mw, Nw, Ma, their height
+derivatives and attitude derivatives H, Hw, HNw, Ha
+(`aerodb.tensors.tensor_families`) and the remainder tensors K of both force
+integrations; at every attitude node (theta, phi) the tensors and K again.
+Free air gives the `*_inf` values. The paper's tau polynomials are fitted
+beside (`aerodb.fit`), with their residuals against each family's
+ground-effect increment. Check cases (the solver's linearised pressure-jump
+coefficients) are stored with their inputs so that the file can be replayed.
+Names, dims and units: `aerodb.schema`.
 
-- `default_grid()`: h/c geometric 0.1..50, denser over 1..25.
-- `build_database(lattice, h_over_c, ...)` -> xarray.Dataset (schema in `aerodb.store`).
+Envelope: the h/c samples (and free air above them), the attitude nodes, the
+alpha range of the check cases, and a stated sideslip range. The default
+height grid starts at the lowest h/c where every lattice point clears the
+ground by `CLEARANCE_MARGIN_OVER_C` at every attitude of the envelope.
+
+- `default_attitude_nodes()`, `default_grid(lattice, height_point, ...)`;
+- `build_database(lattice, h_over_c, ...)` -> xarray.Dataset.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as _dt
 import json
 import math
 
 import numpy as np
 import xarray as xr
+from threadpoolctl import threadpool_limits
 
+import frames
 from vlm import ground_from_attitude
 from vlm.forces import integrate_rings, segment_midpoints
 
 from . import fit as taufit
-from .tensors import (FAMILIES, LABELS_I, LABELS_J, Configuration, apparent_mass, remainder, tensor_families,
-                      unit_solution)
+from . import schema
+from .schema import ATTITUDE_FAMILIES, FAMILIES, INTEGRATIONS, K_NAMES, LABELS_I, LABELS_J, TENSORS, WAKE_NAMES
+from .tensors import (Configuration, _unit_at, apparent_mass, sink_rate_tensors, solver_form, tensor_families,
+                      tensor_form, unit_solution, wake_correction)
 
-SCHEMA_VERSION = "1.0"
 FIT_BAND = (0.25, 50.0)
-LOW_BAND = (0.1, 0.25)
 FIT_TOLERANCE = 5e-3
-DERIVED = {"M": ("Mh", "H"), "Mw": ("Mwh", "Hw"), "Nw": ("Nwh", "HNw"), "Ma": ("Mah", "Ha")}
-INTEGRATIONS = ("pressure_jump", "kutta_joukowski")
-UNITS_I = ["kg", "kg", "kg", "kg m", "kg m", "kg m"]
-LONG_NAMES = {
-    "M": "body impulse tensor (apparent mass) M_ij, P = M^T nu",
-    "Mw": "impulse of a unit length of rigid body-x wake Mw_ij",
-    "Nw": "moment about the tensor origin of the wake impulse Nw_ij",
-    "Mh": "height derivative dM/dh", "Mwh": "height derivative dMw/dh", "Nwh": "height derivative dNw/dh",
-    "H": "attitude derivative dM/dlambda_k", "Hw": "attitude derivative dMw/dlambda_k",
-    "HNw": "attitude derivative dNw/dlambda_k",
-    "Ma": "body angular impulse about the tensor origin Ma_ij", "Mah": "height derivative dMa/dh",
-    "Ha": "attitude derivative dMa/dlambda_k",
-}
-UNIT_SUFFIX = {"M": "", "Mw": " m-1", "Nw": "", "Mh": " m-1", "Mwh": " m-2", "Nwh": " m-1",
-               "H": "", "Hw": " m-1", "HNw": "", "Ma": " m", "Mah": "", "Ha": " m"}
+#: default attitude nodes [deg]; roll is sampled at phi >= 0 and mirrored for a symmetric vehicle
+PITCH_NODES_DEG = (-4.0, 0.0, 4.0, 8.0, 12.0, 16.0)
+ROLL_NODES_DEG = (0.0, 5.0, 10.0)
+#: free-stream-wake nodes [deg] (beta mirrored): quadratic in each over the envelope's alpha and beta
+WAKE_ALPHA_NODES_DEG = (-4.0, 6.0, 16.0)
+WAKE_BETA_NODES_DEG = (0.0, 10.0)
+#: the angles of attack of the check cases [deg]: the alpha range of the envelope
+CHECK_ALPHAS_DEG = (-4.0, 0.0, 4.0, 8.0, 12.0, 16.0)
+#: sideslip range of the envelope [deg] (the model is a quadratic form in nu, exact in beta at the samples)
+BETA_LIMIT_DEG = 10.0
+#: least clearance of every lattice point at the lowest default height, over c_ref
+CLEARANCE_MARGIN_OVER_C = 0.05
+TOP_H_OVER_C = 50.0
+H_STEP = 1e-2
+LAMBDA_STEP = 1e-2
 
 
-def default_grid() -> np.ndarray:
-    """h/c samples: geometric 0.1..1 (7), 1..25 (13, denser), 25..50 (3)."""
-    return np.unique(np.round(np.concatenate([np.geomspace(0.1, 1.0, 7), np.geomspace(1.0, 25.0, 13),
-                                              np.geomspace(25.0, 50.0, 3)]), 10))
+def default_attitude_nodes() -> tuple[np.ndarray, np.ndarray]:
+    """(pitch, roll) nodes [rad] of a default database."""
+    return np.radians(PITCH_NODES_DEG), np.radians(ROLL_NODES_DEG)
+
+
+def _attitude_box(thetas, phis, mirrored):
+    lo_p, hi_p = (-max(phis), max(phis)) if mirrored else (min(phis), max(phis))
+    return (min(thetas), max(thetas)), (lo_p, hi_p)
+
+
+def lowest_height(lattice, height_point, theta_range, phi_range, margin_over_c=CLEARANCE_MARGIN_OVER_C) -> float:
+    """Lowest h/c of the height point at which every lattice point clears the ground by the margin
+    at every attitude in the box theta_range x phi_range [rad] (sampled finely, corners included)."""
+    _, hp = lattice.point(height_point)
+    pts = lattice.all_points() - hp
+    worst = -math.inf
+    for th in np.linspace(*theta_range, 9):
+        for ph in np.linspace(*phi_range, 9):
+            worst = max(worst, float(np.max(pts @ frames.ground_normal(th, ph))))
+    return (worst + margin_over_c * lattice.reference.c_ref) / lattice.reference.c_ref
+
+
+def default_grid(lattice=None, height_point="trailing_edge", pitch_nodes=None, roll_nodes=None,
+                 margin_over_c=CLEARANCE_MARGIN_OVER_C) -> np.ndarray:
+    """h/c samples: from the lowest clear height (or 0.1 without a lattice) geometric to 1 with
+    ratio about 1.29, 1..25 (13, denser), 25..50 (3)."""
+    lo = 0.1
+    if lattice is not None:
+        th, ph = default_attitude_nodes()
+        th = th if pitch_nodes is None else pitch_nodes
+        ph = ph if roll_nodes is None else roll_nodes
+        lo = max(1e-3, math.ceil(lowest_height(lattice, height_point, *_attitude_box(th, ph, min(ph) >= 0),
+                                               margin_over_c) * 1000) / 1000)
+    low = np.geomspace(lo, 1.0, max(3, int(math.ceil(math.log(1.0 / lo) / math.log(1.29))) + 1)) if lo < 1 else []
+    hi = [h for h in np.concatenate([np.geomspace(1.0, 25.0, 13), np.geomspace(25.0, TOP_H_OVER_C, 3)]) if h > lo]
+    return np.unique(np.round(np.concatenate([low, hi]), 10))
+
+
+def is_mirror_symmetric(lattice, tol_over_c: float = 1e-9) -> bool:
+    """True when the lattice points are their own mirror image in y (y -> -y)."""
+    pts = np.round(lattice.all_points() / (tol_over_c * 1e3 * lattice.reference.c_ref)).astype(np.int64)
+    mirrored = pts * np.array([1, -1, 1])
+    a = {tuple(p) for p in pts}
+    return all(tuple(p) in a for p in mirrored)
+
+
+def lattice_points(lattice) -> tuple[np.ndarray, np.ndarray]:
+    """Unique lattice points (P, 3) [m] (grid nodes and ring corners) and their surface index (P,)."""
+    pts = [g.reshape(-1, 3) for g in lattice.grids] + [lattice.corners.reshape(-1, 3)]
+    surf = [np.full(g.shape[0] * g.shape[1], s) for s, g in enumerate(lattice.grids)]
+    surf.append(np.repeat(lattice.surface, 4))
+    pts, surf = np.concatenate(pts), np.concatenate(surf)
+    _, first = np.unique(np.round(pts, 9), axis=0, return_index=True)
+    first = np.sort(first)
+    return pts[first], surf[first].astype(np.int32)
 
 
 def _check_heights(samples_h):
@@ -60,184 +122,303 @@ def _check_heights(samples_h):
     return [samples_h[len(samples_h) // 4], samples_h[len(samples_h) // 2]]
 
 
-def _check_cases(lattice, units, origin, rho, alphas=(2.0, 8.0)):
+def _check_cases(lattice, units, origin, rho, alphas=CHECK_ALPHAS_DEG):
     """Solver-computed linearised pressure-jump coefficients at sampled heights (DAVE-ML habit)."""
     ref = lattice.reference
     rows_in, rows_out = [], []
+    mids = segment_midpoints(lattice)
     for h, unit in units.items():
         for a_deg in alphas:
             a = math.radians(a_deg)
             speed = 10.0
-            nu = speed * np.array([math.cos(a), 0.0, math.sin(a), 0.0, 0.0, 0.0])
-            mids = segment_midpoints(lattice)
+            nu = np.concatenate([frames.body_velocity(speed, a), np.zeros(3)])
             v_kin = np.broadcast_to(-nu[:3], mids.shape)
             pj, _ = integrate_rings(lattice, unit.gamma @ nu, v_kin, rho, np.asarray(origin))
-            q = 0.5 * rho * speed ** 2 * ref.S
-            f, m = pj.force, pj.moment
-            cl = (-f[2] * math.cos(a) + f[0] * math.sin(a)) / q
-            cd = (-f[0] * math.cos(a) - f[2] * math.sin(a)) / q
-            cm = m[1] / (q * ref.c_ref)
+            c = frames.wind_coefficients(pj.force, pj.moment, a, 0.0, 0.5 * rho * speed ** 2 * ref.S, ref.b,
+                                         ref.c_ref)
             rows_in.append([h, a_deg, speed])
-            rows_out.append([cl, cd, cm])
+            rows_out.append([c["CL"], c["CD"], c["Cm"]])
     return np.array(rows_in), np.array(rows_out)
+
+
+def _geometry_name(lattice, fallback):
+    src = lattice.build_args.get("source") or {}
+    doc = src.get("doc") if isinstance(src, dict) else None
+    if isinstance(doc, dict) and doc.get("name"):
+        return str(doc["name"])
+    if isinstance(src, dict) and src.get("generator"):
+        return str(src["generator"])
+    return fallback
+
+
+def _package_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("wig-aero")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+def _remainder(form, tensors) -> dict:
+    tf, tq = tensor_form(tensors)
+    return {name: {"K_F": b["B_F"] - tf, "K_Q": b["B_Q"] - tq} for name, b in form.items()}
+
+
+def _wake_nodes(cfg, form, alphas, betas, out, n, tick, label):
+    """dK at every (alpha_w, beta_w) node of one configuration (index n = (height, pitch node);
+    (0, 0) is the body-x wake: zero)."""
+    for a, al in enumerate(alphas):
+        for b, be in enumerate(betas):
+            if al == 0.0 and be == 0.0:
+                continue
+            d = wake_correction(cfg, al, be, form)
+            for integ in INTEGRATIONS:
+                for kk in ("K_F", "K_Q"):
+                    out[f"d{kk}_{integ}"][n + (a, b)] = d[integ]["d" + kk]
+            tick(f"{label} wake alpha {math.degrees(al):.3g} beta {math.degrees(be):.3g} deg")
+
+
+def _var(name, dims, values) -> xr.Variable:
+    return xr.Variable(dims, values, schema.variable_attrs(name))
 
 
 def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
                    degree: int = 3, fit_min: float = 0.25, name: str = "wing", progress=None,
-                   package_version: str = "0.1.0", pitch_nodes=None, roll_nodes=None) -> xr.Dataset:
-    """The tensor database of `lattice` at level attitude over `h_over_c` (default grid).
+                   pitch_nodes="default", roll_nodes="default", wake_nodes="default",
+                   margin_over_c: float = CLEARANCE_MARGIN_OVER_C) -> xr.Dataset:
+    """The tensor database of `lattice`; see `_build` (BLAS kept to one thread: the small LU
+    factorisations gain nothing from more, and its spinning threads starve the numba kernels'
+    threads, 2.5 times slower on two cores)."""
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, progress, pitch_nodes,
+                      roll_nodes, wake_nodes, margin_over_c)
 
-    pitch_nodes, roll_nodes [rad]: optional attitude nodes; at every height and
-    every (theta, phi) node M, Mw, Nw, Ma and K are sampled too (`*_att`
-    variables), and the full model interpolates them instead of going to first
-    order in lambda - lambda0.
 
-    With fewer usable samples than degree + 1 the fits are left out (samples only)
-    and the Dataset's attribute `fits` says so.
+def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, progress, pitch_nodes, roll_nodes,
+           wake_nodes, margin_over_c) -> xr.Dataset:
+    """The tensor database of `lattice` over `h_over_c` (default: `default_grid`) and attitude nodes.
+
+    pitch_nodes, roll_nodes [rad]: attitude nodes ("default": `PITCH_NODES_DEG`, `ROLL_NODES_DEG`);
+    at every height and node the tensors and K are sampled, and the full model interpolates them
+    (cubic in theta and phi). Roll nodes >= 0 on a mirror-symmetric lattice are mirrored to
+    negative roll by the model. None for both: no attitude nodes, attitude to first order through H
+    (the paper's model), and the envelope's attitude box is then the default one.
+
+    wake_nodes: (alpha_w, beta_w) nodes [rad] of the free-stream-wake correction dK, sampled at
+    lambda0 ("default": `WAKE_ALPHA_NODES_DEG` x `WAKE_BETA_NODES_DEG`, beta mirrored); None: the
+    model keeps the tensors' body-x wake.
+
+    progress(done, total, label): called after every unit problem set.
     """
     ref = lattice.reference
     c = ref.c_ref
-    hs = np.unique(np.asarray(default_grid() if h_over_c is None else h_over_c, float))
+    th_def, ph_def = default_attitude_nodes()
+    if isinstance(pitch_nodes, str) and pitch_nodes == "default":
+        pitch_nodes = th_def
+    if isinstance(roll_nodes, str) and roll_nodes == "default":
+        roll_nodes = ph_def
+    has_nodes = pitch_nodes is not None or roll_nodes is not None
+    thetas = np.array(sorted(set(np.asarray(pitch_nodes if pitch_nodes is not None else [0.0], float))))
+    phis = np.array(sorted(set(np.asarray(roll_nodes if roll_nodes is not None else [0.0], float))))
+    for label, nodes in (("pitch", thetas), ("roll", phis)):
+        if not np.all(np.isfinite(nodes)) or np.any(np.abs(nodes) >= math.radians(45.0)):
+            raise ValueError(f"{label} nodes must be finite and within +-45 deg, got {np.degrees(nodes).tolist()} deg")
+    symmetric = is_mirror_symmetric(lattice)
+    mirrored = has_nodes and symmetric and phis[0] >= 0.0
+    if has_nodes and (0.0 not in thetas or 0.0 not in phis):
+        raise ValueError("the attitude nodes must contain level attitude (pitch 0 and roll 0)")
+    box = _attitude_box(thetas, phis, mirrored) if has_nodes else _attitude_box(th_def, ph_def, True)
+    hs = np.unique(np.asarray(default_grid(lattice, height_point, thetas if has_nodes else None,
+                                           phis if has_nodes else None, margin_over_c)
+                              if h_over_c is None else h_over_c, float))
     if np.any(~np.isfinite(hs)) or np.any(hs <= 0):
         raise ValueError(f"h/c samples must be finite and > 0, got {hs.tolist()}")
     origin = tuple(np.asarray(lattice.reference_points["apex"] if origin is None else origin, float))
     hp_name, hp = lattice.point(height_point)
-    samples = {k: [] for k in FAMILIES + tuple(v for d in DERIVED.values() for v in d)}
+    if isinstance(wake_nodes, str) and wake_nodes == "default":
+        wake_nodes = (np.radians(WAKE_ALPHA_NODES_DEG), np.radians(WAKE_BETA_NODES_DEG))
+    has_wake = wake_nodes is not None
+    if has_wake:
+        alphas_w = np.array(sorted(set(np.asarray(wake_nodes[0], float))))
+        betas_w = np.array(sorted(set(np.asarray(wake_nodes[1], float))))
+        if betas_w[0] != 0.0 or not symmetric:
+            raise ValueError("free-stream-wake nodes need a mirror-symmetric lattice and beta nodes from 0 up")
+        thetas_w = thetas if has_nodes else np.zeros(1)
+        wake = {k: np.zeros((len(hs) + 1, len(thetas_w), len(alphas_w), len(betas_w), 6, 6, 3)) for k in WAKE_NAMES}
+    n_att = len(thetas) * len(phis) if has_nodes else 0
+    n_wake = len(alphas_w) * len(betas_w) - int(0.0 in alphas_w) if has_wake else 0
+    total = (len(hs) + 1) * (1 + n_wake) + len(hs) * (max(n_att - 1, 0) + n_wake * (len(thetas_w) - 1))
+    done = 0
+
+    def tick(label):
+        nonlocal done
+        done += 1
+        if progress:
+            progress(done, total, label)
+
+    samples = {k: [] for k in FAMILIES + K_NAMES}
+    att = {f: np.zeros((len(hs), len(thetas), len(phis)) + ((6, 6, 3) if f.startswith("K_") else (6, 3)))
+           for f in ATTITUDE_FAMILIES} if has_nodes else {}
     check_h = _check_heights(hs)
     check_units = {}
-    k_samples = {}
+    settings = None
     for n, h in enumerate(hs):
         g = ground_from_attitude(lattice, h * c, 0.0, 0.0, height_point)
         cfg = Configuration(lattice, g, origin, rho)
+        settings = cfg.settings
         unit = unit_solution(cfg)
-        fam = tensor_families(cfg, unit=unit)
-        for k in samples:
-            samples[k].append(fam[k])
-        if h in check_h:
-            check_units[h] = unit
-        rem = remainder(unit)
+        fam = tensor_families(cfg, h_step=H_STEP, lam_step=LAMBDA_STEP, unit=unit)
+        form = solver_form(unit)
+        rem = _remainder(form, fam)
+        level = dict(fam)
         for integ in INTEGRATIONS:
             for kk in ("K_F", "K_Q"):
-                k_samples.setdefault(f"{kk}_{integ}", []).append(rem[integ][kk])
-        if progress:
-            progress(n + 1, len(hs), h)
-    att = {}
-    if pitch_nodes is not None or roll_nodes is not None:
-        thetas = np.array(sorted(pitch_nodes if pitch_nodes is not None else [0.0]), float)
-        phis = np.array(sorted(roll_nodes if roll_nodes is not None else [0.0]), float)
-        for n, h in enumerate(hs):
-            for a, th in enumerate(thetas):
-                for b, ph in enumerate(phis):
-                    g = ground_from_attitude(lattice, h * c, th, ph, height_point)
-                    unit = unit_solution(Configuration(lattice, g, origin, rho))
-                    t = apparent_mass(unit)
-                    rem = remainder(unit)
-                    for f in FAMILIES:
-                        att.setdefault(f, np.zeros((len(hs), len(thetas), len(phis), 6, 3)))[n, a, b] = t[f]
+                level[f"{kk}_{integ}"] = rem[integ][kk]
+        for k in samples:
+            samples[k].append(level[k])
+        if h in check_h:
+            check_units[h] = unit
+        tick(f"h/c {h:.4g}")
+        for a, th in enumerate(thetas if has_nodes else ()):
+            for b, ph in enumerate(phis):
+                if th == 0.0 and ph == 0.0:
+                    t = level
+                else:
+                    ncfg = Configuration(lattice, ground_from_attitude(lattice, h * c, th, ph, height_point), origin, rho)
+                    gu = unit_solution(ncfg)
+                    t = dict(apparent_mass(gu))
+                    dh = H_STEP * h * c
+                    t.update(sink_rate_tensors(gu, _unit_at(ncfg, h=h * c + dh), _unit_at(ncfg, h=h * c - dh), dh))
+                    nform = solver_form(gu)
+                    r = _remainder(nform, t)
                     for integ in INTEGRATIONS:
                         for kk in ("K_F", "K_Q"):
-                            att.setdefault(f"{kk}_{integ}", np.zeros((len(hs), len(thetas), len(phis), 6, 6, 3)))[
-                                n, a, b] = rem[integ][kk]
-            if progress:
-                progress(n + 1, len(hs), h)
-    free_unit = unit_solution(Configuration(lattice, None, origin, rho))
-    free = apparent_mass(free_unit)
-    free_rem = remainder(free_unit)
+                            t[f"{kk}_{integ}"] = r[integ][kk]
+                    tick(f"h/c {h:.4g} pitch {math.degrees(th):.3g} roll {math.degrees(ph):.3g} deg")
+                for f in ATTITUDE_FAMILIES:
+                    att[f][n, a, b] = t[f]
+                if has_wake and ph == 0.0 and th != 0.0:
+                    _wake_nodes(ncfg, nform, alphas_w, betas_w, wake, (n, a), tick,
+                                f"h/c {h:.4g} pitch {math.degrees(th):.3g} deg")
+        if has_wake:
+            _wake_nodes(cfg, form, alphas_w, betas_w, wake, (n, int(np.flatnonzero(thetas_w == 0.0)[0])), tick,
+                        f"h/c {h:.4g}")
+    free_cfg = Configuration(lattice, None, origin, rho)
+    free_unit = unit_solution(free_cfg)
+    free = dict(apparent_mass(free_unit))
+    free_form = solver_form(free_unit)
+    free_rem = _remainder(free_form, free)
+    for integ in INTEGRATIONS:
+        for kk in ("K_F", "K_Q"):
+            free[f"{kk}_{integ}"] = free_rem[integ][kk]
+    tick("free air")
+    if has_wake:
+        _wake_nodes(free_cfg, free_form, alphas_w, betas_w, wake, (len(hs), 0), tick, "free air")
+        for k in wake:  # free air knows no pitch to the ground
+            wake[k][len(hs)] = wake[k][len(hs), 0]
 
+    points, point_surface = lattice_points(lattice)
     coords = {"h_over_c": ("h_over_c", hs, {"units": "1", "long_name": "height of the height point over c_ref"}),
               "i": list(LABELS_I), "i2": list(LABELS_I), "j": list(LABELS_J),
-              "k": list(LABELS_J), "units_i": ("i", UNITS_I)}
+              "k": list(LABELS_J), "units_i": ("i", list(schema.UNITS_I))}
     data = {}
     for k, v in samples.items():
         arr = np.array(v)
-        dims = ("h_over_c", "i", "j") if arr.ndim == 3 else ("h_over_c", "i", "j", "k")
-        data[k] = xr.Variable(dims, arr, {"long_name": LONG_NAMES[k],
-                                          "units": "per row: units_i" + UNIT_SUFFIX[k]})
-    for k in FAMILIES:
-        data[k + "_inf"] = xr.Variable(("i", "j"), free[k], {"long_name": LONG_NAMES[k] + ", free air",
-                                                             "units": "per row: units_i" + UNIT_SUFFIX[k]})
-    for kname, v in k_samples.items():
-        kind, integ = kname[:3], kname[4:]
-        what = "force [N per (m/s)^2]" if kind == "K_F" else "moment about the tensor origin [N m per (m/s)^2]"
-        data[kname] = xr.Variable(("h_over_c", "i", "i2", "j"), np.array(v), {
-            "long_name": f"remainder tensor of the {integ} integration: solver {what} minus the steady tensor "
-                         "model, quadratic form over (i, i2), symmetric", "units": "kg m-1" if kind == "K_F" else "kg"})
-        data[kname + "_inf"] = xr.Variable(("i", "i2", "j"), free_rem[integ][kind], {
-            "long_name": data[kname].attrs["long_name"] + ", free air", "units": data[kname].attrs["units"]})
-    if att:
+        dims = {3: ("h_over_c", "i", "j"), 4: ("h_over_c", "i", "j", "k")}[arr.ndim] if not k.startswith("K_") \
+            else ("h_over_c", "i", "i2", "j")
+        data[k] = _var(k, dims, arr)
+    for k in TENSORS + K_NAMES:
+        data[k + "_inf"] = _var(k + "_inf", data[k].dims[1:], free[k])
+    if has_nodes:
         coords["theta"] = ("theta", thetas, {"units": "rad", "long_name": "pitch to the ground of the attitude nodes"})
         coords["phi"] = ("phi", phis, {"units": "rad", "long_name": "roll to the ground of the attitude nodes"})
-        for aname, arr in att.items():
-            base = data[aname]
-            dims = ("h_over_c", "theta", "phi") + base.dims[1:]
-            data[aname + "_att"] = xr.Variable(dims, arr, {"long_name": base.attrs["long_name"] + ", at the attitude "
-                                                          "nodes (theta, phi)", "units": base.attrs["units"]})
+        for f, arr in att.items():
+            data[f + "_att"] = _var(f + "_att", ("h_over_c", "theta", "phi") + data[f].dims[1:], arr)
+    if has_wake:
+        coords["alpha_w"] = ("alpha_w", alphas_w, {"units": "rad", "long_name": "angle of attack of the free-stream "
+                                                                                 "wake nodes"})
+        coords["beta_w"] = ("beta_w", betas_w, {"units": "rad", "long_name": "sideslip of the free-stream wake nodes "
+                                                                             "(mirrored to negative sideslip)"})
+        coords["theta_w"] = ("theta_w", thetas_w, {"units": "rad", "long_name": "pitch to the ground of the "
+                                                                               "free-stream wake nodes (roll 0)"})
+        for k, arr in wake.items():
+            data[k] = _var(k, ("h_over_c", "theta_w", "alpha_w", "beta_w", "i", "i2", "j"), arr[:-1])
+            data[k + "_inf"] = _var(k + "_inf", ("theta_w", "alpha_w", "beta_w", "i", "i2", "j"), arr[-1])
     fits_done = int((hs >= fit_min).sum()) >= degree + 1
-    fit_ok = []
     if fits_done:
         coords["power"] = np.arange(degree + 1)
         coords["degree"] = np.arange(2, 6)
-        zero_inf = {k: np.zeros_like(np.array(samples[k][0])) for k in samples}
-        for fam in samples:
+        fit_ok = []
+        for fam in FAMILIES:
             y = np.array(samples[fam])
             # free air: the tensors themselves there, their height and attitude derivatives vanish
-            finf = free[fam] if fam in free else zero_inf[fam]
-            dims = ("power", "i", "j") if y.ndim == 3 else ("power", "i", "j", "k")
-            coef = taufit.fit_family(hs, y, finf, degree, fit_min)
-            data[fam + "_fit"] = xr.Variable(dims, coef, {
-                "long_name": f"tau-polynomial coefficients of {fam} ({taufit.TAU_DEFINITION}), "
-                             f"fitted over h/c >= {fit_min}", "units": "per row: units_i" + UNIT_SUFFIX[fam]})
+            finf = free[fam] if fam in free else np.zeros(y.shape[1:])
+            data[fam + "_fit"] = _var(fam + "_fit", ("power",) + data[fam].dims[1:],
+                                      taufit.fit_family(hs, y, finf, degree, fit_min))
             res_hi, res_lo = [], []
             for d in range(2, 6):
                 if int((hs >= fit_min).sum()) >= d + 1:
                     cd = taufit.fit_family(hs, y, finf, d, fit_min)
-                    res_hi.append(taufit.residual(hs, y, cd, FIT_BAND[0], FIT_BAND[1]))
-                    res_lo.append(taufit.residual(hs, y, cd, LOW_BAND[0], LOW_BAND[1]))
+                    res_hi.append(taufit.residual(hs, y, cd, FIT_BAND[0], FIT_BAND[1], finf))
+                    res_lo.append(taufit.residual(hs, y, cd, 0.0, fit_min * (1 - 1e-12), finf))
                 else:
                     res_hi.append(np.nan)
                     res_lo.append(np.nan)
             res_hi = np.nan_to_num(np.array(res_hi), nan=-1.0)
             res_lo = np.nan_to_num(np.array(res_lo), nan=-1.0)
-            data[fam + "_residual"] = xr.Variable(("degree",), res_hi, {
-                "long_name": f"largest fit residual of {fam} over h/c {FIT_BAND[0]}..{FIT_BAND[1]} / largest "
-                             "component (-1: not enough samples or none in the band)", "units": "1"})
-            data[fam + "_residual_low"] = xr.Variable(("degree",), res_lo, {
-                "long_name": f"largest fit residual of {fam} over h/c {LOW_BAND[0]}..{LOW_BAND[1]} / largest "
-                             "component (-1: no samples there)", "units": "1"})
+            data[fam + "_residual"] = _var(fam + "_residual", ("degree",), res_hi)
+            data[fam + "_residual_low"] = _var(fam + "_residual_low", ("degree",), res_lo)
             r_d = res_hi[degree - 2] if degree <= 5 else -1.0
             fit_ok.append(int(0.0 <= r_d < FIT_TOLERANCE))
-        coords["family"] = list(samples)
-        data["fit_ok"] = xr.Variable(("family",), np.array(fit_ok, dtype=np.int8), {
-            "long_name": f"1 where the default-degree fit holds within {FIT_TOLERANCE:g} of the largest "
-                         f"component over h/c {FIT_BAND[0]}..{FIT_BAND[1]}; elsewhere and below h/c {fit_min} the "
-                         "samples are interpolated (monotone spline in log h/c)", "units": "1"})
+        coords["family"] = list(FAMILIES)
+        data["fit_ok"] = _var("fit_ok", ("family",), np.array(fit_ok, dtype=np.int8))
     ci, co = _check_cases(lattice, check_units, origin, rho)
     coords["check"] = np.arange(len(ci))
     coords["check_input"] = ["h_over_c", "alpha_deg", "speed"]
     coords["check_output"] = ["CL", "CD", "Cm"]
-    data["check_inputs"] = xr.Variable(("check", "check_input"), ci, {
-        "long_name": "check-case inputs (level attitude, beta = 0, no rates)", "units": "1, deg, m s-1"})
-    data["check_expected"] = xr.Variable(("check", "check_output"), co, {
-        "long_name": "solver's linearised pressure-jump coefficients (body-x wake) at the check inputs",
-        "units": "1"})
+    data["check_inputs"] = _var("check_inputs", ("check", "check_input"), ci)
+    data["check_expected"] = _var("check_expected", ("check", "check_output"), co)
+    coords["point"] = np.arange(points.shape[0])
+    data["lattice_points"] = _var("lattice_points", ("point", "j"), points)
+    data["lattice_point_surface"] = _var("lattice_point_surface", ("point",), point_surface)
+    envelope = {"h_over_c": [float(hs[0]), "inf"],
+                "theta_deg": [math.degrees(box[0][0]), math.degrees(box[0][1])],
+                "phi_deg": [math.degrees(box[1][0]), math.degrees(box[1][1])],
+                "alpha_deg": [min(CHECK_ALPHAS_DEG), max(CHECK_ALPHAS_DEG)],
+                "beta_deg": [-BETA_LIMIT_DEG, BETA_LIMIT_DEG]}
+    solver = dataclasses.asdict(settings)
+    solver.update({"n_rings": int(lattice.n_rings), "h_step": H_STEP, "lambda_step": LAMBDA_STEP})
     attrs = {
-        "schema_version": SCHEMA_VERSION,
-        "package_version": package_version,
+        "schema_version": schema.SCHEMA_VERSION,
+        "package_version": _package_version(),
         "vehicle": name,
+        "geometry_name": _geometry_name(lattice, name),
+        "source_geometry_sha256": lattice.source_hash,
         "S": ref.S, "b": ref.b, "c_ref": c, "c_ref_definition": ref.c_ref_definition,
         "rho": rho,
         "tensor_origin": json.dumps(list(origin)),
+        "moment_point": json.dumps([float(x) for x in ref.moment_point]),
+        "moment_point_name": ref.moment_point_name,
         "height_point": hp_name, "height_point_coordinates": json.dumps(hp.tolist()),
-        "solver_settings": json.dumps({"wake": "body_x", "wake_length_over_c": 30.0, "core_radius_over_c": 1e-6,
-                                       "n_rings": int(lattice.n_rings), "h_step": 1e-2, "lambda_step": 1e-2}),
-        "source_geometry_sha256": lattice.source_hash,
+        "solver_settings": json.dumps(solver),
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "tau_definition": taufit.TAU_DEFINITION,
         "fit_degree": degree if fits_done else 0,
         "fit_min_h_over_c": fit_min,
-        "fits": "tau polynomials" if fits_done else f"samples only: fewer than {degree + 1} samples with h/c >= {fit_min}",
+        "fits": "tau polynomials (the paper's option)" if fits_done else
+                f"none: fewer than {degree + 1} samples with h/c >= {fit_min}",
         "conventions": "body axes x forward, y starboard, z down; first index unit problem, last direction; "
                        "lambda0 = (0, 0, 1)",
-        "attitude_nodes": int(bool(att)),
+        "attitude_nodes": int(has_nodes),
+        "attitude_model": ("cubic interpolation of the attitude nodes" + (", roll mirrored" if mirrored else ""))
+                          if has_nodes else "first order in lambda - lambda0 through H (no attitude nodes)",
+        "roll_symmetric": int(symmetric),
+        "envelope": json.dumps(envelope),
+        "clearance_margin_over_c": margin_over_c,
+        "surface_names": json.dumps(list(lattice.surface_names)),
+        "wake_nodes": int(has_wake),
+        "wake_model": "rigid wake along the free stream: K corrected by dK over (pitch, alpha_w, beta_w) at roll 0"
+                      if has_wake else "rigid wake along body -x (the tensors' wake)",
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)

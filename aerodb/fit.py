@@ -8,8 +8,12 @@ quadratic; the default, 3, is chosen by the residual study (DESIGN.md).
 - `tau(h_over_c)`;
 - `fit_family(h_over_c, samples, f_inf, degree, fit_min)` -> coefficients (degree+1, ...);
 - `evaluate(coeffs, h_over_c)`;
-- `residual(h_over_c, samples, coeffs, lo, hi)`: largest |fit - sample| over [lo, hi]
-  relative to the family's largest component.
+- `residual(h_over_c, samples, coeffs, lo, hi, f_inf)`: largest |fit - sample| over [lo, hi]
+  relative to the family's largest ground-effect increment |sample - f_inf| there.
+
+The fits are the paper's option; the model interpolates the samples by default
+(`aerodb.tables`), since a fit judged against the increment it describes fails
+for the height-derivative families at every degree.
 """
 
 from __future__ import annotations
@@ -53,14 +57,17 @@ def evaluate(coeffs, h_over_c):
     return out[0] if np.ndim(h_over_c) == 0 else out
 
 
-def residual(h_over_c, samples, coeffs, lo: float, hi: float) -> float:
-    """Largest |fit - sample| on lo <= h/c <= hi over the family's largest |component|."""
+def residual(h_over_c, samples, coeffs, lo: float, hi: float, f_inf=None) -> float:
+    """Largest |fit - sample| on lo <= h/c <= hi over the family's largest ground-effect increment
+    |sample - f_inf| there (f_inf None: over the largest |sample|); nan with no sample in the band,
+    0 where the family has no increment."""
     h = np.asarray(h_over_c, float)
     sel = (h >= lo) & (h <= hi)
     if not np.any(sel):
         return float("nan")
-    y = np.asarray(samples, float)
-    scale = np.max(np.abs(y))
+    y = np.asarray(samples, float)[sel]
+    base = 0.0 if f_inf is None else np.asarray(f_inf, float)[None]
+    scale = np.max(np.abs(y - base))
     if scale == 0:
         return 0.0
-    return float(np.max(np.abs(evaluate(coeffs, h[sel]) - y[sel])) / scale)
+    return float(np.max(np.abs(evaluate(coeffs, h[sel]) - y)) / scale)

@@ -1,13 +1,23 @@
-"""Aerodynamic force and moment coefficients from the tensor database (Lagrange forces).
+"""Aerodynamic loads from the tensor database (Lagrange forces), in SI about any point.
 
-Inputs: h/c of the database's height point, alpha, beta, pitch theta and roll
-phi to the ground [rad], dimensionless rates p-hat = p b/V, q-hat = q c/V,
-r-hat = r b/V. The flight-path angle follows from v . lambda and is returned:
-sin(gamma) = -v . lambda / V. The height rate in the sink-rate terms is that of
-the height point, dh/dt = -lambda . (v + omega x (r_h - r_o)). Above the
-highest sample the families go to their free-air values linearly in tau.
+`Model.from_dataset(ds)` turns a database into plain arrays (`aerodb.tables`);
+`Model.loads(v_b, omega_b, lambda_b, h, ...)` gives the force [N] and the
+moment [N m] about a chosen point (default the database's moment point; the
+c.g. for flight) of a state given as the velocity of that point and the body
+rates [m/s, rad/s], the ground normal lambda in body axes and the height h [m]
+of the database's height point, for any air density; vectorised over arrays of
+states (a numba kernel, parallel over states). `Model.coefficients(h/c, alpha,
+...)` is the dimensionless wrapper of earlier versions (V = 1, moments about the
+tensor origin). `Model.clearance(h, lambda_b)` gives the lowest lattice point;
+a state in contact raises `ContactError`, a state outside the envelope
+`EnvelopeError` naming the variable and its range (`aerodb.errors`).
 
-Two models (DESIGN.md conventions: P = M^T nu, first index the unit problem):
+The flight-path angle follows from v . lambda: sin(gamma) = -v . lambda / V.
+The height rate in the sink-rate terms is that of the height point,
+dh/dt = -lambda . (v_o + omega x (r_h - r_o)), unless given.
+
+Two models (DESIGN.md conventions: nu = (v_o, omega) at the tensor origin r_o,
+P = M^T nu, first index the unit problem):
 
 - ``model="paper"``: the paper's eqs. F_3 and Q_3, first order in
   lambda - lambda0, with Nw in place of the paper's (r_ac - r_cg) x F:
@@ -16,44 +26,133 @@ Two models (DESIGN.md conventions: P = M^T nu, first index the unit problem):
       Q = -v x [(M + H dlam)^T nu] - u (Nw + HNw dlam)^T nu - dh/dt (Mah)^T nu - [Ha dlam/dt]^T nu
   with dlam = lambda - lambda0, dlam/dt = lambda x omega (a fixed Earth vertical
   seen from the rotating body), Hh = dH/dh. The last two moment terms (the
-  height and attitude rates of the body angular impulse Ma) are this
-  project's: the paper's r_ac x F has no equivalent for them. ``attitude_effect=False`` sets H = 0 (the paper's
-  dashed curves).
+  height and attitude rates of the body angular impulse Ma) are this project's:
+  the paper's r_ac x F has no equivalent for them.
 - ``model="full"`` (default, the corrected model): the steady tensor model plus
   the remainder quadratic form K of the chosen integration (backwash and
   sidewash of the images, rate terms, and for "kutta_joukowski" induced drag and
-  suction), attitude by interpolating the attitude samples where the database
-  has them (pitch and roll nodes; linear in theta and phi) and to first order
-  through H, Hw, HNw elsewhere, and the sink-rate terms
+  suction), the tensors and K interpolated at the state's (theta, phi) over the
+  database's attitude nodes (a database without nodes says so in its
+  `attitude_model` attribute and is first order through H, Hw, HNw), and the
+  sink-rate and attitude-rate terms
       F = -u Mw_lam^T nu + K_F nu nu - dh/dt Mh^T nu - [H dlam/dt]^T nu
       Q = -v x (M_lam^T nu) - u Nw_lam^T nu + K_Q nu nu - dh/dt Mah^T nu - [Ha dlam/dt]^T nu.
-  At a sampled configuration (lambda0, quasi_steady=True) it reproduces the
-  steady solver's force with the local velocity to round-off.
+  At a sampled configuration (quasi_steady=True) it reproduces the steady
+  solver's force with the local velocity (body-x wake) to round-off.
 
-`Model.from_dataset(ds)` extracts plain arrays once: every family resampled on
-a dense log-h/c grid and stacked, so a call interpolates one array and does a
-few small products (no xarray inside a simulation loop).
+``attitude_effect=False`` sets lambda = lambda0 and H = 0 in both (the paper's
+dashed curves). Heights: ``heights="spline"`` (default) interpolates the
+samples (cubic spline in log h/c, C2, smooth to free air above the top
+sample); ``heights="tau_fit"`` takes the paper's tau polynomials where their
+fit holds (the paper's option; not C1 where it hands over to the samples).
 """
 
 from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
-from .tables import Tables
+from .errors import ContactError, EnvelopeError
+from .schema import ATTITUDE_FAMILIES, INTEGRATIONS, K_NAMES, SINK, TENSORS, WAKE_NAMES
+from .tables import HeightSpline, cardinal_weights, mirror_signs
 
-DENSE = 400
-TENSORS = ("M", "Mw", "Nw", "Ma")
-DERIV_H = ("Mh", "Mwh", "Nwh", "Mah")
-ATT = ("H", "Hw", "HNw", "Ha")
-INTEGRATIONS = ("pressure_jump", "kutta_joukowski")
+#: level-row families in stacked order (Hh is derived: dH/dh of the spline)
+_ORDER = ("M", "Mw", "Nw", "Ma", "Mh", "Mwh", "Nwh", "Mah", "H", "Hw", "HNw", "Ha", "Ms", "Mas") + K_NAMES
+_KEYS = ("CL", "CD", "CY", "Cx", "Cy", "Cz", "Cl", "Cm", "Cn")
+#: status codes of the kernel and the variable each names
+_STATUS = {1: ("h/c", ""), 2: ("theta", "deg"), 3: ("phi", "deg"), 4: ("alpha", "deg"), 5: ("beta", "deg")}
+_SLACK = 1e-9
+#: fewest states worth starting the threads for
+PARALLEL_FROM = 64
 
 
-# offsets of the families in a stacked row, in this order (see Model.from_dataset)
-_ORDER = ("M", "Mw", "Nw", "Ma", "Mh", "Mwh", "Nwh", "Mah", "H", "Hw", "HNw", "Ha", "Hh")
+@njit(cache=True, fastmath=False)
+def _cross(a, b):
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+@njit(cache=True, fastmath=False)
+def _tau(hc):
+    s = math.sqrt(1.0 + 4.0 * hc * hc)
+    return s - 2.0 * hc, -2.0 * (s - 2.0 * hc) / s
+
+
+@njit(cache=True, fastmath=False)
+def _locate(nodes, x):
+    n = nodes.shape[0]
+    if n == 1:
+        return 0, 0.0
+    k = min(max(np.searchsorted(nodes, x) - 1, 0), n - 2)
+    return k, x - nodes[k]
+
+
+@njit(cache=True, fastmath=False)
+def _level_row(lx, lcoef, ltail, hc, row, d_lo, d_hi, drow):
+    """Level families at h/c (inf: free air) into row; d/d(h/c) of columns [d_lo, d_hi) into drow."""
+    n = lx.shape[0]
+    if hc > math.exp(lx[n - 1]):
+        t, dt = (0.0, 0.0) if math.isinf(hc) else _tau(hc)
+        for col in range(row.shape[0]):
+            row[col] = ltail[0, col] + t * (ltail[1, col] + t * ltail[2, col])
+        for col in range(d_lo, d_hi):
+            drow[col - d_lo] = (ltail[1, col] + 2.0 * t * ltail[2, col]) * dt
+        return
+    k, d = _locate(lx, math.log(hc))
+    for col in range(row.shape[0]):
+        row[col] = lcoef[k, 0, col] + d * (lcoef[k, 1, col] + d * (lcoef[k, 2, col] + d * lcoef[k, 3, col]))
+    for col in range(d_lo, d_hi):
+        drow[col - d_lo] = (lcoef[k, 1, col] + d * (2.0 * lcoef[k, 2, col] + 3.0 * d * lcoef[k, 3, col])) / hc
+
+
+@njit(cache=True, fastmath=False)
+def _weights(tab, nodes, x):
+    k, d = _locate(nodes, x)
+    n = nodes.shape[0]
+    w = np.zeros(n)
+    for a in range(n):
+        w[a] = tab[k, 0, a] + d * (tab[k, 1, a] + d * (tab[k, 2, a] + d * tab[k, 3, a]))
+    return w
+
+
+@njit(cache=True, fastmath=False)
+def _node_row(ax, coef, tail, w1, w2, w3, cols, dest, hc, row, add):
+    """Overwrite (add=True: add to) columns of row by their interpolation over nodes: the height
+    spline of every node (coef (n-1, A, B, C, 4, ncol), tail (A, B, C, 3, ncol)) weighted by the
+    node weights w1 (A), w2 (B), w3 (C). cols = (lo1, hi1, lo2, hi2): the two column ranges
+    evaluated; dest: their places in row."""
+    n = ax.shape[0]
+    top = hc > math.exp(ax[n - 1])
+    lo1, hi1, lo2, hi2 = cols[0], cols[1], cols[2], cols[3]
+    n1 = hi1 - lo1
+    acc = np.zeros(n1 + hi2 - lo2)
+    if top:
+        t = 0.0 if math.isinf(hc) else _tau(hc)[0]
+        powers = np.array([1.0, t, t * t, 0.0])
+        src = tail
+    else:
+        k, d = _locate(ax, math.log(hc))
+        powers = np.array([1.0, d, d * d, d * d * d])
+        src = coef[k]
+    for a in range(w1.shape[0]):
+        for b in range(w2.shape[0]):
+            for c in range(w3.shape[0]):
+                w = w1[a] * w2[b] * w3[c]
+                if w == 0.0:
+                    continue
+                for p in range(src.shape[3]):
+                    wp_ = w * powers[p]
+                    for m in range(lo1, hi1):
+                        acc[m - lo1] += wp_ * src[a, b, c, p, m]
+                    for m in range(lo2, hi2):
+                        acc[m - lo2 + n1] += wp_ * src[a, b, c, p, m]
+    for m in range(n1):
+        row[dest[lo1 + m]] = acc[m] + (row[dest[lo1 + m]] if add else 0.0)
+    for m in range(hi2 - lo2):
+        row[dest[lo2 + m]] = acc[n1 + m] + (row[dest[lo2 + m]] if add else 0.0)
 
 
 @njit(cache=True, fastmath=False)
@@ -68,15 +167,12 @@ def _att(row, o, i, j, d):  # (6, 3, 3) family contracted with a lambda vector d
 
 
 @njit(cache=True, fastmath=False)
-def _cross(a, b):
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
-@njit(cache=True, fastmath=False)
-def _loads(row, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
-    """Force and moment [N, N m at V = 1 m/s] of the models from one interpolated row."""
+def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
+    """Force and moment about the tensor origin [N, N m] of the models from one row (hh: dH/dh)."""
     o_m, o_mw, o_nw, o_mh, o_mah = off[0], off[1], off[2], off[4], off[7]
-    o_h, o_hw, o_hnw, o_ha, o_hh = off[8], off[9], off[10], off[11], off[12]
+    o_h, o_hw, o_hnw, o_ha = off[8], off[9], off[10], off[11]
+    if not paper:  # the full model's sink-rate tensors carry the lag of the shed wake
+        o_mh, o_mah = off[12], off[13]
     u = nu[0]
     v = nu[:3]
     om = nu[3:]
@@ -91,229 +187,471 @@ def _loads(row, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
             nw_ij = _mat(row, o_nw, i, j) + _att(row, o_hnw, i, j, dlam)
             mh_ij = _mat(row, o_mh, i, j)
             if paper:
-                mh_ij += _att(row, o_hh, i, j, dlam)
+                mh_ij += _att(hh, 0, i, j, dlam)
             f[j] -= (u * mw_ij + hdot * mh_ij + _att(row, o_h, i, j, lam_dot)) * nu[i]
             q[j] -= (u * nw_ij + hdot * _mat(row, o_mah, i, j) + _att(row, o_ha, i, j, lam_dot)) * nu[i]
     q -= _cross(v, p_imp)
     if paper:
         f -= _cross(om, p_imp)
     else:
-        for i in range(6):
-            for k in range(6):
-                w = nu[i] * nu[k]
-                b = 18 * i + 3 * k
+        b = 0
+        for i in range(6):  # K packed over i <= i2 (it is symmetric)
+            for k in range(i, 6):
+                w = nu[i] * nu[k] * (1.0 if i == k else 2.0)
                 for j in range(3):
                     f[j] += w * row[okf + b + j]
                     q[j] += w * row[okq + b + j]
+                b += 3
     return f, q
 
 
 @njit(cache=True, fastmath=False)
-def _interp_row(stack, log_h, x):
-    n = log_h.shape[0]
-    if x >= log_h[n - 1]:
-        return stack[n - 1].copy()
-    k = np.searchsorted(log_h, x) - 1
-    if k < 0:
-        k = 0
-    w = (x - log_h[k]) / (log_h[k + 1] - log_h[k])
-    return stack[k] * (1.0 - w) + stack[k + 1] * w
+def _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt, wp,
+           tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
+           out, status, info):
+    """Loads of state n. geo = (c, b, S, rho_ratio, rho); flags = (paper, attitude_effect,
+    quasi_steady, has_att, has_hdot, free-stream wake correction); env = (h/c low, theta low, high, phi low, high, alpha low,
+    high, beta low, high) [rad]. status 0 ok, 1-5 envelope (_STATUS), 6 contact (info: point), 7 V = 0.
+    out columns: F (3) [N], Q about the point (3) [N m], the coefficients of _KEYS, gamma, beta, V,
+    alpha, clearance [m]."""
+    c, b, S, rho_ratio, rho = geo[0], geo[1], geo[2], geo[3], geo[4]
+    paper, att_on, qs_flag, has_att, has_hdot, wake_on = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
+    ncol = lcoef.shape[2]
+    o_h = off[8]
+    if True:
+        status[n] = 0
+        va = v_a[n]
+        om = omega[n]
+        ln = lam[n]
+        speed = math.sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2])
+        if not speed > 0.0:
+            status[n] = 7
+            return
+        alpha = math.atan2(va[2], va[0])
+        beta = math.asin(max(-1.0, min(1.0, va[1] / speed)))
+        theta = math.asin(max(-1.0, min(1.0, -ln[0])))
+        phi = math.atan2(ln[1], ln[2])
+        hc = h[n] / c
+        # lowest lattice point first: a state in contact is a touchdown, whatever else is wrong
+        clear = math.inf
+        kmin = -1
+        if not math.isinf(hc):
+            for p in range(pts_rel.shape[0]):
+                z = h[n] - (ln[0] * pts_rel[p, 0] + ln[1] * pts_rel[p, 1] + ln[2] * pts_rel[p, 2])
+                if z < clear:
+                    clear = z
+                    kmin = p
+        out[n, 19] = clear
+        if clear <= 0.0:
+            status[n] = 6
+            info[n, 0] = kmin
+            return
+        vals = (hc, theta, phi, alpha, beta)
+        for s in (0, 3, 4, 1, 2):  # h/c, alpha, beta, then the attitude
+            if s == 0:
+                bad = hc < env[0] * (1.0 - _SLACK)
+            elif (s == 1 or s == 2) and not att_on:
+                bad = False
+            else:
+                bad = vals[s] < env[2 * s - 1] - _SLACK or vals[s] > env[2 * s] + _SLACK
+            if bad:
+                status[n] = s + 1
+                info[n, 1] = vals[s]
+                break
+        if status[n] != 0:
+            return
+        # generalised velocity at the tensor origin
+        nu = np.empty(6)
+        wv = _cross(om, about_rel)
+        for j in range(3):
+            nu[j] = va[j] - wv[j]
+            nu[3 + j] = om[j]
+        row = np.empty(ncol)
+        hh = np.zeros(54)
+        _level_row(lx, lcoef, ltail, hc, row, o_h, o_h + 54, hh)
+        for j in range(54):
+            hh[j] /= c
+        dlam = np.array([ln[0], ln[1], ln[2] - 1.0])
+        lam_dot = _cross(ln, om)
+        if has_hdot:
+            hd = hdot[n]
+        else:
+            vh = nu[:3] + _cross(om, r_hp_rel)
+            hd = -(vh[0] * ln[0] + vh[1] * ln[1] + vh[2] * ln[2])
+        if not att_on:
+            dlam[:] = 0.0
+            lam_dot[:] = 0.0
+        elif (not paper) and has_att:
+            _node_row(ax, acoef, atail, _weights(wt, tn, theta), _weights(wp, pn, phi), np.ones(1), acols, adest, hc,
+                      row, False)
+            dlam[:] = 0.0  # the tensors are interpolated at this lambda
+        if wake_on and not paper:
+            # the rigid wake along the free stream of the tensor origin's velocity
+            spo = math.sqrt(nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2])
+            a_o = math.atan2(nu[2], nu[0])
+            b_o = math.asin(max(-1.0, min(1.0, nu[1] / spo)))
+            _node_row(ax, wcoef, wtail, _weights(wt, tn, theta) if has_att else np.ones(1), _weights(wat, wan, a_o),
+                      _weights(wbt, wbn, b_o), wcols, wdest, hc, row, True)
+        if qs_flag:
+            hd = 0.0
+            lam_dot[:] = 0.0
+        f, q0 = _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hd, paper)
+        f *= rho_ratio
+        q = q0 * rho_ratio - _cross(about_rel, f)
+        qs = 0.5 * rho * speed * speed * S
+        ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+        for j in range(3):
+            out[n, j] = f[j]
+            out[n, 3 + j] = q[j]
+        out[n, 6] = -(-sa * f[0] + ca * f[2]) / qs
+        out[n, 7] = -(ca * cb * f[0] + sb * f[1] + sa * cb * f[2]) / qs
+        out[n, 8] = (-ca * sb * f[0] + cb * f[1] - sa * sb * f[2]) / qs
+        out[n, 9] = f[0] / qs
+        out[n, 10] = f[1] / qs
+        out[n, 11] = f[2] / qs
+        out[n, 12] = q[0] / (qs * b)
+        out[n, 13] = q[1] / (qs * c)
+        out[n, 14] = q[2] / (qs * b)
+        out[n, 15] = math.asin(max(-1.0, min(1.0, -(va[0] * ln[0] + va[1] * ln[1] + va[2] * ln[2]) / speed)))
+        out[n, 17] = speed
+        out[n, 18] = alpha
+        out[n, 16] = beta
 
 
 @njit(cache=True, fastmath=False)
-def _evaluate(stack, log_h, free_row, off, okf, okq, h_over_c, alpha, beta, theta, phi, ph, qh, rh,
-              b, c, qs, paper, attitude_effect, quasi_steady, att, thetas, phis, dest, r_hp):
-    """(CL, CD, CY, Cx, Cy, Cz, Cl, Cm, Cn, gamma) of one condition."""
-    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
-    nu = np.array([ca * cb, sb, sa * cb, ph / b, qh / c, rh / b])
-    lam = np.array([-math.sin(theta), math.sin(phi) * math.cos(theta), math.cos(phi) * math.cos(theta)])
-    dlam = lam - np.array([0.0, 0.0, 1.0])
-    gamma = math.asin(max(-1.0, min(1.0, -(nu[0] * lam[0] + nu[1] * lam[1] + nu[2] * lam[2]))))
-    # height rate of the height point (the families' d/dh are taken there), rotation included
-    vh = nu[:3] + _cross(nu[3:], r_hp)
-    hdot = -(vh[0] * lam[0] + vh[1] * lam[1] + vh[2] * lam[2])
-    lam_dot = _cross(lam, nu[3:])
-    if not attitude_effect:
-        dlam[:] = 0.0
-        lam_dot[:] = 0.0
-    if quasi_steady:
-        hdot = 0.0
-        lam_dot[:] = 0.0
-    if math.isinf(h_over_c):
-        row = free_row
-    elif math.log(h_over_c) > log_h[-1]:
-        # above the highest sample: toward free air, linearly in tau
-        h_top = math.exp(log_h[-1])
-        w = (math.sqrt(1 + 4 * h_over_c ** 2) - 2 * h_over_c) / (math.sqrt(1 + 4 * h_top ** 2) - 2 * h_top)
-        row = free_row + w * (stack[-1] - free_row)
-    else:
-        row = _interp_row(stack, log_h, math.log(h_over_c))
-    if (not paper) and attitude_effect and dest.shape[0] > 0 and not math.isinf(h_over_c):
-        if _attitude_row(row, att, log_h, thetas, phis, dest, math.log(h_over_c), theta, phi):
-            dlam[:] = 0.0  # the tensors are sampled at this lambda: no first-order correction
-    f, q = _loads(row, off, okf, okq, nu, dlam, lam_dot, hdot, paper)
-    out = np.empty(10)
-    out[0] = -(f[0] * -sa + f[2] * ca) / qs
-    out[1] = -(f[0] * nu[0] + f[1] * nu[1] + f[2] * nu[2]) / qs
-    out[2] = (f[0] * -ca * sb + f[1] * cb + f[2] * -sa * sb) / qs
-    out[3] = f[0] / qs
-    out[4] = f[1] / qs
-    out[5] = f[2] / qs
-    out[6] = q[0] / (qs * b)
-    out[7] = q[1] / (qs * c)
-    out[8] = q[2] / (qs * b)
-    out[9] = gamma
-    return out
+def _evaluate(v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt, wp,
+              tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
+           out, status, info):
+    """Loads of every state, one after the other (no thread start-up: the scalar path)."""
+    for n in range(v_a.shape[0]):
+        _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt, wp,
+               tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
+           out, status, info)
 
 
-_KEYS = ("CL", "CD", "CY", "Cx", "Cy", "Cz", "Cl", "Cm", "Cn", "gamma")
-ATT_FAMILIES = TENSORS + tuple(f"{k}_{i}" for i in INTEGRATIONS for k in ("K_F", "K_Q"))
+@njit(cache=True, fastmath=False, parallel=True)
+def _evaluate_parallel(v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt,
+                       wp, tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
+           out, status, info):
+    """Loads of every state, states shared among the threads."""
+    for n in prange(v_a.shape[0]):
+        _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt, wp,
+               tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
+           out, status, info)
 
 
-@njit(cache=True, fastmath=False)
-def _bracket(nodes, x):
-    """(k, w) with nodes[k] <= x <= nodes[k+1], or k = -1 outside; a single node gives (0, 0)."""
-    n = nodes.shape[0]
-    if n == 1:
-        return (0, 0.0) if abs(x - nodes[0]) < 1e-12 else (-1, 0.0)
-    if x < nodes[0] - 1e-12 or x > nodes[n - 1] + 1e-12:
-        return -1, 0.0
-    k = min(max(np.searchsorted(nodes, x) - 1, 0), n - 2)
-    return k, (x - nodes[k]) / (nodes[k + 1] - nodes[k])
+@dataclass(frozen=True)
+class AeroLoads:
+    """Loads of one state (floats and (3,) arrays) or of n states ((n,) and (n, 3) arrays).
 
+    F_b [N] and Q_b [N m] about `about` (body axes); `gamma` flight-path angle [rad];
+    `clearance` lowest lattice point's height [m]; `coefficients`: CL, CD, CY (wind axes),
+    Cx, Cy, Cz, Cl, Cm, Cn (body axes, about `about`) on q = rho V^2 / 2 with V the speed of `about`,
+    S, b, c_ref of the database."""
 
-@njit(cache=True, fastmath=False)
-def _attitude_row(row, att, log_h, thetas, phis, dest, x, theta, phi):
-    """Overwrite the tensors and K of `row` by their attitude samples at (theta, phi);
-    returns False (row untouched) outside the node box."""
-    ka, wa = _bracket(thetas, theta)
-    kb, wb = _bracket(phis, phi)
-    if ka < 0 or kb < 0:
-        return False
-    n = log_h.shape[0]
-    if x >= log_h[n - 1]:
-        kh, wh = n - 2, 1.0
-    else:
-        kh = min(max(np.searchsorted(log_h, x) - 1, 0), n - 2)
-        wh = (x - log_h[kh]) / (log_h[kh + 1] - log_h[kh])
-    na, nb = thetas.shape[0], phis.shape[0]
-    for m in range(dest.shape[0]):
-        acc = 0.0
-        for dh in range(2):
-            fh = wh if dh else 1.0 - wh
-            for da in range(2 if na > 1 else 1):
-                fa = (wa if da else 1.0 - wa) if na > 1 else 1.0
-                for db in range(2 if nb > 1 else 1):
-                    fb = (wb if db else 1.0 - wb) if nb > 1 else 1.0
-                    acc += fh * fa * fb * att[kh + dh, ka + da, kb + db, m]
-        row[dest[m]] = acc
-    return True
+    F_b: np.ndarray
+    Q_b: np.ndarray
+    about: np.ndarray
+    gamma: object
+    clearance: object
+    coefficients: dict
 
 
 class Model:
-    """Database forces as plain arrays; `coefficients(...)` evaluates one condition."""
-
-    def __init__(self, h_dense, stack, slices, shapes, free, S, b, c, rho, origin):
-        self._offsets = np.array([slices[n].start for n in _ORDER], dtype=np.int64)
-        self._k = {i: (slices[f"K_F_{i}"].start, slices[f"K_Q_{i}"].start) for i in INTEGRATIONS}
-        self.log_h = np.log(h_dense)
-        self.stack = stack
-        self.slices = slices
-        self.shapes = shapes
-        self.free = free
-        self.S, self.b, self.c, self.rho = S, b, c, rho
-        self.origin = origin
-        self._qs = 0.5 * rho * S
-        self._r_hp = np.zeros(3)
-        self._free = self._free_row()
-        # attitude samples (none: first order in lambda - lambda0 through H)
-        self._att = np.zeros((1, 1, 1, 1))
-        self._thetas = np.zeros(1)
-        self._phis = np.zeros(1)
-        self._dest = np.zeros(0, dtype=np.int64)
+    """Database loads as plain arrays; see the module docstring."""
 
     @classmethod
-    def from_dataset(cls, ds, dense: int = DENSE, use_fits: bool = True) -> "Model":
-        """Plain arrays of a database. use_fits=False interpolates the samples everywhere
-        (exact at the sampled heights, which the dense grid contains)."""
-        tables = Tables.from_dataset(ds)
-        names = list(TENSORS + DERIV_H + ATT)
-        knames = [f"{k}_{i}" for i in INTEGRATIONS for k in ("K_F", "K_Q")]
-        for k in knames:
-            tables.samples[k] = ds[k].values
-        lo, hi = float(ds["h_over_c"].values[0]), float(ds["h_over_c"].values[-1])
-        h_dense = np.unique(np.concatenate([np.geomspace(lo, hi, dense), ds["h_over_c"].values]))
-        dense = len(h_dense)
-        cols, slices, shapes = [], {}, {}
-        start = 0
-        for name in names + knames:
-            vals = np.array([tables.at(name, h, use_fits) for h in h_dense])
-            shapes[name] = vals.shape[1:]
-            n = int(np.prod(vals.shape[1:]))
-            cols.append(vals.reshape(dense, n))
-            slices[name] = slice(start, start + n)
-            start += n
-        # dH/dh (the paper's Hh) by differences along the dense grid [per m]
-        c = float(ds.attrs["c_ref"])
-        hh = np.gradient(cols[names.index("H")], h_dense * c, axis=0)
-        cols.append(hh)
-        slices["Hh"] = slice(start, start + hh.shape[1])
-        shapes["Hh"] = shapes["H"]
-        stack = np.ascontiguousarray(np.concatenate(cols, axis=1))
-        free = {f: ds[f + "_inf"].values for f in TENSORS}
-        for k in knames:
-            free[k] = ds[k + "_inf"].values
-        for name in DERIV_H + ATT + ("Hh",):
-            free[name] = np.zeros(shapes[name])
-        model = cls(h_dense, stack, slices, shapes, free, float(ds.attrs["S"]), float(ds.attrs["b"]), c,
-                    float(ds.attrs["rho"]), np.array(json.loads(ds.attrs["tensor_origin"])))
-        model._r_hp = np.array(json.loads(ds.attrs["height_point_coordinates"])) - model.origin
-        if "M_att" in ds:
-            from scipy.interpolate import PchipInterpolator
+    def from_dataset(cls, ds, heights: str = "spline") -> "Model":
+        """Plain arrays of a database (checked by `aerodb.store.load`)."""
+        if heights not in ("spline", "tau_fit"):
+            raise ValueError(f"heights must be 'spline' or 'tau_fit', got {heights!r}")
+        self = cls()
+        at = ds.attrs
+        self.name = str(at["vehicle"])
+        self.S, self.b, self.c, self.rho = float(at["S"]), float(at["b"]), float(at["c_ref"]), float(at["rho"])
+        self.origin = np.array(json.loads(at["tensor_origin"]), float)
+        self.moment_point = np.array(json.loads(at["moment_point"]), float)
+        self.height_point = np.array(json.loads(at["height_point_coordinates"]), float)
+        env = json.loads(at["envelope"])
+        self.envelope = env
+        hs = ds["h_over_c"].values.astype(float)
+        # level families
+        cols, slices, start = [], {}, 0
+        for name in _ORDER:
+            y = _tau_fit_samples(ds, name, hs) if heights == "tau_fit" else ds[name].values
+            y = _packed(name, y).reshape(hs.size, -1)
+            cols.append(y)
+            slices[name] = slice(start, start + y.shape[1])
+            start += y.shape[1]
+        free = np.concatenate([(_packed(n, ds[n + "_inf"].values[None]).reshape(-1) if n + "_inf" in ds
+                                else np.zeros(cols[k].shape[1])) for k, n in enumerate(_ORDER)])
+        spline = HeightSpline.build(hs, np.concatenate(cols, axis=1), free)
+        self._lx, self._lcoef, self._ltail = spline.x, spline.coef, spline.tail
+        self._slices = slices
+        self._off = np.array([slices[n].start for n in _ORDER[:14]], dtype=np.int64)
+        self._k = {i: (slices[f"K_F_{i}"].start, slices[f"K_Q_{i}"].start) for i in INTEGRATIONS}
+        # attitude nodes
+        self.has_attitude = "M_att" in ds
+        if self.has_attitude:
+            th = ds["theta"].values.astype(float)
+            ph = ds["phi"].values.astype(float)
+            parts = [_packed(f, ds[f + "_att"].values.reshape((-1,) + ds[f].shape[1:])).reshape(
+                hs.size, th.size, ph.size, -1) for f in ATTITUDE_FAMILIES]
+            signs = np.concatenate([_packed(f, mirror_signs(f).reshape((1,) + ds[f].shape[1:])).reshape(-1)
+                                    for f in ATTITUDE_FAMILIES])
+            data = np.concatenate(parts, axis=3)
+            if int(at["roll_symmetric"]) and ph[0] >= 0.0 and ph.size > 1:
+                k0 = 1 if ph[0] == 0.0 else 0
+                data = np.concatenate([data[:, :, k0:][:, :, ::-1] * signs, data], axis=2)
+                ph = np.concatenate([-ph[k0:][::-1], ph])
+            att_free = np.concatenate([_packed(f, ds[f + "_inf"].values[None]).reshape(-1) if f + "_inf" in ds
+                                       else np.zeros(int(np.prod(ds[f].shape[1:]))) for f in ATTITUDE_FAMILIES])
+            self._acoef, self._atail = _node_splines(hs, data[:, :, :, None], np.broadcast_to(
+                att_free, data.shape[1:3] + (1, data.shape[3])))
+            self._tn, self._pn = th, ph
+            self._wt, self._wp = cardinal_weights(th), cardinal_weights(ph)
+            dest, start = [], 0
+            att_slices = {}
+            for f in ATTITUDE_FAMILIES:
+                n = slices[f].stop - slices[f].start
+                dest.append(np.arange(slices[f].start, slices[f].stop))
+                att_slices[f] = slice(start, start + n)
+                start += n
+            self._adest = np.concatenate(dest).astype(np.int64)
+            # ATTITUDE_FAMILIES is ordered (tensors, sink-rate tensors, K_F, K_Q of each integration):
+            # two ranges each
+            self._acols = {i: np.array([0, att_slices[SINK[-1]].stop, att_slices[f"K_F_{i}"].start,
+                                        att_slices[f"K_Q_{i}"].stop], dtype=np.int64) for i in INTEGRATIONS}
+        else:
+            self._acoef, self._atail = np.zeros((1, 1, 1, 1, 4, 1)), np.zeros((1, 1, 1, 3, 1))
+            self._tn = self._pn = np.zeros(1)
+            self._wt = self._wp = cardinal_weights([0.0])
+            self._adest = np.zeros(1, dtype=np.int64)
+            self._acols = {i: np.zeros(4, dtype=np.int64) for i in INTEGRATIONS}
+        self._ax = self._lx
+        # free-stream-wake correction of K on (alpha_w, beta_w) nodes at lambda0, beta mirrored
+        self.has_wake = "dK_F_pressure_jump" in ds
+        if self.has_wake:
+            tw = ds["theta_w"].values.astype(float)
+            an = ds["alpha_w"].values.astype(float)
+            bn = ds["beta_w"].values.astype(float)
+            if self.has_attitude and not np.array_equal(tw, self._tn):
+                raise ValueError("the free-stream-wake correction's pitch nodes differ from the attitude nodes")
+            shape = (tw.size, an.size, bn.size)
+            data = np.concatenate([_packed(k, ds[k].values.reshape((-1, 6, 6, 3))).reshape((hs.size,) + shape + (-1,))
+                                   for k in WAKE_NAMES], axis=4)
+            wfree = np.concatenate([_packed(k, ds[k + "_inf"].values.reshape((-1, 6, 6, 3))).reshape(shape + (-1,))
+                                    for k in WAKE_NAMES], axis=3)
+            signs = np.concatenate([_packed(k, mirror_signs(k[1:]).reshape((1, 6, 6, 3))).reshape(-1)
+                                    for k in WAKE_NAMES])
+            if bn.size > 1:
+                data = np.concatenate([data[:, :, :, 1:][:, :, :, ::-1] * signs, data], axis=3)
+                wfree = np.concatenate([wfree[:, :, 1:][:, :, ::-1] * signs, wfree], axis=2)
+                bn = np.concatenate([-bn[1:][::-1], bn])
+            self._wcoef, self._wtail = _node_splines(hs, data, wfree)
+            self._wan, self._wbn = an, bn
+            self._wat, self._wbt = cardinal_weights(an), cardinal_weights(bn)
+            self._wdest = np.concatenate([np.arange(slices[k[1:]].start, slices[k[1:]].stop)
+                                          for k in WAKE_NAMES]).astype(np.int64)
+            w = data.shape[4] // len(WAKE_NAMES)
+            self._wcols = {i: np.array([2 * w * m, 2 * w * (m + 1), 0, 0], dtype=np.int64)
+                           for m, i in enumerate(INTEGRATIONS)}
+        else:
+            self._wcoef, self._wtail = np.zeros((1, 1, 1, 1, 4, 1)), np.zeros((1, 1, 1, 3, 1))
+            self._wan = self._wbn = np.zeros(1)
+            self._wat = self._wbt = cardinal_weights([0.0])
+            self._wdest = np.zeros(1, dtype=np.int64)
+            self._wcols = {i: np.zeros(4, dtype=np.int64) for i in INTEGRATIONS}
+        self.wake_model = str(at.get("wake_model", ""))
+        self.points = ds["lattice_points"].values.astype(float)
+        self.point_surface = ds["lattice_point_surface"].values.astype(int)
+        self.surface_names = json.loads(at["surface_names"])
+        self._pts_rel = np.ascontiguousarray(self.points - self.height_point)
+        self._r_hp_rel = self.height_point - self.origin
+        d = math.radians
+        self._env = np.array([float(env["h_over_c"][0]), d(env["theta_deg"][0]), d(env["theta_deg"][1]),
+                              d(env["phi_deg"][0]), d(env["phi_deg"][1]), d(env["alpha_deg"][0]),
+                              d(env["alpha_deg"][1]), d(env["beta_deg"][0]), d(env["beta_deg"][1])])
+        self.attitude_model = str(at.get("attitude_model", ""))
+        return self
 
-            parts, dest = [], []
-            for name in ATT_FAMILIES:
-                a = ds[name + "_att"].values
-                parts.append(a.reshape(a.shape[:3] + (-1,)))
-                dest.append(np.arange(slices[name].start, slices[name].stop))
-            samples = np.concatenate(parts, axis=3)
-            spline = PchipInterpolator(np.log(ds["h_over_c"].values), samples, axis=0)
-            model._att = np.ascontiguousarray(spline(np.log(h_dense)))
-            model._thetas = ds["theta"].values.astype(float)
-            model._phis = ds["phi"].values.astype(float)
-            model._dest = np.concatenate(dest).astype(np.int64)
-        return model
+    # ------------------------------------------------------------------ evaluation
+    def _run(self, v_a, omega, lam, h, hdot, about, rho, model, integration, attitude_effect, quasi_steady, wake):
+        if model not in ("full", "paper"):
+            raise ValueError(f"model must be 'full' or 'paper', got {model!r}")
+        if wake not in (None, "freestream", "body_x"):
+            raise ValueError(f"wake must be 'freestream' or 'body_x', got {wake!r}")
+        if wake == "freestream" and not self.has_wake:
+            raise ValueError(f"database {self.name!r} holds no free-stream-wake correction (built without wake "
+                             "nodes): use wake='body_x'")
+        wake_on = self.has_wake and wake != "body_x" and model == "full"
+        if integration not in INTEGRATIONS:
+            raise ValueError(f"integration must be one of {INTEGRATIONS}, got {integration!r}")
+        rho = self.rho if rho is None else float(rho)
+        if not (math.isfinite(rho) and rho > 0):
+            raise ValueError(f"rho must be finite and > 0 kg/m^3, got {rho!r}")
+        for label, arr in (("velocity", v_a), ("rates", omega), ("ground normal", lam), ("about", about)):
+            if not np.all(np.isfinite(arr)):
+                raise ValueError(f"non-finite {label} in the aerodynamic model's input")
+        if np.any(np.isnan(h)) or np.any(h <= 0) or np.any(np.isneginf(h)):
+            raise ValueError("h must be > 0 m (or inf for free air)")
+        norms = np.sqrt(np.einsum("ij,ij->i", lam, lam))
+        if np.any(np.abs(norms - 1.0) > 1e-9):
+            raise ValueError(f"the ground normal must be a unit vector, got |lambda| = {norms[np.argmax(np.abs(norms - 1))]:.12g}")
+        has_hdot = hdot is not None
+        hd = np.zeros(h.shape[0]) if hdot is None else np.broadcast_to(np.asarray(hdot, float), h.shape).copy()
+        if has_hdot and not np.all(np.isfinite(hd)):
+            raise ValueError("non-finite sink rate in the aerodynamic model's input")
+        n = v_a.shape[0]
+        out = np.zeros((n, 20))
+        status = np.zeros(n, dtype=np.int64)
+        info = np.zeros((n, 2))
+        okf, okq = self._k[integration]
+        geo = np.array([self.c, self.b, self.S, rho / self.rho, rho])
+        flags = np.array([model == "paper", bool(attitude_effect), bool(quasi_steady), self.has_attitude,
+                          has_hdot, wake_on], dtype=np.bool_)
+        kernel = _evaluate_parallel if n >= PARALLEL_FROM else _evaluate
+        kernel(v_a, omega, lam, h, hd, about - self.origin, self._lx, self._lcoef, self._ltail, self._off,
+                  okf, okq, self._ax, self._acoef, self._atail, self._wt, self._wp, self._tn, self._pn,
+                  self._acols[integration], self._adest, self._wcoef, self._wtail, self._wat, self._wbt, self._wan,
+                  self._wbn, self._wcols[integration], self._wdest, self._pts_rel, self._r_hp_rel, geo, flags, self._env,
+                  out, status, info)
+        bad = np.flatnonzero(status)
+        if bad.size:
+            self._raise(int(status[bad[0]]), info[bad[0]], out[bad[0]], h[bad[0]])
+        return out
 
-    def _free_row(self):
-        """A stacked row holding the free-air values (h/c = inf)."""
-        row = np.zeros(self.stack.shape[1])
-        for name, sl in self.slices.items():
-            row[sl] = np.asarray(self.free[name]).reshape(-1)
-        return row
+    def _raise(self, code, info, out, h):
+        if code == 6:
+            k = int(info[0])
+            raise ContactError(k, self.points[k], self.surface_names[self.point_surface[k]], float(out[19]))
+        if code == 7:
+            raise ValueError("the aerodynamic model needs a non-zero airspeed")
+        name, unit = _STATUS[code]
+        e = self.envelope
+        if code == 1:
+            raise EnvelopeError("h/c", float(h) / self.c, float(e["h_over_c"][0]), math.inf)
+        key = {2: "theta_deg", 3: "phi_deg", 4: "alpha_deg", 5: "beta_deg"}[code]
+        raise EnvelopeError(name, math.degrees(info[1]), e[key][0], e[key][1], unit)
+
+    def loads(self, v_b, omega_b, lambda_b, h, hdot=None, about=None, rho=None, model: str = "full",
+              integration: str = "pressure_jump", attitude_effect: bool = True,
+              quasi_steady: bool = False, wake: str | None = None) -> AeroLoads:
+        """Aerodynamic force and moment of a state, SI, body axes.
+
+        v_b : velocity of the point `about` [m/s], (3,) or (n, 3); omega_b : body rates [rad/s];
+        lambda_b : unit ground normal in body axes (`frames.ground_normal`); h : height of the
+        database's height point [m] (inf: free air), scalar or (n,); hdot : its rate [m/s] (None:
+        from the kinematics, -lambda . v of the height point); about : moment point [m] (default
+        the database's moment point); rho [kg/m^3] (default the database's).
+        quasi_steady=True drops the sink-rate and attitude-rate terms (the frozen configuration).
+        wake: "freestream" (the full model's default when the database holds the correction: the
+        rigid wake along the free stream, as in steady flight) or "body_x" (the tensors' own wake).
+        Raises EnvelopeError outside the envelope, ContactError in ground contact."""
+        scalar = np.ndim(h) == 0
+        v_a = np.ascontiguousarray(np.atleast_2d(np.asarray(v_b, float)))
+        n = v_a.shape[0]
+        om = np.ascontiguousarray(np.broadcast_to(np.atleast_2d(np.asarray(omega_b, float)), (n, 3)))
+        lam = np.ascontiguousarray(np.broadcast_to(np.atleast_2d(np.asarray(lambda_b, float)), (n, 3)))
+        hh = np.ascontiguousarray(np.broadcast_to(np.atleast_1d(np.asarray(h, float)), (n,)))
+        pt = self.moment_point if about is None else np.asarray(about, float)
+        out = self._run(v_a, om, lam, hh, hdot, pt, rho, model, integration, attitude_effect, quasi_steady, wake)
+        if scalar and n == 1:
+            o = out[0]
+            return AeroLoads(o[0:3].copy(), o[3:6].copy(), pt, float(o[15]), float(o[19]),
+                             dict(zip(_KEYS, o[6:15].tolist())))
+        return AeroLoads(out[:, 0:3], out[:, 3:6], pt, out[:, 15], out[:, 19],
+                         {k: out[:, 6 + m] for m, k in enumerate(_KEYS)})
 
     def coefficients(self, h_over_c: float, alpha: float, beta: float = 0.0, theta: float | None = None,
                      phi: float = 0.0, p_hat: float = 0.0, q_hat: float = 0.0, r_hat: float = 0.0,
                      model: str = "full", integration: str = "pressure_jump", attitude_effect: bool = True,
-                     quasi_steady: bool = False) -> dict:
+                     quasi_steady: bool = False, wake: str | None = None) -> dict:
         """Body-axis Cx, Cy, Cz, Cl, Cm, Cn (moments about the tensor origin), wind-axis CL, CD, CY,
-        and the flight-path angle gamma [rad]. theta defaults to level flight (theta = alpha at zero roll).
-        quasi_steady=True drops the sink-rate and attitude-rate terms: the configuration
-        frozen, as the steady solver sees it."""
-        if model not in ("full", "paper"):
-            raise ValueError(f"model must be 'full' or 'paper', got {model!r}")
-        if integration not in INTEGRATIONS:
-            raise ValueError(f"integration must be one of {INTEGRATIONS}, got {integration!r}")
+        and the flight-path angle gamma [rad], at h/c of the height point (inf: free air). theta
+        defaults to level flight (theta = alpha at zero roll). Rates p-hat = p b/V, q-hat = q c/V,
+        r-hat = r b/V. quasi_steady=True drops the sink-rate and attitude-rate terms; wake as in `loads`."""
         vals = (alpha, beta, phi, p_hat, q_hat, r_hat) + (() if theta is None else (theta,))
         if not all(math.isfinite(v) for v in vals):
             raise ValueError("non-finite input to the aerodynamic model")
-        if theta is None:
-            theta = alpha
-        if not (h_over_c > 0):
+        if not h_over_c > 0:
             raise ValueError(f"h/c must be > 0 (or inf for free air), got {h_over_c!r}")
-        if math.isfinite(h_over_c) and math.log(h_over_c) < self.log_h[0] - 1e-12:
-            raise ValueError(f"h/c = {h_over_c:g} is below the database's lowest height {math.exp(self.log_h[0]):g}")
-        k = self._k[integration]
-        out = _evaluate(self.stack, self.log_h, self._free, self._offsets, k[0], k[1], float(h_over_c), alpha,
-                        beta, theta, phi, p_hat, q_hat, r_hat, self.b, self.c, self._qs, model == "paper",
-                        attitude_effect, quasi_steady, self._att, self._thetas, self._phis, self._dest, self._r_hp)
-        return dict(zip(_KEYS, out.tolist()))
+        th = alpha if theta is None else theta
+        ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+        v = np.array([[ca * cb, sb, sa * cb]])
+        om = np.array([[p_hat / self.b, q_hat / self.c, r_hat / self.b]])
+        lam = np.array([[-math.sin(th), math.sin(phi) * math.cos(th), math.cos(phi) * math.cos(th)]])
+        out = self._run(v, om, lam, np.array([h_over_c * self.c]), None, self.origin, None, model, integration,
+                        attitude_effect, quasi_steady, wake)[0]
+        res = dict(zip(_KEYS, out[6:15].tolist()))
+        res["gamma"] = float(out[15])
+        return res
+
+    # ------------------------------------------------------------------ geometry
+    def clearance(self, h, lambda_b) -> dict:
+        """Lowest lattice point at height h [m] of the height point and ground normal lambda_b:
+        {"clearance": [m], "index", "point": body axes [m], "surface"}."""
+        z = float(h) - self._pts_rel @ np.asarray(lambda_b, float)
+        k = int(np.argmin(z))
+        return {"clearance": float(z[k]), "index": k, "point": self.points[k].tolist(),
+                "surface": self.surface_names[self.point_surface[k]]}
+
+    def apparent_mass(self, h, lambda_b=None, about=None) -> np.ndarray:
+        """Generalised apparent-mass matrix A (6, 6) [kg, kg m, kg m^2] about `about` (default the
+        moment point): the body's fluid momentum and angular momentum are A^T (v, omega), with v the
+        velocity of `about`; A[:, :3] = M, A[:, 3:] = Ma at the origin, moved by the rigid-body
+        transfer (v_o = v + omega x (r_o - r), Pi_about = Pi_o + (r_o - r) x P). Interpolated at the
+        attitude when the database has nodes."""
+        lam = np.array([0.0, 0.0, 1.0]) if lambda_b is None else np.asarray(lambda_b, float)
+        hc = float(h) / self.c
+        row = np.empty(self._lcoef.shape[2])
+        _level_row(self._lx, self._lcoef, self._ltail, hc, row, 0, 0, np.zeros(0))
+        if self.has_attitude and lambda_b is not None:
+            th, ph = math.asin(-lam[0]), math.atan2(lam[1], lam[2])
+            _node_row(self._ax, self._acoef, self._atail, _weights(self._wt, self._tn, th),
+                      _weights(self._wp, self._pn, ph), np.ones(1), self._acols["pressure_jump"], self._adest, hc,
+                      row, False)
+        a = np.concatenate([row[self._slices["M"]].reshape(6, 3), row[self._slices["Ma"]].reshape(6, 3)], axis=1)
+        pt = self.moment_point if about is None else np.asarray(about, float)
+        d = self.origin - pt
+        x = np.array([[0.0, -d[2], d[1]], [d[2], 0.0, -d[0]], [-d[1], d[0], 0.0]])
+        t = np.eye(6)
+        t[:3, 3:] = -x
+        u = np.eye(6)
+        u[3:, :3] = x
+        return t.T @ a @ u.T
+
+
+_UPPER = np.triu_indices(6)
+
+
+def _node_splines(hs, data, free):
+    """Height splines of node data (n_h, A, B, C, ncol) with free-air values (A, B, C, ncol):
+    coefficients (n_h - 1, A, B, C, 4, ncol) and tails (A, B, C, 3, ncol) for `_node_row`."""
+    shape = data.shape[1:4]
+    coef = np.empty((hs.size - 1,) + shape + (4, data.shape[4]))
+    tail = np.empty(shape + (3, data.shape[4]))
+    for idx in np.ndindex(*shape):
+        sp = HeightSpline.build(hs, data[(slice(None),) + idx], free[idx])
+        coef[(slice(None),) + idx] = sp.coef
+        tail[idx] = sp.tail
+    return np.ascontiguousarray(coef), np.ascontiguousarray(tail)
+
+
+def _packed(name, values):
+    """A family's values (n, ...) with the symmetric K stored over i <= i2 only (n, 21, 3)."""
+    values = np.asarray(values, float)
+    if name.startswith(("K_", "dK_")):
+        return values[:, _UPPER[0], _UPPER[1], :]
+    return values
+
+
+def _tau_fit_samples(ds, name, hs):
+    """Samples of a family replaced by its tau polynomial where the fit holds (the paper's option)."""
+    from .fit import evaluate
+
+    y = ds[name].values.copy()
+    if name + "_fit" in ds and "fit_ok" in ds and bool(ds["fit_ok"].sel(family=name).item()):
+        sel = hs >= float(ds.attrs["fit_min_h_over_c"])
+        y[sel] = evaluate(ds[name + "_fit"].values, hs[sel])
+    return y

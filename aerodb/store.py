@@ -1,17 +1,20 @@
 """The database file: one xarray Dataset in one HDF5 file (netCDF4 layout, h5netcdf engine).
 
-- `write(ds, path)`: atomic (temporary file in the same folder, then rename), so
-  an interrupted write leaves the old file.
+- `write(ds, path)`: every variable gets a SHA-256 digest of its data (attribute
+  `sha256`), then the file is written atomically (temporary file in the same
+  folder, then rename), so an interrupted write leaves the old file.
 - `load(path)`: opens with the h5netcdf engine and refuses a file it cannot
   trust (`DatabaseError` naming the file and what is wrong): unreadable or
-  truncated, wrong schema version, a missing variable or coordinate, a wrong
-  shape, a non-finite value.
+  truncated, another schema version, a missing attribute, variable or
+  coordinate, a wrong shape, a non-finite value, a digest that does not match
+  the data (a flipped byte), all against `aerodb.schema`.
 - `replay_check_cases(ds)`: the stored check cases through the tensor model
   at the stored samples; returns the largest relative difference.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -21,56 +24,42 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from .database import DERIVED, SCHEMA_VERSION
-from .tensors import FAMILIES, tensor_force
+import frames
+
+from . import schema
+from .tensors import tensor_force
 
 ENGINE = "h5netcdf"
-REQUIRED_ATTRS = ("schema_version", "vehicle", "S", "b", "c_ref", "rho", "tensor_origin", "height_point",
-                  "height_point_coordinates", "fit_degree", "fit_min_h_over_c", "tau_definition")
 
 
 class DatabaseError(ValueError):
     """A database file that cannot be trusted; the message names the file and the problem."""
 
 
-def required_variables(ds_attrs) -> dict:
-    """Variable name -> dims that every database holds."""
-    req = {}
-    for f in FAMILIES:
-        req[f] = ("h_over_c", "i", "j")
-        req[f + "_inf"] = ("i", "j")
-        h, att = DERIVED[f]
-        req[h] = ("h_over_c", "i", "j")
-        req[att] = ("h_over_c", "i", "j", "k")
-        if int(ds_attrs.get("fit_degree", 0)) > 0:
-            req[f + "_fit"] = ("power", "i", "j")
-            req[f + "_residual"] = ("degree",)
-            req[f + "_residual_low"] = ("degree",)
-            req[h + "_fit"] = ("power", "i", "j")
-            req[att + "_fit"] = ("power", "i", "j", "k")
-    for integ in ("pressure_jump", "kutta_joukowski"):
-        for kk in ("K_F", "K_Q"):
-            req[f"{kk}_{integ}"] = ("h_over_c", "i", "i2", "j")
-            req[f"{kk}_{integ}_inf"] = ("i", "i2", "j")
-    req["check_inputs"] = ("check", "check_input")
-    req["check_expected"] = ("check", "check_output")
-    if ds_attrs.get("attitude_nodes"):
-        for f in FAMILIES:
-            req[f + "_att"] = ("h_over_c", "theta", "phi", "i", "j")
-        for integ in ("pressure_jump", "kutta_joukowski"):
-            for kk in ("K_F", "K_Q"):
-                req[f"{kk}_{integ}_att"] = ("h_over_c", "theta", "phi", "i", "i2", "j")
-    return req
+def digest(values) -> str:
+    """SHA-256 of an array's data as little-endian C-order bytes (strings as UTF-8)."""
+    a = np.asarray(values)
+    if a.dtype.kind in "UO":
+        return hashlib.sha256("\x1f".join(map(str, a.reshape(-1).tolist())).encode()).hexdigest()
+    return hashlib.sha256(np.ascontiguousarray(a, dtype=a.dtype.newbyteorder("<")).tobytes()).hexdigest()
+
+
+def with_digests(ds: xr.Dataset) -> xr.Dataset:
+    """A copy of ds whose every data variable and coordinate carries the digest of its data."""
+    out = ds.copy()
+    for name in list(out.data_vars) + list(out.coords):
+        out[name].attrs[schema.DIGEST] = digest(out[name].values)
+    return out
 
 
 def write(ds: xr.Dataset, path) -> Path:
-    """Write the Dataset atomically to `path` (HDF5, netCDF4 layout)."""
+    """Write the Dataset with data digests atomically to `path` (HDF5, netCDF4 layout)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine=ENGINE, invalid_netcdf=False)
+        with_digests(ds).to_netcdf(tmp, engine=ENGINE, invalid_netcdf=False)
         with open(tmp, "rb+") as f:
             os.fsync(f.fileno())
         os.replace(tmp, path)
@@ -79,6 +68,51 @@ def write(ds: xr.Dataset, path) -> Path:
             os.remove(tmp)
         raise
     return path
+
+
+def check(ds: xr.Dataset, source: str = "database") -> xr.Dataset:
+    """Refuse (DatabaseError naming `source`) a Dataset that does not follow the schema."""
+    ver = ds.attrs.get("schema_version")
+    if ver != schema.SCHEMA_VERSION:
+        raise DatabaseError(f"{source}: schema version {ver!r}, this program reads {schema.SCHEMA_VERSION!r}; "
+                            "rebuild it with `wig tensors`")
+    for att in schema.REQUIRED_ATTRS:
+        if att not in ds.attrs:
+            raise DatabaseError(f"{source}: attribute {att!r} missing")
+    for c, n in (("i", 6), ("i2", 6), ("j", 3), ("k", 3)):
+        if c not in ds.coords or ds.sizes.get(c) != n:
+            raise DatabaseError(f"{source}: coordinate {c!r} missing or not of length {n}")
+    if "h_over_c" not in ds.coords:
+        raise DatabaseError(f"{source}: coordinate 'h_over_c' missing")
+    h = ds["h_over_c"].values
+    if h.size < 2 or not np.all(np.isfinite(h)) or np.any(h <= 0) or np.any(np.diff(h) <= 0):
+        raise DatabaseError(f"{source}: coordinate 'h_over_c' must hold 2 or more finite values > 0, increasing")
+    try:
+        env = json.loads(ds.attrs["envelope"])
+        for key in ("h_over_c", "theta_deg", "phi_deg", "alpha_deg", "beta_deg"):
+            if len(env[key]) != 2:
+                raise ValueError(key)
+    except (ValueError, KeyError, TypeError) as exc:
+        raise DatabaseError(f"{source}: attribute 'envelope' is not a valid envelope ({exc})") from exc
+    for name, dims in schema.required_variables(ds.attrs).items():
+        if name not in ds:
+            raise DatabaseError(f"{source}: variable {name!r} missing")
+        if ds[name].dims != dims:
+            raise DatabaseError(f"{source}: variable {name!r} has dims {ds[name].dims}, expected {dims}")
+    for name in list(ds.data_vars) + list(ds.coords):
+        var = ds[name]
+        vals = var.values
+        if np.issubdtype(vals.dtype, np.complexfloating):
+            raise DatabaseError(f"{source}: variable {name!r} is complex")
+        if np.issubdtype(vals.dtype, np.number) and not np.all(np.isfinite(vals)):
+            bad = np.argwhere(~np.isfinite(vals))[0].tolist()
+            raise DatabaseError(f"{source}: variable {name!r} has a non-finite value at index {bad}")
+        want = var.attrs.get(schema.DIGEST)
+        if want is None:
+            raise DatabaseError(f"{source}: variable {name!r} carries no data digest")
+        if digest(vals) != want:
+            raise DatabaseError(f"{source}: variable {name!r} does not match its digest (the file is damaged)")
+    return ds
 
 
 def load(path) -> xr.Dataset:
@@ -92,55 +126,30 @@ def load(path) -> xr.Dataset:
         ds = xr.load_dataset(path, engine=ENGINE)
     except Exception as exc:  # h5py/h5netcdf raise many types for a damaged file
         raise DatabaseError(f"{path}: not a readable HDF5 database ({type(exc).__name__}: {exc})") from exc
-    ver = ds.attrs.get("schema_version")
-    if ver != SCHEMA_VERSION:
-        raise DatabaseError(f"{path}: schema version {ver!r}, this program reads {SCHEMA_VERSION!r}")
-    for c, n in (("i", 6), ("i2", 6), ("j", 3), ("k", 3)):
-        if c not in ds.coords or ds.sizes.get(c) != n:
-            raise DatabaseError(f"{path}: coordinate {c!r} missing or not of length {n}")
-    if "h_over_c" not in ds.coords:
-        raise DatabaseError(f"{path}: coordinate 'h_over_c' missing")
-    h = ds["h_over_c"].values
-    if h.size == 0 or not np.all(np.isfinite(h)) or np.any(h <= 0) or np.any(np.diff(h) <= 0):
-        raise DatabaseError(f"{path}: coordinate 'h_over_c' must be finite, > 0 and strictly increasing")
-    for att in REQUIRED_ATTRS:
-        if att not in ds.attrs:
-            raise DatabaseError(f"{path}: attribute {att!r} missing")
-    for name, dims in required_variables(ds.attrs).items():
-        if name not in ds:
-            raise DatabaseError(f"{path}: variable {name!r} missing")
-        if ds[name].dims != dims:
-            raise DatabaseError(f"{path}: variable {name!r} has dims {ds[name].dims}, expected {dims}")
-    for name, var in ds.data_vars.items():
-        vals = var.values
-        if np.issubdtype(vals.dtype, np.complexfloating):
-            raise DatabaseError(f"{path}: variable {name!r} is complex")
-        if np.issubdtype(vals.dtype, np.number) and not np.all(np.isfinite(vals)):
-            bad = np.argwhere(~np.isfinite(vals))[0].tolist()
-            raise DatabaseError(f"{path}: variable {name!r} has a non-finite value at index {bad}")
-    return ds
+    return check(ds, str(path))
 
 
 def replay_check_cases(ds: xr.Dataset) -> dict:
     """Replay the check cases through the tensor model at the stored samples.
 
     Returns {"cases": [...], "max_rel_diff": float}: the model's linearised
-    pressure-jump CL, CD, Cm against the stored solver values.
+    pressure-jump CL, CD, Cm against the stored solver values, differences relative to the
+    largest stored coefficient.
     """
-    S, c, rho = float(ds.attrs["S"]), float(ds.attrs["c_ref"]), float(ds.attrs["rho"])
+    S, b, c, rho = float(ds.attrs["S"]), float(ds.attrs["b"]), float(ds.attrs["c_ref"]), float(ds.attrs["rho"])
     out = []
     worst = 0.0
+    scale = float(np.max(np.abs(ds["check_expected"].values)))  # a case at zero lift has no scale of its own
     for k in range(ds.sizes["check"]):
         h, a_deg, speed = ds["check_inputs"].values[k]
         t = {f: ds[f].sel(h_over_c=h, method="nearest").values for f in ("M", "Mw", "Nw")}
         a = math.radians(a_deg)
-        nu = speed * np.array([math.cos(a), 0.0, math.sin(a), 0.0, 0.0, 0.0])
+        nu = np.concatenate([frames.body_velocity(speed, a), np.zeros(3)])
         f, m = tensor_force(t, nu)
-        q = 0.5 * rho * speed ** 2 * S
-        got = np.array([(-f[2] * math.cos(a) + f[0] * math.sin(a)) / q,
-                        (-f[0] * math.cos(a) - f[2] * math.sin(a)) / q, m[1] / (q * c)])
+        co = frames.wind_coefficients(f, m, a, 0.0, 0.5 * rho * speed ** 2 * S, b, c)
+        got = np.array([co["CL"], co["CD"], co["Cm"]])
         exp = ds["check_expected"].values[k]
-        rel = float(np.max(np.abs(got - exp)) / np.max(np.abs(exp)))
+        rel = float(np.max(np.abs(got - exp)) / scale)
         worst = max(worst, rel)
         out.append({"h_over_c": float(h), "alpha_deg": float(a_deg), "expected": exp.tolist(),
                     "model": got.tolist(), "rel_diff": rel})
@@ -148,9 +157,9 @@ def replay_check_cases(ds: xr.Dataset) -> dict:
 
 
 def summary(ds: xr.Dataset) -> dict:
-    """Contents, fit quality and check cases of a database, JSON-ready."""
+    """Contents, fit quality, envelope and check cases of a database, JSON-ready."""
     fams = {}
-    for f in (list(ds["family"].values) if "family" in ds.coords else FAMILIES):
+    for f in schema.FAMILIES:
         entry = {"largest_component": float(np.max(np.abs(ds[f].values)))}
         if f + "_residual" in ds:
             entry["residual_by_degree"] = {int(d): float(r) for d, r in zip(ds["degree"].values, ds[f + "_residual"].values)}
@@ -159,7 +168,10 @@ def summary(ds: xr.Dataset) -> dict:
         if "fit_ok" in ds:
             entry["fit_ok"] = bool(ds["fit_ok"].sel(family=f).item())
         fams[f] = entry
-    return {"attrs": {k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items()},
-            "h_over_c": ds["h_over_c"].values.tolist(), "variables": sorted(ds.data_vars),
+    attrs = {k: (v.item() if hasattr(v, "item") else v) for k, v in ds.attrs.items()}
+    return {"attrs": attrs, "h_over_c": ds["h_over_c"].values.tolist(), "variables": sorted(ds.data_vars),
+            "envelope": json.loads(ds.attrs["envelope"]),
+            "attitude_nodes_deg": ({"theta": np.degrees(ds["theta"].values).tolist(),
+                                    "phi": np.degrees(ds["phi"].values).tolist()} if "theta" in ds.coords else None),
             "families": fams, "check_cases": replay_check_cases(ds),
             "tensor_origin": json.loads(ds.attrs["tensor_origin"])}

@@ -1,65 +1,117 @@
-"""Plain-array view of a database for evaluation inside loops (no xarray there).
+"""Plain-array interpolation tables of the database families (no xarray inside a loop).
 
-`Tables.from_dataset(ds)` extracts the samples, free-air values and fits once;
-`Tables.at(family, h_over_c)` evaluates a family: from its tau polynomial
-where the fit holds (h/c >= the fit's lower limit and `fit_ok`), otherwise by
-a monotone cubic (PCHIP) interpolation of the samples in log h/c; free air
-for h/c = inf; refuses h/c outside (0, inf] and below the lowest sample.
+One scheme for every family, C2 in height and C2 in attitude within the nodes:
+
+- height: a not-a-knot cubic spline of the samples in x = log(h/c); above the
+  highest sample a quadratic in tau (`aerodb.fit.tau`) that takes the top
+  sample's value and slope and reaches the free-air value at tau = 0
+  (h = inf), so the family goes to free air with a continuous derivative;
+- attitude: tensor-product cubic splines over the pitch and roll nodes (not-a-knot;
+  two nodes: linear; one node: that attitude only), as fixed weights of the
+  node values ("cardinal" splines), so an evaluation is a weighted sum.
+
+Layouts are chosen for the evaluation kernels in `aerodb.model`: the column
+(family component) index is last and contiguous.
+
+- `HeightSpline.build(h_over_c, samples, free)`: coefficients (n-1, 4, ncol), tail (3, ncol);
+- `cardinal_weights(nodes)`: (n-1, 4, n) ascending-power weights of each node per interval;
+- `tau_and_slope(h_over_c)`: tau and d tau / d(h/c).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
+from scipy.interpolate import CubicSpline
 
-from . import fit as taufit
+from .fit import tau
 
 
-@dataclass
-class Tables:
-    h_over_c: np.ndarray
-    samples: dict
-    free: dict
-    fits: dict = field(default_factory=dict)
-    fit_ok: dict = field(default_factory=dict)
-    fit_min: float = 0.25
-    _splines: dict = field(default_factory=dict)
+def tau_and_slope(h_over_c: float) -> tuple[float, float]:
+    """(tau, d tau / d(h/c)) at h/c: d tau/dh = -2 tau / sqrt(1 + 4 h^2)."""
+    s = math.sqrt(1.0 + 4.0 * h_over_c * h_over_c)
+    t = s - 2.0 * h_over_c
+    return t, -2.0 * t / s
+
+
+@dataclass(frozen=True)
+class HeightSpline:
+    """Cubic spline in log(h/c) of samples (n, ncol) plus the free-air tail.
+
+    x : (n,) log of the sampled h/c; coef : (n-1, 4, ncol) ascending powers of (x - x_k);
+    tail : (3, ncol) f = tail0 + tail1 tau + tail2 tau^2 above the top sample (tail0 = free air).
+    """
+
+    x: np.ndarray
+    coef: np.ndarray
+    tail: np.ndarray
 
     @classmethod
-    def from_dataset(cls, ds) -> "Tables":
-        fams = list(ds["family"].values) if "family" in ds.coords else ["M", "Mw", "Nw"]
-        samples = {f: np.ascontiguousarray(ds[f].values) for f in fams if f in ds}
-        free = {f: ds[f + "_inf"].values for f in ("M", "Mw", "Nw", "Ma") if f + "_inf" in ds}
-        fits, ok = {}, {}
-        for f in samples:
-            if f + "_fit" in ds:
-                fits[f] = ds[f + "_fit"].values
-                ok[f] = bool(ds["fit_ok"].sel(family=f).item()) if "fit_ok" in ds else True
-        return cls(ds["h_over_c"].values.astype(float), samples, free, fits, ok,
-                   float(ds.attrs.get("fit_min_h_over_c", 0.25)))
+    def build(cls, h_over_c, samples, free) -> "HeightSpline":
+        h = np.asarray(h_over_c, float)
+        y = np.asarray(samples, float).reshape(h.size, -1)
+        f_inf = np.asarray(free, float).reshape(-1)
+        if h.size < 2:
+            raise ValueError("a height spline needs at least 2 samples")
+        x = np.log(h)
+        if h.size >= 4:
+            cs = CubicSpline(x, y, axis=0, bc_type="not-a-knot")
+            coef = np.ascontiguousarray(np.transpose(cs.c[::-1], (1, 0, 2)))
+            slope_x = cs(x[-1], 1)
+        else:  # too few for a cubic: piecewise linear
+            coef = np.zeros((h.size - 1, 4, y.shape[1]))
+            coef[:, 0] = y[:-1]
+            coef[:, 1] = np.diff(y, axis=0) / np.diff(x)[:, None]
+            slope_x = coef[-1, 1]
+        t_top, dt_dh = tau_and_slope(float(h[-1]))
+        slope_t = slope_x / (h[-1] * dt_dh)             # d f / d tau at the top sample
+        c2 = (slope_t * t_top - (y[-1] - f_inf)) / t_top ** 2
+        c1 = slope_t - 2.0 * c2 * t_top
+        return cls(x, coef, np.ascontiguousarray(np.stack([f_inf, c1, c2])))
 
-    def _spline(self, f):
-        if f not in self._splines:
-            self._splines[f] = PchipInterpolator(np.log(self.h_over_c), self.samples[f], axis=0, extrapolate=False)
-        return self._splines[f]
-
-    def at(self, family: str, h_over_c: float, use_fit: bool = True) -> np.ndarray:
-        """Family value at one h/c [SI units of the family]; use_fit=False interpolates the samples."""
-        if family not in self.samples:
-            raise KeyError(f"unknown family {family!r}; stored: {', '.join(self.samples)}")
+    def __call__(self, h_over_c: float) -> np.ndarray:
+        """Plain-numpy evaluation at one h/c (the kernels' twin, for tests and set-up)."""
         h = float(h_over_c)
-        if math.isinf(h) and h > 0:
-            return self.free.get(family, np.zeros_like(self.samples[family][0]))
-        if not (math.isfinite(h) and h > 0):
-            raise ValueError(f"h/c must be > 0 (or inf for free air), got {h_over_c!r}")
-        lo, hi = self.h_over_c[0], self.h_over_c[-1]
-        if h < lo * (1 - 1e-12):
-            raise ValueError(f"h/c = {h:g} is below the lowest sample {lo:g} of the database")
-        if use_fit and family in self.fits and self.fit_ok.get(family, False) and h >= self.fit_min:
-            return taufit.evaluate(self.fits[family], h)
-        if h > hi:
-            raise ValueError(f"h/c = {h:g} is above the highest sample {hi:g} and {family} has no valid fit")
-        return self._spline(family)(math.log(h))
+        if h > math.exp(self.x[-1]):
+            t = 0.0 if math.isinf(h) else float(tau(h))
+            return self.tail[0] + t * (self.tail[1] + t * self.tail[2])
+        xv = math.log(h)
+        k = min(max(int(np.searchsorted(self.x, xv)) - 1, 0), self.x.size - 2)
+        d = xv - self.x[k]
+        c = self.coef[k]
+        return c[0] + d * (c[1] + d * (c[2] + d * c[3]))
+
+
+def cardinal_weights(nodes) -> np.ndarray:
+    """(max(n-1, 1), 4, n) ascending-power weights: the spline through node values y at
+    nodes[k] + d in interval k is sum_p d^p sum_a W[k, p, a] y_a (not-a-knot cubic for n >= 4,
+    the interpolating quadratic for 3, linear for 2, the constant for 1)."""
+    nodes = np.asarray(nodes, float)
+    n = nodes.size
+    if n == 1:
+        w = np.zeros((1, 4, 1))
+        w[0, 0, 0] = 1.0
+        return w
+    if n == 2:
+        w = np.zeros((1, 4, 2))
+        w[0, 0] = (1.0, 0.0)
+        w[0, 1] = np.array([-1.0, 1.0]) / (nodes[1] - nodes[0])
+        return w
+    cs = CubicSpline(nodes, np.eye(n), axis=0, bc_type="not-a-knot")
+    return np.ascontiguousarray(np.transpose(cs.c[::-1], (1, 0, 2)))
+
+
+def mirror_signs(family: str) -> np.ndarray:
+    """Signs (flattened over the family's components) that take a family at roll phi to -phi on
+    a mirror-symmetric vehicle: lateral indices (v, p, r; force y; moment x, z) flip, so a
+    component keeps its sign with an even count of them (DESIGN.md, symmetry)."""
+    s_i = np.array([1, -1, 1, -1, 1, -1], float)
+    s_force = np.array([1, -1, 1], float)
+    s_moment = np.array([-1, 1, -1], float)
+    moment = family in ("Nw", "Ma", "Mas") or family.startswith("K_Q")
+    s_j = s_moment if moment else s_force
+    if family.startswith("K_"):
+        return (s_i[:, None, None] * s_i[None, :, None] * s_j[None, None, :]).reshape(-1)
+    return (s_i[:, None] * s_j[None, :]).reshape(-1)

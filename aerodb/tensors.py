@@ -29,6 +29,7 @@ Contents
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,9 +62,10 @@ class UnitSolution:
     gamma: np.ndarray
 
 
-def unit_solution(config: Configuration) -> UnitSolution:
-    """Solve the six unit problems of a configuration with one LU factorisation."""
-    system = assemble(config.lattice, config.ground, BODY_X_WAKE, config.settings)
+def unit_solution(config: Configuration, wake=BODY_X_WAKE) -> UnitSolution:
+    """Solve the six unit problems of a configuration with one LU factorisation; the rigid wake
+    along the unit vector `wake` (default body -x, the tensors' wake)."""
+    system = assemble(config.lattice, config.ground, np.asarray(wake, float), config.settings)
     gamma = system.solve(system.rhs_unit(config.origin))
     return UnitSolution(config, system, gamma)
 
@@ -115,12 +117,105 @@ FAMILIES = ("M", "Mw", "Nw", "Ma")
 ATTITUDE = {"M": "H", "Mw": "Hw", "Nw": "HNw", "Ma": "Ha"}
 
 
-def _at(config: Configuration, lam=None, h=None) -> dict:
+def _unit_at(config: Configuration, lam=None, h=None) -> UnitSolution:
     g = config.ground
     g2 = Ground(tuple(lam) if lam is not None else g.lam, float(h) if h is not None else g.h, g.height_point,
                 g.height_point_name)
-    return apparent_mass(unit_solution(Configuration(config.lattice, g2, config.origin, config.rho,
-                                                     config.settings)))
+    return unit_solution(Configuration(config.lattice, g2, config.origin, config.rho, config.settings))
+
+
+def _at(config: Configuration, lam=None, h=None) -> dict:
+    return apparent_mass(_unit_at(config, lam, h))
+
+
+#: first row of the shed-wake ramp [c_ref] and the growth of the rows after it
+RAMP_FIRST_ROW_OVER_C = 1.0 / 128.0
+RAMP_GROWTH = 1.1
+
+
+def ramp_wake(lattice, ground: Ground, e_w, length: float):
+    """A fixed wake along e_w from the trailing edge's wake start, rows from c/128 growing by 1.1
+    to `length` [m] (truncated at the ground as `vlm.steady.build_wake`): corners (R T, 4, 3),
+    images, the distance s of each row's middle from the wake start (R T,), its strip (R T,).
+    The ramp's normalwash comes from within about 0.1 c of the edge (c/128 and c/256 first rows
+    agree to 0.3%)."""
+    c = lattice.reference.c_ref
+    ds = RAMP_FIRST_ROW_OVER_C * c
+    edges = [0.0]
+    while edges[-1] < length:
+        edges.append(min(length, edges[-1] + ds))
+        ds *= RAMP_GROWTH
+    edges = np.array(edges)
+    e = np.asarray(e_w, float) / np.linalg.norm(e_w)
+    port, star = lattice.te_port, lattice.te_starboard
+    t = len(port)
+    lp = np.full(t, np.inf)
+    ls = np.full(t, np.inf)
+    if ground is not None:
+        lam = np.asarray(ground.lam, float)
+        descent = lam @ e / np.linalg.norm(lam)
+        if descent > 0.0:
+            lp, ls = ground.heights(port) / descent, ground.heights(star) / descent
+    rings, s_mid, strip = [], [], []
+    for a, b in zip(edges[:-1], edges[1:]):
+        pa, pb, sa, sb = np.minimum(a, lp), np.minimum(b, lp), np.minimum(a, ls), np.minimum(b, ls)
+        rings.append(np.stack([port + pa[:, None] * e, star + sa[:, None] * e, star + sb[:, None] * e,
+                               port + pb[:, None] * e], axis=1))
+        s_mid.append(np.full(t, 0.5 * (a + b)))
+        strip.append(np.arange(t))
+    corners = np.concatenate(rings)
+    s_mid, strip = np.concatenate(s_mid), np.concatenate(strip)
+    keep = (np.linalg.norm(corners[:, 2] - corners[:, 1], axis=1)
+            + np.linalg.norm(corners[:, 3] - corners[:, 0], axis=1)) > 1e-12
+    corners = np.ascontiguousarray(corners[keep])
+    images = np.ascontiguousarray(ground.images(corners)) if ground is not None else np.zeros((0, 4, 3))
+    return corners, images, s_mid[keep], strip[keep]
+
+
+def sink_rate_tensors(unit: UnitSolution, up: UnitSolution, down: UnitSolution, dh: float) -> dict:
+    """Sink-rate tensors Ms, Mas (6, 3) of a configuration: d/dh of the body impulse and angular
+    impulse with the lag of the shed wake, from the unit solutions at h and h +- dh [m].
+
+    In a steady descent the ring strengths are Gamma_qs(h) + dGamma, first order in hdot:
+    - the rate of the quasi-steady strengths gives -hdot Mh^T nu (Mh = dM/dh with the wake moving
+      with the body: the quasi-steady solution at every height), the paper's term;
+    - the wake already shed stays where it was, along the path, but carries the trailing-edge
+      strengths of earlier, higher instants: at a distance s behind the edge
+      Gamma_TE(t - s/U) = Gamma_TE,qs - (s/U) hdot dGamma_TE/dh, U the wake's growth rate (u for
+      the body-x wake). That ramp of shed spanwise vorticity (Kelvin) induces a normalwash the
+      lattice answers with dGamma = -(hdot/u) R nu, R_k = A^-1 (-B_s dGamma_k,TE/dh), A the steady
+      system, B_s the normalwash of a fixed wake of strength s dGamma_TE/dh from the edge (a
+      quarter panel ahead of the steady wake start, where a time march sheds as dt -> 0). Loaded by
+      the streamwise velocity u, its force is -hdot Mhw^T nu, Mhw_k the pressure-jump force of R_k
+      at unit u; its moment about the tensor origin likewise (Mahw).
+    Ms = Mh + Mhw, Mas = Mah + Mahw; the full model's sink-rate terms are -hdot Ms^T nu and
+    -hdot Mas^T nu. Neglected: O(hdot^2), the induced-velocity loads of dGamma and of the ramp
+    (under 2% of the effect on the Fig. 2b descent), the v and r loading of dGamma.
+    """
+    from vlm.forces import integrate_rings, segment_midpoints
+    from vlm.kernels import ring_normalwash_matrix
+
+    lat = unit.system.lattice
+    rho = unit.config.rho
+    o = np.asarray(unit.config.origin, float)
+    gh = (up.gamma - down.gamma) / (2.0 * dh)
+    t_up, t_down = apparent_mass(up), apparent_mass(down)
+    mh = (t_up["M"] - t_down["M"]) / (2.0 * dh)
+    mah = (t_up["Ma"] - t_down["Ma"]) / (2.0 * dh)
+    ground = unit.config.ground
+    length = unit.config.settings.wake_length_over_c * lat.reference.c_ref
+    corners, images, s_mid, strip = ramp_wake(lat, ground, unit.system.wake.direction, length)
+    ring = lat.corners[lat.te_ring]
+    shift = 0.25 * np.linalg.norm(0.5 * (ring[:, 2] + ring[:, 3]) - 0.5 * (ring[:, 0] + ring[:, 1]), axis=1)
+    b = ring_normalwash_matrix(np.ascontiguousarray(lat.collocation), np.ascontiguousarray(lat.normal),
+                               corners, images, np.arange(len(corners)), len(corners), unit.system.rc)
+    r = unit.system.solve(-(b @ ((s_mid + shift[strip])[:, None] * gh[lat.te_ring][strip])))
+    vx = np.broadcast_to(np.array([-1.0, 0.0, 0.0]), segment_midpoints(lat).shape)
+    mhw, mahw = np.zeros((6, 3)), np.zeros((6, 3))
+    for k in range(6):
+        ld = integrate_rings(lat, r[:, k], vx, rho, o)[0]
+        mhw[k], mahw[k] = ld.force, ld.moment
+    return {"Ms": mh + mhw, "Mas": mah + mahw}
 
 
 def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float = 1e-2,
@@ -128,7 +223,7 @@ def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float
     """M, Mw, Nw at a configuration and their derivatives by central differences.
 
     Height derivatives `Mh`, `Mwh`, `Nwh` = d/dh [per m] at constant lambda (the
-    wake moves with the body); attitude derivatives `H`, `Hw`, `HNw` (6, 3, 3) =
+    wake moves with the body), and the sink-rate tensors `Ms`, `Mas` (`sink_rate_tensors`); attitude derivatives `H`, `Hw`, `HNw` (6, 3, 3) =
     d/dlambda_k at constant height of the height point, through the homogeneous
     extension of the ground plane {lambda . (r - r_h) = h} to non-unit lambda
     (so d/dlambda_z = -h d/dh exactly). Steps are relative: h_step * h and
@@ -141,9 +236,11 @@ def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float
     g = config.ground
     lam = np.asarray(g.lam, float)
     dh = h_step * g.h
-    up, down = _at(config, h=g.h + dh), _at(config, h=g.h - dh)
+    u_up, u_down = _unit_at(config, h=g.h + dh), _unit_at(config, h=g.h - dh)
+    up, down = apparent_mass(u_up), apparent_mass(u_down)
     for f in FAMILIES:
         out[f + "h"] = (up[f] - down[f]) / (2 * dh)
+    out.update(sink_rate_tensors(unit if unit is not None else unit_solution(config), u_up, u_down, dh))
     for hname in ATTITUDE.values():
         out[hname] = np.zeros((6, 3, 3))
     for k in range(3):
@@ -155,49 +252,73 @@ def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float
     return out
 
 
-def remainder(unit: UnitSolution, moment_point=None) -> dict:
-    """Remainder tensors K (6, 6, 3): solver force minus steady tensor model, as quadratic forms.
+def solver_form(unit: UnitSolution) -> dict:
+    """The solver's loads with the local velocity as symmetric quadratic forms in nu.
 
-    With the body-x wake every solver force with the local velocity is an exact
-    quadratic form in nu: Gamma and the induced velocity are linear in nu. For
-    each integration ("pressure_jump", "kutta_joukowski") K_F and K_Q (moment about the
-    tensor origin) are symmetric in (i, i2), and at this configuration
-    F = -u Mw^T nu + nu_i nu_i2 K_F[i, i2] (likewise Q with -v x M^T nu - u Nw^T nu)
-    reproduce the solver to round-off, rate terms, backwash and suction included.
+    With a rigid wake of fixed direction Gamma and the induced velocity are linear in nu, so
+    each integration's force and moment about the tensor origin are exactly
+    F = nu_i nu_i2 B_F[i, i2], Q = nu_i nu_i2 B_Q[i, i2]: {integration: {"B_F", "B_Q"}} (6, 6, 3).
     """
     from vlm.forces import integrate_rings_bilinear, segment_midpoints
 
     lat = unit.system.lattice
     origin = np.asarray(unit.config.origin, float)
-    rho = unit.config.rho
     mids = segment_midpoints(lat)
     rel = mids - origin
     v_unit = []
     for i in range(6):
-        if i < 3:
-            vk = np.broadcast_to(-np.eye(3)[i], mids.shape)
-        else:
-            vk = -np.cross(np.eye(3)[i - 3], rel)
+        vk = np.broadcast_to(-np.eye(3)[i], mids.shape) if i < 3 else -np.cross(np.eye(3)[i - 3], rel)
         v_unit.append(vk + unit.system.velocity(mids, unit.gamma[:, i]))
+    bil = integrate_rings_bilinear(lat, unit.gamma, np.stack(v_unit), unit.config.rho, origin)
     out = {}
-    t = apparent_mass(unit)
-    tf = np.zeros((6, 6, 3))
-    tq = np.zeros((6, 6, 3))
-    for i in range(6):  # the tensor model's bilinear form, symmetrised
-        tf[0, i] -= 0.5 * t["Mw"][i]
-        tf[i, 0] -= 0.5 * t["Mw"][i]
-        tq[0, i] -= 0.5 * t["Nw"][i]
-        tq[i, 0] -= 0.5 * t["Nw"][i]
-        for a in range(3):
-            c = -np.cross(np.eye(3)[a], t["M"][i])
-            tq[a, i] += 0.5 * c
-            tq[i, a] += 0.5 * c
-    bil = integrate_rings_bilinear(lat, unit.gamma, np.stack(v_unit), rho, origin)
     for name, key in (("pressure_jump", "pj"), ("kutta_joukowski", "kj")):
         bf, bq = bil[key + "_force"], bil[key + "_moment"]
-        out[name] = {"K_F": 0.5 * (bf + bf.transpose(1, 0, 2)) - tf,
-                     "K_Q": 0.5 * (bq + bq.transpose(1, 0, 2)) - tq}
+        out[name] = {"B_F": 0.5 * (bf + bf.transpose(1, 0, 2)), "B_Q": 0.5 * (bq + bq.transpose(1, 0, 2))}
     return out
+
+
+def tensor_form(tensors: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The steady tensor model F = -u Mw^T nu, Q = -v x M^T nu - u Nw^T nu as symmetric quadratic
+    forms (6, 6, 3) in nu."""
+    tf = np.zeros((6, 6, 3))
+    tq = np.zeros((6, 6, 3))
+    for i in range(6):
+        tf[0, i] -= 0.5 * tensors["Mw"][i]
+        tf[i, 0] -= 0.5 * tensors["Mw"][i]
+        tq[0, i] -= 0.5 * tensors["Nw"][i]
+        tq[i, 0] -= 0.5 * tensors["Nw"][i]
+        for a in range(3):
+            c = -np.cross(np.eye(3)[a], tensors["M"][i])
+            tq[a, i] += 0.5 * c
+            tq[i, a] += 0.5 * c
+    return tf, tq
+
+
+def remainder(unit: UnitSolution) -> dict:
+    """Remainder tensors K (6, 6, 3): solver force minus steady tensor model, as quadratic forms.
+
+    With the body-x wake every solver force with the local velocity is an exact
+    quadratic form in nu (`solver_form`). For each integration ("pressure_jump",
+    "kutta_joukowski") K_F and K_Q (moment about the tensor origin) are symmetric in
+    (i, i2), and at this configuration F = -u Mw^T nu + nu_i nu_i2 K_F[i, i2] (likewise Q
+    with -v x M^T nu - u Nw^T nu) reproduce the solver to round-off, rate terms, backwash and
+    suction included.
+    """
+    tf, tq = tensor_form(apparent_mass(unit))
+    return {name: {"K_F": b["B_F"] - tf, "K_Q": b["B_Q"] - tq} for name, b in solver_form(unit).items()}
+
+
+def wake_correction(config: Configuration, alpha: float, beta: float, body_x: dict | None = None) -> dict:
+    """dK (6, 6, 3) per integration: the solver's quadratic forms with the rigid wake along the
+    free stream of (alpha, beta) [rad], e_w = -(cos a cos b, sin b, sin a cos b), minus those with
+    the body-x wake (`body_x`: `solver_form` of the body-x unit solution, computed if None).
+    Added to K it makes the model the free-stream-wake solver at this configuration."""
+    if body_x is None:
+        body_x = solver_form(unit_solution(config))
+    e_w = -np.array([math.cos(alpha) * math.cos(beta), math.sin(beta), math.sin(alpha) * math.cos(beta)])
+    fs = solver_form(unit_solution(config, e_w))
+    return {name: {"dK_F": fs[name]["B_F"] - body_x[name]["B_F"], "dK_Q": fs[name]["B_Q"] - body_x[name]["B_Q"]}
+            for name in fs}
 
 
 def model_force(tensors: dict, k: dict | None, nu) -> tuple[np.ndarray, np.ndarray]:

@@ -313,7 +313,7 @@ def _refuse_unused(a, names, command):
 
 def cmd_tensors(a):
     from aerodb import store
-    from aerodb.database import build_database, default_grid
+    from aerodb.database import build_database
 
     if a.degree < 1:
         raise CommandError(f"--degree must be >= 1, got {a.degree}")
@@ -325,22 +325,30 @@ def cmd_tensors(a):
                            "--alpha, --pitch and --roll are not used")
     _check_output(a.output, "output")
 
+    if a.first_order_attitude and (a.pitch_nodes or a.roll_nodes):
+        raise CommandError("--first-order-attitude samples no attitude nodes: drop --pitch-nodes/--roll-nodes")
     lat, ref = _lattice_and_reference(a)
-    hs = a.h_over_c if a.h_over_c else default_grid().tolist()
-    bad = [h for h in hs if not (math.isfinite(h) and h > 0)]
+    hs = a.h_over_c
+    bad = [h for h in (hs or []) if not (math.isfinite(h) and h > 0)]
     if bad:
         raise CommandError(f"--h-over-c values must be > 0, got {bad}")
     hp = _point(a.height_at) or "trailing_edge"
     lat.point(hp)
 
-    def progress(k, n, h):
-        print(f"[{k}/{n}] h/c = {h:g}: tensors and derivatives done", file=sys.stderr, flush=True)
+    def progress(k, n, label):
+        print(f"[{k}/{n}] {label}", file=sys.stderr, flush=True)
 
     nodes = {}
+    if a.first_order_attitude:
+        nodes["pitch_nodes"] = nodes["roll_nodes"] = None
     if a.pitch_nodes:
         nodes["pitch_nodes"] = [math.radians(x) for x in a.pitch_nodes]
+        nodes.setdefault("roll_nodes", [0.0] if not a.roll_nodes else None)
     if a.roll_nodes:
         nodes["roll_nodes"] = [math.radians(x) for x in a.roll_nodes]
+        nodes.setdefault("pitch_nodes", [0.0])
+    if a.body_x_wake:
+        nodes["wake_nodes"] = None
     ds = build_database(lat, hs, hp, origin=ref.moment_point, rho=a.rho, degree=a.degree, name=a.wing,
                         progress=progress, **nodes)
     path = store.write(ds, a.output)
@@ -366,6 +374,12 @@ def cmd_db_show(a):
           f"c_ref {at['c_ref']:.4g} m ({at['c_ref_definition']}), rho {at['rho']} kg/m^3")
     print(f"  height point {at['height_point']} {at['height_point_coordinates']}, tensor origin {s['tensor_origin']}, "
           f"{len(s['h_over_c'])} heights h/c {min(s['h_over_c']):g}..{max(s['h_over_c']):g}; fits: {at['fits']}")
+    env = s["envelope"]
+    print(f"  envelope: h/c >= {env['h_over_c'][0]:g} (free air above the top sample), pitch "
+          f"{env['theta_deg'][0]:g}..{env['theta_deg'][1]:g} deg, roll {env['phi_deg'][0]:g}..{env['phi_deg'][1]:g} deg, "
+          f"alpha {env['alpha_deg'][0]:g}..{env['alpha_deg'][1]:g} deg, beta {env['beta_deg'][0]:g}.."
+          f"{env['beta_deg'][1]:g} deg")
+    print(f"  attitude: {at['attitude_model']}; wake: {at['wake_model']}")
     for f, e in s["families"].items():
         line = f"  {f:4s} largest |component| {e['largest_component']:.4g}"
         if "residual_by_degree" in e:
@@ -375,6 +389,67 @@ def cmd_db_show(a):
         print(line)
     cc = s["check_cases"]
     print(f"  check cases replayed: {len(cc['cases'])}, largest relative difference {cc['max_rel_diff']:.2e}")
+
+
+def _height(text: str) -> float:
+    """h/c: a finite number > 0, or inf (free air)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if math.isnan(v) or v <= 0:
+        raise argparse.ArgumentTypeError(f"h/c must be > 0 or inf, got {text!r}")
+    return v
+
+
+def cmd_model(a):
+    import frames
+    from aerodb import store
+    from aerodb.errors import ContactError, EnvelopeError
+    from aerodb.model import Model
+
+    try:
+        model = Model.from_dataset(store.load(a.file))
+    except store.DatabaseError as exc:
+        raise CommandError(str(exc)) from exc
+    alpha, beta, roll = math.radians(a.alpha), math.radians(a.beta), math.radians(a.roll)
+    pitch = math.radians(a.pitch) if a.pitch is not None else frames.level_pitch(alpha, beta, roll)
+    lam = frames.ground_normal(pitch, roll)
+    speed = 1.0
+    v = frames.body_velocity(speed, alpha, beta)
+    om = frames.dimensional_rates(a.rates_hat or (0.0, 0.0, 0.0), speed, model.b, model.c)
+    rows = []
+    for h in a.h_over_c:
+        row = {"h_over_c": None if math.isinf(h) else h}
+        try:
+            for integ in ("pressure_jump", "kutta_joukowski"):
+                ld = model.loads(v, om, lam, h * model.c, model=a.model, integration=integ, wake=a.wake,
+                                 quasi_steady=a.quasi_steady)
+                if integ == "pressure_jump":
+                    row.update(ld.coefficients)
+                    row["gamma_deg"] = math.degrees(ld.gamma)
+                    row["clearance_over_c"] = None if math.isinf(ld.clearance) else ld.clearance / model.c
+                else:
+                    row["kutta_joukowski"] = ld.coefficients
+        except (EnvelopeError, ContactError) as exc:
+            raise CommandError(f"h/c {h:g}: {exc}") from exc
+        rows.append(row)
+    inputs = {"file": a.file, "alpha": a.alpha, "beta": a.beta, "pitch": math.degrees(pitch), "roll": a.roll,
+              "rates_hat": list(a.rates_hat or (0.0, 0.0, 0.0)), "model": a.model,
+              "wake": a.wake or ("freestream" if model.has_wake else "body_x"), "quasi_steady": a.quasi_steady,
+              "moment_point": model.moment_point.tolist(), "vehicle": model.name}
+    if a.json:
+        return _dump({"inputs": inputs, "rows": rows})
+    print(f"{a.file}: {model.name}, {a.model} model, wake {inputs['wake']}, alpha {a.alpha} deg, beta {a.beta} deg, "
+          f"pitch {inputs['pitch']:.3f} deg, roll {a.roll} deg; moments about {inputs['moment_point']}")
+    print("pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ); gamma the flight-path angle")
+    print(f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':>9}   {'CL_KJ':>9} {'CD_KJ':>9} "
+          f"{'Cm_KJ':>9}  {'gamma':>7}")
+    for r in rows:
+        k = r["kutta_joukowski"]
+        h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:8.4g}"
+        print(f"{h:>8}  {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f} {r['CY']:9.5f} {r['Cl']:9.5f} {r['Cn']:9.5f}"
+              f"   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}  {r['gamma_deg']:7.3f}")
 
 
 def cmd_validate(a):
@@ -503,7 +578,12 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--degree", type=int, default=3, help="tau-polynomial degree (2: the paper's) [3]")
     t.add_argument("--pitch-nodes", type=_finite, nargs="+", default=None,
                    help="attitude nodes in pitch to the ground [deg] (the full model interpolates them)")
-    t.add_argument("--roll-nodes", type=_finite, nargs="+", default=None, help="attitude nodes in roll [deg]")
+    t.add_argument("--roll-nodes", type=_finite, nargs="+", default=None,
+                   help="attitude nodes in roll [deg] (>= 0 are mirrored for a symmetric vehicle)")
+    t.add_argument("--first-order-attitude", action="store_true",
+                   help="no attitude nodes: attitude to first order through H (the paper's)")
+    t.add_argument("--body-x-wake", action="store_true",
+                   help="no free-stream-wake correction: the model keeps the tensors' body-x wake")
     t.add_argument("-o", "--output", required=True, help="database file (.h5)")
     t.set_defaults(func=cmd_tensors)
     db = sub.add_parser("db", help="database files")
@@ -512,6 +592,22 @@ def build_parser() -> argparse.ArgumentParser:
     show.add_argument("file")
     show.add_argument("--json", action="store_true")
     show.set_defaults(func=cmd_db_show)
+    md = sub.add_parser("model", help="a database's coefficients at given states (no solve)")
+    md.add_argument("file", help="database file (.h5)")
+    md.add_argument("--h-over-c", type=_height, nargs="+", required=True, help="heights over c_ref (inf: free air)")
+    md.add_argument("--alpha", type=_finite, required=True, help="angle of attack [deg]")
+    md.add_argument("--beta", type=_finite, default=0.0, help="sideslip [deg] [0]")
+    md.add_argument("--pitch", type=_finite, default=None, help="pitch to the ground [deg] [level flight]")
+    md.add_argument("--roll", type=_finite, default=0.0, help="roll to the ground [deg] [0]")
+    md.add_argument("--rates-hat", type=_finite, nargs=3, metavar=("P", "Q", "R"), default=None,
+                    help="p b/V, q c/V, r b/V about the moment point")
+    md.add_argument("--model", choices=("full", "paper"), default="full", help="force model [full]")
+    md.add_argument("--wake", choices=("freestream", "body_x"), default=None,
+                    help="rigid wake of the full model [freestream when the database holds it]")
+    md.add_argument("--quasi-steady", action="store_true",
+                    help="drop the sink-rate terms (the frozen configuration, as `wig steady` solves it)")
+    md.add_argument("--json", action="store_true", help="print one strict JSON object")
+    md.set_defaults(func=cmd_model)
     v = sub.add_parser("validate", help="validations against experiments and theory")
     v.add_argument("case", choices=("polhamus", "damping", "ground-drag", "fig2", "sink-rate", "le-separation"))
     v.add_argument("--case", dest="which", default="all", choices=("2a", "2b", "2e", "all"),

@@ -21,3 +21,19 @@ def delta16():
 def delta8():
     """AR-1.456 delta, coarse 8 x 16 lattice for the cheap identities."""
     return delta_wing(aspect_ratio=1.456, n_chord=8, n_span=16)
+
+
+@pytest.fixture(scope="session")
+def delta_db(tmp_path_factory):
+    """The default database of the coarse AR-1.456 delta (8 x 16 cosine, h at the trailing edge,
+    default height grid, attitude and free-stream-wake nodes), written and read back once:
+    (lattice, Dataset, path, Model)."""
+    from aerodb import store
+    from aerodb.database import build_database
+    from aerodb.model import Model
+
+    lat = delta_wing(aspect_ratio=1.456, n_chord=8, n_span=16)
+    ds = build_database(lat, None, "trailing_edge", name="delta AR 1.456 (8x16)")
+    path = store.write(ds, tmp_path_factory.mktemp("db") / "delta.h5")
+    ds = store.load(path)
+    return lat, ds, path, Model.from_dataset(ds)

@@ -79,7 +79,7 @@ def test_errors_are_one_line(args, words):
 def test_tensors_and_db_show(tmp_path, capsys):
     out = tmp_path / "d.h5"
     assert main(["tensors", "--n-chord", "4", "--n-span", "8", "--h-over-c", "0.5", "1", "-o", str(out)]) == 0
-    assert "samples only" in capsys.readouterr().out
+    assert "none: fewer than 4 samples" in capsys.readouterr().out
     assert main(["db", "show", str(out), "--json"]) == 0
     s = _strict(capsys.readouterr().out)
     assert s["check_cases"]["max_rel_diff"] < 1e-10 and s["h_over_c"] == [0.5, 1.0]

@@ -1,0 +1,27 @@
+"""Errors of the database model: a state it does not cover, and a state in ground contact.
+
+Both are ValueErrors whose message names the variable (or the lattice point) and
+the range; the attributes let a simulation turn them into events.
+"""
+
+from __future__ import annotations
+
+
+class EnvelopeError(ValueError):
+    """A state outside the database's envelope: `variable`, `value`, `range` (low, high)."""
+
+    def __init__(self, variable: str, value: float, low: float, high: float, unit: str = ""):
+        self.variable, self.value, self.range = variable, value, (low, high)
+        u = f" {unit}" if unit else ""
+        super().__init__(f"{variable} = {value:.6g}{u} is outside the database's envelope "
+                         f"[{low:.6g}, {high:.6g}]{u}")
+
+
+class ContactError(ValueError):
+    """A lattice point on or below the ground: `index`, `point` (body axes [m]), `surface`, `clearance` [m]."""
+
+    def __init__(self, index: int, point, surface: str, clearance: float):
+        self.index, self.point, self.surface, self.clearance = index, tuple(point), surface, clearance
+        p = ", ".join(f"{x:.4g}" for x in point)
+        super().__init__(f"ground contact: lattice point {index} of surface {surface!r} at ({p}) m "
+                         f"is {clearance:.4g} m above the ground")

@@ -1,0 +1,153 @@
+"""The database schema: one home for variable names, dims, units, long names and the version.
+
+Every writer (`aerodb.database`) and reader (`aerodb.store`, `aerodb.model`)
+takes its names from here. Units are per row of the unit-problem index i
+(`units_i`: kg for u, v, w; kg m for p, q, r) times the family's own suffix.
+
+Schema 2.0 (this version) adds to 1.0: attitude nodes with roll symmetry,
+the lattice points (clearance), the envelope, the moment point, serialised
+solver settings, and a SHA-256 digest of every variable's data, verified on
+load.
+"""
+
+from __future__ import annotations
+
+SCHEMA_VERSION = "2.0"
+
+LABELS_I = ("u", "v", "w", "p", "q", "r")
+LABELS_J = ("x", "y", "z")
+UNITS_I = ("kg", "kg", "kg", "kg m", "kg m", "kg m")
+INTEGRATIONS = ("pressure_jump", "kutta_joukowski")
+
+#: tensors sampled at every height (level attitude) and at the attitude nodes
+TENSORS = ("M", "Mw", "Nw", "Ma")
+#: family -> (its height derivative, its attitude derivative)
+DERIVED = {"M": ("Mh", "H"), "Mw": ("Mwh", "Hw"), "Nw": ("Nwh", "HNw"), "Ma": ("Mah", "Ha")}
+#: sink-rate tensors: d/dh of the impulse and angular impulse with the lag of the shed wake
+SINK = ("Ms", "Mas")
+#: every level family, in storage order
+FAMILIES = TENSORS + tuple(DERIVED[f][0] for f in TENSORS) + SINK + tuple(DERIVED[f][1] for f in TENSORS)
+#: remainder tensors, one pair per force integration
+K_NAMES = tuple(f"{k}_{i}" for i in INTEGRATIONS for k in ("K_F", "K_Q"))
+#: what the attitude nodes hold
+ATTITUDE_FAMILIES = TENSORS + SINK + K_NAMES
+#: free-stream-wake corrections of K, one pair per integration, on (theta_w, alpha_w, beta_w) nodes at roll 0
+WAKE_NAMES = tuple(f"d{k}" for k in K_NAMES)
+
+LONG_NAMES = {
+    "M": "body impulse tensor (apparent mass) M_ij, P = M^T nu",
+    "Mw": "impulse of a unit length of rigid body-x wake Mw_ij",
+    "Nw": "moment about the tensor origin of the wake impulse Nw_ij",
+    "Ma": "body angular impulse about the tensor origin Ma_ij",
+    "Mh": "height derivative dM/dh", "Mwh": "height derivative dMw/dh", "Nwh": "height derivative dNw/dh",
+    "Mah": "height derivative dMa/dh",
+    "Ms": "sink-rate tensor: dM/dh plus the lag of the shed wake (aerodb.tensors.sink_rate_tensors)",
+    "Mas": "sink-rate tensor: dMa/dh plus the moment of the shed wake's lag about the tensor origin",
+    "H": "attitude derivative dM/dlambda_k", "Hw": "attitude derivative dMw/dlambda_k",
+    "HNw": "attitude derivative dNw/dlambda_k", "Ha": "attitude derivative dMa/dlambda_k",
+}
+UNIT_SUFFIX = {"M": "", "Mw": " m-1", "Nw": "", "Ma": " m", "Mh": " m-1", "Mwh": " m-2", "Nwh": " m-1",
+               "Mah": "", "Ms": " m-1", "Mas": "", "H": "", "Hw": " m-1", "HNw": "", "Ha": " m"}
+
+#: attributes every database carries
+REQUIRED_ATTRS = ("schema_version", "package_version", "vehicle", "geometry_name", "source_geometry_sha256",
+                  "S", "b", "c_ref", "c_ref_definition", "rho", "tensor_origin", "moment_point",
+                  "height_point", "height_point_coordinates", "solver_settings", "fit_degree",
+                  "fit_min_h_over_c", "tau_definition", "attitude_nodes", "roll_symmetric", "envelope",
+                  "clearance_margin_over_c", "surface_names", "wake_nodes", "created")
+#: attributes that change from run to run with the same inputs (provenance, not content)
+RUN_ATTRS = ("created", "package_version")
+#: name of the per-variable data digest attribute
+DIGEST = "sha256"
+
+
+def family_units(name: str) -> str:
+    return "per row: units_i" + UNIT_SUFFIX[name]
+
+
+def k_attrs(name: str) -> dict:
+    kind, integ = name[:3], name[4:]
+    what = "force [N per (m/s)^2]" if kind == "K_F" else "moment about the tensor origin [N m per (m/s)^2]"
+    return {"long_name": f"remainder tensor of the {integ} integration: solver {what} minus the steady tensor "
+                         "model, quadratic form over (i, i2), symmetric", "units": "kg m-1" if kind == "K_F" else "kg"}
+
+
+def variable_attrs(name: str) -> dict:
+    """units and long_name of a stored variable."""
+    base, _, suffix = name.partition("_")
+    if name in LONG_NAMES:
+        return {"long_name": LONG_NAMES[name], "units": family_units(name)}
+    for k in K_NAMES:
+        if name == k:
+            return k_attrs(k)
+        if name == k + "_inf":
+            a = k_attrs(k)
+            return {"long_name": a["long_name"] + ", free air", "units": a["units"]}
+        if name == k + "_att":
+            a = k_attrs(k)
+            return {"long_name": a["long_name"] + ", at the attitude nodes (theta, phi)", "units": a["units"]}
+    if base not in LONG_NAMES:
+        suffix = None
+    for k in WAKE_NAMES:
+        if name in (k, k + "_inf"):
+            a = k_attrs(k[1:])
+            return {"long_name": "free-stream-wake correction of K: " + a["long_name"].replace(
+                "minus the steady tensor model", "with the rigid wake along the free stream of (alpha_w, beta_w) minus "
+                "the same with the body-x wake") + (", free air" if name.endswith("_inf") else ""), "units": a["units"]}
+    if suffix == "inf":
+        return {"long_name": LONG_NAMES[base] + ", free air", "units": family_units(base)}
+    if suffix == "att":
+        return {"long_name": LONG_NAMES[base] + ", at the attitude nodes (theta, phi)", "units": family_units(base)}
+    if suffix == "fit":
+        return {"long_name": f"tau-polynomial coefficients of {base} (the paper's fit, eq. tau_e)",
+                "units": family_units(base)}
+    if suffix in ("residual", "residual_low"):
+        band = "h/c 0.25..50" if suffix == "residual" else "h/c below 0.25"
+        return {"long_name": f"largest fit residual of {base} over {band} / largest ground-effect increment "
+                             "(-1: not enough samples)", "units": "1"}
+    fixed = {
+        "fit_ok": {"long_name": "1 where the default-degree tau fit holds within the tolerance of the family's "
+                                "ground-effect increment", "units": "1"},
+        "check_inputs": {"long_name": "check-case inputs (level attitude, beta = 0, no rates)",
+                         "units": "1, deg, m s-1"},
+        "check_expected": {"long_name": "solver's linearised pressure-jump coefficients (body-x wake) at the check "
+                                        "inputs, moments about the tensor origin", "units": "1"},
+        "lattice_points": {"long_name": "lattice grid nodes and ring corners, body axes (clearance)", "units": "m"},
+        "lattice_point_surface": {"long_name": "index into surface_names of each lattice point", "units": "1"},
+    }
+    if name in fixed:
+        return fixed[name]
+    raise KeyError(f"{name!r} is not a variable of database schema {SCHEMA_VERSION}")
+
+
+def required_variables(attrs) -> dict:
+    """Variable name -> dims that a database with these attributes holds."""
+    req = {}
+    for f in FAMILIES:
+        req[f] = ("h_over_c", "i", "j") if f in TENSORS + SINK or f in ("Mh", "Mwh", "Nwh", "Mah") else \
+            ("h_over_c", "i", "j", "k")
+    for f in TENSORS:
+        req[f + "_inf"] = ("i", "j")
+    for k in K_NAMES:
+        req[k] = ("h_over_c", "i", "i2", "j")
+        req[k + "_inf"] = ("i", "i2", "j")
+    if int(attrs.get("fit_degree", 0)) > 0:
+        for f in FAMILIES:
+            req[f + "_fit"] = ("power",) + req[f][1:]
+            req[f + "_residual"] = ("degree",)
+            req[f + "_residual_low"] = ("degree",)
+        req["fit_ok"] = ("family",)
+    if int(attrs.get("attitude_nodes", 0)):
+        for f in TENSORS + SINK:
+            req[f + "_att"] = ("h_over_c", "theta", "phi", "i", "j")
+        for k in K_NAMES:
+            req[k + "_att"] = ("h_over_c", "theta", "phi", "i", "i2", "j")
+    if int(attrs.get("wake_nodes", 0)):
+        for k in WAKE_NAMES:
+            req[k] = ("h_over_c", "theta_w", "alpha_w", "beta_w", "i", "i2", "j")
+            req[k + "_inf"] = ("theta_w", "alpha_w", "beta_w", "i", "i2", "j")
+    req["check_inputs"] = ("check", "check_input")
+    req["check_expected"] = ("check", "check_output")
+    req["lattice_points"] = ("point", "j")
+    req["lattice_point_surface"] = ("point",)
+    return req
