@@ -248,7 +248,7 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
         wake = {k: np.zeros((len(hs) + 1, len(thetas_w), len(alphas_w), len(betas_w), 6, 6, 3)) for k in WAKE_NAMES}
     n_att = len(thetas) * len(phis) if has_nodes else 0
     n_wake = len(alphas_w) * len(betas_w) - int(0.0 in alphas_w) if has_wake else 0
-    total = (len(hs) + 1) * (1 + n_wake) + len(hs) * (max(n_att - 1, 0) + n_wake * (len(thetas_w) - 1))
+    total = (len(hs) + 1) * (1 + n_wake) + len(hs) * (max(n_att - 1, 0) + n_wake * (len(thetas) - 1) * has_nodes)
     done = 0
 
     def tick(label):

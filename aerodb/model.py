@@ -58,7 +58,7 @@ from numba import njit, prange
 
 from .errors import ContactError, EnvelopeError
 from .schema import ATTITUDE_FAMILIES, INTEGRATIONS, K_NAMES, SINK, TENSORS, WAKE_NAMES
-from .tables import HeightSpline, cardinal_weights, mirror_signs
+from .tables import HeightSpline, SplineAxis, mirror_signs
 
 #: level-row families in stacked order (Hh is derived: dH/dh of the spline)
 _ORDER = ("M", "Mw", "Nw", "Ma", "Mh", "Mwh", "Nwh", "Mah", "H", "Hw", "HNw", "Ha", "Ms", "Mas") + K_NAMES
@@ -70,18 +70,18 @@ _SLACK = 1e-9
 PARALLEL_FROM = 64
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _cross(a, b):
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _tau(hc):
     s = math.sqrt(1.0 + 4.0 * hc * hc)
     return s - 2.0 * hc, -2.0 * (s - 2.0 * hc) / s
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _locate(nodes, x):
     n = nodes.shape[0]
     if n == 1:
@@ -102,33 +102,36 @@ def _level_row(lx, lcoef, ltail, hc, row, d_lo, d_hi, drow):
             drow[col - d_lo] = (ltail[1, col] + 2.0 * t * ltail[2, col]) * dt
         return
     k, d = _locate(lx, math.log(hc))
+    c0, c1, c2, c3 = lcoef[k, 0], lcoef[k, 1], lcoef[k, 2], lcoef[k, 3]
     for col in range(row.shape[0]):
-        row[col] = lcoef[k, 0, col] + d * (lcoef[k, 1, col] + d * (lcoef[k, 2, col] + d * lcoef[k, 3, col]))
-    for col in range(d_lo, d_hi):
-        drow[col - d_lo] = (lcoef[k, 1, col] + d * (2.0 * lcoef[k, 2, col] + 3.0 * d * lcoef[k, 3, col])) / hc
+        row[col] = c0[col] + d * (c1[col] + d * (c2[col] + d * c3[col]))
+    e1, e2, e3 = c1[d_lo:d_hi], c2[d_lo:d_hi], c3[d_lo:d_hi]
+    for col in range(e1.shape[0]):
+        drow[col] = (e1[col] + d * (2.0 * e2[col] + 3.0 * d * e3[col])) / hc
 
 
 @njit(cache=True, fastmath=False)
-def _weights(tab, nodes, x):
-    k, d = _locate(nodes, x)
-    n = nodes.shape[0]
-    w = np.zeros(n)
-    for a in range(n):
-        w[a] = tab[k, 0, a] + d * (tab[k, 1, a] + d * (tab[k, 2, a] + d * tab[k, 3, a]))
-    return w
+def _weights(tab, breaks, x):
+    """(first, w): the B-splines non-zero at x on one axis (`aerodb.tables.SplineAxis.table`)."""
+    k, d = _locate(breaks, x)
+    m = tab.shape[2]
+    w = np.empty(m)
+    for q in range(m):
+        w[q] = tab[k, 0, q] + d * (tab[k, 1, q] + d * (tab[k, 2, q] + d * tab[k, 3, q]))
+    return int(tab[k, 4, 0]), w
 
 
 @njit(cache=True, fastmath=False)
-def _node_row(ax, coef, tail, w1, w2, w3, cols, dest, hc, row, add):
+def _node_row(ax, coef, tail, f1, w1, f2, w2, f3, w3, cols, dest, hc, row, add):
     """Overwrite (add=True: add to) columns of row by their interpolation over nodes: the height
-    spline of every node (coef (n-1, A, B, C, 4, ncol), tail (A, B, C, 3, ncol)) weighted by the
-    node weights w1 (A), w2 (B), w3 (C). cols = (lo1, hi1, lo2, hi2): the two column ranges
-    evaluated; dest: their places in row."""
+    spline of every B-spline coefficient (coef (n-1, A, B, C, 4, ncol), tail (A, B, C, 3, ncol))
+    weighted by the B-spline values w1, w2, w3 of coefficients f1.., f2.., f3.. on the three axes.
+    cols = (lo1, hi1, lo2, hi2): the two column ranges evaluated; dest: their places in row."""
     n = ax.shape[0]
     top = hc > math.exp(ax[n - 1])
     lo1, hi1, lo2, hi2 = cols[0], cols[1], cols[2], cols[3]
-    n1 = hi1 - lo1
-    acc = np.zeros(n1 + hi2 - lo2)
+    acc1 = np.zeros(hi1 - lo1)
+    acc2 = np.zeros(hi2 - lo2)
     if top:
         t = 0.0 if math.isinf(hc) else _tau(hc)[0]
         powers = np.array([1.0, t, t * t, 0.0])
@@ -145,22 +148,25 @@ def _node_row(ax, coef, tail, w1, w2, w3, cols, dest, hc, row, add):
                     continue
                 for p in range(src.shape[3]):
                     wp_ = w * powers[p]
-                    for m in range(lo1, hi1):
-                        acc[m - lo1] += wp_ * src[a, b, c, p, m]
-                    for m in range(lo2, hi2):
-                        acc[m - lo2 + n1] += wp_ * src[a, b, c, p, m]
-    for m in range(n1):
-        row[dest[lo1 + m]] = acc[m] + (row[dest[lo1 + m]] if add else 0.0)
-    for m in range(hi2 - lo2):
-        row[dest[lo2 + m]] = acc[n1 + m] + (row[dest[lo2 + m]] if add else 0.0)
+                    # contiguous slices indexed from 0: no wrap-around test, so the loops vectorise
+                    s1 = src[f1 + a, f2 + b, f3 + c, p, lo1:hi1]
+                    s2 = src[f1 + a, f2 + b, f3 + c, p, lo2:hi2]
+                    for m in range(s1.shape[0]):
+                        acc1[m] += wp_ * s1[m]
+                    for m in range(s2.shape[0]):
+                        acc2[m] += wp_ * s2[m]
+    for m in range(acc1.shape[0]):
+        row[dest[lo1 + m]] = acc1[m] + (row[dest[lo1 + m]] if add else 0.0)
+    for m in range(acc2.shape[0]):
+        row[dest[lo2 + m]] = acc2[m] + (row[dest[lo2 + m]] if add else 0.0)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _mat(row, o, i, j):  # (6, 3) family
     return row[o + 3 * i + j]
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, inline="always")
 def _att(row, o, i, j, d):  # (6, 3, 3) family contracted with a lambda vector d
     b = o + 9 * i + 3 * j
     return row[b] * d[0] + row[b + 1] * d[1] + row[b + 2] * d[2]
@@ -207,11 +213,13 @@ def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
 
 @njit(cache=True, fastmath=False)
 def _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt, wp,
-           tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
-           out, status, info):
+           tn, pn, acols, adest, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo,
+           flags, env, out, status, info):
     """Loads of state n. geo = (c, b, S, rho_ratio, rho); flags = (paper, attitude_effect,
     quasi_steady, has_att, has_hdot, free-stream wake correction); env = (h/c low, theta low, high, phi low, high, alpha low,
-    high, beta low, high) [rad]. status 0 ok, 1-5 envelope (_STATUS), 6 contact (info: point), 7 V = 0.
+    high, beta low, high) [rad]. status 0 ok, 1-5 envelope (_STATUS), 6 contact (info: point), 7 V = 0,
+    8 a non-finite velocity, rate or normal, 9 a ground normal not of unit length, 10 h not > 0 (inf:
+    free air) or a non-finite sink rate.
     out columns: F (3) [N], Q about the point (3) [N m], the coefficients of _KEYS, gamma, beta, V,
     alpha, clearance [m]."""
     c, b, S, rho_ratio, rho = geo[0], geo[1], geo[2], geo[3], geo[4]
@@ -223,6 +231,18 @@ def _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, o
         va = v_a[n]
         om = omega[n]
         ln = lam[n]
+        for j in range(3):
+            if not (math.isfinite(va[j]) and math.isfinite(om[j]) and math.isfinite(ln[j])):
+                status[n] = 8
+                return
+        if math.isnan(h[n]) or not h[n] > 0.0 or not math.isfinite(hdot[n]):
+            status[n] = 10
+            return
+        norm = math.sqrt(ln[0] * ln[0] + ln[1] * ln[1] + ln[2] * ln[2])
+        if abs(norm - 1.0) > 1e-9:
+            status[n] = 9
+            info[n, 1] = norm
+            return
         speed = math.sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2])
         if not speed > 0.0:
             status[n] = 7
@@ -282,16 +302,19 @@ def _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, o
             dlam[:] = 0.0
             lam_dot[:] = 0.0
         elif (not paper) and has_att:
-            _node_row(ax, acoef, atail, _weights(wt, tn, theta), _weights(wp, pn, phi), np.ones(1), acols, adest, hc,
-                      row, False)
+            f1, w1 = _weights(wt, tn, theta)
+            f2, w2 = _weights(wp, pn, phi)
+            _node_row(ax, acoef, atail, f1, w1, f2, w2, 0, np.ones(1), acols, adest, hc, row, False)
             dlam[:] = 0.0  # the tensors are interpolated at this lambda
         if wake_on and not paper:
             # the rigid wake along the free stream of the tensor origin's velocity
             spo = math.sqrt(nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2])
             a_o = math.atan2(nu[2], nu[0])
             b_o = math.asin(max(-1.0, min(1.0, nu[1] / spo)))
-            _node_row(ax, wcoef, wtail, _weights(wt, tn, theta) if has_att else np.ones(1), _weights(wat, wan, a_o),
-                      _weights(wbt, wbn, b_o), wcols, wdest, hc, row, True)
+            f1, w1 = _weights(wtt, wtn, theta)
+            f2, w2 = _weights(wat, wan, a_o)
+            f3, w3 = _weights(wbt, wbn, b_o)
+            _node_row(ax, wcoef, wtail, f1, w1, f2, w2, f3, w3, wcols, wdest, hc, row, True)
         if qs_flag:
             hd = 0.0
             lam_dot[:] = 0.0
@@ -318,26 +341,86 @@ def _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, o
         out[n, 16] = beta
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _v(blob, meta, k):
+    o = meta[k, 0]
+    return blob[o:o + meta[k, 2] * meta[k, 3] * meta[k, 4] * meta[k, 5] * meta[k, 6] * meta[k, 7]]
+
+
 @njit(cache=True, fastmath=False)
-def _evaluate(v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt, wp,
-              tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
-           out, status, info):
-    """Loads of every state, one after the other (no thread start-up: the scalar path)."""
-    for n in range(v_a.shape[0]):
-        _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt, wp,
-               tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
-           out, status, info)
+def _tables(fb, fm, ib, im):
+    """Views of the packed model tables (`_pack`, order of `Model._TABLES`)."""
+    lx = _v(fb, fm, 0)
+    lcoef = _v(fb, fm, 1).reshape((fm[1, 2], fm[1, 3], fm[1, 4]))
+    ltail = _v(fb, fm, 2).reshape((fm[2, 2], fm[2, 3]))
+    acoef = _v(fb, fm, 3).reshape((fm[3, 2], fm[3, 3], fm[3, 4], fm[3, 5], fm[3, 6], fm[3, 7]))
+    atail = _v(fb, fm, 4).reshape((fm[4, 2], fm[4, 3], fm[4, 4], fm[4, 5], fm[4, 6]))
+    wt = _v(fb, fm, 5).reshape((fm[5, 2], fm[5, 3], fm[5, 4]))
+    wp = _v(fb, fm, 6).reshape((fm[6, 2], fm[6, 3], fm[6, 4]))
+    tn = _v(fb, fm, 7)
+    pn = _v(fb, fm, 8)
+    wcoef = _v(fb, fm, 9).reshape((fm[9, 2], fm[9, 3], fm[9, 4], fm[9, 5], fm[9, 6], fm[9, 7]))
+    wtt = _v(fb, fm, 18).reshape((fm[18, 2], fm[18, 3], fm[18, 4]))
+    wtn = _v(fb, fm, 19)
+    wtail = _v(fb, fm, 10).reshape((fm[10, 2], fm[10, 3], fm[10, 4], fm[10, 5], fm[10, 6]))
+    wat = _v(fb, fm, 11).reshape((fm[11, 2], fm[11, 3], fm[11, 4]))
+    wbt = _v(fb, fm, 12).reshape((fm[12, 2], fm[12, 3], fm[12, 4]))
+    wan = _v(fb, fm, 13)
+    wbn = _v(fb, fm, 14)
+    pts_rel = _v(fb, fm, 15).reshape((fm[15, 2], fm[15, 3]))
+    r_hp_rel = _v(fb, fm, 16)
+    env = _v(fb, fm, 17)
+    off = _v(ib, im, 0)
+    adest = _v(ib, im, 1)
+    wdest = _v(ib, im, 2)
+    return (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel,
+            r_hp_rel, env, off, adest, wdest)
+
+
+@njit(cache=True, fastmath=False)
+def _evaluate(states, about_rel, fb, fm, ib, im, sel, geo, flags, out, status, info):
+    """Loads of every state, one after the other (no thread start-up: the scalar path).
+    states (n, 11): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot [m/s];
+    sel = (okf, okq, acols (4), wcols (4)) of the integration."""
+    (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
+     env, off, adest, wdest) = _tables(fb, fm, ib, im)
+    bad = -1
+    for n in range(states.shape[0]):
+        _state(n, states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9], states[:, 10], about_rel, lx, lcoef,
+               ltail, off, sel[0], sel[1], lx, acoef, atail, wt, wp, tn, pn, sel[2:6], adest, wcoef, wtail, wtt, wtn,
+               wat, wbt, wan, wbn, sel[6:10], wdest, pts_rel, r_hp_rel, geo, flags, env, out, status, info)
+        if bad < 0 and status[n] != 0:
+            bad = n
+    return bad
 
 
 @njit(cache=True, fastmath=False, parallel=True)
-def _evaluate_parallel(v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt,
-                       wp, tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
-           out, status, info):
+def _evaluate_parallel(states, about_rel, fb, fm, ib, im, sel, geo, flags, out, status, info):
     """Loads of every state, states shared among the threads."""
-    for n in prange(v_a.shape[0]):
-        _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt, wp,
-               tn, pn, acols, adest, wcoef, wtail, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo, flags, env,
-           out, status, info)
+    (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
+     env, off, adest, wdest) = _tables(fb, fm, ib, im)
+    for n in prange(states.shape[0]):
+        _state(n, states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9], states[:, 10], about_rel, lx, lcoef,
+               ltail, off, sel[0], sel[1], lx, acoef, atail, wt, wp, tn, pn, sel[2:6], adest, wcoef, wtail, wtt, wtn,
+               wat, wbt, wan, wbn, sel[6:10], wdest, pts_rel, r_hp_rel, geo, flags, env, out, status, info)
+    for n in range(states.shape[0]):
+        if status[n] != 0:
+            return n
+    return -1
+
+
+def _pack(arrays, dtype):
+    """One flat array of `arrays` and their (offset, ndim, shape padded with 1 to 6) rows: a kernel
+    takes two arguments instead of one per table (each argument costs the dispatcher its typing)."""
+    meta = np.ones((len(arrays), 8), dtype=np.int64)
+    parts, off = [], 0
+    for k, a in enumerate(arrays):
+        a = np.ascontiguousarray(a, dtype=dtype)
+        meta[k, 0], meta[k, 1] = off, a.ndim
+        meta[k, 2:2 + a.ndim] = a.shape
+        parts.append(a.reshape(-1))
+        off += a.size
+    return np.concatenate(parts), meta
 
 
 @dataclass(frozen=True)
@@ -406,10 +489,13 @@ class Model:
                 ph = np.concatenate([-ph[k0:][::-1], ph])
             att_free = np.concatenate([_packed(f, ds[f + "_inf"].values[None]).reshape(-1) if f + "_inf" in ds
                                        else np.zeros(int(np.prod(ds[f].shape[1:]))) for f in ATTITUDE_FAMILIES])
-            self._acoef, self._atail = _node_splines(hs, data[:, :, :, None], np.broadcast_to(
-                att_free, data.shape[1:3] + (1, data.shape[3])))
-            self._tn, self._pn = th, ph
-            self._wt, self._wp = cardinal_weights(th), cardinal_weights(ph)
+            ax_t, ax_p = SplineAxis.build(th), SplineAxis.build(ph)
+            data = ax_p.coefficients(ax_t.coefficients(data, 1), 2)
+            free_b = np.broadcast_to(att_free, data.shape[1:3] + (data.shape[3],))
+            self._acoef, self._atail = _node_splines(hs, data[:, :, :, None], free_b[:, :, None])
+            self._theta_nodes, self._phi_nodes = th, ph
+            self._tn, self._pn = ax_t.breaks, ax_p.breaks
+            self._wt, self._wp = ax_t.table(), ax_p.table()
             dest, start = [], 0
             att_slices = {}
             for f in ATTITUDE_FAMILIES:
@@ -424,8 +510,9 @@ class Model:
                                         att_slices[f"K_Q_{i}"].stop], dtype=np.int64) for i in INTEGRATIONS}
         else:
             self._acoef, self._atail = np.zeros((1, 1, 1, 1, 4, 1)), np.zeros((1, 1, 1, 3, 1))
+            self._theta_nodes = self._phi_nodes = np.zeros(1)
             self._tn = self._pn = np.zeros(1)
-            self._wt = self._wp = cardinal_weights([0.0])
+            self._wt = self._wp = SplineAxis.build([0.0]).table()
             self._adest = np.zeros(1, dtype=np.int64)
             self._acols = {i: np.zeros(4, dtype=np.int64) for i in INTEGRATIONS}
         self._ax = self._lx
@@ -435,8 +522,6 @@ class Model:
             tw = ds["theta_w"].values.astype(float)
             an = ds["alpha_w"].values.astype(float)
             bn = ds["beta_w"].values.astype(float)
-            if self.has_attitude and not np.array_equal(tw, self._tn):
-                raise ValueError("the free-stream-wake correction's pitch nodes differ from the attitude nodes")
             shape = (tw.size, an.size, bn.size)
             data = np.concatenate([_packed(k, ds[k].values.reshape((-1, 6, 6, 3))).reshape((hs.size,) + shape + (-1,))
                                    for k in WAKE_NAMES], axis=4)
@@ -448,9 +533,12 @@ class Model:
                 data = np.concatenate([data[:, :, :, 1:][:, :, :, ::-1] * signs, data], axis=3)
                 wfree = np.concatenate([wfree[:, :, 1:][:, :, ::-1] * signs, wfree], axis=2)
                 bn = np.concatenate([-bn[1:][::-1], bn])
+            axes = [SplineAxis.build(x) for x in (tw, an, bn)]
+            for k, axis in enumerate(axes):
+                data, wfree = axis.coefficients(data, k + 1), axis.coefficients(wfree, k)
             self._wcoef, self._wtail = _node_splines(hs, data, wfree)
-            self._wan, self._wbn = an, bn
-            self._wat, self._wbt = cardinal_weights(an), cardinal_weights(bn)
+            self._wtn, self._wan, self._wbn = (axis.breaks for axis in axes)
+            self._wtt, self._wat, self._wbt = (axis.table() for axis in axes)
             self._wdest = np.concatenate([np.arange(slices[k[1:]].start, slices[k[1:]].stop)
                                           for k in WAKE_NAMES]).astype(np.int64)
             w = data.shape[4] // len(WAKE_NAMES)
@@ -458,8 +546,8 @@ class Model:
                            for m, i in enumerate(INTEGRATIONS)}
         else:
             self._wcoef, self._wtail = np.zeros((1, 1, 1, 1, 4, 1)), np.zeros((1, 1, 1, 3, 1))
-            self._wan = self._wbn = np.zeros(1)
-            self._wat = self._wbt = cardinal_weights([0.0])
+            self._wtn = self._wan = self._wbn = np.zeros(1)
+            self._wtt = self._wat = self._wbt = SplineAxis.build([0.0]).table()
             self._wdest = np.zeros(1, dtype=np.int64)
             self._wcols = {i: np.zeros(4, dtype=np.int64) for i in INTEGRATIONS}
         self.wake_model = str(at.get("wake_model", ""))
@@ -473,6 +561,14 @@ class Model:
                               d(env["phi_deg"][0]), d(env["phi_deg"][1]), d(env["alpha_deg"][0]),
                               d(env["alpha_deg"][1]), d(env["beta_deg"][0]), d(env["beta_deg"][1])])
         self.attitude_model = str(at.get("attitude_model", ""))
+        self._fb, self._fm = _pack([self._lx, self._lcoef, self._ltail, self._acoef, self._atail, self._wt, self._wp,
+                                    self._tn, self._pn, self._wcoef, self._wtail, self._wat, self._wbt, self._wan,
+                                    self._wbn, self._pts_rel, self._r_hp_rel, self._env, self._wtt, self._wtn],
+                                   np.float64)
+        self._ib, self._im = _pack([self._off, self._adest, self._wdest], np.int64)
+        self._flags = {}
+        self._sel = {i: np.concatenate([np.array(self._k[i], dtype=np.int64), self._acols[i], self._wcols[i]])
+                     for i in INTEGRATIONS}
         return self
 
     # ------------------------------------------------------------------ evaluation
@@ -490,35 +586,34 @@ class Model:
         rho = self.rho if rho is None else float(rho)
         if not (math.isfinite(rho) and rho > 0):
             raise ValueError(f"rho must be finite and > 0 kg/m^3, got {rho!r}")
-        for label, arr in (("velocity", v_a), ("rates", omega), ("ground normal", lam), ("about", about)):
-            if not np.all(np.isfinite(arr)):
-                raise ValueError(f"non-finite {label} in the aerodynamic model's input")
-        if np.any(np.isnan(h)) or np.any(h <= 0) or np.any(np.isneginf(h)):
-            raise ValueError("h must be > 0 m (or inf for free air)")
-        norms = np.sqrt(np.einsum("ij,ij->i", lam, lam))
-        if np.any(np.abs(norms - 1.0) > 1e-9):
-            raise ValueError(f"the ground normal must be a unit vector, got |lambda| = {norms[np.argmax(np.abs(norms - 1))]:.12g}")
         has_hdot = hdot is not None
-        hd = np.zeros(h.shape[0]) if hdot is None else np.broadcast_to(np.asarray(hdot, float), h.shape).copy()
-        if has_hdot and not np.all(np.isfinite(hd)):
-            raise ValueError("non-finite sink rate in the aerodynamic model's input")
-        n = v_a.shape[0]
+        if omega is None:  # v_a holds the rows (v, omega, lambda) already
+            states = np.empty((1, 11))
+            states[:, :9] = v_a
+            states[:, 9] = h
+            h = states[:, 9]
+        else:
+            n = v_a.shape[0]
+            states = np.empty((n, 11))
+            states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9] = v_a, omega, lam, h
+        n = states.shape[0]
+        states[:, 10] = 0.0 if hdot is None else hdot
         out = np.zeros((n, 20))
         status = np.zeros(n, dtype=np.int64)
         info = np.zeros((n, 2))
-        okf, okq = self._k[integration]
-        geo = np.array([self.c, self.b, self.S, rho / self.rho, rho])
-        flags = np.array([model == "paper", bool(attitude_effect), bool(quasi_steady), self.has_attitude,
-                          has_hdot, wake_on], dtype=np.bool_)
+        key = (rho, model == "paper", bool(attitude_effect), bool(quasi_steady), has_hdot, wake_on)
+        if key not in self._flags:  # a handful of combinations: built once
+            self._flags[key] = (np.array([self.c, self.b, self.S, rho / self.rho, rho]),
+                                np.array([key[1], key[2], key[3], self.has_attitude, key[4], key[5]], dtype=np.bool_))
+        geo, flags = self._flags[key]
         kernel = _evaluate_parallel if n >= PARALLEL_FROM else _evaluate
-        kernel(v_a, omega, lam, h, hd, about - self.origin, self._lx, self._lcoef, self._ltail, self._off,
-                  okf, okq, self._ax, self._acoef, self._atail, self._wt, self._wp, self._tn, self._pn,
-                  self._acols[integration], self._adest, self._wcoef, self._wtail, self._wat, self._wbt, self._wan,
-                  self._wbn, self._wcols[integration], self._wdest, self._pts_rel, self._r_hp_rel, geo, flags, self._env,
-                  out, status, info)
-        bad = np.flatnonzero(status)
-        if bad.size:
-            self._raise(int(status[bad[0]]), info[bad[0]], out[bad[0]], h[bad[0]])
+        rel = about - self.origin
+        if not (math.isfinite(rel[0]) and math.isfinite(rel[1]) and math.isfinite(rel[2])):
+            raise ValueError(f"the moment point must be 3 finite coordinates [m], got {about!r}")
+        k = kernel(states, rel, self._fb, self._fm, self._ib, self._im, self._sel[integration], geo, flags,
+                   out, status, info)
+        if k >= 0:
+            self._raise(int(status[k]), info[k], out[k], h[k])
         return out
 
     def _raise(self, code, info, out, h):
@@ -527,6 +622,12 @@ class Model:
             raise ContactError(k, self.points[k], self.surface_names[self.point_surface[k]], float(out[19]))
         if code == 7:
             raise ValueError("the aerodynamic model needs a non-zero airspeed")
+        if code == 8:
+            raise ValueError("non-finite velocity, rates or ground normal in the aerodynamic model's input")
+        if code == 9:
+            raise ValueError(f"the ground normal must be a unit vector, got |lambda| = {info[1]:.12g}")
+        if code == 10:
+            raise ValueError(f"h must be > 0 m (inf: free air) and the sink rate finite, got h = {h!r}")
         name, unit = _STATUS[code]
         e = self.envelope
         if code == 1:
@@ -571,17 +672,14 @@ class Model:
         and the flight-path angle gamma [rad], at h/c of the height point (inf: free air). theta
         defaults to level flight (theta = alpha at zero roll). Rates p-hat = p b/V, q-hat = q c/V,
         r-hat = r b/V. quasi_steady=True drops the sink-rate and attitude-rate terms; wake as in `loads`."""
-        vals = (alpha, beta, phi, p_hat, q_hat, r_hat) + (() if theta is None else (theta,))
-        if not all(math.isfinite(v) for v in vals):
-            raise ValueError("non-finite input to the aerodynamic model")
+        th = alpha if theta is None else theta
         if not h_over_c > 0:
             raise ValueError(f"h/c must be > 0 (or inf for free air), got {h_over_c!r}")
-        th = alpha if theta is None else theta
         ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
-        v = np.array([[ca * cb, sb, sa * cb]])
-        om = np.array([[p_hat / self.b, q_hat / self.c, r_hat / self.b]])
-        lam = np.array([[-math.sin(th), math.sin(phi) * math.cos(th), math.cos(phi) * math.cos(th)]])
-        out = self._run(v, om, lam, np.array([h_over_c * self.c]), None, self.origin, None, model, integration,
+        ct = math.cos(th)
+        st = [[ca * cb, sb, sa * cb, p_hat / self.b, q_hat / self.c, r_hat / self.b, -math.sin(th),
+               math.sin(phi) * ct, math.cos(phi) * ct]]  # frames.body_velocity, dimensional_rates, ground_normal
+        out = self._run(st, None, None, h_over_c * self.c, None, self.origin, None, model, integration,
                         attitude_effect, quasi_steady, wake)[0]
         res = dict(zip(_KEYS, out[6:15].tolist()))
         res["gamma"] = float(out[15])
@@ -608,9 +706,10 @@ class Model:
         _level_row(self._lx, self._lcoef, self._ltail, hc, row, 0, 0, np.zeros(0))
         if self.has_attitude and lambda_b is not None:
             th, ph = math.asin(-lam[0]), math.atan2(lam[1], lam[2])
-            _node_row(self._ax, self._acoef, self._atail, _weights(self._wt, self._tn, th),
-                      _weights(self._wp, self._pn, ph), np.ones(1), self._acols["pressure_jump"], self._adest, hc,
-                      row, False)
+            f1, w1 = _weights(self._wt, self._tn, th)
+            f2, w2 = _weights(self._wp, self._pn, ph)
+            _node_row(self._ax, self._acoef, self._atail, f1, w1, f2, w2, 0, np.ones(1), self._acols["pressure_jump"],
+                      self._adest, hc, row, False)
         a = np.concatenate([row[self._slices["M"]].reshape(6, 3), row[self._slices["Ma"]].reshape(6, 3)], axis=1)
         pt = self.moment_point if about is None else np.asarray(about, float)
         d = self.origin - pt

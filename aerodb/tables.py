@@ -6,15 +6,18 @@ One scheme for every family, C2 in height and C2 in attitude within the nodes:
   highest sample a quadratic in tau (`aerodb.fit.tau`) that takes the top
   sample's value and slope and reaches the free-air value at tau = 0
   (h = inf), so the family goes to free air with a continuous derivative;
-- attitude: tensor-product cubic splines over the pitch and roll nodes (not-a-knot;
-  two nodes: linear; one node: that attitude only), as fixed weights of the
-  node values ("cardinal" splines), so an evaluation is a weighted sum.
+- attitude (and the free-stream-wake nodes): tensor-product cubic splines over
+  the nodes (not-a-knot; three nodes: quadratic; two: linear; one: that node
+  only) in B-spline form, so an evaluation weighs the k + 1 <= 4 B-spline
+  coefficients whose support holds the point on each axis (`SplineAxis`).
 
 Layouts are chosen for the evaluation kernels in `aerodb.model`: the column
 (family component) index is last and contiguous.
 
 - `HeightSpline.build(h_over_c, samples, free)`: coefficients (n-1, 4, ncol), tail (3, ncol);
-- `cardinal_weights(nodes)`: (n-1, 4, n) ascending-power weights of each node per interval;
+- `SplineAxis.build(nodes)`: breakpoints, B-spline basis polynomials per span, the map from node
+  values to B-spline coefficients; `cardinal_weights(nodes)`: the same spline as weights of the node
+  values (n-1, 4, n), for checks;
 - `tau_and_slope(h_over_c)`: tau and d tau / d(h/c).
 """
 
@@ -24,7 +27,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import BSpline, CubicSpline, PPoly, make_interp_spline
 
 from .fit import tau
 
@@ -101,6 +104,62 @@ def cardinal_weights(nodes) -> np.ndarray:
         return w
     cs = CubicSpline(nodes, np.eye(n), axis=0, bc_type="not-a-knot")
     return np.ascontiguousarray(np.transpose(cs.c[::-1], (1, 0, 2)))
+
+
+@dataclass(frozen=True)
+class SplineAxis:
+    """The interpolating spline over the nodes of one axis in B-spline form.
+
+    breaks : (m,) breakpoints (the distinct knots); basis : (m-1, 4, k+1) ascending-power polynomial
+    in (x - breaks[s]) of the k + 1 B-splines that are non-zero on span s, whose first index is
+    first[s] (m-1,); to_coefficients : (n, n) node values -> B-spline coefficients.
+    """
+
+    breaks: np.ndarray
+    basis: np.ndarray
+    first: np.ndarray
+    to_coefficients: np.ndarray
+
+    @classmethod
+    def build(cls, nodes) -> "SplineAxis":
+        x = np.asarray(nodes, float)
+        n = x.size
+        if n == 1:
+            basis = np.zeros((1, 4, 1))
+            basis[0, 0, 0] = 1.0
+            return cls(x.copy(), basis, np.zeros(1), np.eye(1))
+        k = min(3, n - 1)
+        sp = make_interp_spline(x, np.eye(n), k=k)
+        t = sp.t
+        breaks = np.unique(t)
+        basis = np.zeros((breaks.size - 1, 4, k + 1))
+        first = np.zeros(breaks.size - 1)
+        pps = [PPoly.from_spline(BSpline(t, np.eye(n)[j], k)) for j in range(n)]
+        for s in range(breaks.size - 1):
+            i = int(np.searchsorted(t, breaks[s], side="right")) - 1     # t[i] <= x < t[i+1]
+            first[s] = i - k
+            for q in range(k + 1):
+                pp = pps[i - k + q]
+                piece = int(np.searchsorted(pp.x, breaks[s], side="right")) - 1
+                basis[s, :k + 1, q] = pp.c[::-1, piece]
+        return cls(breaks, basis, first, np.ascontiguousarray(sp.c))
+
+    def table(self) -> np.ndarray:
+        """(m-1, 5, k+1): the basis polynomials with the first B-spline index of each span as row 4,
+        the kernels' layout."""
+        return np.ascontiguousarray(np.concatenate([self.basis, np.broadcast_to(
+            self.first[:, None, None], (self.first.size, 1, self.basis.shape[2]))], axis=1))
+
+    def coefficients(self, values, axis: int) -> np.ndarray:
+        """B-spline coefficients of node values along `axis`."""
+        return np.moveaxis(np.tensordot(self.to_coefficients, np.asarray(values, float), axes=(1, axis)), 0, axis)
+
+    def weights(self, x: float) -> tuple[int, np.ndarray]:
+        """(first, w): the spline at x is sum_q w[q] coefficient[first + q] (the kernels' twin)."""
+        s = min(max(int(np.searchsorted(self.breaks, x)) - 1, 0), max(self.breaks.size - 2, 0))
+        d = x - self.breaks[s]
+        b = self.basis[s]
+        return int(self.first[s]), b[0] + d * (b[1] + d * (b[2] + d * b[3]))
 
 
 def mirror_signs(family: str) -> np.ndarray:

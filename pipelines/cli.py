@@ -483,10 +483,12 @@ def cmd_validate(a):
         if a.json:
             return _dump(out)
         print(out["case"])
-        print(f"{'h/c':>6} {'solver: dynamic - quasi-steady CL':>36} {'model: sink-rate terms CL':>28}")
+        print("sink-rate effect on CL: the march's dynamic minus quasi-steady, the models' sink-rate terms")
+        print(f"{'h/c':>6} {'march':>10} {'full model':>11} {'ratio':>6} {'paper model':>12} {'ratio':>6}")
         for r in out["rows"]:
-            print(f"{r['h_over_c']:6.3g} {r['solver_dynamic_minus_quasi_steady']:+36.5f} "
-                  f"{r['model_sink_rate_terms']:+28.5f}")
+            s_ = r["solver_dynamic_minus_quasi_steady"]
+            f_, p_ = r["full_model_sink_rate_terms"], r["paper_model_sink_rate_terms"]
+            print(f"{r['h_over_c']:6.3g} {s_:+10.5f} {f_:+11.5f} {f_ / s_:6.2f} {p_:+12.5f} {p_ / s_:6.2f}")
         return
     if a.case == "le-separation":
         model = a.model.replace("-", "_")

@@ -3,9 +3,12 @@
 For the Fig. 2b descent (AR-1.456 delta, alpha 10 deg to the path, gamma = -20
 deg, theta = -10 deg, h at the trailing edge; attached flow, prescribed wake),
 the solver's sink-rate effect is dynamic minus quasi-steady CL (`pipelines.fig2`);
-the model's is its full coefficient minus the same with `quasi_steady=True`
-(the -dh/dt Mh^T nu and -dh/dt Mah^T nu terms). Both are reported with their
-sign; nothing is asserted (../shared/validation/README.md: evidence to explain).
+the model's is its coefficient minus the same with `quasi_steady=True`: for the
+full model the -dh/dt Ms^T nu and -dh/dt Mas^T nu terms (height derivative with
+the lag of the shed wake, `aerodb.tensors.sink_rate_tensors`, sampled at the
+descent's pitch), for the paper's model -dh/dt (Mh + Hh dlam)^T nu (the wake
+moving with the body, first order in attitude). The test asserts the full
+model within 20% of the march at h/c 0.5 and 1.
 """
 
 from __future__ import annotations
@@ -30,13 +33,22 @@ def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5)) -> d
     lat = delta_wing(aspect_ratio=1.456, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
                      span_spacing="cosine")
     grid = sorted(set(np.round(np.geomspace(0.3, 50, 18), 6)) | set(heights))
-    model = Model.from_dataset(build_database(lat, grid, "trailing_edge"))
+    # pitch nodes hold the descent's -10 deg; no roll, and the body-x wake (the difference of two
+    # calls at the same state does not see the wake correction)
+    ds = build_database(lat, grid, "trailing_edge", pitch_nodes=np.radians([-14.0, -10.0, -6.0, 0.0]),
+                        roll_nodes=[0.0], wake_nodes=None)
+    model = Model.from_dataset(ds)
     alpha, theta = math.radians(10.0), math.radians(-10.0)
     rows = []
     for h in heights:
-        full = model.coefficients(h, alpha, theta=theta)
-        frozen = model.coefficients(h, alpha, theta=theta, quasi_steady=True)
-        rows.append({"h_over_c": h, "solver_dynamic_minus_quasi_steady": solver[f"{h:g}"],
-                     "model_sink_rate_terms": full["CL"] - frozen["CL"], "gamma_deg": math.degrees(full["gamma"])})
+        row = {"h_over_c": h, "solver_dynamic_minus_quasi_steady": solver[f"{h:g}"]}
+        for name in ("full", "paper"):
+            dyn = model.coefficients(h, alpha, theta=theta, model=name)
+            frozen = model.coefficients(h, alpha, theta=theta, model=name, quasi_steady=True)
+            row[f"{name}_model_sink_rate_terms"] = dyn["CL"] - frozen["CL"]
+            row[f"{name}_model_sink_rate_terms_Cm"] = dyn["Cm"] - frozen["Cm"]
+        row["model_sink_rate_terms"] = row["full_model_sink_rate_terms"]
+        row["gamma_deg"] = math.degrees(dyn["gamma"])
+        rows.append(row)
     return {"case": "2b descent, alpha 10 deg to the path, gamma -20 deg, theta -10 deg, h at the trailing edge",
             "rows": rows}
