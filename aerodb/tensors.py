@@ -29,11 +29,11 @@ Contents
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
+import frames
 from vlm.ground import Ground
 from vlm.steady import SteadySettings, SteadySystem, assemble
 
@@ -315,7 +315,7 @@ def wake_correction(config: Configuration, alpha: float, beta: float, body_x: di
     Added to K it makes the model the free-stream-wake solver at this configuration."""
     if body_x is None:
         body_x = solver_form(unit_solution(config))
-    e_w = -np.array([math.cos(alpha) * math.cos(beta), math.sin(beta), math.sin(alpha) * math.cos(beta)])
+    e_w = -frames.body_velocity(1.0, alpha, beta)
     fs = solver_form(unit_solution(config, e_w))
     return {name: {"dK_F": fs[name]["B_F"] - body_x[name]["B_F"], "dK_Q": fs[name]["B_Q"] - body_x[name]["B_Q"]}
             for name in fs}

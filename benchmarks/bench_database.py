@@ -1,35 +1,116 @@
-"""Time to build the tensor database of the AR-1.456 delta (16 x 32 cosine panels, default grid,
-all families: M, Mw, Nw, Ma, height and attitude derivatives, K of both integrations, fits), the
-cost per configuration, and the model's cost per call, measured in one run.
+"""Database build and model evaluation, measured in one run (and beside an earlier commit's, with
+--baseline REV: that commit is checked out in a temporary git worktree and timed by the same
+snippet in a subprocess, so both figures come from this machine, now).
 
-Run: python benchmarks/bench_database.py
+- build of the AR-1.456 delta (16 x 32 cosine panels) with the default grid and nodes (attitude,
+  free-stream wake), and of the multi-surface vehicle data/lippisch_wig.toml (--vehicle);
+- the model: scalar calls of `coefficients` and `loads` [us], and `loads` of 10^4 states at once
+  [us per state].
+
+Run: python benchmarks/bench_database.py [--vehicle] [--baseline 0125c6f] [--no-build]
 """
 
-import time
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import textwrap
+from pathlib import Path
 
-from aerodb.database import build_database, default_grid
-from aerodb.model import Model
-from vlm import delta_wing
+ROOT = Path(__file__).resolve().parents[1]
+
+SNIPPET = textwrap.dedent('''
+    import json, math, sys, time
+    import numpy as np
+    from aerodb.database import build_database
+    from aerodb.model import Model
+    from vlm import delta_wing, load_geometry
+
+    build = sys.argv[1] == "1"
+    vehicle = sys.argv[2] if len(sys.argv) > 2 else ""
+    out = {}
+    small = delta_wing(aspect_ratio=1.456, n_chord=4, n_span=8)
+    build_database(small, [0.5, 1.0, 2.0, 4.0, 8.0])     # compile or load the cached kernels first
+    lat = delta_wing(aspect_ratio=1.456, n_chord=16, n_span=32)
+    if build:
+        t = time.perf_counter()
+        ds = build_database(lat, None, "trailing_edge")
+        out["build_delta_s"] = time.perf_counter() - t
+        out["delta_heights"] = int(ds.sizes["h_over_c"])
+        out["delta_attitude_nodes"] = int(ds.sizes.get("theta", 1) * ds.sizes.get("phi", 1))
+    else:
+        ds = build_database(delta_wing(aspect_ratio=1.456, n_chord=8, n_span=16), None, "trailing_edge")
+    if vehicle:
+        v = load_geometry(vehicle)
+        t = time.perf_counter()
+        try:
+            dv = build_database(v, None, "cg")
+            out["build_vehicle_s"] = time.perf_counter() - t
+            out["vehicle_heights"] = int(dv.sizes["h_over_c"])
+        except ValueError as exc:  # a default grid below the vehicle's clearance
+            print(f"vehicle: {exc}", file=sys.stderr)
+    model = Model.from_dataset(ds)
+
+    def per_call(f, n):
+        f()
+        t = time.perf_counter()
+        for _ in range(n):
+            f()
+        return 1e6 * (time.perf_counter() - t) / n
+
+    out["coefficients_us"] = per_call(lambda: model.coefficients(0.7, 0.1, 0.02, 0.08, 0.03, 0.01, 0.02, 0.01), 5000)
+    if hasattr(model, "loads"):
+        v = np.array([30 * math.cos(0.1), 0.5, 30 * math.sin(0.1)])
+        om = np.array([0.01, 0.02, 0.01])
+        lam = np.array([-math.sin(0.08), math.sin(0.03) * math.cos(0.08), math.cos(0.03) * math.cos(0.08)])
+        h = 0.7 * model.c
+        out["loads_us"] = per_call(lambda: model.loads(v, om, lam, h), 5000)
+        n = 10000
+        rng = np.random.default_rng(0)
+        hs = h * rng.uniform(0.8, 3.0, n)
+        vs, oms, lams = np.tile(v, (n, 1)), np.tile(om, (n, 1)), np.tile(lam, (n, 1))
+        model.loads(vs, oms, lams, hs)
+        t = time.perf_counter()
+        model.loads(vs, oms, lams, hs)
+        out["loads_vectorised_us_per_state"] = 1e6 * (time.perf_counter() - t) / n
+    print(json.dumps(out))
+''')
+
+
+def run(src: Path, build: bool, vehicle: str) -> dict:
+    env_path = str(src)
+    p = subprocess.run([sys.executable, "-c", SNIPPET, "1" if build else "0", vehicle], capture_output=True,
+                       text=True, env={**__import__("os").environ, "PYTHONPATH": env_path}, cwd=src)
+    if p.returncode != 0:
+        raise SystemExit(f"benchmark failed in {src}:\n{p.stderr[-2000:]}")
+    if p.stderr.strip():
+        print(f"{src}: {p.stderr.strip().splitlines()[-1]}", flush=True)
+    return json.loads(p.stdout.strip().splitlines()[-1])
 
 
 def main():
-    small = delta_wing(aspect_ratio=1.456, n_chord=4, n_span=8)
-    build_database(small, [0.5, 1.0])          # compile or load the cached kernels first
-    lat = delta_wing(aspect_ratio=1.456, n_chord=16, n_span=32)
-    grid = default_grid()
-    t = time.perf_counter()
-    ds = build_database(lat, grid, "trailing_edge")
-    secs = time.perf_counter() - t
-    n_cfg = len(grid) * 7 + 1  # each height: the sample, 2 height and 6 attitude stencil points; free air
-    print(f"database: {lat.n_rings} panels, {len(grid)} heights, {n_cfg} configurations: {secs:.2f} s "
-          f"({1e3 * secs / n_cfg:.1f} ms per configuration, all right-hand sides from one LU each)")
-    model = Model.from_dataset(ds)
-    model.coefficients(0.7, 0.1)
-    n = 20000
-    t = time.perf_counter()
-    for _ in range(n):
-        model.coefficients(0.7, 0.1, 0.02, 0.08, 0.03, 0.01, 0.02, 0.01)
-    print(f"model: {1e6 * (time.perf_counter() - t) / n:.2f} us per call (full model, one condition)")
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--baseline", default=None, help="git revision to time beside the working tree")
+    ap.add_argument("--vehicle", action="store_true", help="also build data/lippisch_wig.toml's database")
+    ap.add_argument("--no-build", action="store_true", help="time the model only (8 x 16 database)")
+    a = ap.parse_args()
+    vehicle = str(ROOT / "data" / "lippisch_wig.toml") if a.vehicle else ""
+    results = {"this tree": run(ROOT, not a.no_build, vehicle)}
+    print("this tree:", json.dumps(results["this tree"]), flush=True)
+    if a.baseline:
+        with tempfile.TemporaryDirectory() as tmp:
+            wt = Path(tmp) / "baseline"
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(wt), a.baseline], check=True,
+                           capture_output=True)
+            try:
+                results[a.baseline] = run(wt, not a.no_build, vehicle)
+            finally:
+                subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)], capture_output=True)
+    keys = sorted({k for r in results.values() for k in r})
+    print(f"{'':34}" + "".join(f"{name:>16}" for name in results))
+    for k in keys:
+        print(f"{k:34}" + "".join(f"{r[k]:16.4g}" if k in r else f"{'-':>16}" for r in results.values()))
 
 
 if __name__ == "__main__":

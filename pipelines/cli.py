@@ -22,10 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
+import frames
 from vlm import SteadySettings, VLMError, delta_wing, load_geometry, rectangular_wing
 from vlm.steady import FlightCondition
 
-from .steady_cases import (SteadyCase, height_sweep, level_pitch, plot_descent, plot_height_sweep, reference_dict,
+from .steady_cases import (SteadyCase, height_sweep, plot_descent, plot_height_sweep, reference_dict,
                            run_steady)
 
 
@@ -135,7 +136,7 @@ def _flow_label(a):
 def _case(a) -> SteadyCase:
     lat, ref = _lattice_and_reference(a)
     alpha, beta, roll = math.radians(a.alpha), math.radians(a.beta), math.radians(a.roll)
-    pitch = math.radians(a.pitch) if a.pitch is not None else level_pitch(alpha, beta, roll)
+    pitch = math.radians(a.pitch) if a.pitch is not None else frames.level_pitch(alpha, beta, roll)
     if a.rates_hat is not None:
         ph, qh, rh = a.rates_hat
         rates = (ph * a.speed / ref.b, qh * a.speed / ref.c_ref, rh * a.speed / ref.b)
@@ -384,7 +385,7 @@ def cmd_db_show(a):
         line = f"  {f:4s} largest |component| {e['largest_component']:.4g}"
         if "residual_by_degree" in e:
             line += ("  fit residual by degree " + ", ".join(f"{d}: {r:.2e}" for d, r in e["residual_by_degree"].items())
-                     + f"  (h/c 0.1..0.25: {e['residual_low_by_degree'].get(int(at['fit_degree']), float('nan')):.2e})"
+                     + f"  (below h/c {at['fit_min_h_over_c']:g}: {e['residual_low_by_degree'].get(int(at['fit_degree']), float('nan')):.2e})"
                      + ("" if e.get("fit_ok", True) else "  -> interpolated"))
         print(line)
     cc = s["check_cases"]
@@ -403,7 +404,6 @@ def _height(text: str) -> float:
 
 
 def cmd_model(a):
-    import frames
     from aerodb import store
     from aerodb.errors import ContactError, EnvelopeError
     from aerodb.model import Model

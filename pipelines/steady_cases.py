@@ -1,6 +1,5 @@
 """Steady cases of the command line: one flight condition, and a sweep in height.
 
-- `level_pitch(alpha, beta, roll)`: the pitch to the ground of level flight.
 - `SteadyCase`: a lattice, a flight condition and the ground description.
 - `run_steady(case, h_over_c)`: the JSON-ready record of one solve.
 - `height_sweep(case, h_over_c_list, progress)`: records over heights.
@@ -18,12 +17,6 @@ from pathlib import Path
 import numpy as np
 
 from vlm import FlightCondition, GroundContactError, SteadySettings, ground_from_attitude, solve_steady
-
-
-def level_pitch(alpha: float, beta: float = 0.0, roll: float = 0.0) -> float:
-    """Pitch theta [rad] that makes the flight level (v_b . lambda = 0) at roll phi."""
-    num = math.sin(beta) * math.sin(roll) + math.sin(alpha) * math.cos(beta) * math.cos(roll)
-    return math.atan2(num, math.cos(alpha) * math.cos(beta))
 
 
 @dataclass(frozen=True)

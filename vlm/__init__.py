@@ -1,7 +1,8 @@
-"""vlm: vortex-lattice solvers with ground images (steady; unsteady to come).
+"""vlm: vortex-lattice solvers with ground images (steady and time-marching).
 
 Modules: `geometry` (sections -> lattices), `kernels` (numba Biot-Savart and
 images), `ground` (ground plane and clearance), `steady` (rigid-wake solver),
+`unsteady` (time-marching solver: descent, prescribed or free wake),
 `forces` (pressure-jump and Kutta-Joukowski integrations, Trefftz drag),
 `errors`.
 """

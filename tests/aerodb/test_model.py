@@ -175,6 +175,10 @@ def test_loads_in_si_about_any_point(delta_db):
         assert np.allclose(ld.F_b, f, rtol=0, atol=1e-12 * scale)
         assert np.allclose(ld.Q_b, m_cg, rtol=0, atol=1e-12 * scale * c)
         assert ld.gamma == pytest.approx(frames.flight_path_angle(v_cg, lam), abs=1e-14)
+        # the kernel's wind axes are those of `frames`
+        _, a_cg, b_cg = frames.wind_angles(v_cg)
+        by_frames = frames.wind_coefficients(ld.F_b, ld.Q_b, a_cg, b_cg, 0.5 * rho * (v_cg @ v_cg) * S, b, c)
+        assert all(abs(by_frames[k] - ld.coefficients[k]) < 1e-13 for k in by_frames)
         vs.append(v_cg), oms.append(om), lams.append(lam), hs.append(h * c), scalar.append(ld)
     many = model.loads(np.array(vs), np.array(oms), np.array(lams), np.array(hs), about=cg, rho=rho)
     for k, ld in enumerate(scalar):
@@ -265,3 +269,22 @@ def test_wake_direction_report(delta_db):
                     if wake == "freestream":
                         assert abs(err) < (0.005 if key in ("CL",) else 0.03), (h, key, err)
         print(f"h/c {h}: " + "; ".join(line))
+
+
+def test_apparent_mass_matrix_moves_with_the_reference_point(delta_db):
+    """A (6, 6) about the tensor origin is [M | Ma] of the database at a node; about another point the
+    fluid momentum A^T nu is the same impulse, its angular part moved by (r_o - r) x P."""
+    _, ds, _, model = delta_db
+    k = 6
+    h = float(ds["h_over_c"].values[k]) * model.c
+    a_o = model.apparent_mass(h, about=model.origin)
+    assert np.allclose(a_o[:, :3], ds["M"].values[k], rtol=0, atol=1e-12)
+    assert np.allclose(a_o[:, 3:], ds["Ma"].values[k], rtol=0, atol=1e-12)
+    r = np.array([-0.6, 0.05, -0.02])
+    a_r = model.apparent_mass(h, about=r)
+    nu_r = np.array([10.0, 0.5, 1.2, 0.3, -0.2, 0.1])
+    nu_o = nu_r.copy()
+    nu_o[:3] += np.cross(nu_r[3:], model.origin - r)
+    g_o, g_r = a_o.T @ nu_o, a_r.T @ nu_r
+    assert np.allclose(g_r[:3], g_o[:3], rtol=1e-13)
+    assert np.allclose(g_r[3:], g_o[3:] + np.cross(model.origin - r, g_o[:3]), rtol=1e-12, atol=1e-12)

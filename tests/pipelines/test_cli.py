@@ -88,3 +88,27 @@ def test_tensors_and_db_show(tmp_path, capsys):
     p = subprocess.run([sys.executable, "-m", "pipelines.cli", "db", "show", str(bad)], capture_output=True, text=True)
     lines = p.stderr.strip().splitlines()
     assert p.returncode != 0 and len(lines) == 1 and str(bad) in lines[0] and "not a readable HDF5" in lines[0]
+
+
+def test_model_command_is_the_solver_at_a_node(tmp_path, capsys):
+    """`wig model --json` prints one object with `wig steady`'s keys; at a sampled height, level
+    attitude, alpha on a wake node and frozen, it equals `wig steady` (free-stream wake) to 1e-9;
+    a state outside the envelope is one line naming the variable, exit 2."""
+    db = tmp_path / "d.h5"
+    wing = ["--n-chord", "4", "--n-span", "8"]
+    assert main(["tensors", *wing, "--h-over-c", "0.3", "0.5", "1", "2", "5", "-o", str(db)]) == 0
+    capsys.readouterr()
+    assert main(["model", str(db), "--h-over-c", "0.5", "inf", "--alpha", "6", "--pitch", "0", "--quasi-steady",
+                 "--json"]) == 0
+    m = _strict(capsys.readouterr().out)
+    assert set(m) == {"inputs", "rows"} and [r["h_over_c"] for r in m["rows"]] == [0.5, None]
+    assert main(["steady", *wing, "--alpha", "6", "--pitch", "0", "--h-over-c", "0.5", "--json"]) == 0
+    s = _strict(capsys.readouterr().out)
+    row = m["rows"][0]
+    for key in ("CL", "CD", "Cm", "CY", "Cl", "Cn"):
+        assert abs(row[key] - s[key]) < 1e-9, key
+    assert abs(row["kutta_joukowski"]["CL"] - s["kutta_joukowski"]["CL"]) < 1e-9
+    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "model", str(db), "--h-over-c", "1", "--alpha", "30"],
+                       capture_output=True, text=True)
+    lines = p.stderr.strip().splitlines()
+    assert p.returncode == 2 and len(lines) == 1 and "alpha = 30 deg is outside the database's envelope" in lines[0]
