@@ -49,6 +49,8 @@ ROLL_NODES_DEG = (0.0, 5.0, 10.0)
 #: free-stream-wake nodes [deg] (beta mirrored): quadratic in each over the envelope's alpha and beta
 WAKE_ALPHA_NODES_DEG = (-4.0, 6.0, 16.0)
 WAKE_BETA_NODES_DEG = (0.0, 10.0)
+#: pitch nodes of the free-stream-wake correction [deg] (quadratic over the envelope's pitch)
+WAKE_PITCH_NODES_DEG = (-4.0, 4.0, 16.0)
 #: the angles of attack of the check cases [deg]: the alpha range of the envelope
 CHECK_ALPHAS_DEG = (-4.0, 0.0, 4.0, 8.0, 12.0, 16.0)
 #: sideslip range of the envelope [deg] (the model is a quadratic form in nu, exact in beta at the samples)
@@ -244,11 +246,17 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
         betas_w = np.array(sorted(set(np.asarray(wake_nodes[1], float))))
         if betas_w[0] != 0.0 or not symmetric:
             raise ValueError("free-stream-wake nodes need a mirror-symmetric lattice and beta nodes from 0 up")
-        thetas_w = thetas if has_nodes else np.zeros(1)
+        # the correction's pitch nodes: those of WAKE_PITCH_NODES_DEG among the attitude nodes (their
+        # unit solutions serve both), all of them if the attitude nodes hold none of those
+        thetas_w = np.array([t for t in thetas if any(abs(math.degrees(t) - d) < 1e-9 for d in WAKE_PITCH_NODES_DEG)])
+        if not has_nodes:
+            thetas_w = np.zeros(1)
+        elif thetas_w.size == 0:
+            thetas_w = thetas
         wake = {k: np.zeros((len(hs) + 1, len(thetas_w), len(alphas_w), len(betas_w), 6, 6, 3)) for k in WAKE_NAMES}
     n_att = len(thetas) * len(phis) if has_nodes else 0
     n_wake = len(alphas_w) * len(betas_w) - int(0.0 in alphas_w) if has_wake else 0
-    total = (len(hs) + 1) * (1 + n_wake) + len(hs) * (max(n_att - 1, 0) + n_wake * (len(thetas) - 1) * has_nodes)
+    total = len(hs) * (1 + max(n_att - 1, 0) + n_wake * (len(thetas_w) if has_wake else 0)) + 1 + n_wake
     done = 0
 
     def tick(label):
@@ -298,10 +306,10 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
                     tick(f"h/c {h:.4g} pitch {math.degrees(th):.3g} roll {math.degrees(ph):.3g} deg")
                 for f in ATTITUDE_FAMILIES:
                     att[f][n, a, b] = t[f]
-                if has_wake and ph == 0.0 and th != 0.0:
-                    _wake_nodes(ncfg, nform, alphas_w, betas_w, wake, (n, a), tick,
-                                f"h/c {h:.4g} pitch {math.degrees(th):.3g} deg")
-        if has_wake:
+                if has_wake and ph == 0.0 and th != 0.0 and th in thetas_w:
+                    _wake_nodes(ncfg, nform, alphas_w, betas_w, wake, (n, int(np.flatnonzero(thetas_w == th)[0])),
+                                tick, f"h/c {h:.4g} pitch {math.degrees(th):.3g} deg")
+        if has_wake and 0.0 in thetas_w:
             _wake_nodes(cfg, form, alphas_w, betas_w, wake, (n, int(np.flatnonzero(thetas_w == 0.0)[0])), tick,
                         f"h/c {h:.4g}")
     free_cfg = Configuration(lattice, None, origin, rho)

@@ -378,12 +378,13 @@ def _tables(fb, fm, ib, im):
 
 
 @njit(cache=True, fastmath=False)
-def _evaluate(states, about_rel, fb, fm, ib, im, sel, geo, flags, out, status, info):
+def _evaluate(states, about_rel, fb, fm, ib, im, sel, geo, flags):
     """Loads of every state, one after the other (no thread start-up: the scalar path).
     states (n, 11): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot [m/s];
     sel = (okf, okq, acols (4), wcols (4)) of the integration."""
     (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
      env, off, adest, wdest) = _tables(fb, fm, ib, im)
+    out, status, info = _outputs(states.shape[0])
     bad = -1
     for n in range(states.shape[0]):
         _state(n, states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9], states[:, 10], about_rel, lx, lcoef,
@@ -391,22 +392,37 @@ def _evaluate(states, about_rel, fb, fm, ib, im, sel, geo, flags, out, status, i
                wat, wbt, wan, wbn, sel[6:10], wdest, pts_rel, r_hp_rel, geo, flags, env, out, status, info)
         if bad < 0 and status[n] != 0:
             bad = n
-    return bad
+    return out, status, info, bad
+
+
+@njit(cache=True, fastmath=False)
+def _evaluate_one(u, v, w, p, q, r, lx, ly, lz, h, hdot, rx, ry, rz, fb, fm, ib, im, sel, geo, flags):
+    """`_evaluate` of one state given as numbers (no arrays to build in Python: the scalar path)."""
+    states = np.empty((1, 11))
+    for j, x in enumerate((u, v, w, p, q, r, lx, ly, lz, h, hdot)):
+        states[0, j] = x
+    return _evaluate(states, np.array([rx, ry, rz]), fb, fm, ib, im, sel, geo, flags)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _outputs(n):
+    return np.zeros((n, 20)), np.zeros(n, dtype=np.int64), np.zeros((n, 2))
 
 
 @njit(cache=True, fastmath=False, parallel=True)
-def _evaluate_parallel(states, about_rel, fb, fm, ib, im, sel, geo, flags, out, status, info):
+def _evaluate_parallel(states, about_rel, fb, fm, ib, im, sel, geo, flags):
     """Loads of every state, states shared among the threads."""
     (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
      env, off, adest, wdest) = _tables(fb, fm, ib, im)
+    out, status, info = _outputs(states.shape[0])
     for n in prange(states.shape[0]):
         _state(n, states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9], states[:, 10], about_rel, lx, lcoef,
                ltail, off, sel[0], sel[1], lx, acoef, atail, wt, wp, tn, pn, sel[2:6], adest, wcoef, wtail, wtt, wtn,
                wat, wbt, wan, wbn, sel[6:10], wdest, pts_rel, r_hp_rel, geo, flags, env, out, status, info)
     for n in range(states.shape[0]):
         if status[n] != 0:
-            return n
-    return -1
+            return out, status, info, n
+    return out, status, info, -1
 
 
 def _pack(arrays, dtype):
@@ -587,20 +603,17 @@ class Model:
         if not (math.isfinite(rho) and rho > 0):
             raise ValueError(f"rho must be finite and > 0 kg/m^3, got {rho!r}")
         has_hdot = hdot is not None
-        if omega is None:  # v_a holds the rows (v, omega, lambda) already
-            states = np.empty((1, 11))
-            states[:, :9] = v_a
-            states[:, 9] = h
-            h = states[:, 9]
+        if omega is None:  # v_a holds the 9 numbers (v, omega, lambda) of one state
+            states = None
         else:
             n = v_a.shape[0]
             states = np.empty((n, 11))
             states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9] = v_a, omega, lam, h
-        n = states.shape[0]
-        states[:, 10] = 0.0 if hdot is None else hdot
-        out = np.zeros((n, 20))
-        status = np.zeros(n, dtype=np.int64)
-        info = np.zeros((n, 2))
+        if states is not None:
+            n = states.shape[0]
+            states[:, 10] = 0.0 if hdot is None else hdot
+        else:
+            n = 1
         key = (rho, model == "paper", bool(attitude_effect), bool(quasi_steady), has_hdot, wake_on)
         if key not in self._flags:  # a handful of combinations: built once
             self._flags[key] = (np.array([self.c, self.b, self.S, rho / self.rho, rho]),
@@ -610,8 +623,14 @@ class Model:
         rel = about - self.origin
         if not (math.isfinite(rel[0]) and math.isfinite(rel[1]) and math.isfinite(rel[2])):
             raise ValueError(f"the moment point must be 3 finite coordinates [m], got {about!r}")
-        k = kernel(states, rel, self._fb, self._fm, self._ib, self._im, self._sel[integration], geo, flags,
-                   out, status, info)
+        if states is None:
+            out, status, info, k = _evaluate_one(*v_a, float(h), 0.0 if hdot is None else float(hdot), rel[0], rel[1],
+                                                 rel[2], self._fb, self._fm, self._ib, self._im, self._sel[integration],
+                                                 geo, flags)
+            h = np.array([h])
+        else:
+            out, status, info, k = kernel(states, rel, self._fb, self._fm, self._ib, self._im,
+                                          self._sel[integration], geo, flags)
         if k >= 0:
             self._raise(int(status[k]), info[k], out[k], h[k])
         return out
@@ -649,15 +668,24 @@ class Model:
         wake: "freestream" (the full model's default when the database holds the correction: the
         rigid wake along the free stream, as in steady flight) or "body_x" (the tensors' own wake).
         Raises EnvelopeError outside the envelope, ContactError in ground contact."""
-        scalar = np.ndim(h) == 0
-        v_a = np.ascontiguousarray(np.atleast_2d(np.asarray(v_b, float)))
-        n = v_a.shape[0]
-        om = np.ascontiguousarray(np.broadcast_to(np.atleast_2d(np.asarray(omega_b, float)), (n, 3)))
-        lam = np.ascontiguousarray(np.broadcast_to(np.atleast_2d(np.asarray(lambda_b, float)), (n, 3)))
-        hh = np.ascontiguousarray(np.broadcast_to(np.atleast_1d(np.asarray(h, float)), (n,)))
         pt = self.moment_point if about is None else np.asarray(about, float)
-        out = self._run(v_a, om, lam, hh, hdot, pt, rho, model, integration, attitude_effect, quasi_steady, wake)
-        if scalar and n == 1:
+        scalar = np.ndim(h) == 0 and np.ndim(v_b) == 1
+        if scalar:  # one state: one row, no broadcasting
+            row = tuple(float(x) for x in v_b) + tuple(float(x) for x in omega_b) + tuple(float(x) for x in lambda_b)
+            if len(row) != 9:
+                raise ValueError("a state needs 3 velocity, 3 rate and 3 ground-normal components")
+            out = self._run(row, None, None, float(h), hdot, pt, rho, model, integration, attitude_effect,
+                            quasi_steady, wake)
+            n = 1
+        else:
+            v_a = np.atleast_2d(np.asarray(v_b, float))
+            n = v_a.shape[0]
+            om = np.broadcast_to(np.atleast_2d(np.asarray(omega_b, float)), (n, 3))
+            lam = np.broadcast_to(np.atleast_2d(np.asarray(lambda_b, float)), (n, 3))
+            hh = np.broadcast_to(np.atleast_1d(np.asarray(h, float)), (n,))
+            out = self._run(v_a, om, lam, hh, hdot, pt, rho, model, integration, attitude_effect, quasi_steady,
+                            wake)
+        if scalar:
             o = out[0]
             return AeroLoads(o[0:3].copy(), o[3:6].copy(), pt, float(o[15]), float(o[19]),
                              dict(zip(_KEYS, o[6:15].tolist())))
@@ -677,8 +705,8 @@ class Model:
             raise ValueError(f"h/c must be > 0 (or inf for free air), got {h_over_c!r}")
         ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
         ct = math.cos(th)
-        st = [[ca * cb, sb, sa * cb, p_hat / self.b, q_hat / self.c, r_hat / self.b, -math.sin(th),
-               math.sin(phi) * ct, math.cos(phi) * ct]]  # frames.body_velocity, dimensional_rates, ground_normal
+        st = (ca * cb, sb, sa * cb, p_hat / self.b, q_hat / self.c, r_hat / self.b, -math.sin(th),
+              math.sin(phi) * ct, math.cos(phi) * ct)  # frames.body_velocity, dimensional_rates, ground_normal
         out = self._run(st, None, None, h_over_c * self.c, None, self.origin, None, model, integration,
                         attitude_effect, quasi_steady, wake)[0]
         res = dict(zip(_KEYS, out[6:15].tolist()))

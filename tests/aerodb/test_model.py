@@ -28,7 +28,7 @@ def _solver(lat, h, alpha, theta, phi, beta=0.0, rates_hat=(0.0, 0.0, 0.0), inte
 def test_model_at_nodes_is_the_solver(delta_db, integration):
     """At a sampled height and attitude node (pitch 4, roll -5 deg: a mirrored node), frozen, with the
     body-x wake the full model is the solver to 1e-10, rates and sideslip included; at a free-stream-
-    wake node (lambda0, alpha 6 deg, beta -10 deg) it is the free-stream-wake solver to 1e-10."""
+    wake node (pitch 4 deg, alpha 6 deg, beta -10 deg) it is the free-stream-wake solver to 1e-10."""
     lat, ds, _, model = delta_db
     h = float(ds["h_over_c"].values[5])
     th, ph = math.radians(4.0), math.radians(-5.0)
@@ -39,9 +39,9 @@ def test_model_at_nodes_is_the_solver(delta_db, integration):
                                quasi_steady=True, integration=integration, wake="body_x")
         s = _solver(lat, h, a, th, ph, b, rates, integration, "body_x")
         worst = max(worst, max(abs(m[k] - s[k]) for k in ("CL", "CD", "CY", "Cl", "Cm", "Cn")))
-    a, b = math.radians(6.0), math.radians(-10.0)
-    m = model.coefficients(h, a, b, theta=0.0, quasi_steady=True, integration=integration, q_hat=0.05)
-    s = _solver(lat, h, a, 0.0, 0.0, b, (0, 0.05, 0), integration)
+    a, b, th = math.radians(6.0), math.radians(-10.0), math.radians(4.0)
+    m = model.coefficients(h, a, b, theta=th, quasi_steady=True, integration=integration, q_hat=0.05)
+    s = _solver(lat, h, a, th, 0.0, b, (0, 0.05, 0), integration)
     worst_fs = max(abs(m[k] - s[k]) for k in ("CL", "CD", "CY", "Cl", "Cm", "Cn"))
     print(f"{integration}: largest difference at attitude nodes {worst:.1e}, at a wake node {worst_fs:.1e}")
     assert worst < 1e-10 and worst_fs < 1e-10

@@ -91,18 +91,18 @@ def test_tensors_and_db_show(tmp_path, capsys):
 
 
 def test_model_command_is_the_solver_at_a_node(tmp_path, capsys):
-    """`wig model --json` prints one object with `wig steady`'s keys; at a sampled height, level
-    attitude, alpha on a wake node and frozen, it equals `wig steady` (free-stream wake) to 1e-9;
+    """`wig model --json` prints one object with `wig steady`'s keys; at a sampled height, an
+    attitude node (pitch 4 deg), alpha on a wake node and frozen, it equals `wig steady` (free-stream wake) to 1e-9;
     a state outside the envelope is one line naming the variable, exit 2."""
     db = tmp_path / "d.h5"
     wing = ["--n-chord", "4", "--n-span", "8"]
     assert main(["tensors", *wing, "--h-over-c", "0.3", "0.5", "1", "2", "5", "-o", str(db)]) == 0
     capsys.readouterr()
-    assert main(["model", str(db), "--h-over-c", "0.5", "inf", "--alpha", "6", "--pitch", "0", "--quasi-steady",
+    assert main(["model", str(db), "--h-over-c", "0.5", "inf", "--alpha", "6", "--pitch", "4", "--quasi-steady",
                  "--json"]) == 0
     m = _strict(capsys.readouterr().out)
     assert set(m) == {"inputs", "rows"} and [r["h_over_c"] for r in m["rows"]] == [0.5, None]
-    assert main(["steady", *wing, "--alpha", "6", "--pitch", "0", "--h-over-c", "0.5", "--json"]) == 0
+    assert main(["steady", *wing, "--alpha", "6", "--pitch", "4", "--h-over-c", "0.5", "--json"]) == 0
     s = _strict(capsys.readouterr().out)
     row = m["rows"][0]
     for key in ("CL", "CD", "Cm", "CY", "Cl", "Cn"):
