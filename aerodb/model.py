@@ -671,7 +671,9 @@ class Model:
         pt = self.moment_point if about is None else np.asarray(about, float)
         scalar = np.ndim(h) == 0 and np.ndim(v_b) == 1
         if scalar:  # one state: one row, no broadcasting
-            row = tuple(float(x) for x in v_b) + tuple(float(x) for x in omega_b) + tuple(float(x) for x in lambda_b)
+            # Python floats: the dispatcher types them faster than numpy scalars
+            row = (*np.asarray(v_b, float).tolist(), *np.asarray(omega_b, float).tolist(),
+                   *np.asarray(lambda_b, float).tolist())
             if len(row) != 9:
                 raise ValueError("a state needs 3 velocity, 3 rate and 3 ground-normal components")
             out = self._run(row, None, None, float(h), hdot, pt, rho, model, integration, attitude_effect,
@@ -687,8 +689,8 @@ class Model:
                             wake)
         if scalar:
             o = out[0]
-            return AeroLoads(o[0:3].copy(), o[3:6].copy(), pt, float(o[15]), float(o[19]),
-                             dict(zip(_KEYS, o[6:15].tolist())))
+            vals = o.tolist()
+            return AeroLoads(o[0:3], o[3:6], pt, vals[15], vals[19], dict(zip(_KEYS, vals[6:15])))
         return AeroLoads(out[:, 0:3], out[:, 3:6], pt, out[:, 15], out[:, 19],
                          {k: out[:, 6 + m] for m, k in enumerate(_KEYS)})
 
