@@ -595,7 +595,7 @@ class Model:
             raise ValueError(f"wake must be 'freestream' or 'body_x', got {wake!r}")
         if wake == "freestream" and not self.has_wake:
             raise ValueError(f"database {self.name!r} holds no free-stream-wake correction (built without wake "
-                             "nodes): use wake='body_x'")
+                             "nodes): use the tensors' body-x wake (wake='body_x', wig model --wake body_x)")
         wake_on = self.has_wake and wake != "body_x" and model == "full"
         if integration not in INTEGRATIONS:
             raise ValueError(f"integration must be one of {INTEGRATIONS}, got {integration!r}")
