@@ -583,11 +583,53 @@ def _why(exc) -> str:
     return f"missing key {exc}" if isinstance(exc, KeyError) else str(exc)
 
 
+#: the keys of every table of a geometry file and the type each takes (data/README.md)
+GEOMETRY_SCHEMA = {
+    "top": {"name": "string", "reference": "table", "points": "table", "surface": "array of tables"},
+    "reference": {"S": "number", "b": "number", "c_ref": "number", "c_ref_definition": "string",
+                  "moment_point": "3 numbers", "moment_point_name": "string"},
+    "surface": {"name": "string", "mirrored": "boolean", "n_chord": "integer", "n_span": "integer or list of integers",
+                "chord_spacing": "string", "span_spacing": "string", "dihedral_deg": "number",
+                "sharp_leading_edge": "boolean", "section": "array of tables"},
+    "section": {"leading_edge": "3 numbers", "chord": "number", "incidence_deg": "number"},
+}
+
+
+def _is(value, kind: str) -> bool:
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    return {"string": isinstance(value, str), "table": isinstance(value, dict),
+            "array of tables": isinstance(value, list) and all(isinstance(v, dict) for v in value),
+            "number": number, "boolean": isinstance(value, bool),
+            "integer": isinstance(value, int) and not isinstance(value, bool),
+            "integer or list of integers": (isinstance(value, int) and not isinstance(value, bool)) or (
+                isinstance(value, list) and bool(value) and all(isinstance(v, int) and not isinstance(v, bool)
+                                                                for v in value)),
+            "3 numbers": isinstance(value, list) and len(value) == 3 and all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)}[kind]
+
+
+def _check_table(path, where: str, table: dict, schema: str):
+    """Refuse an unknown key (with the closest known one) or a value of the wrong type."""
+    import difflib
+
+    allowed = GEOMETRY_SCHEMA[schema]
+    for key, value in table.items():
+        if key not in allowed:
+            close = difflib.get_close_matches(key, list(allowed), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise GeometryError(f"{path}: {where}: unknown key {key!r}{hint} (allowed: {', '.join(allowed)})")
+        if not _is(value, allowed[key]):
+            raise GeometryError(f"{path}: {where}: {key} must be {allowed[key]}, found {value!r}")
+
+
 def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
                   spacing_override: str | None = None) -> Lattice:
     """Multi-surface geometry from a TOML file (format: data/README.md).
 
-    `n_chord` and `n_span` (per segment, one side) override every surface's
+    Every table is checked against `GEOMETRY_SCHEMA`: an unknown key (a typo such as
+    n_chrod, or [[surfaces]] for [[surface]]) or a value of the wrong type (a string for a
+    boolean, a float for a count) is refused naming the file, table, key, what was found and
+    what is allowed. `n_chord` and `n_span` (per segment, one side) override every surface's
     counts when given, to refine or coarsen a geometry file uniformly.
     """
     path = Path(path)
@@ -595,9 +637,18 @@ def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
         doc = tomllib.loads(path.read_text())
     except (OSError, tomllib.TOMLDecodeError) as exc:
         raise GeometryError(f"{path}: cannot read geometry: {exc}") from exc
+    _check_table(path, "top level", doc, "top")
+    if "reference" in doc:
+        _check_table(path, "[reference]", doc["reference"], "reference")
+    for pname, pval in doc.get("points", {}).items():
+        if not _is(pval, "3 numbers"):
+            raise GeometryError(f"{path}: [points]: {pname} must be 3 numbers, found {pval!r}")
     surfaces = []
     for k, sd in enumerate(doc.get("surface", [])):
         name = sd.get("name", f"surface{k}")
+        _check_table(path, f"surface {name!r}", sd, "surface")
+        for j, sec in enumerate(sd.get("section", [])):
+            _check_table(path, f"surface {name!r} section {j + 1}", sec, "section")
         try:
             sections = tuple(
                 Section(tuple(float(x) for x in sec["leading_edge"]), float(sec["chord"]),
@@ -612,9 +663,9 @@ def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
                     tuple(sd["n_span"]) if isinstance(sd.get("n_span", 8), list) else int(sd.get("n_span", 8))),
                 chord_spacing=spacing_override or sd.get("chord_spacing", "cosine"),
                 span_spacing=spacing_override or sd.get("span_spacing", "cosine"),
-                mirrored=bool(sd.get("mirrored", True)),
+                mirrored=sd.get("mirrored", True),
                 dihedral=math.radians(float(sd.get("dihedral_deg", 0.0))),
-                sharp_leading_edge=bool(sd.get("sharp_leading_edge", True)),
+                sharp_leading_edge=sd.get("sharp_leading_edge", True),
             ))
         except (KeyError, TypeError, ValueError) as exc:
             raise GeometryError(f"{path}: surface {name!r}: {_why(exc)}") from exc

@@ -81,3 +81,31 @@ def test_vehicle_in_ground_effect_lateral_response(vehicle):
     print("beta = 5 deg:", {k: round(v, 5) for k, v in c.items()})
     assert c["Cy"] < 0          # the fin pushes back against the sideslip (body y force to port)
     assert c["Cn"] > 0          # weathercock stability: nose turns into the wind
+
+
+@pytest.mark.parametrize("edit, words", [
+    (("n_chord = 8", "n_chrod = 8"), "surface 'wing': unknown key 'n_chrod'; did you mean 'n_chord'?"),
+    (("mirrored = true", 'mirrored = "false"'), "surface 'wing': mirrored must be boolean, found 'false'"),
+    (("n_span = 12 ", "n_span = 6.7 "), "surface 'wing': n_span must be integer or list of integers, found 6.7"),
+    (("[[surface", "[[surfaces"), "top level: unknown key 'surfaces'; did you mean 'surface'?"),
+    (("chord = 1.4", "chrod = 1.4"), "section 1: unknown key 'chrod'; did you mean 'chord'?"),
+    (("\nb = 6.8", '\nb = "6.8"'), "[reference]: b must be number, found '6.8'"),
+])
+def test_geometry_file_is_strict(tmp_path, edit, words):
+    """A typo key, a string for a boolean, a float for a count or a wrong table name is refused
+    naming the file, the table and the key (the loader once used the default or read "false" as
+    true), and the command line says it in one line with exit 2."""
+    import subprocess
+    import sys
+
+    text = (DATA / "lippisch_wig.toml").read_text()
+    assert edit[0] in text
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace(edit[0], edit[1], -1 if edit[0] == "[[surface" else 1))
+    with pytest.raises(GeometryError) as exc:
+        load_geometry(bad)
+    assert str(bad) in str(exc.value) and words in str(exc.value)
+    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "steady", "--wing", str(bad)], capture_output=True,
+                       text=True)
+    lines = p.stderr.strip().splitlines()
+    assert p.returncode == 2 and len(lines) == 1 and words in lines[0] and "Traceback" not in p.stderr
