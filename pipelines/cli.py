@@ -52,11 +52,11 @@ def _add_wing_options(p, alpha_default=10.0):
                    help="delta, rectangular, or a geometry TOML file (format: data/README.md) [delta]")
     g.add_argument("--aspect-ratio", type=_finite, default=None, help="aspect ratio [delta 1.456, rectangular 6]")
     g.add_argument("--sweep", type=_finite, default=None, help="delta leading-edge sweep [deg] (instead of AR)")
-    g.add_argument("--root-chord", type=_finite, default=1.0, help="root chord (rectangular: chord) [m] [1]")
-    g.add_argument("--dihedral", type=_finite, default=0.0, help="dihedral, tips up [deg] [0]")
-    g.add_argument("--n-chord", type=int, default=16, help="chordwise panels [16]")
-    g.add_argument("--n-span", type=int, default=32, help="spanwise panels across the whole span, even [32]")
-    g.add_argument("--spacing", choices=("cosine", "uniform"), default="cosine", help="panel spacing [cosine]")
+    g.add_argument("--root-chord", type=_finite, default=None, help="root chord (rectangular: chord) [m] [1]")
+    g.add_argument("--dihedral", type=_finite, default=None, help="dihedral, tips up [deg] [0]")
+    g.add_argument("--n-chord", type=int, default=None, help="chordwise panels [16]")
+    g.add_argument("--n-span", type=int, default=None, help="spanwise panels across the whole span, even [32]")
+    g.add_argument("--spacing", choices=("cosine", "uniform"), default=None, help="panel spacing [cosine]")
     f = p.add_argument_group("flight")
     f.add_argument("--alpha", type=_finite, default=alpha_default, help="angle of attack [deg] [10]")
     f.add_argument("--beta", type=_finite, default=0.0, help="sideslip [deg] [0]")
@@ -96,8 +96,30 @@ def _point(text):
     return text
 
 
+#: the generated wings' shape and lattice options and their defaults
+_WING_DEFAULTS = {"aspect_ratio": None, "sweep": None, "root_chord": 1.0, "dihedral": 0.0, "n_chord": 16,
+                  "n_span": 32, "spacing": "cosine"}
+
+
+def _given(a, names):
+    return ["--" + n.replace("_", "-") for n in names if getattr(a, n) is not None]
+
+
 def _lattice(a):
     w = a.wing
+    if w not in ("delta", "rectangular"):
+        # a geometry file carries its own shape and counts: a generator's option would be dropped
+        given = _given(a, _WING_DEFAULTS)
+        if given:
+            raise CommandError(f"--wing {w}: a geometry file sets its own shape and panel counts; "
+                               f"{', '.join(given)}: options of the generated wings (--wing delta or rectangular) only")
+    if w == "delta" and a.sweep is not None and a.aspect_ratio is not None:
+        raise CommandError("--sweep and --aspect-ratio both set the delta's planform: give one")
+    if w == "rectangular" and a.sweep is not None:
+        raise CommandError("--sweep applies to --wing delta only (a rectangular wing has no sweep)")
+    for name, value in _WING_DEFAULTS.items():
+        if getattr(a, name) is None:
+            setattr(a, name, value)
     if w == "delta":
         kw = {"sweep": math.radians(a.sweep)} if a.sweep is not None else {
             "aspect_ratio": a.aspect_ratio if a.aspect_ratio is not None else 1.456}

@@ -67,6 +67,9 @@ def test_sweep_height_json_and_figure(capsys, tmp_path):
     (["steady", "--height-at", "nose", "--h-over-c", "1"], "unknown point 'nose'"),
     (["steady", "--pitch", "-10", "--h-over-c", "0.05"], "above the ground"),
     (["steady", "--alpha", "nan"], "not a finite number"),
+    (["steady", "--wing", "data/lippisch_wig.toml", "--n-chord", "4"], "--n-chord: options of the generated wings"),
+    (["steady", "--sweep", "70", "--aspect-ratio", "1.4"], "--sweep and --aspect-ratio both set"),
+    (["steady", "--wing", "rectangular", "--sweep", "10"], "--sweep applies to --wing delta only"),
 ])
 def test_errors_are_one_line(args, words):
     p = subprocess.run([sys.executable, "-m", "pipelines.cli", *args], capture_output=True, text=True)
