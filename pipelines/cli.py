@@ -46,6 +46,20 @@ def _finite(text: str) -> float:
     return v
 
 
+def _angle(limit: float):
+    """An argument type: a finite angle [deg] with |angle| < limit (refused, never wrapped)."""
+    def parse(text: str) -> float:
+        v = _finite(text)
+        if abs(v) >= limit:
+            raise argparse.ArgumentTypeError(f"{text} deg is outside (-{limit:g}, {limit:g}) deg")
+        return v
+    return parse
+
+
+#: angles of the flight condition [deg]: attack, sideslip and pitch within +-90, roll within +-180
+_ALPHA, _BETA, _PITCH, _ROLL = _angle(90.0), _angle(90.0), _angle(90.0), _angle(180.0)
+
+
 def _add_wing_options(p, alpha_default=10.0):
     g = p.add_argument_group("wing")
     g.add_argument("--wing", default="delta",
@@ -58,8 +72,8 @@ def _add_wing_options(p, alpha_default=10.0):
     g.add_argument("--n-span", type=int, default=None, help="spanwise panels across the whole span, even [32]")
     g.add_argument("--spacing", choices=("cosine", "uniform"), default=None, help="panel spacing [cosine]")
     f = p.add_argument_group("flight")
-    f.add_argument("--alpha", type=_finite, default=alpha_default, help="angle of attack [deg] [10]")
-    f.add_argument("--beta", type=_finite, default=0.0, help="sideslip [deg] [0]")
+    f.add_argument("--alpha", type=_ALPHA, default=alpha_default, help="angle of attack [deg] [10]")
+    f.add_argument("--beta", type=_BETA, default=0.0, help="sideslip [deg] [0]")
     f.add_argument("--speed", type=_finite, default=10.0, help="speed V [m/s] [10]")
     f.add_argument("--rho", type=_finite, default=1.225, help="air density [kg/m^3] [1.225]")
     rates = f.add_mutually_exclusive_group()
@@ -68,8 +82,8 @@ def _add_wing_options(p, alpha_default=10.0):
                        help="dimensionless rates p b/V, q c/V, r b/V")
     f.add_argument("--rotation-centre", type=_finite, nargs=3, metavar=("X", "Y", "Z"),
                    help="rotation centre, body axes [m] [the moment point]")
-    f.add_argument("--pitch", type=_finite, default=None, help="pitch to the ground [deg] [level flight: alpha]")
-    f.add_argument("--roll", type=_finite, default=0.0, help="roll to the ground [deg] [0]")
+    f.add_argument("--pitch", type=_PITCH, default=None, help="pitch to the ground [deg] [level flight: alpha]")
+    f.add_argument("--roll", type=_ROLL, default=0.0, help="roll to the ground [deg] [0]")
     f.add_argument("--height-at", default=None,
                    help="point of h: trailing_edge, root_chord_midpoint, apex, quarter_chord, a named point "
                         "of the geometry file, or 'X,Y,Z' [m] [trailing_edge]")
@@ -324,7 +338,8 @@ def _check_output(path_text, what):
 
 
 _FLIGHT_DEFAULTS = {"beta": 0.0, "rates": None, "rates_hat": None, "rotation_centre": None,
-                    "wake_length": 30.0, "wake_direction": "freestream", "le_separation": False}
+                    "wake_length": 30.0, "wake_direction": "freestream", "le_separation": False, "speed": 10.0,
+                    "json": False}
 
 
 def _refuse_unused(a, names, command):
@@ -342,7 +357,7 @@ def cmd_tensors(a):
         raise CommandError(f"--degree must be >= 1, got {a.degree}")
     # the apparent-mass tensors are potential-flow quantities of the attached lattice
     _refuse_unused(a, ("beta", "rates", "rates_hat", "rotation_centre", "wake_length", "wake_direction",
-                       "le_separation"), "tensors")
+                       "le_separation", "speed", "json"), "tensors")
     if a.alpha != 10.0 or a.pitch is not None or a.roll != 0.0:
         raise CommandError("wig tensors samples level attitude (and --pitch-nodes/--roll-nodes): "
                            "--alpha, --pitch and --roll are not used")
@@ -619,10 +634,10 @@ def build_parser() -> argparse.ArgumentParser:
     md = sub.add_parser("model", help="a database's coefficients at given states (no solve)")
     md.add_argument("file", help="database file (.h5)")
     md.add_argument("--h-over-c", type=_height, nargs="+", required=True, help="heights over c_ref (inf: free air)")
-    md.add_argument("--alpha", type=_finite, required=True, help="angle of attack [deg]")
-    md.add_argument("--beta", type=_finite, default=0.0, help="sideslip [deg] [0]")
-    md.add_argument("--pitch", type=_finite, default=None, help="pitch to the ground [deg] [level flight]")
-    md.add_argument("--roll", type=_finite, default=0.0, help="roll to the ground [deg] [0]")
+    md.add_argument("--alpha", type=_ALPHA, required=True, help="angle of attack [deg]")
+    md.add_argument("--beta", type=_BETA, default=0.0, help="sideslip [deg] [0]")
+    md.add_argument("--pitch", type=_PITCH, default=None, help="pitch to the ground [deg] [level flight]")
+    md.add_argument("--roll", type=_ROLL, default=0.0, help="roll to the ground [deg] [0]")
     md.add_argument("--rates-hat", type=_finite, nargs=3, metavar=("P", "Q", "R"), default=None,
                     help="p b/V, q c/V, r b/V about the moment point")
     md.add_argument("--model", choices=("full", "paper"), default="full", help="force model [full]")

@@ -70,6 +70,10 @@ def test_sweep_height_json_and_figure(capsys, tmp_path):
     (["steady", "--wing", "data/lippisch_wig.toml", "--n-chord", "4"], "--n-chord: options of the generated wings"),
     (["steady", "--sweep", "70", "--aspect-ratio", "1.4"], "--sweep and --aspect-ratio both set"),
     (["steady", "--wing", "rectangular", "--sweep", "10"], "--sweep applies to --wing delta only"),
+    (["steady", "--alpha", "1e6"], "1e6 deg is outside (-90, 90) deg"),
+    (["steady", "--roll", "-200"], "-200 deg is outside (-180, 180) deg"),
+    (["tensors", "--speed", "30", "-o", "x.h5"], "wig tensors does not use --speed"),
+    (["tensors", "--json", "-o", "x.h5"], "wig tensors does not use --json"),
 ])
 def test_errors_are_one_line(args, words):
     p = subprocess.run([sys.executable, "-m", "pipelines.cli", *args], capture_output=True, text=True)
