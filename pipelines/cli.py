@@ -7,6 +7,11 @@ wig sweep-height  steady solves over h/c, table, PNG of CL, CD, Cm, or --json
 wig descent       time-marched descent toward the ground (unsteady lattice), table or --json
 wig validate      polhamus | damping | ground-drag | fig2 | sink-rate | le-separation:
                   validations with tables and figures
+wig tensors       the apparent-mass tensor database over heights and attitude nodes, to HDF5
+wig db show       a database's contents, envelope, fit residuals and check cases
+wig model         a database's coefficients at given states (no solve), table or --json
+
+`wig` alone lists the commands; `wig --version` prints the package version.
 
 Angles on the command line are degrees, lengths metres, rates rad/s.
 Errors print one line on stderr and exit with status 2.
@@ -585,7 +590,14 @@ def cmd_validate(a):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        ver = version("wig-aero")
+    except PackageNotFoundError:
+        ver = "unknown"
     p = _Parser(prog="wig", description="Wing-in-ground-effect aerodynamics: ground-image vortex lattice.")
+    p.add_argument("--version", action="version", version=f"wig-aero {ver}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     s = sub.add_parser("steady", help="one steady solve")
     _add_wing_options(s)
@@ -667,8 +679,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    parser = build_parser()
+    if not (sys.argv[1:] if argv is None else argv):
+        parser.print_help()  # `wig` alone: the list of commands
+        return 0
     try:
-        args = build_parser().parse_args(argv)
+        args = parser.parse_args(argv)
         args.func(args)
     except CommandError as exc:
         print(f"error: {exc}", file=sys.stderr)

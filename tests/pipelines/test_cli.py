@@ -119,3 +119,21 @@ def test_model_command_is_the_solver_at_a_node(tmp_path, capsys):
                        capture_output=True, text=True)
     lines = p.stderr.strip().splitlines()
     assert p.returncode == 2 and len(lines) == 1 and "alpha = 30 deg is outside the database's envelope" in lines[0]
+
+
+def test_wig_alone_lists_every_command_and_has_a_version():
+    """`wig` alone prints the commands (every one the parser knows, which the module docstring's
+    table lists too); `wig --version` the package's version from its metadata."""
+    import argparse
+    from importlib.metadata import version
+
+    import pipelines.cli as cli
+
+    sub = next(a for a in cli.build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    p = subprocess.run([sys.executable, "-m", "pipelines.cli"], capture_output=True, text=True)
+    assert p.returncode == 0
+    for name in sub.choices:
+        assert name in p.stdout, name
+        assert f"wig {name}" in cli.__doc__, name
+    v = subprocess.run([sys.executable, "-m", "pipelines.cli", "--version"], capture_output=True, text=True)
+    assert v.returncode == 0 and v.stdout.strip() == f"wig-aero {version('wig-aero')}"
