@@ -598,6 +598,7 @@ def build_parser() -> argparse.ArgumentParser:
         ver = "unknown"
     p = _Parser(prog="wig", description="Wing-in-ground-effect aerodynamics: ground-image vortex lattice.")
     p.add_argument("--version", action="version", version=f"wig-aero {ver}")
+    p.add_argument("--debug", action="store_true", help="show the traceback of an unexpected error")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     s = sub.add_parser("steady", help="one steady solve")
     _add_wing_options(s)
@@ -683,9 +684,13 @@ def main(argv=None) -> int:
     if not (sys.argv[1:] if argv is None else argv):
         parser.print_help()  # `wig` alone: the list of commands
         return 0
+    args = None
     try:
         args = parser.parse_args(argv)
         args.func(args)
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
     except CommandError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -693,6 +698,14 @@ def main(argv=None) -> int:
         msg = str(exc).replace("\n", " ")
         print(f"error: {msg}", file=sys.stderr)
         return 2
+    except Exception as exc:  # a defect: one line naming the command, the traceback with --debug
+        if getattr(args, "debug", False):
+            raise
+        cmd = getattr(args, "command", None) or "wig"
+        msg = str(exc).replace("\n", " ")
+        print(f"error: wig {cmd}: unexpected {type(exc).__name__}: {msg} (rerun with --debug for the traceback)",
+              file=sys.stderr)
+        return 1
     return 0
 
 

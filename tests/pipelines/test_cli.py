@@ -137,3 +137,25 @@ def test_wig_alone_lists_every_command_and_has_a_version():
         assert f"wig {name}" in cli.__doc__, name
     v = subprocess.run([sys.executable, "-m", "pipelines.cli", "--version"], capture_output=True, text=True)
     assert v.returncode == 0 and v.stdout.strip() == f"wig-aero {version('wig-aero')}"
+
+
+def test_interrupt_and_defects_are_one_line(monkeypatch, capsys):
+    """Ctrl-C ends with one line and exit 130; an unexpected exception is one line naming the
+    command (exit 1), and --debug shows its traceback instead."""
+    import pipelines.cli as cli
+
+    def interrupted(a):
+        raise KeyboardInterrupt
+
+    def defect(a):
+        raise ZeroDivisionError("boom")
+
+    monkeypatch.setattr(cli, "cmd_steady", interrupted)
+    assert cli.main(["steady"]) == 130
+    assert capsys.readouterr().err.strip() == "interrupted"
+    monkeypatch.setattr(cli, "cmd_steady", defect)
+    assert cli.main(["steady"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "wig steady: unexpected ZeroDivisionError: boom" in err[0]
+    with pytest.raises(ZeroDivisionError):
+        cli.main(["--debug", "steady"])
