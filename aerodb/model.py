@@ -57,7 +57,7 @@ import numpy as np
 from numba import njit, prange
 
 from .errors import ContactError, EnvelopeError
-from .schema import ATTITUDE_FAMILIES, INTEGRATIONS, K_NAMES, SINK, TENSORS, WAKE_NAMES
+from .schema import ATTITUDE_FAMILIES, INTEGRATIONS, K_NAMES, SINK, WAKE_NAMES
 from .tables import HeightSpline, SplineAxis, mirror_signs
 
 #: level-row families in stacked order (Hh is derived: dH/dh of the spline)
