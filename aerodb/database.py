@@ -38,8 +38,8 @@ from vlm.forces import integrate_rings, segment_midpoints
 from . import fit as taufit
 from . import schema
 from .schema import ATTITUDE_FAMILIES, FAMILIES, INTEGRATIONS, K_NAMES, LABELS_I, LABELS_J, TENSORS, WAKE_NAMES
-from .tensors import (Configuration, _unit_at, apparent_mass, sink_rate_tensors, solver_form, tensor_families,
-                      tensor_form, unit_solution, wake_correction)
+from .tensors import (Configuration, apparent_mass, remainder, sink_rate_tensors, solver_form, tensor_families,
+                      unit_at, unit_solution, wake_correction)
 
 FIT_BAND = (0.25, 50.0)
 FIT_TOLERANCE = 5e-3
@@ -162,11 +162,6 @@ def _package_version() -> str:
         return "unknown"
 
 
-def _remainder(form, tensors) -> dict:
-    tf, tq = tensor_form(tensors)
-    return {name: {"K_F": b["B_F"] - tf, "K_Q": b["B_Q"] - tq} for name, b in form.items()}
-
-
 def _wake_nodes(cfg, form, alphas, betas, out, n, tick, label):
     """dK at every (alpha_w, beta_w) node of one configuration (index n = (height, pitch node);
     (0, 0) is the body-x wake: zero)."""
@@ -278,7 +273,7 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
         unit = unit_solution(cfg)
         fam = tensor_families(cfg, h_step=H_STEP, lam_step=LAMBDA_STEP, unit=unit)
         form = solver_form(unit)
-        rem = _remainder(form, fam)
+        rem = remainder(form=form, tensors=fam)
         level = dict(fam)
         for integ in INTEGRATIONS:
             for kk in ("K_F", "K_Q"):
@@ -297,9 +292,9 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
                     gu = unit_solution(ncfg)
                     t = dict(apparent_mass(gu))
                     dh = H_STEP * h * c
-                    t.update(sink_rate_tensors(gu, _unit_at(ncfg, h=h * c + dh), _unit_at(ncfg, h=h * c - dh), dh))
+                    t.update(sink_rate_tensors(gu, unit_at(ncfg, h=h * c + dh), unit_at(ncfg, h=h * c - dh), dh))
                     nform = solver_form(gu)
-                    r = _remainder(nform, t)
+                    r = remainder(form=nform, tensors=t)
                     for integ in INTEGRATIONS:
                         for kk in ("K_F", "K_Q"):
                             t[f"{kk}_{integ}"] = r[integ][kk]
@@ -316,7 +311,7 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
     free_unit = unit_solution(free_cfg)
     free = dict(apparent_mass(free_unit))
     free_form = solver_form(free_unit)
-    free_rem = _remainder(free_form, free)
+    free_rem = remainder(form=free_form, tensors=free)
     for integ in INTEGRATIONS:
         for kk in ("K_F", "K_Q"):
             free[f"{kk}_{integ}"] = free_rem[integ][kk]

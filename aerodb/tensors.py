@@ -117,7 +117,8 @@ FAMILIES = ("M", "Mw", "Nw", "Ma")
 ATTITUDE = {"M": "H", "Mw": "Hw", "Nw": "HNw", "Ma": "Ha"}
 
 
-def _unit_at(config: Configuration, lam=None, h=None) -> UnitSolution:
+def unit_at(config: Configuration, lam=None, h=None) -> UnitSolution:
+    """The unit solution of the configuration with its ground normal or height replaced."""
     g = config.ground
     g2 = Ground(tuple(lam) if lam is not None else g.lam, float(h) if h is not None else g.h, g.height_point,
                 g.height_point_name)
@@ -125,7 +126,7 @@ def _unit_at(config: Configuration, lam=None, h=None) -> UnitSolution:
 
 
 def _at(config: Configuration, lam=None, h=None) -> dict:
-    return apparent_mass(_unit_at(config, lam, h))
+    return apparent_mass(unit_at(config, lam, h))
 
 
 #: first row of the shed-wake ramp [c_ref] and the growth of the rows after it
@@ -236,7 +237,7 @@ def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float
     g = config.ground
     lam = np.asarray(g.lam, float)
     dh = h_step * g.h
-    u_up, u_down = _unit_at(config, h=g.h + dh), _unit_at(config, h=g.h - dh)
+    u_up, u_down = unit_at(config, h=g.h + dh), unit_at(config, h=g.h - dh)
     up, down = apparent_mass(u_up), apparent_mass(u_down)
     for f in FAMILIES:
         out[f + "h"] = (up[f] - down[f]) / (2 * dh)
@@ -294,7 +295,7 @@ def tensor_form(tensors: dict) -> tuple[np.ndarray, np.ndarray]:
     return tf, tq
 
 
-def remainder(unit: UnitSolution) -> dict:
+def remainder(unit: UnitSolution | None = None, form: dict | None = None, tensors: dict | None = None) -> dict:
     """Remainder tensors K (6, 6, 3): solver force minus steady tensor model, as quadratic forms.
 
     With the body-x wake every solver force with the local velocity is an exact
@@ -302,10 +303,12 @@ def remainder(unit: UnitSolution) -> dict:
     "kutta_joukowski") K_F and K_Q (moment about the tensor origin) are symmetric in
     (i, i2), and at this configuration F = -u Mw^T nu + nu_i nu_i2 K_F[i, i2] (likewise Q
     with -v x M^T nu - u Nw^T nu) reproduce the solver to round-off, rate terms, backwash and
-    suction included.
+    suction included. `form` (`solver_form`) and `tensors` (`apparent_mass`) of the unit solution
+    are used when given instead of being computed again.
     """
-    tf, tq = tensor_form(apparent_mass(unit))
-    return {name: {"K_F": b["B_F"] - tf, "K_Q": b["B_Q"] - tq} for name, b in solver_form(unit).items()}
+    tf, tq = tensor_form(apparent_mass(unit) if tensors is None else tensors)
+    form = solver_form(unit) if form is None else form
+    return {name: {"K_F": b["B_F"] - tf, "K_Q": b["B_Q"] - tq} for name, b in form.items()}
 
 
 def wake_correction(config: Configuration, alpha: float, beta: float, body_x: dict | None = None) -> dict:
