@@ -66,6 +66,11 @@ _KEYS = ("CL", "CD", "CY", "Cx", "Cy", "Cz", "Cl", "Cm", "Cn")
 #: status codes of the kernel and the variable each names
 _STATUS = {1: ("h/c", ""), 2: ("theta", "deg"), 3: ("phi", "deg"), 4: ("alpha", "deg"), 5: ("beta", "deg")}
 _SLACK = 1e-9
+#: the kernels' integer argument: sel (okf, okq, acols (4), wcols (4)), flags (6), then the packed
+#: float-table rows, the packed int-table rows and the int tables (`Model._config`)
+_INT_HEAD = 16
+_N_FLOAT_TABLES = 20
+_N_INT_TABLES = 3
 #: fewest states worth starting the threads for
 PARALLEL_FROM = 64
 
@@ -128,37 +133,40 @@ def _node_row(ax, coef, tail, f1, w1, f2, w2, f3, w3, cols, dest, hc, row, add):
     weighted by the B-spline values w1, w2, w3 of coefficients f1.., f2.., f3.. on the three axes.
     cols = (lo1, hi1, lo2, hi2): the two column ranges evaluated; dest: their places in row."""
     n = ax.shape[0]
-    top = hc > math.exp(ax[n - 1])
-    lo1, hi1, lo2, hi2 = cols[0], cols[1], cols[2], cols[3]
-    acc1 = np.zeros(hi1 - lo1)
-    acc2 = np.zeros(hi2 - lo2)
-    if top:
-        t = 0.0 if math.isinf(hc) else _tau(hc)[0]
-        powers = np.array([1.0, t, t * t, 0.0])
+    if hc > math.exp(ax[n - 1]):
+        d = 0.0 if math.isinf(hc) else _tau(hc)[0]
         src = tail
+        cubic = False
     else:
         k, d = _locate(ax, math.log(hc))
-        powers = np.array([1.0, d, d * d, d * d * d])
         src = coef[k]
+        cubic = True
+    lo1, hi1, lo2, hi2 = cols[0], cols[1], cols[2], cols[3]
+    n1 = hi1 - lo1
+    acc = np.zeros(n1 + hi2 - lo2)
     for a in range(w1.shape[0]):
         for b in range(w2.shape[0]):
             for c in range(w3.shape[0]):
                 w = w1[a] * w2[b] * w3[c]
                 if w == 0.0:
                     continue
-                for p in range(src.shape[3]):
-                    wp_ = w * powers[p]
-                    # contiguous slices indexed from 0: no wrap-around test, so the loops vectorise
-                    s1 = src[f1 + a, f2 + b, f3 + c, p, lo1:hi1]
-                    s2 = src[f1 + a, f2 + b, f3 + c, p, lo2:hi2]
-                    for m in range(s1.shape[0]):
-                        acc1[m] += wp_ * s1[m]
-                    for m in range(s2.shape[0]):
-                        acc2[m] += wp_ * s2[m]
-    for m in range(acc1.shape[0]):
-        row[dest[lo1 + m]] = acc1[m] + (row[dest[lo1 + m]] if add else 0.0)
-    for m in range(acc2.shape[0]):
-        row[dest[lo2 + m]] = acc2[m] + (row[dest[lo2 + m]] if add else 0.0)
+                s = src[f1 + a, f2 + b, f3 + c]
+                # one pass per node, the height polynomial in Horner form; slices indexed from 0
+                # (no wrap-around test), so the loops vectorise
+                for lo, hi, at in ((lo1, hi1, 0), (lo2, hi2, n1)):
+                    s0, s1, s2 = s[0, lo:hi], s[1, lo:hi], s[2, lo:hi]
+                    dst = acc[at:at + hi - lo]
+                    if cubic:
+                        s3 = s[3, lo:hi]
+                        for m in range(dst.shape[0]):
+                            dst[m] += w * (s0[m] + d * (s1[m] + d * (s2[m] + d * s3[m])))
+                    else:
+                        for m in range(dst.shape[0]):
+                            dst[m] += w * (s0[m] + d * (s1[m] + d * s2[m]))
+    for m in range(n1):
+        row[dest[lo1 + m]] = acc[m] + (row[dest[lo1 + m]] if add else 0.0)
+    for m in range(hi2 - lo2):
+        row[dest[lo2 + m]] = acc[n1 + m] + (row[dest[lo2 + m]] if add else 0.0)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -348,8 +356,12 @@ def _v(blob, meta, k):
 
 
 @njit(cache=True, fastmath=False)
-def _tables(fb, fm, ib, im):
-    """Views of the packed model tables (`_pack`, order of `Model._TABLES`)."""
+def _tables(fb, ints):
+    """Views of the packed model tables (`_pack`; the layout of ints in `Model._config`)."""
+    fm = ints[_INT_HEAD:_INT_HEAD + 8 * _N_FLOAT_TABLES].reshape((_N_FLOAT_TABLES, 8))
+    o = _INT_HEAD + 8 * _N_FLOAT_TABLES
+    im = ints[o:o + 8 * _N_INT_TABLES].reshape((_N_INT_TABLES, 8))
+    ib = ints[o + 8 * _N_INT_TABLES:]
     lx = _v(fb, fm, 0)
     lcoef = _v(fb, fm, 1).reshape((fm[1, 2], fm[1, 3], fm[1, 4]))
     ltail = _v(fb, fm, 2).reshape((fm[2, 2], fm[2, 3]))
@@ -378,12 +390,13 @@ def _tables(fb, fm, ib, im):
 
 
 @njit(cache=True, fastmath=False)
-def _evaluate(states, about_rel, fb, fm, ib, im, sel, geo, flags):
+def _evaluate(states, about_rel, fb, ints, geo):
     """Loads of every state, one after the other (no thread start-up: the scalar path).
     states (n, 11): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot [m/s];
     sel = (okf, okq, acols (4), wcols (4)) of the integration."""
     (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
-     env, off, adest, wdest) = _tables(fb, fm, ib, im)
+     env, off, adest, wdest) = _tables(fb, ints)
+    sel, flags = ints[:10], ints[10:16] != 0
     out, status, info = _outputs(states.shape[0])
     bad = -1
     for n in range(states.shape[0]):
@@ -396,12 +409,17 @@ def _evaluate(states, about_rel, fb, fm, ib, im, sel, geo, flags):
 
 
 @njit(cache=True, fastmath=False)
-def _evaluate_one(u, v, w, p, q, r, lx, ly, lz, h, hdot, rx, ry, rz, fb, fm, ib, im, sel, geo, flags):
-    """`_evaluate` of one state given as numbers (no arrays to build in Python: the scalar path)."""
+def _evaluate_one(u, v, w, p, q, r, lx, ly, lz, h, hdot, rx, ry, rz, fb, ints, geo):
+    """`_evaluate` of one state given as numbers, returned as numbers: the scalar path (the
+    dispatcher types and boxes floats faster than arrays). Returns (status, info 0, info 1) and
+    the 20 columns of `_state`'s row."""
     states = np.empty((1, 11))
     for j, x in enumerate((u, v, w, p, q, r, lx, ly, lz, h, hdot)):
         states[0, j] = x
-    return _evaluate(states, np.array([rx, ry, rz]), fb, fm, ib, im, sel, geo, flags)
+    out, status, info, _ = _evaluate(states, np.array([rx, ry, rz]), fb, ints, geo)
+    o = out[0]
+    return (status[0], info[0, 0], info[0, 1], o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8], o[9], o[10],
+            o[11], o[12], o[13], o[14], o[15], o[16], o[17], o[18], o[19])
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -410,10 +428,11 @@ def _outputs(n):
 
 
 @njit(cache=True, fastmath=False, parallel=True)
-def _evaluate_parallel(states, about_rel, fb, fm, ib, im, sel, geo, flags):
+def _evaluate_parallel(states, about_rel, fb, ints, geo):
     """Loads of every state, states shared among the threads."""
     (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
-     env, off, adest, wdest) = _tables(fb, fm, ib, im)
+     env, off, adest, wdest) = _tables(fb, ints)
+    sel, flags = ints[:10], ints[10:16] != 0
     out, status, info = _outputs(states.shape[0])
     for n in prange(states.shape[0]):
         _state(n, states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9], states[:, 10], about_rel, lx, lcoef,
@@ -439,7 +458,7 @@ def _pack(arrays, dtype):
     return np.concatenate(parts), meta
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class AeroLoads:
     """Loads of one state (floats and (3,) arrays) or of n states ((n,) and (n, 3) arrays).
 
@@ -582,13 +601,20 @@ class Model:
                                     self._wbn, self._pts_rel, self._r_hp_rel, self._env, self._wtt, self._wtn],
                                    np.float64)
         self._ib, self._im = _pack([self._off, self._adest, self._wdest], np.int64)
-        self._flags = {}
+        assert self._fm.shape[0] == _N_FLOAT_TABLES and self._im.shape[0] == _N_INT_TABLES
+        self._configs = {}
+        self._origin_floats = tuple(self.origin.tolist())
         self._sel = {i: np.concatenate([np.array(self._k[i], dtype=np.int64), self._acols[i], self._wcols[i]])
                      for i in INTEGRATIONS}
         return self
 
     # ------------------------------------------------------------------ evaluation
-    def _run(self, v_a, omega, lam, h, hdot, about, rho, model, integration, attitude_effect, quasi_steady, wake):
+    def _config(self, model, integration, attitude_effect, quasi_steady, wake, rho, has_hdot):
+        """(geo, flags, sel) of the kernels for these options, checked and built once per combination."""
+        key = (model, integration, bool(attitude_effect), bool(quasi_steady), wake, rho, has_hdot)
+        cfg = self._configs.get(key)
+        if cfg is not None:
+            return cfg
         if model not in ("full", "paper"):
             raise ValueError(f"model must be 'full' or 'paper', got {model!r}")
         if wake not in (None, "freestream", "body_x"):
@@ -596,41 +622,44 @@ class Model:
         if wake == "freestream" and not self.has_wake:
             raise ValueError(f"database {self.name!r} holds no free-stream-wake correction (built without wake "
                              "nodes): use the tensors' body-x wake (wake='body_x', wig model --wake body_x)")
-        wake_on = self.has_wake and wake != "body_x" and model == "full"
         if integration not in INTEGRATIONS:
             raise ValueError(f"integration must be one of {INTEGRATIONS}, got {integration!r}")
-        rho = self.rho if rho is None else float(rho)
-        if not (math.isfinite(rho) and rho > 0):
+        r = self.rho if rho is None else float(rho)
+        if not (math.isfinite(r) and r > 0):
             raise ValueError(f"rho must be finite and > 0 kg/m^3, got {rho!r}")
-        has_hdot = hdot is not None
-        if omega is None:  # v_a holds the 9 numbers (v, omega, lambda) of one state
-            states = None
-        else:
-            n = v_a.shape[0]
-            states = np.empty((n, 11))
-            states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9] = v_a, omega, lam, h
-        if states is not None:
-            n = states.shape[0]
-            states[:, 10] = 0.0 if hdot is None else hdot
-        else:
-            n = 1
-        key = (rho, model == "paper", bool(attitude_effect), bool(quasi_steady), has_hdot, wake_on)
-        if key not in self._flags:  # a handful of combinations: built once
-            self._flags[key] = (np.array([self.c, self.b, self.S, rho / self.rho, rho]),
-                                np.array([key[1], key[2], key[3], self.has_attitude, key[4], key[5]], dtype=np.bool_))
-        geo, flags = self._flags[key]
-        kernel = _evaluate_parallel if n >= PARALLEL_FROM else _evaluate
+        wake_on = self.has_wake and wake != "body_x" and model == "full"
+        flags = np.array([model == "paper", key[2], key[3], self.has_attitude, has_hdot, wake_on], dtype=np.bool_)
+        ints = np.concatenate([self._sel[integration], flags.astype(np.int64), self._fm.reshape(-1),
+                               self._im.reshape(-1), self._ib])
+        cfg = (np.array([self.c, self.b, self.S, r / self.rho, r]), ints)
+        if len(self._configs) < 256:  # a handful of combinations in practice; rho may vary
+            self._configs[key] = cfg
+        return cfg
+
+    def _one(self, u, v, w, p, q, r, lx, ly, lz, h, hdot, rx, ry, rz, cfg):
+        """The 20 kernel columns of one state given as Python floats, a tuple of floats."""
+        geo, ints = cfg
+        ox, oy, oz = self._origin_floats
+        rx, ry, rz = rx - ox, ry - oy, rz - oz
+        if not (math.isfinite(rx) and math.isfinite(ry) and math.isfinite(rz)):
+            raise ValueError(f"the moment point must be 3 finite coordinates [m], got {(rx + ox, ry + oy, rz + oz)}")
+        vals = _evaluate_one(u, v, w, p, q, r, lx, ly, lz, h, hdot, rx, ry, rz, self._fb, ints, geo)
+        if vals[0]:
+            self._raise(int(vals[0]), vals[1:3], vals[3:], h)
+        return vals[3:]
+
+    def _many(self, v_a, omega, lam, h, hdot, about, cfg):
+        """Kernel rows (n, 20) of n states."""
+        geo, ints = cfg
+        n = v_a.shape[0]
+        states = np.empty((n, 11))
+        states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9] = v_a, omega, lam, h
+        states[:, 10] = 0.0 if hdot is None else hdot
         rel = about - self.origin
-        if not (math.isfinite(rel[0]) and math.isfinite(rel[1]) and math.isfinite(rel[2])):
+        if not np.all(np.isfinite(rel)):
             raise ValueError(f"the moment point must be 3 finite coordinates [m], got {about!r}")
-        if states is None:
-            out, status, info, k = _evaluate_one(*v_a, float(h), 0.0 if hdot is None else float(hdot), rel[0], rel[1],
-                                                 rel[2], self._fb, self._fm, self._ib, self._im, self._sel[integration],
-                                                 geo, flags)
-            h = np.array([h])
-        else:
-            out, status, info, k = kernel(states, rel, self._fb, self._fm, self._ib, self._im,
-                                          self._sel[integration], geo, flags)
+        kernel = _evaluate_parallel if n >= PARALLEL_FROM else _evaluate
+        out, status, info, k = kernel(states, rel, self._fb, ints, geo)
         if k >= 0:
             self._raise(int(status[k]), info[k], out[k], h[k])
         return out
@@ -669,28 +698,21 @@ class Model:
         rigid wake along the free stream, as in steady flight) or "body_x" (the tensors' own wake).
         Raises EnvelopeError outside the envelope, ContactError in ground contact."""
         pt = self.moment_point if about is None else np.asarray(about, float)
-        scalar = np.ndim(h) == 0 and np.ndim(v_b) == 1
-        if scalar:  # one state: one row, no broadcasting
-            # Python floats: the dispatcher types them faster than numpy scalars
-            row = (*np.asarray(v_b, float).tolist(), *np.asarray(omega_b, float).tolist(),
-                   *np.asarray(lambda_b, float).tolist())
+        cfg = self._config(model, integration, attitude_effect, quasi_steady, wake, rho, hdot is not None)
+        v_b = np.asarray(v_b, float)
+        if v_b.ndim == 1 and (type(h) is float or np.ndim(h) == 0):  # one state: Python floats, no broadcasting
+            row = (*v_b.tolist(), *np.asarray(omega_b, float).tolist(), *np.asarray(lambda_b, float).tolist())
             if len(row) != 9:
                 raise ValueError("a state needs 3 velocity, 3 rate and 3 ground-normal components")
-            out = self._run(row, None, None, float(h), hdot, pt, rho, model, integration, attitude_effect,
-                            quasi_steady, wake)
-            n = 1
-        else:
-            v_a = np.atleast_2d(np.asarray(v_b, float))
-            n = v_a.shape[0]
-            om = np.broadcast_to(np.atleast_2d(np.asarray(omega_b, float)), (n, 3))
-            lam = np.broadcast_to(np.atleast_2d(np.asarray(lambda_b, float)), (n, 3))
-            hh = np.broadcast_to(np.atleast_1d(np.asarray(h, float)), (n,))
-            out = self._run(v_a, om, lam, hh, hdot, pt, rho, model, integration, attitude_effect, quasi_steady,
-                            wake)
-        if scalar:
-            o = out[0]
-            vals = o.tolist()
-            return AeroLoads(o[0:3], o[3:6], pt, vals[15], vals[19], dict(zip(_KEYS, vals[6:15])))
+            vals = self._one(*row, float(h), 0.0 if hdot is None else float(hdot), *pt.tolist(), cfg)
+            fq = np.array(vals[0:6])
+            return AeroLoads(fq[0:3], fq[3:6], pt, vals[15], vals[19], dict(zip(_KEYS, vals[6:15])))
+        v_a = np.atleast_2d(v_b)
+        n = v_a.shape[0]
+        om = np.broadcast_to(np.atleast_2d(np.asarray(omega_b, float)), (n, 3))
+        lam = np.broadcast_to(np.atleast_2d(np.asarray(lambda_b, float)), (n, 3))
+        hh = np.broadcast_to(np.atleast_1d(np.asarray(h, float)), (n,))
+        out = self._many(v_a, om, lam, hh, hdot, pt, cfg)
         return AeroLoads(out[:, 0:3], out[:, 3:6], pt, out[:, 15], out[:, 19],
                          {k: out[:, 6 + m] for m, k in enumerate(_KEYS)})
 
@@ -709,10 +731,10 @@ class Model:
         ct = math.cos(th)
         st = (ca * cb, sb, sa * cb, p_hat / self.b, q_hat / self.c, r_hat / self.b, -math.sin(th),
               math.sin(phi) * ct, math.cos(phi) * ct)  # frames.body_velocity, dimensional_rates, ground_normal
-        out = self._run(st, None, None, h_over_c * self.c, None, self.origin, None, model, integration,
-                        attitude_effect, quasi_steady, wake)[0]
-        res = dict(zip(_KEYS, out[6:15].tolist()))
-        res["gamma"] = float(out[15])
+        cfg = self._config(model, integration, attitude_effect, quasi_steady, wake, None, False)
+        vals = self._one(*st, h_over_c * self.c, 0.0, *self._origin_floats, cfg)
+        res = dict(zip(_KEYS, vals[6:15]))
+        res["gamma"] = vals[15]
         return res
 
     # ------------------------------------------------------------------ geometry
