@@ -4,7 +4,8 @@ snippet in a subprocess, so both figures come from this machine, now).
 
 - build of the AR-1.456 delta (16 x 32 cosine panels) with the default grid and nodes (attitude,
   free-stream wake), and of the multi-surface vehicle data/lippisch_wig.toml (--vehicle);
-- the model: scalar calls of `coefficients` and `loads` [us], and `loads` of 10^4 states at once
+- the model: scalar calls of `coefficients` (the full model, and the paper's, which interpolates
+  neither attitude nor wake direction) and `loads` [us], and `loads` of 10^4 states at once
   [us per state].
 
 Run: python benchmarks/bench_database.py [--vehicle] [--baseline 0125c6f] [--no-build]
@@ -60,6 +61,10 @@ SNIPPET = textwrap.dedent('''
         return 1e6 * (time.perf_counter() - t) / n
 
     out["coefficients_us"] = per_call(lambda: model.coefficients(0.7, 0.1, 0.02, 0.08, 0.03, 0.01, 0.02, 0.01), 5000)
+    # the paper's model: no attitude interpolation, no wake correction (the like-for-like figure
+    # against commits that had neither)
+    out["coefficients_paper_us"] = per_call(lambda: model.coefficients(0.7, 0.1, 0.02, 0.08, 0.03, 0.01, 0.02, 0.01,
+                                                                       model="paper"), 5000)
     if hasattr(model, "loads"):
         v = np.array([30 * math.cos(0.1), 0.5, 30 * math.sin(0.1)])
         om = np.array([0.01, 0.02, 0.01])
