@@ -17,8 +17,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +25,7 @@ import xarray as xr
 import frames
 
 from . import schema
+from .files import replacing
 from .tensors import tensor_force
 
 ENGINE = "h5netcdf"
@@ -55,18 +54,8 @@ def with_digests(ds: xr.Dataset) -> xr.Dataset:
 def write(ds: xr.Dataset, path) -> Path:
     """Write the Dataset with data digests atomically to `path` (HDF5, netCDF4 layout)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with replacing(path) as tmp:
         with_digests(ds).to_netcdf(tmp, engine=ENGINE, invalid_netcdf=False)
-        with open(tmp, "rb+") as f:
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
     return path
 
 

@@ -23,13 +23,15 @@ import argparse
 import json
 import math
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 import frames
+from aerodb.files import Terminated, check_folder, check_writable, terminate_as_exception
 from vlm import SteadySettings, VLMError, delta_wing, load_geometry, rectangular_wing
-from vlm.steady import FlightCondition
+from vlm.steady import MEMORY_FRACTION, FlightCondition, check_memory
 
 from .steady_cases import (SteadyCase, height_sweep, plot_descent, plot_height_sweep, reference_dict,
                            run_steady)
@@ -97,6 +99,8 @@ def _add_wing_options(p, alpha_default=10.0):
     s.add_argument("--wake-length", type=_finite, default=30.0, help="rigid wake length [reference chords] [30]")
     s.add_argument("--wake-direction", choices=("freestream", "body_x"), default="freestream",
                    help="rigid wake along the free stream or body -x [freestream]")
+    s.add_argument("--max-memory", type=_finite, default=None,
+                   help=f"memory budget of a solve [GiB] [{MEMORY_FRACTION:g} of this machine's]")
     s.add_argument("--le-separation", action="store_true",
                    help="flow separated at the sharp leading edges (swept 45 deg or more): Polhamus' vortex "
                         "lift (suction analogy)")
@@ -125,6 +129,20 @@ def _given(a, names):
 
 
 def _lattice(a):
+    """The lattice of the wing options, refused before any solve when its influence matrix would
+    not fit the memory budget (--max-memory)."""
+    if a.max_memory is not None and not a.max_memory > 0:
+        raise CommandError(f"--max-memory must be > 0 GiB, got {a.max_memory:g}")
+    lat = _build_lattice(a)
+    budget = None if a.max_memory is None else a.max_memory * 2**30
+    try:
+        check_memory(lat.n_rings, budget)
+    except VLMError as exc:
+        raise CommandError(str(exc)) from None
+    return lat
+
+
+def _build_lattice(a):
     w = a.wing
     if w not in ("delta", "rectangular"):
         # a geometry file carries its own shape and counts: a generator's option would be dropped
@@ -259,20 +277,24 @@ def cmd_sweep_height(a):
              f"pitch {math.degrees(case.pitch):.2f} deg, h at {case.reference_dict()['height_point']['name']}, "
              f"c_ref = {case.reference.c_ref_definition}, moments about {case.reference.moment_point_name}, "
              f"{case.lattice.n_rings} rings, {_flow_label(a)}")
-    png = plot_height_sweep(rows, a.plot, title, free)
+    png = Path(a.plot) if Path(a.plot).suffix else Path(a.plot).with_suffix(".png")
+    # the results first, the figure after: a failing figure cannot lose the table
     if a.json:
         _dump({"inputs": _inputs(a), "reference": case.reference_dict(), "rows": rows, "free_air": free,
                "figure": str(png)})
-        return
-    print(title)
-    print(_HEADER)
-    for r in rows + [free]:
-        print(_row_line(r))
-    print(f"figure: {png}")
+    else:
+        print(title)
+        print(_HEADER)
+        for r in rows + [free]:
+            print(_row_line(r))
+    sys.stdout.flush()
+    plot_height_sweep(rows, png, title, free)
+    if not a.json:
+        print(f"figure: {png}")
 
 
 def cmd_descent(a):
-    from vlm.unsteady import Kinematics, UnsteadySettings, march
+    from vlm.unsteady import Kinematics, UnsteadySettings, march, step_count
 
     if a.alpha is not None and a.pitch is not None:
         raise CommandError("--alpha and --pitch are mutually exclusive")
@@ -295,6 +317,12 @@ def cmd_descent(a):
         spc = math.ceil(c / te - 1e-9)
     settings = UnsteadySettings(steps_per_chord=spc, free_wake=a.free_wake, impulsive_start=a.impulsive_start,
                                 min_clearance_over_c=a.min_clearance, le_separation=_le_model(a))
+    n_steps, dt = step_count(kin, settings, c)
+    if n_steps > settings.max_steps:
+        raise CommandError(f"--steps-per-chord {spc:g} gives {n_steps} time steps over {kin.path_length() / c:.4g} "
+                           f"chords, more than {settings.max_steps}: use fewer steps per chord")
+    print(f"descent: {n_steps} time steps of {dt:.4g} s, {lat.n_rings} rings, "
+          f"{'free' if a.free_wake else 'prescribed'} wake", file=sys.stderr, flush=True)
 
     def progress(k, n, rec):
         if k % 20 == 0 or k == n:
@@ -309,16 +337,20 @@ def cmd_descent(a):
     inputs = _inputs(a)
     inputs.update({"theta_deg": math.degrees(theta), "alpha_to_path_deg": math.degrees(theta - gamma),
                    "steps_per_chord": spc, "dt": res.dt})
-    png = None
+    png = title = None
     if a.plot:
+        png = Path(a.plot) if Path(a.plot).suffix else Path(a.plot).with_suffix(".png")
         title = (f"{a.wing} descent: theta {math.degrees(theta):.2f} deg, gamma {a.gamma} deg, alpha to the path "
                  f"{math.degrees(theta - gamma):.2f} deg, h at {ref_d['height_point']['name']}, c_ref = "
                  f"{ref.c_ref_definition}, moments about {ref.moment_point_name}, "
                  f"{'free' if a.free_wake else 'prescribed'} wake, {_flow_label(a)}")
-        png = plot_descent(series, a.plot, title)
+    # the results first, the figure after: a failing figure cannot lose the table
     if a.json:
-        return _dump({"inputs": inputs, "reference": ref_d, "series": series,
-                      **({"figure": str(png)} if png else {})})
+        _dump({"inputs": inputs, "reference": ref_d, "series": series, **({"figure": str(png)} if png else {})})
+        sys.stdout.flush()
+        if png:
+            plot_descent(series, png, title)
+        return
     print(f"descent: {lat.n_rings} rings, theta {math.degrees(theta):.3f} deg, gamma {a.gamma} deg, "
           f"alpha to the path {math.degrees(theta - gamma):.3f} deg, dt {res.dt:.4g} s, {len(series) - 1} steps, "
           f"{'free' if a.free_wake else 'prescribed'} wake, {_flow_label(a)}")
@@ -329,17 +361,17 @@ def cmd_descent(a):
         print(f"{r['t']:9.4f} {r['h_over_c']:8.4f} {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f}   "
               f"{k['CL']:9.5f} {k['CD']:9.5f}")
     if png:
+        sys.stdout.flush()
+        plot_descent(series, png, title)
         print(f"figure: {png}")
 
 
-def _check_output(path_text, what):
-    """Refuse an output path that cannot be written, before any computing."""
-    p = Path(path_text)
-    if p.is_dir():
-        raise CommandError(f"{what} {p} is a folder; give a file name")
-    parent = p.parent if str(p.parent) else Path(".")
-    if parent.exists() and not parent.is_dir():
-        raise CommandError(f"{what} {p}: {parent} is not a folder")
+def _check_output(path_text, what, folder=False):
+    """Refuse an output path (folder=True: an output folder) that cannot be written, before any computing."""
+    try:
+        return (check_folder if folder else check_writable)(path_text, what)
+    except ValueError as exc:
+        raise CommandError(str(exc)) from None
 
 
 _FLIGHT_DEFAULTS = {"beta": 0.0, "rates": None, "rates_hat": None, "rotation_centre": None,
@@ -494,21 +526,44 @@ def cmd_model(a):
               f"   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}  {r['gamma_deg']:7.3f}")
 
 
+#: the options each validation uses (the others are refused, not ignored)
+_VALIDATE_OPTIONS = {"polhamus": ("plot",), "damping": (), "ground-drag": (), "sink-rate": (),
+                     "fig2": ("which", "reference", "attitude_convention", "outdir"),
+                     "le-separation": ("plot", "csv", "chords", "model")}
+_VALIDATE_FLAGS = {"which": "--case", "reference": "--reference", "attitude_convention": "--attitude-convention",
+                   "outdir": "--outdir", "plot": "--plot", "csv": "--csv", "chords": "--chords", "model": "--model"}
+
+
 def cmd_validate(a):
     from . import validation
 
+    unused = [flag for name, flag in _VALIDATE_FLAGS.items()
+              if getattr(a, name) is not None and name not in _VALIDATE_OPTIONS[a.case]]
+    if unused:
+        raise CommandError(f"wig validate {a.case} does not use {', '.join(unused)}")
+    if a.case in ("polhamus", "le-separation"):
+        a.plot = str(_check_output(a.plot or f"validation_{a.case.replace('-', '_')}.png", "--plot"))
+    if a.case == "le-separation":
+        a.csv = str(_check_output(a.csv or "validation_le_separation.csv", "--csv"))
+        a.model = a.model or "suction-analogy"
+        if a.chords is not None and not (math.isfinite(a.chords) and 0 < a.chords <= 100):
+            raise CommandError(f"--chords must be in (0, 100] chords travelled, got {a.chords:g}")
     if a.case == "fig2":
         from . import fig2
 
-        cases = list(fig2.PRESETS) if a.which == "all" else [a.which]
-        conv = "path" if a.attitude_convention == "path" else "pitch-to-ground"
-        for name in cases:
-            print(f"Fig. {name}: running static, quasi-steady and dynamic, attached and leading-edge separated ...",
-                  file=sys.stderr, flush=True)
+        outdir = _check_output(a.outdir or "fig2", "--outdir", folder=True)
+        ref = fig2.read_reference_csv(a.reference) if a.reference else None  # before any solve
+        cases = list(fig2.PRESETS) if a.which in (None, "all") else [a.which]
+        conv = "pitch-to-ground" if a.attitude_convention == "pitch-to-ground" else "path"
+        results = []
+        for k, name in enumerate(cases, start=1):
+            print(f"[{k}/{len(cases)}] Fig. {name}: running static, quasi-steady and dynamic, attached and "
+                  "leading-edge separated ...", file=sys.stderr, flush=True)
             res = fig2.run_case(name, convention=conv)
-            files = fig2.write_case(res, a.outdir, a.reference)
+            files = fig2.write_case(res, outdir, ref, Path(a.reference).name if a.reference else "reference")
+            results.append({"case": name, "sink_rate_effect": res["sink_rate_effect"],
+                            "files": [str(f) for f in files]})
             if a.json:
-                _dump({"case": name, "sink_rate_effect": res["sink_rate_effect"], "files": [str(f) for f in files]})
                 continue
             print(fig2.PRESETS[name]["title"])
             for srow in res["sink_rate_effect"]:
@@ -517,6 +572,9 @@ def cmd_validate(a):
                       "dynamic minus quasi-steady CL "
                       + ", ".join(f"{v:+.5f} at h/c {k}" for k, v in d.items()))
             print("  files: " + ", ".join(str(f) for f in files))
+        if a.json:
+            _dump({"inputs": {"cases": cases, "attitude_convention": conv, "outdir": str(outdir),
+                              "reference": a.reference}, "cases": results})
         return
     if a.case == "sink-rate":
         from .sink_rate import sink_rate_evidence
@@ -542,8 +600,7 @@ def cmd_validate(a):
         cost = "about 1.5 s each" if model == "suction_analogy" else "EXPERIMENTAL, about 40 s each"
         print(f"leading-edge separation ({a.model}): 8 marches of the AR 1 and 2 deltas, {cost} ...",
               file=sys.stderr, flush=True)
-        out = validation.le_separation_delta(chords=a.chords, figure=a.plot or "validation_le_separation.png",
-                                             csv_path=a.csv or "validation_le_separation.csv", progress=progress,
+        out = validation.le_separation_delta(chords=a.chords, figure=a.plot, csv_path=a.csv, progress=progress,
                                              model=model)
         if a.json:
             return _dump(out)
@@ -560,7 +617,7 @@ def cmd_validate(a):
         print(f"files: {out['csv']}, {out['figure']}")
         return
     if a.case == "polhamus":
-        out = validation.polhamus_delta(figure=a.plot or "validation_polhamus.png")
+        out = validation.polhamus_delta(figure=a.plot)
         if a.json:
             return _dump(out)
         print(out["reference"])
@@ -662,17 +719,17 @@ def build_parser() -> argparse.ArgumentParser:
     md.set_defaults(func=cmd_model)
     v = sub.add_parser("validate", help="validations against experiments and theory")
     v.add_argument("case", choices=("polhamus", "damping", "ground-drag", "fig2", "sink-rate", "le-separation"))
-    v.add_argument("--case", dest="which", default="all", choices=("2a", "2b", "2e", "all"),
+    v.add_argument("--case", dest="which", default=None, choices=("2a", "2b", "2e", "all"),
                    help="Fig. 2 case [all]")
     v.add_argument("--reference", default=None, help="user reference CSV to overlay (Fig. 2)")
-    v.add_argument("--attitude-convention", choices=("path", "pitch-to-ground"), default="path",
-                   help="read the quoted angle to the flight path (the paper) or as pitch [path]")
-    v.add_argument("--outdir", default="fig2", help="folder of the Fig. 2 CSVs and figures [fig2]")
+    v.add_argument("--attitude-convention", choices=("path", "pitch-to-ground"), default=None,
+                   help="read the quoted angle to the flight path (the paper) or as pitch (Fig. 2) [path]")
+    v.add_argument("--outdir", default=None, help="folder of the Fig. 2 CSVs and figures [fig2]")
     v.add_argument("--plot", default=None, help="figure path (polhamus, le-separation)")
     v.add_argument("--csv", default=None, help="table path (le-separation) [validation_le_separation.csv]")
     v.add_argument("--chords", type=float, default=None,
                    help="chords travelled (le-separation) [2; free-sheets 10]")
-    v.add_argument("--model", choices=("suction-analogy", "free-sheets"), default="suction-analogy",
+    v.add_argument("--model", choices=("suction-analogy", "free-sheets"), default=None,
                    help="leading-edge model (le-separation; free-sheets is experimental) [suction-analogy]")
     v.add_argument("--json", action="store_true")
     v.set_defaults(func=cmd_validate)
@@ -685,9 +742,16 @@ def main(argv=None) -> int:
         parser.print_help()  # `wig` alone: the list of commands
         return 0
     args = None
+    terminate_as_exception()  # SIGTERM unwinds like Ctrl-C: no temporary file is left behind
     try:
         args = parser.parse_args(argv)
-        args.func(args)
+        with warnings.catch_warnings():
+            if not args.debug:  # library warnings a user cannot act on (numba, xarray, matplotlib)
+                warnings.simplefilter("ignore")
+            args.func(args)
+    except Terminated:
+        print("terminated", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

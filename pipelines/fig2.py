@@ -15,7 +15,8 @@ gamma); `convention="pitch-to-ground"` reads the quoted angle as theta.
 Reference chord: the root chord; moments about the apex.
 
 - `PRESETS`: the case table; `run_case(name, ...)`: the three variants as rows;
-- `write_case(result, outdir, reference_csv)`: CSV per variant and flow, and the figure.
+- `write_case(result, outdir, reference)`: CSV per variant and flow, and the figure;
+  `read_reference_csv(path)` reads (and checks) a user's curves first.
 """
 
 from __future__ import annotations
@@ -27,10 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
+from aerodb.files import replacing, save_png
 from vlm import FlightCondition, SteadySettings, delta_wing, ground_from_attitude, solve_steady
 from vlm.unsteady import Kinematics, UnsteadySettings, march
-
-from .paths import replacing
 
 PRESETS = {
     "2a": {"aspect_ratios": (1.456,), "alpha_deg": 22.1, "gammas_deg": (-10.0,), "height_at": "root_chord_midpoint",
@@ -143,14 +143,32 @@ def _sink_rate_effect(rows, ar, gd, flow="attached", at=SUMMARY_HEIGHTS):
 
 def read_reference_csv(path) -> dict:
     """User reference curve (format of ../shared/validation/README.md): h_over_c, CL[, CD, Cm]."""
-    lines = [ln for ln in Path(path).read_text().splitlines() if ln.strip() and not ln.startswith("#")]
+    try:
+        text = Path(path).read_text()
+    except OSError as exc:
+        raise ValueError(f"reference CSV {path}: {exc.strerror or exc}") from None
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.startswith("#")]
+    if not lines:
+        raise ValueError(f"reference CSV {path} is empty (it needs a header h_over_c,CL[,CD,Cm] and rows)")
     rd = csv.DictReader(lines)
-    cols = {k: [] for k in rd.fieldnames}
-    for row in rd:
-        for k in cols:
-            cols[k].append(float(row[k]))
-    if "h_over_c" not in cols:
-        raise ValueError(f"{path}: reference CSV needs an h_over_c column")
+    fields = [k.strip() for k in rd.fieldnames]
+    if "h_over_c" not in fields:
+        raise ValueError(f"reference CSV {path}: no h_over_c column (header {','.join(fields)})")
+    unknown = [k for k in fields if k not in ("h_over_c", "CL", "CD", "Cm")]
+    if unknown:
+        raise ValueError(f"reference CSV {path}: unknown column(s) {', '.join(unknown)} (h_over_c, CL, CD, Cm)")
+    cols = {k: [] for k in fields}
+    for n, row in enumerate(rd, start=2):
+        for raw, k in zip(rd.fieldnames, fields):
+            try:
+                v = float(row[raw])
+            except (TypeError, ValueError):
+                raise ValueError(f"reference CSV {path}, data row {n - 1}: {k} = {row[raw]!r} is not a number") from None
+            if not math.isfinite(v):
+                raise ValueError(f"reference CSV {path}, data row {n - 1}: {k} = {v} is not finite")
+            cols[k].append(v)
+    if not cols["h_over_c"]:
+        raise ValueError(f"reference CSV {path} has a header but no rows")
     return {k: np.array(v) for k, v in cols.items()}
 
 
@@ -190,8 +208,9 @@ def _sink_rate_panel(ax, rows, preset, flow):
     ax.legend(fontsize=6)
 
 
-def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
-    """CSV per variant (h/c, CL, CD, Cm) and one figure in the layout of the paper's panels."""
+def write_case(result: dict, outdir, reference=None, reference_name: str = "reference") -> list[Path]:
+    """CSV per variant (h/c, CL, CD, Cm) and one figure in the layout of the paper's panels;
+    reference: a user's curves (`read_reference_csv`, read before the compute) overlaid."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -216,7 +235,7 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
             w.writeheader()
             w.writerows(sel)
         written.append(path)
-    ref = read_reference_csv(reference_csv) if reference_csv else None
+    ref = reference
     p = result["preset"]
     # the paper's panels, then the headline: dynamic minus quasi-steady CL (the sink-rate effect alone)
     keys = (["delta_CL"] if p["quantity"] == "delta_CL" else ["CL", "CD", "Cm"]) + ["sink_rate"]
@@ -245,7 +264,7 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
         if ref is not None:
             col = "CL" if key == "delta_CL" else key
             if col in ref:
-                ax.plot(ref["h_over_c"], ref[col], "ko", ms=4, label=f"reference ({Path(reference_csv).name})")
+                ax.plot(ref["h_over_c"], ref[col], "ko", ms=4, label=f"reference ({reference_name})")
         _height_axis(ax)
         ax.set_ylabel("CL(h) - CL(inf)" if key == "delta_CL" else key)
         ax.set_title(FLOWS[flow][1], fontsize=8)
@@ -258,7 +277,7 @@ def write_case(result: dict, outdir, reference_csv=None) -> list[Path]:
     fig.suptitle(f"{p['title']}\n{notes}", fontsize=8)
     fig.tight_layout()
     png = outdir / f"fig{name}.png"
-    fig.savefig(png, dpi=110)
+    save_png(fig, png)
     plt.close(fig)
     written.append(png)
     return written

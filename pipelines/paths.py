@@ -1,26 +1,10 @@
-"""Where the shipped data lives (`data/` beside the packages, or $WIG_DATA), and how
-the stages write their outputs (never a half-written file)."""
+"""Where the shipped data lives (`data/` beside the packages, or $WIG_DATA). Outputs are
+written through `aerodb.files.replacing` (never a half-written file)."""
 
 from __future__ import annotations
 
 import os
-from contextlib import contextmanager
 from pathlib import Path
-
-
-@contextmanager
-def replacing(path):
-    """Yield a temporary path beside `path` (its folder created); on success it replaces
-    `path`, on an error it is removed, so a reader never sees a half-written file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    try:
-        yield tmp
-        tmp.replace(path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
 
 
 def data_dir() -> Path:

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from aerodb.files import save_png
 from vlm import FlightCondition, GroundContactError, SteadySettings, ground_from_attitude, solve_steady
 
 
@@ -133,7 +134,6 @@ def save_figure(fig, axes, path, title: str, title_size: int) -> Path:
     path = Path(path)
     if not path.suffix:
         path = path.with_suffix(".png")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    save_png(fig, path)
     plt.close(fig)
     return path

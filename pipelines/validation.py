@@ -22,9 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
+from aerodb.files import replacing, save_png
 from vlm import FlightCondition, delta_wing, ground_from_attitude, rectangular_wing, solve_steady
 
-from .paths import data_dir, replacing
+from .paths import data_dir
 from .theory import lifting_line_rectangular, wieselsberger_factor
 
 POLHAMUS_FILE = "validation/polhamus1966_delta_CL_oge.csv"
@@ -121,8 +122,7 @@ def _polhamus_figure(curves, path, alpha_range):
     fig.suptitle("Flat sharp-edged deltas, free air: lattice, Polhamus analogy, experiment "
                  "(shaded: compared range)", fontsize=9)
     fig.tight_layout()
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    save_png(fig, path)
     plt.close(fig)
 
 
@@ -332,6 +332,5 @@ def _le_separation_figure(rows, curves, histories, path, tolerance, method, mode
     axes[0].legend(handles, labels, loc="upper left", fontsize=6.5)
     fig.suptitle("Leading-edge separation, flat deltas in free air\n" + method, fontsize=8)
     fig.tight_layout(h_pad=2.0)
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
+    save_png(fig, path)
     plt.close(fig)

@@ -24,6 +24,7 @@ Contents
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,6 +37,35 @@ from .ground import Ground, check_clearance
 from .kernels import ring_normalwash_matrix, ring_velocity
 
 EMPTY_RINGS = np.zeros((0, 4, 3))
+#: the share of the machine's memory a solve may take by default (the command line's --max-memory)
+MEMORY_FRACTION = 0.5
+
+
+def machine_memory() -> int:
+    """Physical memory of this machine [bytes] (0 where the system does not say)."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return 0
+
+
+def solve_memory(n_rings: int) -> int:
+    """Bytes a lattice solve of n_rings rings holds at its peak: the dense influence matrix
+    (float64, factorised in place) and a tenth more for the solver's work arrays."""
+    return int(1.1 * 8 * n_rings * n_rings)
+
+
+def check_memory(n_rings: int, budget: float | None = None) -> int:
+    """Refuse (InputError with the estimate) a lattice whose solve would exceed `budget` bytes
+    (default MEMORY_FRACTION of the machine's memory). Returns the estimate [bytes]."""
+    need = solve_memory(n_rings)
+    if budget is None:
+        total = machine_memory()
+        budget = MEMORY_FRACTION * total if total else math.inf
+    if need > budget:
+        raise InputError(f"a lattice of {n_rings} rings needs about {need / 2**30:.3g} GiB for its influence matrix, "
+                         f"more than the memory budget of {budget / 2**30:.3g} GiB (--max-memory): use fewer panels")
+    return need
 
 
 #: leading-edge flow models of the steady solver (None: attached)
@@ -246,7 +276,9 @@ def influence_matrix(lattice, wake: Wake, ground: Ground | None, rc: float):
 
 def assemble(lattice, ground: Ground | None, direction, settings: SteadySettings = SteadySettings(),
              min_clearance: float = 0.0) -> SteadySystem:
-    """Build and LU-factorise the influence matrix of one configuration."""
+    """Build and LU-factorise the influence matrix of one configuration (refused beyond the
+    machine's memory: `check_memory` with the whole machine as the budget)."""
+    check_memory(lattice.n_rings, machine_memory() or None)
     check_clearance(lattice, ground, min_clearance)
     c = lattice.reference.c_ref
     wake = build_wake(lattice, direction, settings.wake_length_over_c * c, ground)

@@ -225,6 +225,8 @@ class UnsteadySettings:
         from the second strip: CL jumps by 2.4 in the 5th chord); starting at 0.1
         of the semispan removes it. The vortex that real wings carry there is
         small.
+    max_steps : the most time steps a march accepts (a mistyped steps_per_chord is refused
+        before the first step, not run for hours).
     sheet_core : vortex core of the leading-edge sheets ("smooth" or "cutoff",
         radius wake_core_radius_over_c), also used for the lattice seen by the
         free-wake nodes when the sheets are on.
@@ -243,6 +245,7 @@ class UnsteadySettings:
     merge_after_chords: float | None = 1.0
     le_sheet_start: float = 0.1
     sheet_core: str = "smooth"
+    max_steps: int = 20000
 
     def __post_init__(self):
         for k in ("steps_per_chord", "min_clearance_over_c", "core_radius_over_c", "wake_core_radius_over_c",
@@ -257,6 +260,8 @@ class UnsteadySettings:
                              f"got {self.sheet_core!r}")
         object.__setattr__(self, "le_separation",
                            checked_le_model(self.le_separation, LE_MODELS, "unsteady settings"))
+        if not (isinstance(self.max_steps, int) and self.max_steps >= 1):
+            raise InputError(f"unsteady settings: max_steps must be an integer >= 1, got {self.max_steps!r}")
         if self.le_separation == "free_sheets" and not self.free_wake:
             raise InputError("leading-edge sheets need a free wake (free_wake=True)")
 
@@ -428,6 +433,13 @@ def _clearance_along_path(lattice, kin, times, min_clear, c_ref):
                 f"(minimum clearance {min_clear:.4g} m); raise h_end or reduce the attitude")
 
 
+def step_count(kin: "Kinematics", settings: "UnsteadySettings", c_ref: float) -> tuple[int, float]:
+    """(number of time steps, dt [s]) of a march along `kin` with V dt = c_ref / steps_per_chord."""
+    kin.validate()
+    dx = c_ref / settings.steps_per_chord
+    return max(1, int(round(kin.path_length() / dx))), dx / kin.speed
+
+
 def march(lattice, kin: Kinematics, settings: UnsteadySettings = UnsteadySettings(), reference=None,
           progress=None, keep_wake_history: bool = False) -> UnsteadyResult:
     """Time-march the lattice along the prescribed path; returns an `UnsteadyResult`.
@@ -452,7 +464,11 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     _check_time_step(lattice, dx)
     # the vortex shed during a step lies a quarter step behind the trailing edge
     lattice = lattice.with_te_offset(0.25 * dx) if lattice.surfaces else lattice
-    n_steps = max(1, int(round(kin.path_length() / dx)))
+    n_steps = step_count(kin, settings, c)[0]
+    if n_steps > settings.max_steps:
+        raise InputError(f"{n_steps} time steps ({settings.steps_per_chord:g} per chord over "
+                         f"{kin.path_length() / c:.4g} chords) exceed the limit of {settings.max_steps} "
+                         "(UnsteadySettings.max_steps): use fewer steps per chord or a shorter path")
     times = np.arange(n_steps + 1) * dt
     min_clear = settings.min_clearance_over_c * c
     if settings.ground:

@@ -74,6 +74,18 @@ def test_sweep_height_json_and_figure(capsys, tmp_path):
     (["steady", "--roll", "-200"], "-200 deg is outside (-180, 180) deg"),
     (["tensors", "--speed", "30", "-o", "x.h5"], "wig tensors does not use --speed"),
     (["tensors", "--json", "-o", "x.h5"], "wig tensors does not use --json"),
+    # the memory budget: a 200 x 400 lattice (80000 rings, about 52 GiB) before any solve
+    (["steady", "--n-chord", "200", "--n-span", "400"], "80000 rings needs about 52.5 GiB"),
+    (["steady", "--max-memory", "0.001"], "more than the memory budget of 0.001 GiB"),
+    (["descent", "--steps-per-chord", "1e6"], "more than 20000: use fewer steps per chord"),
+    (["validate", "damping", "--plot", "d.png"], "wig validate damping does not use --plot"),
+    (["validate", "damping", "--case", "2a", "--csv", "x.csv"], "does not use --case, --csv"),
+    (["validate", "polhamus", "--reference", "r.csv"], "does not use --reference"),
+    (["validate", "fig2", "--reference", "missing.csv"], "reference CSV missing.csv: No such file"),
+    (["validate", "fig2", "--reference", "/dev/null"], "reference CSV /dev/null is empty"),
+    (["validate", "fig2", "--outdir", "/dev/null"], "is a file, not a folder"),
+    (["validate", "le-separation", "--plot", "/dev/null/x.png"], "/dev/null is not a folder"),
+    (["sweep-height", "--plot", "/"], "is a folder"),
 ])
 def test_errors_are_one_line(args, words):
     p = subprocess.run([sys.executable, "-m", "pipelines.cli", *args], capture_output=True, text=True)

@@ -1,0 +1,111 @@
+"""Every file the project writes goes through `replacing`: a reader never sees a half-written file.
+
+- The data go to a unique temporary file beside the target, are flushed to disk (fsync) and
+  then renamed over the target in one step (`os.replace`, atomic on POSIX file systems).
+- A symlinked target is written through: the link stays and its target is replaced.
+- The new file keeps the old one's permission bits, or, for a new file, takes those an
+  ordinary `open(path, "w")` would give (0666 less the umask), not the 0600 of a temporary.
+- On any exception, KeyboardInterrupt (SIGINT) included, the temporary is removed and the old
+  file is left as it was. SIGTERM ends a Python process without unwinding unless it is turned
+  into an exception: `terminate_as_exception` installs that (the command line does).
+
+`check_writable` refuses, before any computing, an output path that cannot be written.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import stat
+import tempfile
+from contextlib import contextmanager
+from pathlib import Path
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM received; unwinds like Ctrl-C, so `replacing` removes its temporary file."""
+
+
+def terminate_as_exception() -> None:
+    """Make SIGTERM raise `Terminated` in the main thread (instead of ending the process at once)."""
+
+    def handler(signum, frame):
+        raise Terminated()
+
+    signal.signal(signal.SIGTERM, handler)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def target_of(path) -> Path:
+    """The file that writing `path` replaces: a symlink resolved to its target."""
+    path = Path(path)
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
+
+
+@contextmanager
+def replacing(path):
+    """Yield a temporary path beside `path`'s target (its folder created); on success it is
+    flushed and replaces the target with the target's permissions; on an error or an
+    interruption it is removed and the target is untouched."""
+    target = target_of(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        mode = stat.S_IMODE(os.stat(target).st_mode)
+    except FileNotFoundError:
+        mode = 0o666 & ~_umask()
+    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        with open(tmp, "rb+") as f:
+            os.fsync(f.fileno())
+        os.chmod(tmp, mode)
+        os.replace(tmp, target)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def check_writable(path, what: str = "output") -> Path:
+    """Refuse (ValueError naming `what` and the reason) an output file that cannot be written:
+    a folder in its place, a parent that is a file, a parent or file without write permission."""
+    path = Path(path)
+    target = target_of(path)
+    if target.is_dir():
+        raise ValueError(f"{what} {path} is a folder; give a file name")
+    parent = target.parent
+    while not parent.exists():  # the first existing ancestor decides whether the folders can be made
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ValueError(f"{what} {path}: {parent} is not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"{what} {path}: folder {parent} is not writable")
+    if target.exists() and not os.access(target, os.W_OK):
+        raise ValueError(f"{what} {path} is not writable")
+    return path
+
+
+def check_folder(path, what: str = "output folder") -> Path:
+    """Refuse an output folder that is a file or cannot be created or written."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"{what} {path} is a file, not a folder")
+    parent = path
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise ValueError(f"{what} {path}: {parent} is not a writable folder")
+    return path
+
+
+def save_png(fig, path, dpi: int = 110) -> Path:
+    """A matplotlib figure to `path` (PNG) through `replacing`."""
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png")
+    return Path(path)
