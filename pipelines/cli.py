@@ -134,6 +134,8 @@ def _lattice(a):
     if a.max_memory is not None and not a.max_memory > 0:
         raise CommandError(f"--max-memory must be > 0 GiB, got {a.max_memory:g}")
     lat = _build_lattice(a)
+    for note in lat.notes:
+        print(f"note: {note}", file=sys.stderr)
     budget = None if a.max_memory is None else a.max_memory * 2**30
     try:
         check_memory(lat.n_rings, budget)

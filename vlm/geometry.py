@@ -39,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import GeometryError
+from .junctions import check_surfaces
 
 SPACINGS = ("uniform", "cosine")
 
@@ -169,6 +170,7 @@ class Lattice:
     reference_points : named points ("apex", "trailing_edge",
         "root_chord_midpoint", "quarter_chord") of the first surface's root chord.
     source_hash : SHA-256 of the geometry description (provenance).
+    notes : what the build changed and a user should know (a junction snapped, `vlm.junctions`).
     """
 
     corners: np.ndarray
@@ -196,6 +198,7 @@ class Lattice:
     source_hash: str = ""
     surfaces: tuple = ()
     build_args: dict = field(default_factory=dict)
+    notes: tuple = ()
 
     def with_te_offset(self, te_offset: float) -> "Lattice":
         """The same lattice with the trailing-edge rings' rear segment te_offset [m] behind the TE."""
@@ -343,7 +346,8 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
     Raises
     ------
     GeometryError : odd spanwise count on a mirrored surface, zero-area panels,
-        non-finite or inconsistent sections.
+        non-finite or inconsistent sections, surfaces that cross or nearly meet
+        (`vlm.junctions.check_surfaces`).
     """
     surfaces = list(surfaces)
     if not surfaces:
@@ -354,6 +358,11 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         if s.mirrored and (g.shape[1] - 1) % 2:
             raise GeometryError(f"surface {s.name!r}: odd spanwise panel count")
         grids.append(g)
+    notes = ()
+    if len(grids) > 1:  # crossings and near-miss junctions between surfaces, before any ring is made
+        pts = np.concatenate([g.reshape(-1, 3) for g in grids])
+        grids, notes = check_surfaces([s.name for s in surfaces], grids, float(np.ptp(pts, axis=0).max()))
+        notes = tuple(notes)
 
     corners, colloc, normal, panel_area, surf_idx, ci, si = [], [], [], [], [], [], []
     seg_a, seg_b, ring_segs, ring_sign, shed = [], [], [], [], []
@@ -450,8 +459,11 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
     surf_idx = np.concatenate(surf_idx)
     if reference is None:
         S = float(panel_area[surf_idx == 0].sum())
-        span = float(g0[..., 1].max() - g0[..., 1].min()) if surfaces[0].mirrored else float(
-            np.ptp(g0[..., 2]))
+        # an unmirrored first surface (a fin, a plate) spans whichever of y and z it extends in
+        span = float(np.ptp(g0[..., 1])) if surfaces[0].mirrored else float(max(np.ptp(g0[..., 1]),
+                                                                               np.ptp(g0[..., 2])))
+        if not span > 0:
+            raise GeometryError(f"surface {surfaces[0].name!r} has no span: give a reference (S, b, c_ref)")
         reference = Reference(S, span, S / span, "mean_chord S/b", tuple(root_le), "apex")
     desc = source if source is not None else {"surfaces": [_surface_dict(s) for s in surfaces]}
     h = hashlib.sha256(json.dumps(desc, sort_keys=True, default=str).encode()).hexdigest()
@@ -481,6 +493,7 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         source_hash=h,
         surfaces=tuple(surfaces),
         build_args={"reference": reference, "reference_points": reference_points, "source": desc},
+        notes=notes,
     )
 
 
