@@ -32,7 +32,7 @@ import xarray as xr
 from threadpoolctl import threadpool_limits
 
 import frames
-from vlm import ground_from_attitude
+from vlm import ground_at_h_over_c
 from vlm.forces import integrate_rings, segment_midpoints
 
 from . import fit as taufit
@@ -267,7 +267,7 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
     check_units = {}
     settings = None
     for n, h in enumerate(hs):
-        g = ground_from_attitude(lattice, h * c, 0.0, 0.0, height_point)
+        g = ground_at_h_over_c(lattice, h, 0.0, 0.0, height_point)
         cfg = Configuration(lattice, g, origin, rho)
         settings = cfg.settings
         unit = unit_solution(cfg)
@@ -288,7 +288,7 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
                 if th == 0.0 and ph == 0.0:
                     t = level
                 else:
-                    ncfg = Configuration(lattice, ground_from_attitude(lattice, h * c, th, ph, height_point), origin, rho)
+                    ncfg = Configuration(lattice, ground_at_h_over_c(lattice, h, th, ph, height_point), origin, rho)
                     gu = unit_solution(ncfg)
                     t = dict(apparent_mass(gu))
                     dh = H_STEP * h * c

@@ -323,10 +323,14 @@ def cmd_descent(a):
     if n_steps > settings.max_steps:
         raise CommandError(f"--steps-per-chord {spc:g} gives {n_steps} time steps over {kin.path_length() / c:.4g} "
                            f"chords, more than {settings.max_steps}: use fewer steps per chord")
-    print(f"descent: {n_steps} time steps of {dt:.4g} s, {lat.n_rings} rings, "
-          f"{'free' if a.free_wake else 'prescribed'} wake", file=sys.stderr, flush=True)
+
+    announced = []
 
     def progress(k, n, rec):
+        if not announced:  # once the march has accepted its inputs
+            announced.append(True)
+            print(f"descent: {n_steps} time steps of {dt:.4g} s, {lat.n_rings} rings, "
+                  f"{'free' if a.free_wake else 'prescribed'} wake", file=sys.stderr, flush=True)
         if k % 20 == 0 or k == n:
             print(f"[{k}/{n}] t = {rec['t']:.4g} s, h/c = {rec['h_over_c']:.4g}, CL = {rec['CL']:.5f}",
                   file=sys.stderr, flush=True)

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from aerodb.files import replacing, save_png
-from vlm import FlightCondition, SteadySettings, delta_wing, ground_from_attitude, solve_steady
+from vlm import FlightCondition, SteadySettings, delta_wing, ground_at_h_over_c, solve_steady
 from vlm.unsteady import Kinematics, UnsteadySettings, march
 
 PRESETS = {
@@ -110,7 +110,7 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0
 
                 def steady(h, pitch):
                     return solve_steady(lat, FlightCondition(speed, alpha),
-                                        ground_from_attitude(lat, h, pitch, 0.0, p["height_at"]),
+                                        ground_at_h_over_c(lat, h, pitch, 0.0, p["height_at"]),
                                         settings).coefficients["pressure_jump"]
 
                 for h in _heights(h_start, h_end, summary_heights):
@@ -118,7 +118,9 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0
                     if gd != 0.0:
                         rows.append(row("quasi_steady", h, steady(h, theta)))
                 if gd != 0.0:
-                    kin = Kinematics(speed, g, theta, h_start=h_start, h_end=h_end, height_point=p["height_at"])
+                    c = lat.reference.c_ref  # the presets' heights are over the root chord
+                    kin = Kinematics(speed, g, theta, h_start=h_start * c, h_end=h_end * c,
+                                     height_point=p["height_at"])
                     res = march(lat, kin, UnsteadySettings(steps_per_chord=steps_per_chord, le_separation=model),
                                 progress=progress)
                     rows.extend(row("dynamic", rec["h_over_c"], rec) for rec in res.series)

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from aerodb.files import save_png
-from vlm import FlightCondition, GroundContactError, SteadySettings, ground_from_attitude, solve_steady
+from vlm import FlightCondition, GroundContactError, SteadySettings, ground_at_h_over_c, solve_steady
 
 
 @dataclass(frozen=True)
@@ -39,8 +39,7 @@ class SteadyCase:
     def ground(self, h_over_c: float | None):
         if h_over_c is None:
             return None
-        return ground_from_attitude(self.lattice, h_over_c * self.reference.c_ref, self.pitch, self.roll,
-                                    self.height_point)
+        return ground_at_h_over_c(self.lattice, h_over_c, self.pitch, self.roll, self.height_point)
 
     def reference_dict(self) -> dict:
         return reference_dict(self.lattice, self.reference, self.height_point)

@@ -83,6 +83,15 @@ def ground_from_attitude(lattice, h: float, pitch: float = 0.0, roll: float = 0.
     return Ground(tuple(ground_normal(pitch, roll)), float(h), tuple(p), name)
 
 
+def ground_at_h_over_c(lattice, h_over_c: float, pitch: float = 0.0, roll: float = 0.0,
+                       height_point="trailing_edge") -> Ground:
+    """Ground at h/c of a lattice point: h = h_over_c x the lattice's reference chord c_ref [m]
+    (the one place a height over chord becomes metres)."""
+    if not (math.isfinite(h_over_c) and h_over_c > 0):
+        raise InputError(f"h/c must be finite and > 0, got {h_over_c!r}")
+    return ground_from_attitude(lattice, h_over_c * lattice.reference.c_ref, pitch, roll, height_point)
+
+
 def check_clearance(lattice, ground: Ground | None, min_clearance: float = 0.0) -> float:
     """Smallest height of any lattice point [m]; raises if it is <= min_clearance.
 
