@@ -33,6 +33,7 @@ from aerodb.files import Terminated, check_folder, check_writable, terminate_as_
 from vlm import SteadySettings, VLMError, delta_wing, load_geometry, rectangular_wing
 from vlm.steady import MEMORY_FRACTION, FlightCondition, check_memory
 
+from .progress import Progress
 from .steady_cases import (SteadyCase, height_sweep, plot_descent, plot_height_sweep, reference_dict,
                            run_steady)
 
@@ -270,10 +271,8 @@ def cmd_sweep_height(a):
     if bad:
         raise CommandError(f"--h-over-c values must be > 0, got {bad}")
 
-    def progress(k, n, h):
-        print(f"[{k}/{n}] h/c = {h:g} solved", file=sys.stderr, flush=True)
-
-    rows = height_sweep(case, hs, progress)
+    with Progress("steady solves") as bar:
+        rows = height_sweep(case, hs, lambda k, n, h: bar.update(k, n, f"h/c {h:g}"))
     free = run_steady(case, None)
     title = (f"{a.wing} AR {case.reference.b ** 2 / case.reference.S:.4g}, alpha {a.alpha} deg, "
              f"pitch {math.degrees(case.pitch):.2f} deg, h at {case.reference_dict()['height_point']['name']}, "
@@ -324,18 +323,13 @@ def cmd_descent(a):
         raise CommandError(f"--steps-per-chord {spc:g} gives {n_steps} time steps over {kin.path_length() / c:.4g} "
                            f"chords, more than {settings.max_steps}: use fewer steps per chord")
 
-    announced = []
+    bar = Progress(f"descent, {lat.n_rings} rings, dt {dt:.4g} s, {'free' if a.free_wake else 'prescribed'} wake")
 
     def progress(k, n, rec):
-        if not announced:  # once the march has accepted its inputs
-            announced.append(True)
-            print(f"descent: {n_steps} time steps of {dt:.4g} s, {lat.n_rings} rings, "
-                  f"{'free' if a.free_wake else 'prescribed'} wake", file=sys.stderr, flush=True)
-        if k % 20 == 0 or k == n:
-            print(f"[{k}/{n}] t = {rec['t']:.4g} s, h/c = {rec['h_over_c']:.4g}, CL = {rec['CL']:.5f}",
-                  file=sys.stderr, flush=True)
+        bar.update(k, n, f"h/c {rec['h_over_c']:.4g}, CL {rec['CL']:.5f}")
 
-    res = march(lat, kin, settings, ref, progress)
+    with bar:
+        res = march(lat, kin, settings, ref, progress)
     keep = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
     series = [{"t": r["t"], "h_over_c": r["h_over_c"], **{k: r[k] for k in keep},
                "kutta_joukowski": {k: r["kutta_joukowski"][k] for k in keep}} for r in res.series]
@@ -416,9 +410,6 @@ def cmd_tensors(a):
     hp = _point(a.height_at) or "trailing_edge"
     lat.point(hp)
 
-    def progress(k, n, label):
-        print(f"[{k}/{n}] {label}", file=sys.stderr, flush=True)
-
     nodes = {}
     if a.first_order_attitude:
         nodes["pitch_nodes"] = nodes["roll_nodes"] = None
@@ -430,8 +421,9 @@ def cmd_tensors(a):
         nodes.setdefault("pitch_nodes", [0.0])
     if a.body_x_wake:
         nodes["wake_nodes"] = None
-    ds = build_database(lat, hs, hp, origin=ref.moment_point, rho=a.rho, degree=a.degree, name=a.wing,
-                        progress=progress, **nodes)
+    with Progress(f"unit problems, {lat.n_rings} rings") as bar:
+        ds = build_database(lat, hs, hp, origin=ref.moment_point, rho=a.rho, degree=a.degree, name=a.wing,
+                            progress=bar.update, **nodes)
     path = store.write(ds, a.output)
     if int(ds.attrs["fit_degree"]) == 0:
         print(f"{path}: {ds.attrs['fits']}")
@@ -552,8 +544,8 @@ def cmd_validate(a):
     if a.case == "le-separation":
         a.csv = str(_check_output(a.csv or "validation_le_separation.csv", "--csv"))
         a.model = a.model or "suction-analogy"
-        if a.chords is not None and not (math.isfinite(a.chords) and 0 < a.chords <= 100):
-            raise CommandError(f"--chords must be in (0, 100] chords travelled, got {a.chords:g}")
+        if a.chords is not None and a.chords > 100:  # a mistyped length would run for hours
+            raise CommandError(f"--chords must be at most 100 chords travelled, got {a.chords:g}")
     if a.case == "fig2":
         from . import fig2
 
@@ -563,9 +555,12 @@ def cmd_validate(a):
         conv = "pitch-to-ground" if a.attitude_convention == "pitch-to-ground" else "path"
         results = []
         for k, name in enumerate(cases, start=1):
-            print(f"[{k}/{len(cases)}] Fig. {name}: running static, quasi-steady and dynamic, attached and "
-                  "leading-edge separated ...", file=sys.stderr, flush=True)
-            res = fig2.run_case(name, convention=conv)
+            print(f"Fig. {name} ({k} of {len(cases)}): static and quasi-steady solves, then the descents, attached "
+                  "and leading-edge separated", file=sys.stderr, flush=True)
+            bar = Progress(f"Fig. {name} descent")
+            with bar:
+                res = fig2.run_case(name, convention=conv, progress=lambda i, n, rec: bar.update(
+                    i, n, f"h/c {rec['h_over_c']:.3g}"))
             files = fig2.write_case(res, outdir, ref, Path(a.reference).name if a.reference else "reference")
             results.append({"case": name, "sink_rate_effect": res["sink_rate_effect"],
                             "files": [str(f) for f in files]})
@@ -585,7 +580,19 @@ def cmd_validate(a):
     if a.case == "sink-rate":
         from .sink_rate import sink_rate_evidence
 
-        out = sink_rate_evidence()
+        bars = {}
+
+        def progress(stage, k, n):
+            if stage not in bars:
+                for b in bars.values():
+                    b.close()
+                bars[stage] = Progress({"descent": "Fig. 2b descent, time steps",
+                                        "database": "database of the 16 x 32 delta, unit problems"}[stage])
+            bars[stage].update(k, n)
+
+        out = sink_rate_evidence(progress=progress)
+        for b in bars.values():
+            b.close()
         if a.json:
             return _dump(out)
         print(out["case"])
@@ -599,15 +606,18 @@ def cmd_validate(a):
     if a.case == "le-separation":
         model = a.model.replace("-", "_")
 
-        def progress(r):
-            print(f"  AR {r['aspect_ratio']:g}, alpha {r['alpha_deg']:g} deg: CL {r['CL']:.4f} "
-                  f"(measured {r['CL_measured']:.4f}, {100 * r['rel_error']:+.1f}%)", file=sys.stderr, flush=True)
+        bar = Progress(f"marches of the AR 1 and 2 deltas ({a.model}"
+                       + (", EXPERIMENTAL" if model == "free_sheets" else "") + ")")
+        done = []
 
-        cost = "about 1.5 s each" if model == "suction_analogy" else "EXPERIMENTAL, about 40 s each"
-        print(f"leading-edge separation ({a.model}): 8 marches of the AR 1 and 2 deltas, {cost} ...",
-              file=sys.stderr, flush=True)
-        out = validation.le_separation_delta(chords=a.chords, figure=a.plot, csv_path=a.csv, progress=progress,
-                                             model=model)
+        def progress(r):
+            done.append(r)
+            bar.update(len(done), sum(len(al) for _, al in validation.LE_CASES), f"AR {r['aspect_ratio']:g}, alpha {r['alpha_deg']:g} deg: CL {r['CL']:.4f} "
+                       f"(measured {r['CL_measured']:.4f}, {100 * r['rel_error']:+.1f}%)")
+
+        with bar:
+            out = validation.le_separation_delta(chords=a.chords, figure=a.plot, csv_path=a.csv, progress=progress,
+                                                 model=model)
         if a.json:
             return _dump(out)
         print(out["reference"])

@@ -24,11 +24,14 @@ from vlm import delta_wing
 from . import fig2
 
 
-def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5)) -> dict:
+def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5), progress=None) -> dict:
+    """Rows of the march's and the models' sink-rate effect on CL at `heights` [h/c];
+    progress(stage, k, n): stage "descent" (time steps) then "database" (unit problems)."""
     # the model's sink-rate terms are those of the attached (potential) flow; the solver's at the
     # presets' time step (its sink-rate effect converges more slowly than CL: `fig2.run_case`)
     case = fig2.run_case("2b", n_chord=n_chord, n_span=n_span, steps_per_chord=max(32.0, float(n_chord)),
-                         flows=("attached",), summary_heights=heights)
+                         flows=("attached",), summary_heights=heights,
+                         progress=(lambda k, n, rec: progress("descent", k, n)) if progress else None)
     solver = case["sink_rate_effect"][0]["dynamic_minus_quasi_steady"]
     lat = delta_wing(aspect_ratio=1.456, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
                      span_spacing="cosine")
@@ -36,7 +39,8 @@ def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5)) -> d
     # pitch nodes hold the descent's -10 deg; no roll, and the body-x wake (the difference of two
     # calls at the same state does not see the wake correction)
     ds = build_database(lat, grid, "trailing_edge", pitch_nodes=np.radians([-14.0, -10.0, -6.0, 0.0]),
-                        roll_nodes=[0.0], wake_nodes=None)
+                        roll_nodes=[0.0], wake_nodes=None,
+                        progress=(lambda k, n, label: progress("database", k, n)) if progress else None)
     model = Model.from_dataset(ds)
     alpha, theta = math.radians(10.0), math.radians(-10.0)
     rows = []
