@@ -1,6 +1,10 @@
 """The full model's sink-rate terms against the time-marched Fig. 2b descent (8 x 16 lattice)."""
 
+import pytest
+
 from pipelines.sink_rate import sink_rate_evidence
+
+pytestmark = pytest.mark.slow
 
 
 def test_sink_rate_terms_follow_the_march():

@@ -15,6 +15,8 @@ import pytest
 from pipelines.theory import lifting_line_rectangular, wieselsberger_factor
 from pipelines.validation import ground_induced_drag, polhamus_delta, rotary_damping
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def polhamus(tmp_path_factory):
