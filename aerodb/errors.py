@@ -8,20 +8,21 @@ from __future__ import annotations
 
 
 class EnvelopeError(ValueError):
-    """A state outside the database's envelope: `variable`, `value`, `range` (low, high)."""
+    """A state outside the database's envelope: `variable`, `value`, `range` (low, high), `unit`;
+    `prefix` goes in front of the message (the caller's context, such as the h/c of a query)."""
 
-    def __init__(self, variable: str, value: float, low: float, high: float, unit: str = ""):
-        self.variable, self.value, self.range = variable, value, (low, high)
+    def __init__(self, variable: str, value: float, low: float, high: float, unit: str = "", prefix: str = ""):
+        self.variable, self.value, self.range, self.unit = variable, value, (low, high), unit
         u = f" {unit}" if unit else ""
-        super().__init__(f"{variable} = {value:.6g}{u} is outside the database's envelope "
+        super().__init__(f"{prefix}{variable} = {value:.6g}{u} is outside the database's envelope "
                          f"[{low:.6g}, {high:.6g}]{u}")
 
 
 class ContactError(ValueError):
     """A lattice point on or below the ground: `index`, `point` (body axes [m]), `surface`, `clearance` [m]."""
 
-    def __init__(self, index: int, point, surface: str, clearance: float):
+    def __init__(self, index: int, point, surface: str, clearance: float, prefix: str = ""):
         self.index, self.point, self.surface, self.clearance = index, tuple(point), surface, clearance
         p = ", ".join(f"{x:.4g}" for x in point)
-        super().__init__(f"ground contact: lattice point {index} of surface {surface!r} at ({p}) m "
+        super().__init__(f"{prefix}ground contact: lattice point {index} of surface {surface!r} at ({p}) m "
                          f"is {clearance:.4g} m above the ground")

@@ -1,4 +1,5 @@
-"""The `wig` command line (thin: parses, calls the stages, prints).
+"""The `wig` command line: a table of commands and their options, each option checked in one
+place, each command a few lines that call its case module's run and rendering.
 
 Commands
 --------
@@ -13,8 +14,12 @@ wig model         a database's coefficients at given states (no solve), table or
 
 `wig` alone lists the commands; `wig --version` prints the package version.
 
-Angles on the command line are degrees, lengths metres, rates rad/s.
-Errors print one line on stderr and exit with status 2.
+The case modules own the work and its text: `steady_cases` (steady, sweep-height, descent
+tables and figures), `fig2`, `validation`, `sink_rate`, `database_cases` (db show, model),
+`aerodb.database` (tensors). Every command ends in `_emit`: exactly one JSON object with
+--json, or the text, and only then its figure. Angles on the command line are degrees,
+lengths metres, rates rad/s. Errors print one line on stderr and exit with status 2 (an
+unexpected one: 1, `--debug` for the traceback); Ctrl-C exits 130, SIGTERM 143.
 """
 
 from __future__ import annotations
@@ -35,7 +40,7 @@ from vlm.steady import MEMORY_FRACTION, FlightCondition, check_memory
 
 from .progress import Progress
 from .steady_cases import (SteadyCase, height_sweep, plot_descent, plot_height_sweep, reference_dict,
-                           run_steady)
+                           render_descent, render_steady, render_sweep, run_steady)
 
 
 class CommandError(Exception):
@@ -236,15 +241,26 @@ def _json_default(o):
     raise TypeError(f"not JSON serialisable: {type(o)}")
 
 
-def _row_line(r):
-    k = r["kutta_joukowski"]
-    h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:8.4g}"
-    return (f"{h:>8}  {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f} {r['CY']:9.5f} {r['Cl']:9.5f} {r['Cn']:9.5f}"
-            f"   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}   {r['CS_suction']:8.5f}")
+def _emit(a, result: dict, render, figure=None) -> None:
+    """The one way a command ends: exactly one JSON object (--json) or the text of `render()`,
+    flushed, and only then the figure (`figure`: (path, write(path))), so that a failing figure
+    cannot lose the results."""
+    if figure is not None:
+        result = {**result, "figure": str(figure[0])}
+    if getattr(a, "json", False):
+        _dump(result)
+    else:
+        print(render())
+    sys.stdout.flush()
+    if figure is not None:
+        figure[1](figure[0])
+        if not getattr(a, "json", False):
+            print(f"figure: {figure[0]}")
 
 
-_HEADER = (f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':>9}   "
-           f"{'CL_KJ':>9} {'CD_KJ':>9} {'Cm_KJ':>9}   {'CS':>8}")
+def _png(path_text) -> Path:
+    p = Path(path_text)
+    return p if p.suffix else p.with_suffix(".png")
 
 
 def cmd_steady(a):
@@ -252,15 +268,10 @@ def cmd_steady(a):
     if a.h_over_c is not None and (not math.isfinite(a.h_over_c) or a.h_over_c <= 0):
         raise CommandError(f"--h-over-c must be > 0, got {a.h_over_c}")
     rec = run_steady(case, a.h_over_c)
-    if a.json:
-        _dump({"inputs": _inputs(a), "reference": case.reference_dict(), **rec})
-        return
-    print(f"steady lattice: {case.lattice.n_rings} rings, alpha {a.alpha} deg, beta {a.beta} deg, "
-          f"pitch {math.degrees(case.pitch):.3f} deg, roll {a.roll} deg, V {a.speed} m/s")
-    print("pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ), leading-edge suction CS"
-          + ("; leading edges separated: the suction is vortex lift (Polhamus' analogy)" if a.le_separation else ""))
-    print(_HEADER)
-    print(_row_line(rec))
+    header = (f"steady lattice: {case.lattice.n_rings} rings, alpha {a.alpha} deg, beta {a.beta} deg, "
+              f"pitch {math.degrees(case.pitch):.3f} deg, roll {a.roll} deg, V {a.speed} m/s")
+    _emit(a, {"inputs": _inputs(a), "reference": case.reference_dict(), **rec},
+          lambda: render_steady(rec, header, a.le_separation))
 
 
 def cmd_sweep_height(a):
@@ -278,20 +289,8 @@ def cmd_sweep_height(a):
              f"pitch {math.degrees(case.pitch):.2f} deg, h at {case.reference_dict()['height_point']['name']}, "
              f"c_ref = {case.reference.c_ref_definition}, moments about {case.reference.moment_point_name}, "
              f"{case.lattice.n_rings} rings, {_flow_label(a)}")
-    png = Path(a.plot) if Path(a.plot).suffix else Path(a.plot).with_suffix(".png")
-    # the results first, the figure after: a failing figure cannot lose the table
-    if a.json:
-        _dump({"inputs": _inputs(a), "reference": case.reference_dict(), "rows": rows, "free_air": free,
-               "figure": str(png)})
-    else:
-        print(title)
-        print(_HEADER)
-        for r in rows + [free]:
-            print(_row_line(r))
-    sys.stdout.flush()
-    plot_height_sweep(rows, png, title, free)
-    if not a.json:
-        print(f"figure: {png}")
+    _emit(a, {"inputs": _inputs(a), "reference": case.reference_dict(), "rows": rows, "free_air": free},
+          lambda: render_sweep(title, rows, free), (_png(a.plot), lambda p: plot_height_sweep(rows, p, title, free)))
 
 
 def cmd_descent(a):
@@ -337,33 +336,15 @@ def cmd_descent(a):
     inputs = _inputs(a)
     inputs.update({"theta_deg": math.degrees(theta), "alpha_to_path_deg": math.degrees(theta - gamma),
                    "steps_per_chord": spc, "dt": res.dt})
-    png = title = None
-    if a.plot:
-        png = Path(a.plot) if Path(a.plot).suffix else Path(a.plot).with_suffix(".png")
-        title = (f"{a.wing} descent: theta {math.degrees(theta):.2f} deg, gamma {a.gamma} deg, alpha to the path "
-                 f"{math.degrees(theta - gamma):.2f} deg, h at {ref_d['height_point']['name']}, c_ref = "
-                 f"{ref.c_ref_definition}, moments about {ref.moment_point_name}, "
-                 f"{'free' if a.free_wake else 'prescribed'} wake, {_flow_label(a)}")
-    # the results first, the figure after: a failing figure cannot lose the table
-    if a.json:
-        _dump({"inputs": inputs, "reference": ref_d, "series": series, **({"figure": str(png)} if png else {})})
-        sys.stdout.flush()
-        if png:
-            plot_descent(series, png, title)
-        return
-    print(f"descent: {lat.n_rings} rings, theta {math.degrees(theta):.3f} deg, gamma {a.gamma} deg, "
-          f"alpha to the path {math.degrees(theta - gamma):.3f} deg, dt {res.dt:.4g} s, {len(series) - 1} steps, "
-          f"{'free' if a.free_wake else 'prescribed'} wake, {_flow_label(a)}")
-    print(f"{'t [s]':>9} {'h/c':>8} {'CL':>9} {'CD':>9} {'Cm':>9}   {'CL_KJ':>9} {'CD_KJ':>9}")
-    step = max(1, len(series) // 25)
-    for r in series[::step] + ([series[-1]] if (len(series) - 1) % step else []):
-        k = r["kutta_joukowski"]
-        print(f"{r['t']:9.4f} {r['h_over_c']:8.4f} {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f}   "
-              f"{k['CL']:9.5f} {k['CD']:9.5f}")
-    if png:
-        sys.stdout.flush()
-        plot_descent(series, png, title)
-        print(f"figure: {png}")
+    title = (f"{a.wing} descent: theta {math.degrees(theta):.2f} deg, gamma {a.gamma} deg, alpha to the path "
+             f"{math.degrees(theta - gamma):.2f} deg, h at {ref_d['height_point']['name']}, c_ref = "
+             f"{ref.c_ref_definition}, moments about {ref.moment_point_name}, "
+             f"{'free' if a.free_wake else 'prescribed'} wake, {_flow_label(a)}")
+    header = (f"descent: {lat.n_rings} rings, theta {math.degrees(theta):.3f} deg, gamma {a.gamma} deg, "
+              f"alpha to the path {math.degrees(theta - gamma):.3f} deg, dt {res.dt:.4g} s, {len(series) - 1} steps, "
+              f"{'free' if a.free_wake else 'prescribed'} wake, {_flow_label(a)}")
+    _emit(a, {"inputs": inputs, "reference": ref_d, "series": series}, lambda: render_descent(header, series),
+          (_png(a.plot), lambda p: plot_descent(series, p, title)) if a.plot else None)
 
 
 def _check_output(path_text, what, folder=False):
@@ -435,33 +416,14 @@ def cmd_tensors(a):
 def cmd_db_show(a):
     from aerodb import store
 
+    from .database_cases import render_summary
+
     try:
         ds = store.load(a.file)
     except store.DatabaseError as exc:
         raise CommandError(str(exc)) from exc
     s = store.summary(ds)
-    if a.json:
-        return _dump(s)
-    at = s["attrs"]
-    print(f"{a.file}: schema {at['schema_version']}, vehicle {at['vehicle']}, S {at['S']:.4g} m^2, b {at['b']:.4g} m, "
-          f"c_ref {at['c_ref']:.4g} m ({at['c_ref_definition']}), rho {at['rho']} kg/m^3")
-    print(f"  height point {at['height_point']} {at['height_point_coordinates']}, tensor origin {s['tensor_origin']}, "
-          f"{len(s['h_over_c'])} heights h/c {min(s['h_over_c']):g}..{max(s['h_over_c']):g}; fits: {at['fits']}")
-    env = s["envelope"]
-    print(f"  envelope: h/c >= {env['h_over_c'][0]:g} (free air above the top sample), pitch "
-          f"{env['theta_deg'][0]:g}..{env['theta_deg'][1]:g} deg, roll {env['phi_deg'][0]:g}..{env['phi_deg'][1]:g} deg, "
-          f"alpha {env['alpha_deg'][0]:g}..{env['alpha_deg'][1]:g} deg, beta {env['beta_deg'][0]:g}.."
-          f"{env['beta_deg'][1]:g} deg")
-    print(f"  attitude: {at['attitude_model']}; wake: {at['wake_model']}")
-    for f, e in s["families"].items():
-        line = f"  {f:4s} largest |component| {e['largest_component']:.4g}"
-        if "residual_by_degree" in e:
-            line += ("  fit residual by degree " + ", ".join(f"{d}: {r:.2e}" for d, r in e["residual_by_degree"].items())
-                     + f"  (below h/c {at['fit_min_h_over_c']:g}: {e['residual_low_by_degree'].get(int(at['fit_degree']), float('nan')):.2e})"
-                     + ("" if e.get("fit_ok", True) else "  -> interpolated"))
-        print(line)
-    cc = s["check_cases"]
-    print(f"  check cases replayed: {len(cc['cases'])}, largest relative difference {cc['max_rel_diff']:.2e}")
+    _emit(a, s, lambda: render_summary(a.file, s))
 
 
 def _height(text: str) -> float:
@@ -477,8 +439,9 @@ def _height(text: str) -> float:
 
 def cmd_model(a):
     from aerodb import store
-    from aerodb.errors import ContactError, EnvelopeError
     from aerodb.model import Model
+
+    from .database_cases import query, render_query
 
     try:
         model = Model.from_dataset(store.load(a.file))
@@ -486,42 +449,13 @@ def cmd_model(a):
         raise CommandError(str(exc)) from exc
     alpha, beta, roll = math.radians(a.alpha), math.radians(a.beta), math.radians(a.roll)
     pitch = math.radians(a.pitch) if a.pitch is not None else frames.level_pitch(alpha, beta, roll)
-    lam = frames.ground_normal(pitch, roll)
-    speed = 1.0
-    v = frames.body_velocity(speed, alpha, beta)
-    om = frames.dimensional_rates(a.rates_hat or (0.0, 0.0, 0.0), speed, model.b, model.c)
-    rows = []
-    for h in a.h_over_c:
-        row = {"h_over_c": None if math.isinf(h) else h}
-        try:
-            for integ in ("pressure_jump", "kutta_joukowski"):
-                ld = model.loads(v, om, lam, h * model.c, model=a.model, integration=integ, wake=a.wake,
-                                 quasi_steady=a.quasi_steady)
-                if integ == "pressure_jump":
-                    row.update(ld.coefficients)
-                    row["gamma_deg"] = math.degrees(ld.gamma)
-                    row["clearance_over_c"] = None if math.isinf(ld.clearance) else ld.clearance / model.c
-                else:
-                    row["kutta_joukowski"] = ld.coefficients
-        except (EnvelopeError, ContactError) as exc:
-            raise CommandError(f"h/c {h:g}: {exc}") from exc
-        rows.append(row)
+    rows = query(model, a.h_over_c, alpha, beta, pitch, roll, a.rates_hat or (0.0, 0.0, 0.0), a.model, a.wake,
+                 a.quasi_steady)
     inputs = {"file": a.file, "alpha": a.alpha, "beta": a.beta, "pitch": math.degrees(pitch), "roll": a.roll,
               "rates_hat": list(a.rates_hat or (0.0, 0.0, 0.0)), "model": a.model,
               "wake": a.wake or ("freestream" if model.has_wake else "body_x"), "quasi_steady": a.quasi_steady,
               "moment_point": model.moment_point.tolist(), "vehicle": model.name}
-    if a.json:
-        return _dump({"inputs": inputs, "rows": rows})
-    print(f"{a.file}: {model.name}, {a.model} model, wake {inputs['wake']}, alpha {a.alpha} deg, beta {a.beta} deg, "
-          f"pitch {inputs['pitch']:.3f} deg, roll {a.roll} deg; moments about {inputs['moment_point']}")
-    print("pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ); gamma the flight-path angle")
-    print(f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':>9}   {'CL_KJ':>9} {'CD_KJ':>9} "
-          f"{'Cm_KJ':>9}  {'gamma':>7}")
-    for r in rows:
-        k = r["kutta_joukowski"]
-        h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:8.4g}"
-        print(f"{h:>8}  {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f} {r['CY']:9.5f} {r['Cl']:9.5f} {r['Cn']:9.5f}"
-              f"   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}  {r['gamma_deg']:7.3f}")
+    _emit(a, {"inputs": inputs, "rows": rows}, lambda: render_query(a.file, inputs, rows))
 
 
 #: the options each validation uses (the others are refused, not ignored)
@@ -564,21 +498,14 @@ def cmd_validate(a):
             files = fig2.write_case(res, outdir, ref, Path(a.reference).name if a.reference else "reference")
             results.append({"case": name, "sink_rate_effect": res["sink_rate_effect"],
                             "files": [str(f) for f in files]})
-            if a.json:
-                continue
-            print(fig2.PRESETS[name]["title"])
-            for srow in res["sink_rate_effect"]:
-                d = srow["dynamic_minus_quasi_steady"]
-                print(f"  AR {srow['aspect_ratio']:g}, gamma {srow['gamma_deg']:g}, {srow['flow'].replace('_', ' ')}: "
-                      "dynamic minus quasi-steady CL "
-                      + ", ".join(f"{v:+.5f} at h/c {k}" for k, v in d.items()))
-            print("  files: " + ", ".join(str(f) for f in files))
+            if not a.json:  # each case as it ends: the whole run takes minutes
+                print(fig2.render(results[-1:]), flush=True)
         if a.json:
             _dump({"inputs": {"cases": cases, "attitude_convention": conv, "outdir": str(outdir),
                               "reference": a.reference}, "cases": results})
         return
     if a.case == "sink-rate":
-        from .sink_rate import sink_rate_evidence
+        from .sink_rate import render, sink_rate_evidence
 
         bars = {}
 
@@ -593,16 +520,7 @@ def cmd_validate(a):
         out = sink_rate_evidence(progress=progress)
         for b in bars.values():
             b.close()
-        if a.json:
-            return _dump(out)
-        print(out["case"])
-        print("sink-rate effect on CL: the march's dynamic minus quasi-steady, the models' sink-rate terms")
-        print(f"{'h/c':>6} {'march':>10} {'full model':>11} {'ratio':>6} {'paper model':>12} {'ratio':>6}")
-        for r in out["rows"]:
-            s_ = r["solver_dynamic_minus_quasi_steady"]
-            f_, p_ = r["full_model_sink_rate_terms"], r["paper_model_sink_rate_terms"]
-            print(f"{r['h_over_c']:6.3g} {s_:+10.5f} {f_:+11.5f} {f_ / s_:6.2f} {p_:+12.5f} {p_ / s_:6.2f}")
-        return
+        return _emit(a, out, lambda: render(out))
     if a.case == "le-separation":
         model = a.model.replace("-", "_")
 
@@ -618,48 +536,15 @@ def cmd_validate(a):
         with bar:
             out = validation.le_separation_delta(chords=a.chords, figure=a.plot, csv_path=a.csv, progress=progress,
                                                  model=model)
-        if a.json:
-            return _dump(out)
-        print(out["reference"])
-        print(out["method"])
-        print(f"{'AR':>4} {'alpha':>6} {'CL':>8} {'min':>8} {'max':>8} {'measured':>9} {'error':>7} "
-              f"{'steady':>8} {'attached':>9}")
-        for r in out["rows"]:
-            print(f"{r['aspect_ratio']:4g} {r['alpha_deg']:6g} {r['CL']:8.4f} {r['CL_min']:8.4f} {r['CL_max']:8.4f} "
-                  f"{r['CL_measured']:9.4f} {100 * r['rel_error']:+6.1f}% {r['CL_steady_analogy']:8.4f} "
-                  f"{r['CL_attached']:9.4f}")
-        print("steady: the steady lattice with the suction analogy; attached: the same without it")
-        print(f"worst |error| {100 * out['worst_rel_error']:.1f}% (tolerance {100 * out['tolerance']:g}%)")
-        print(f"files: {out['csv']}, {out['figure']}")
-        return
+        return _emit(a, out, lambda: validation.render_le_separation(out))
     if a.case == "polhamus":
         out = validation.polhamus_delta(figure=a.plot)
-        if a.json:
-            return _dump(out)
-        print(out["reference"])
-        for w in out["wings"]:
-            print(f"AR {w['aspect_ratio']}: Kp {w['Kp']:.4f} (pi AR/2 = {w['Kp_slender']:.4f}), Kv {w['Kv']:.4f}")
-            for p in w["points"]:
-                print(f"   alpha {p['alpha_deg']:6.2f}  CL exp {p['CL_measured']:.4f}  analogy {p['CL_analogy']:.4f}"
-                      f"  ({100 * p['rel_error_analogy']:+5.1f}%)  attached {p['CL_attached']:.4f}")
-        print(f"figure: {out['figure']}")
-    elif a.case == "damping":
+        return _emit(a, out, lambda: validation.render_polhamus(out))
+    if a.case == "damping":
         out = validation.rotary_damping()
-        if a.json:
-            return _dump(out)
-        ll = out["lifting_line"]
-        print(f"rectangular AR {out['aspect_ratio']}, {out['reference']}")
-        for r in out["rows"]:
-            print(f"  step {r['step']:.3f}: Cl_p {r['Cl_p']:.4f} (LL {ll['Cl_p']:.4f})  CL_q {r['CL_q']:.4f} "
-                  f"(LL {ll['CL_q']:.4f})  Cm_q {r['Cm_q']:.4f} (LL {ll['Cm_q']:.4f})")
-    else:
-        out = validation.ground_induced_drag()
-        if a.json:
-            return _dump(out)
-        print(f"rectangular AR {out['aspect_ratio']}: CDi(h)/CDi(inf) at equal CL; {out['reference']}")
-        for r in out["rows"]:
-            print(f"  h/b {r['h_over_b']:.2f}: lattice {r['CDi_ratio']:.4f}  Wieselsberger {r['wieselsberger']:.4f}"
-                  f"  ({100 * r['rel_error']:+.1f}%)")
+        return _emit(a, out, lambda: validation.render_rotary_damping(out))
+    out = validation.ground_induced_drag()
+    return _emit(a, out, lambda: validation.render_ground_induced_drag(out))
 
 
 def build_parser() -> argparse.ArgumentParser:

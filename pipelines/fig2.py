@@ -283,3 +283,18 @@ def write_case(result: dict, outdir, reference=None, reference_name: str = "refe
     plt.close(fig)
     written.append(png)
     return written
+
+
+def render(cases: list) -> str:
+    """The text of Fig. 2 runs: per case its title, the sink-rate effect of each descent, its files.
+    cases: dicts with "case", "sink_rate_effect" and "files"."""
+    lines = []
+    for c in cases:
+        lines.append(PRESETS[c["case"]]["title"])
+        for srow in c["sink_rate_effect"]:
+            d = srow["dynamic_minus_quasi_steady"]
+            lines.append(f"  AR {srow['aspect_ratio']:g}, gamma {srow['gamma_deg']:g}, "
+                         f"{srow['flow'].replace('_', ' ')}: dynamic minus quasi-steady CL "
+                         + ", ".join(f"{v:+.5f} at h/c {k}" for k, v in d.items()))
+        lines.append("  files: " + ", ".join(str(f) for f in c["files"]))
+    return "\n".join(lines)

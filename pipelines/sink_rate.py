@@ -56,3 +56,14 @@ def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5), prog
         rows.append(row)
     return {"case": "2b descent, alpha 10 deg to the path, gamma -20 deg, theta -10 deg, h at the trailing edge",
             "rows": rows}
+
+
+def render(out: dict) -> str:
+    """The text table of `sink_rate_evidence`."""
+    lines = [out["case"], "sink-rate effect on CL: the march's dynamic minus quasi-steady, the models' sink-rate terms",
+             f"{'h/c':>6} {'march':>10} {'full model':>11} {'ratio':>6} {'paper model':>12} {'ratio':>6}"]
+    for r in out["rows"]:
+        s_ = r["solver_dynamic_minus_quasi_steady"]
+        f_, p_ = r["full_model_sink_rate_terms"], r["paper_model_sink_rate_terms"]
+        lines.append(f"{r['h_over_c']:6.3g} {s_:+10.5f} {f_:+11.5f} {f_ / s_:6.2f} {p_:+12.5f} {p_ / s_:6.2f}")
+    return "\n".join(lines)

@@ -4,7 +4,8 @@
 - `run_steady(case, h_over_c)`: the JSON-ready record of one solve.
 - `height_sweep(case, h_over_c_list, progress)`: records over heights.
 - `plot_height_sweep(rows, path, title)`: CL, CD, Cm vs h/c.
-- `plot_descent(series, path, title)`: CL, CD, Cm along a descent.
+- `render_steady(record, header)`, `render_sweep(title, rows, free_air)`: the text tables.
+- `plot_descent(series, path, title)`, `render_descent(header, series)`: a descent's figure and table.
 - `save_figure(fig, axes, path, title, size)`: the shared finish of those figures.
 """
 
@@ -136,3 +137,39 @@ def save_figure(fig, axes, path, title: str, title_size: int) -> Path:
     save_png(fig, path)
     plt.close(fig)
     return path
+
+
+HEADER = (f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':>9}   "
+          f"{'CL_KJ':>9} {'CD_KJ':>9} {'Cm_KJ':>9}   {'CS':>8}")
+
+
+def row_line(r: dict) -> str:
+    """One record of `run_steady` as a line under HEADER."""
+    k = r["kutta_joukowski"]
+    h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:8.4g}"
+    return (f"{h:>8}  {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f} {r['CY']:9.5f} {r['Cl']:9.5f} {r['Cn']:9.5f}"
+            f"   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}   {r['CS_suction']:8.5f}")
+
+
+def render_steady(record: dict, header: str, le_separation: bool) -> str:
+    """The text of one steady solve: its conditions, what the columns are, the row."""
+    return "\n".join([header, "pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ), leading-edge suction CS"
+                      + ("; leading edges separated: the suction is vortex lift (Polhamus' analogy)"
+                         if le_separation else ""), HEADER, row_line(record)])
+
+
+def render_sweep(title: str, rows: list, free_air: dict) -> str:
+    """The text of a height sweep: its conditions, then a row per height and free air."""
+    return "\n".join([title, HEADER] + [row_line(r) for r in rows + [free_air]])
+
+
+def render_descent(header: str, series: list, lines: int = 25) -> str:
+    """The text of a descent: its conditions, then about `lines` rows of the series (the last included)."""
+    out = [header, f"{'t [s]':>9} {'h/c':>8} {'CL':>9} {'CD':>9} {'Cm':>9}   {'CL_KJ':>9} {'CD_KJ':>9}"]
+    step = max(1, len(series) // lines)
+    for r in series[::step] + ([series[-1]] if (len(series) - 1) % step else []):
+        k = r["kutta_joukowski"]
+        out.append(f"{r['t']:9.4f} {r['h_over_c']:8.4f} {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f}   "
+                   f"{k['CL']:9.5f} {k['CD']:9.5f}")
+    return "\n".join(out)
+

@@ -334,3 +334,50 @@ def _le_separation_figure(rows, curves, histories, path, tolerance, method, mode
     fig.tight_layout(h_pad=2.0)
     save_png(fig, path)
     plt.close(fig)
+
+
+def render_le_separation(out: dict) -> str:
+    """The text table of `le_separation_delta`."""
+    lines = [out["reference"], out["method"],
+             f"{'AR':>4} {'alpha':>6} {'CL':>8} {'min':>8} {'max':>8} {'measured':>9} {'error':>7} "
+             f"{'steady':>8} {'attached':>9}"]
+    for r in out["rows"]:
+        lines.append(f"{r['aspect_ratio']:4g} {r['alpha_deg']:6g} {r['CL']:8.4f} {r['CL_min']:8.4f} "
+                     f"{r['CL_max']:8.4f} {r['CL_measured']:9.4f} {100 * r['rel_error']:+6.1f}% "
+                     f"{r['CL_steady_analogy']:8.4f} {r['CL_attached']:9.4f}")
+    lines += ["steady: the steady lattice with the suction analogy; attached: the same without it",
+              f"worst |error| {100 * out['worst_rel_error']:.1f}% (tolerance {100 * out['tolerance']:g}%)",
+              f"files: {out.get('csv')}, {out.get('figure')}"]
+    return "\n".join(lines)
+
+
+def render_polhamus(out: dict) -> str:
+    """The text of `polhamus_delta`."""
+    lines = [out["reference"]]
+    for w in out["wings"]:
+        lines.append(f"AR {w['aspect_ratio']}: Kp {w['Kp']:.4f} (pi AR/2 = {w['Kp_slender']:.4f}), Kv {w['Kv']:.4f}")
+        for p in w["points"]:
+            lines.append(f"   alpha {p['alpha_deg']:6.2f}  CL exp {p['CL_measured']:.4f}  analogy "
+                         f"{p['CL_analogy']:.4f}  ({100 * p['rel_error_analogy']:+5.1f}%)  attached "
+                         f"{p['CL_attached']:.4f}")
+    lines.append(f"figure: {out['figure']}")
+    return "\n".join(lines)
+
+
+def render_rotary_damping(out: dict) -> str:
+    """The text of `rotary_damping`."""
+    ll = out["lifting_line"]
+    lines = [f"rectangular AR {out['aspect_ratio']}, {out['reference']}"]
+    for r in out["rows"]:
+        lines.append(f"  step {r['step']:.3f}: Cl_p {r['Cl_p']:.4f} (LL {ll['Cl_p']:.4f})  CL_q {r['CL_q']:.4f} "
+                     f"(LL {ll['CL_q']:.4f})  Cm_q {r['Cm_q']:.4f} (LL {ll['Cm_q']:.4f})")
+    return "\n".join(lines)
+
+
+def render_ground_induced_drag(out: dict) -> str:
+    """The text of `ground_induced_drag`."""
+    lines = [f"rectangular AR {out['aspect_ratio']}: CDi(h)/CDi(inf) at equal CL; {out['reference']}"]
+    for r in out["rows"]:
+        lines.append(f"  h/b {r['h_over_b']:.2f}: lattice {r['CDi_ratio']:.4f}  Wieselsberger "
+                     f"{r['wieselsberger']:.4f}  ({100 * r['rel_error']:+.1f}%)")
+    return "\n".join(lines)

@@ -1,0 +1,85 @@
+"""The database commands' cases: querying a database's model, and the text of its summary.
+
+- `query(model, h_over_c, alpha, beta, pitch, roll, rates_hat, ...)`: coefficients of the
+  model at heights over c_ref (inf: free air), both integrations, the keys of `wig steady`.
+- `render_query(file, inputs, rows)`, `render_summary(file, summary)`: their text.
+"""
+
+from __future__ import annotations
+
+import math
+
+import frames
+from aerodb.errors import ContactError, EnvelopeError
+
+
+def query(model, h_over_c, alpha: float, beta: float = 0.0, pitch: float | None = None, roll: float = 0.0,
+          rates_hat=(0.0, 0.0, 0.0), model_name: str = "full", wake: str | None = None,
+          quasi_steady: bool = False) -> list[dict]:
+    """Rows {"h_over_c" (None: free air), CL, CD, ..., gamma_deg, clearance_over_c,
+    "kutta_joukowski": {...}} of `aerodb.model.Model.loads` at unit speed; angles [rad], pitch
+    None: level flight. An envelope or contact error is re-raised with its h/c in front."""
+    pitch = frames.level_pitch(alpha, beta, roll) if pitch is None else pitch
+    lam = frames.ground_normal(pitch, roll)
+    v = frames.body_velocity(1.0, alpha, beta)
+    om = frames.dimensional_rates(rates_hat, 1.0, model.b, model.c)
+    rows = []
+    for h in h_over_c:
+        row = {"h_over_c": None if math.isinf(h) else h}
+        try:
+            for integ in ("pressure_jump", "kutta_joukowski"):
+                ld = model.loads(v, om, lam, h * model.c, model=model_name, integration=integ, wake=wake,
+                                 quasi_steady=quasi_steady)
+                if integ == "pressure_jump":
+                    row.update(ld.coefficients)
+                    row["gamma_deg"] = math.degrees(ld.gamma)
+                    row["clearance_over_c"] = None if math.isinf(ld.clearance) else ld.clearance / model.c
+                else:
+                    row["kutta_joukowski"] = ld.coefficients
+        except EnvelopeError as exc:
+            raise EnvelopeError(exc.variable, exc.value, *exc.range, exc.unit, prefix=f"h/c {h:g}: ") from None
+        except ContactError as exc:
+            raise ContactError(exc.index, exc.point, exc.surface, exc.clearance, prefix=f"h/c {h:g}: ") from None
+        rows.append(row)
+    return rows
+
+
+def render_query(file, inputs: dict, rows: list) -> str:
+    lines = [f"{file}: {inputs['vehicle']}, {inputs['model']} model, wake {inputs['wake']}, alpha {inputs['alpha']} deg, "
+             f"beta {inputs['beta']} deg, pitch {inputs['pitch']:.3f} deg, roll {inputs['roll']} deg; moments about "
+             f"{inputs['moment_point']}",
+             "pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ); gamma the flight-path angle",
+             f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':>9}   {'CL_KJ':>9} {'CD_KJ':>9} "
+             f"{'Cm_KJ':>9}  {'gamma':>7}"]
+    for r in rows:
+        k = r["kutta_joukowski"]
+        h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:8.4g}"
+        lines.append(f"{h:>8}  {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f} {r['CY']:9.5f} {r['Cl']:9.5f} "
+                     f"{r['Cn']:9.5f}   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}  {r['gamma_deg']:7.3f}")
+    return "\n".join(lines)
+
+
+def render_summary(file, s: dict) -> str:
+    """The text of `aerodb.store.summary`: provenance, envelope, models, fit residuals, check cases."""
+    lines = []
+    at = s["attrs"]
+    lines.append(f"{file}: schema {at['schema_version']}, vehicle {at['vehicle']}, S {at['S']:.4g} m^2, b {at['b']:.4g} m, "
+                 f"c_ref {at['c_ref']:.4g} m ({at['c_ref_definition']}), rho {at['rho']} kg/m^3")
+    lines.append(f"  height point {at['height_point']} {at['height_point_coordinates']}, tensor origin {s['tensor_origin']}, "
+                 f"{len(s['h_over_c'])} heights h/c {min(s['h_over_c']):g}..{max(s['h_over_c']):g}; fits: {at['fits']}")
+    env = s["envelope"]
+    lines.append(f"  envelope: h/c >= {env['h_over_c'][0]:g} (free air above the top sample), pitch "
+                 f"{env['theta_deg'][0]:g}..{env['theta_deg'][1]:g} deg, roll {env['phi_deg'][0]:g}..{env['phi_deg'][1]:g} deg, "
+                 f"alpha {env['alpha_deg'][0]:g}..{env['alpha_deg'][1]:g} deg, beta {env['beta_deg'][0]:g}.."
+                 f"{env['beta_deg'][1]:g} deg")
+    lines.append(f"  attitude: {at['attitude_model']}; wake: {at['wake_model']}")
+    for f, e in s["families"].items():
+        line = f"  {f:4s} largest |component| {e['largest_component']:.4g}"
+        if "residual_by_degree" in e:
+            line += ("  fit residual by degree " + ", ".join(f"{d}: {r:.2e}" for d, r in e["residual_by_degree"].items())
+                     + f"  (below h/c {at['fit_min_h_over_c']:g}: {e['residual_low_by_degree'].get(int(at['fit_degree']), float('nan')):.2e})"
+                     + ("" if e.get("fit_ok", True) else "  -> interpolated"))
+        lines.append(line)
+    cc = s["check_cases"]
+    lines.append(f"  check cases replayed: {len(cc['cases'])}, largest relative difference {cc['max_rel_diff']:.2e}")
+    return "\n".join(lines)
