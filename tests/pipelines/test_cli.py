@@ -171,3 +171,13 @@ def test_interrupt_and_defects_are_one_line(monkeypatch, capsys):
     assert len(err) == 1 and "wig steady: unexpected ZeroDivisionError: boom" in err[0]
     with pytest.raises(ZeroDivisionError):
         cli.main(["--debug", "steady"])
+
+
+@pytest.mark.parametrize("args", [["validate", "ground-drag", "--json"], ["validate", "damping", "--json"],
+                                  ["steady", "--n-chord", "4", "--n-span", "8", "--h-over-c", "1", "--json"]])
+def test_every_json_output_is_exactly_one_object(args):
+    p = subprocess.run([sys.executable, "-m", "pipelines.cli", *args], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    dec = json.JSONDecoder()
+    obj, end = dec.raw_decode(p.stdout.strip())
+    assert isinstance(obj, dict) and end == len(p.stdout.strip())  # nothing after the one object
