@@ -534,12 +534,13 @@ def cmd_validate(a):
                        f"(measured {r['CL_measured']:.4f}, {100 * r['rel_error']:+.1f}%)")
 
         with bar:
-            out = validation.le_separation_delta(chords=a.chords, figure=a.plot, csv_path=a.csv, progress=progress,
-                                                 model=model)
-        return _emit(a, out, lambda: validation.render_le_separation(out))
+            out = validation.le_separation_delta(chords=a.chords, csv_path=a.csv, progress=progress, model=model)
+        return _emit(a, out, lambda: validation.render_le_separation(out),
+                     (_png(a.plot), lambda p: validation.le_separation_figure(out, p)))
     if a.case == "polhamus":
-        out = validation.polhamus_delta(figure=a.plot)
-        return _emit(a, out, lambda: validation.render_polhamus(out))
+        out = validation.polhamus_delta()
+        return _emit(a, out, lambda: validation.render_polhamus(out),
+                     (_png(a.plot), lambda p: validation.polhamus_figure(out, p)))
     if a.case == "damping":
         out = validation.rotary_damping()
         return _emit(a, out, lambda: validation.render_rotary_damping(out))

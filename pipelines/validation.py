@@ -90,11 +90,22 @@ def polhamus_delta(aspect_ratios=(0.5, 1.0, 2.0), n_chord=16, n_span=32, alpha_s
         a_sweep = np.arange(0.0, 25.01, 2.5)
         cl_lattice = np.array([solve_steady(lat, FlightCondition(speed, math.radians(x))).coefficients[
             "pressure_jump"]["CL"] for x in a_sweep])
-        curves[ar] = (Kp, Kv, pts, a_sweep, cl_lattice)
+        out["wings"][-1]["lattice_curve"] = {"alpha_deg": a_sweep.tolist(), "CL": cl_lattice.tolist()}
+    out["alpha_range_deg"] = list(alpha_range)
     if figure is not None:
-        _polhamus_figure(curves, figure, alpha_range)
-        out["figure"] = str(figure)
+        polhamus_figure(out, figure)
     return out
+
+
+def polhamus_figure(out: dict, path) -> Path:
+    """The figure of `polhamus_delta`'s result: per wing the attached lattice, Kp's line, the
+    analogy with +-10%, the measured points (records `out["figure"]`)."""
+    data = read_polhamus()
+    curves = {w["aspect_ratio"]: (w["Kp"], w["Kv"], data[w["aspect_ratio"]], np.array(w["lattice_curve"]["alpha_deg"]),
+                                  np.array(w["lattice_curve"]["CL"])) for w in out["wings"]}
+    _polhamus_figure(curves, path, tuple(out["alpha_range_deg"]))
+    out["figure"] = str(path)
+    return Path(path)
 
 
 def _polhamus_figure(curves, path, alpha_range):
@@ -225,7 +236,7 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, step
                          f"got {steps_per_chord!r}")
 
     data = read_polhamus()
-    rows, curves, histories = [], {}, []
+    rows, constants, histories = [], [], []
     sheets = model == "free_sheets"
     settings = UnsteadySettings(steps_per_chord=steps_per_chord, free_wake=free_wake or sheets, le_separation=model,
                                 ground=False)
@@ -257,7 +268,7 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, step
                               "CL": cl.tolist()})
             if progress:
                 progress(row)
-        curves[ar] = (Kp, Kv, pts)
+        constants.append({"aspect_ratio": ar, "Kp": Kp, "Kv": Kv})
     out = {"reference": "Polhamus, NASA TN D-3767 (1966), Fig. 12, experiments (digitized)",
            "model": model,
            "method": (f"unsteady lattice, {_LE_LABEL[model]}, {'free' if settings.free_wake else 'prescribed'} wake, "
@@ -267,7 +278,7 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, step
            "settings": ({"le_sheet_start": settings.le_sheet_start, "sheet_core": settings.sheet_core,
                          "wake_core_radius_over_c": settings.wake_core_radius_over_c} if sheets else
                         {"wake": "free" if settings.free_wake else "prescribed"}),
-           "tolerance": tolerance, "rows": rows, "cl_history": histories,
+           "tolerance": tolerance, "rows": rows, "cl_history": histories, "polhamus_constants": constants,
            "worst_rel_error": max(abs(r["rel_error"]) for r in rows)}
     if csv_path is not None:
         with replacing(csv_path) as tmp, tmp.open("w", newline="") as f:
@@ -276,9 +287,18 @@ def le_separation_delta(cases=LE_CASES, n_chord=16, n_span=32, chords=None, step
             w.writerows(rows)
         out["csv"] = str(csv_path)
     if figure is not None:
-        _le_separation_figure(rows, curves, histories, figure, tolerance, out["method"], model)
-        out["figure"] = str(figure)
+        le_separation_figure(out, figure)
     return out
+
+
+def le_separation_figure(out: dict, path) -> Path:
+    """The figure of `le_separation_delta`'s result: CL against alpha per wing (marches, steady
+    lattice, closed form, measured points) and CL during each march (records `out["figure"]`)."""
+    data = read_polhamus()
+    curves = {c["aspect_ratio"]: (c["Kp"], c["Kv"], data[c["aspect_ratio"]]) for c in out["polhamus_constants"]}
+    _le_separation_figure(out["rows"], curves, out["cl_history"], path, out["tolerance"], out["method"], out["model"])
+    out["figure"] = str(path)
+    return Path(path)
 
 
 _LE_LABEL = {"suction_analogy": "suction analogy at every step", "free_sheets": "leading-edge sheets (EXPERIMENTAL)"}
@@ -347,7 +367,7 @@ def render_le_separation(out: dict) -> str:
                      f"{r['CL_steady_analogy']:8.4f} {r['CL_attached']:9.4f}")
     lines += ["steady: the steady lattice with the suction analogy; attached: the same without it",
               f"worst |error| {100 * out['worst_rel_error']:.1f}% (tolerance {100 * out['tolerance']:g}%)",
-              f"files: {out.get('csv')}, {out.get('figure')}"]
+              f"table: {out.get('csv')}"]
     return "\n".join(lines)
 
 
@@ -360,7 +380,6 @@ def render_polhamus(out: dict) -> str:
             lines.append(f"   alpha {p['alpha_deg']:6.2f}  CL exp {p['CL_measured']:.4f}  analogy "
                          f"{p['CL_analogy']:.4f}  ({100 * p['rel_error_analogy']:+5.1f}%)  attached "
                          f"{p['CL_attached']:.4f}")
-    lines.append(f"figure: {out['figure']}")
     return "\n".join(lines)
 
 
