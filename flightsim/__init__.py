@@ -1,4 +1,6 @@
-"""flightsim: the 6-DOF flight model on the aero database, trim, stability and time histories.
+"""flightsim: the vehicle's flight data and, to come, the 6-DOF model on the aero database.
 
-Empty so far: the flight-simulation issue builds it on `aerodb.model.Model.loads`.
+Modules: `vehicle` (a vehicle file's mass, inertia, propulsion, viscous drag and control
+increments, `load_vehicle`). Trim, stability and time histories are the flight-simulation
+issue's, on `aerodb.model.Model.loads`.
 """

@@ -1,0 +1,187 @@
+"""The vehicle's flight data beside its geometry: mass and inertia, propulsion, viscous drag,
+control increments and limits (the paper's Table 1, its inertia formula and its eq. 27).
+
+A vehicle file is a geometry file (`vlm.geometry`, format in `data/README.md`) with four more
+tables, each checked key by key like the geometry ("did you mean ...?"):
+
+    [mass]        weight_N, cg [m], length_m (overall length l), inertia_kg_m2 (Jxx, Jyy, Jzz
+                  about the c.g., body axes), products_kg_m2 (Jxy, Jxz, Jyz; 0 in the paper)
+    [propulsion]  max_power_W, efficiency: thrust Pi_max delta_T eta / u along x_B through the c.g.
+    [drag]        CD_f: the viscous drag coefficient on S, independent of ground effect
+    [controls]    max_deflection_deg, throttle (low, high), and [controls.Cx] ... [controls.Cn]:
+                  the increments of eq. 27 per radian, keys de, da, dr (linear) and de2, da2,
+                  dr2 (quadratic); body-axis coefficients on q S (b for Cl, Cn; c_ref for Cm)
+
+Sign conventions of the controls (those of eq. 27): delta_e > 0 trailing edge down (more lift,
+nose down: dCz/d delta_e < 0, dCm/d delta_e < 0); delta_a > 0 right aileron down (roll left:
+dCl/d delta_a < 0); delta_r > 0 trailing edge left (side force to starboard, nose left:
+dCy/d delta_r > 0, dCn/d delta_r < 0). Angles in radians inside.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from vlm import GeometryError, load_geometry
+
+G0 = 9.80665  # m/s^2, standard gravity
+
+VEHICLE_SCHEMA = {
+    "mass": {"weight_N": "number", "cg": "3 numbers", "length_m": "number", "inertia_kg_m2": "3 numbers",
+             "products_kg_m2": "3 numbers"},
+    "propulsion": {"max_power_W": "number", "efficiency": "number"},
+    "drag": {"CD_f": "number"},
+    "controls": {"max_deflection_deg": "number", "throttle": "2 numbers", "Cx": "table", "Cy": "table",
+                 "Cz": "table", "Cl": "table", "Cm": "table", "Cn": "table"},
+    "increment": {"de": "number", "da": "number", "dr": "number", "de2": "number", "da2": "number", "dr2": "number"},
+}
+#: coefficient order of the control increments (body axes, as `aerodb.model` returns them)
+CONTROL_COEFFICIENTS = ("Cx", "Cy", "Cz", "Cl", "Cm", "Cn")
+#: term order of a row of `Controls.matrix`
+CONTROL_TERMS = ("de", "da", "dr", "de2", "da2", "dr2")
+
+
+def _number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _is(value, kind: str) -> bool:
+    if kind == "number":
+        return _number(value)
+    if kind == "table":
+        return isinstance(value, dict)
+    n = {"3 numbers": 3, "2 numbers": 2}[kind]
+    return isinstance(value, list) and len(value) == n and all(_number(v) for v in value)
+
+
+def _check(path, where, table, schema, required=()):
+    allowed = VEHICLE_SCHEMA[schema]
+    for key, value in table.items():
+        if key not in allowed:
+            close = difflib.get_close_matches(key, list(allowed), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise GeometryError(f"{path}: {where}: unknown key {key!r}{hint} (allowed: {', '.join(allowed)})")
+        if not _is(value, allowed[key]):
+            raise GeometryError(f"{path}: {where}: {key} must be {allowed[key]} (finite), found {value!r}")
+    missing = [k for k in required if k not in table]
+    if missing:
+        raise GeometryError(f"{path}: {where}: missing {', '.join(missing)}")
+
+
+@dataclass(frozen=True)
+class Controls:
+    """Control increments (eq. 27) and limits. matrix (6, 6): rows Cx..Cn, columns de, da, dr,
+    de2, da2, dr2 [per rad, per rad^2]; max_deflection [rad]; throttle (low, high)."""
+
+    matrix: np.ndarray
+    max_deflection: float
+    throttle: tuple[float, float]
+
+    def increments(self, de: float, da: float, dr: float) -> np.ndarray:
+        """(dCx, dCy, dCz, dCl, dCm, dCn) of the deflections [rad]."""
+        return self.matrix @ np.array([de, da, dr, de * de, da * da, dr * dr])
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A vehicle: its lattice (geometry, reference, named points) and its flight data (SI)."""
+
+    name: str
+    lattice: object
+    weight: float            # N
+    cg: np.ndarray           # (3,) m, body axes
+    length: float            # m, overall
+    inertia: np.ndarray      # (3, 3) kg m^2 about the c.g.
+    max_power: float         # W
+    efficiency: float
+    CD_f: float
+    controls: Controls
+    source_text: str = field(repr=False, default="")
+
+    @property
+    def mass(self) -> float:
+        """m = W / g0 [kg]."""
+        return self.weight / G0
+
+    def as_dict(self) -> dict:
+        """The flight data, JSON-ready (the database attributes carry it)."""
+        return {"name": self.name, "weight_N": self.weight, "mass_kg": self.mass, "cg": self.cg.tolist(),
+                "length_m": self.length, "inertia_kg_m2": self.inertia.tolist(), "max_power_W": self.max_power,
+                "efficiency": self.efficiency, "CD_f": self.CD_f,
+                "controls": {"terms": list(CONTROL_TERMS), "coefficients": list(CONTROL_COEFFICIENTS),
+                             "matrix": self.controls.matrix.tolist(),
+                             "max_deflection_deg": math.degrees(self.controls.max_deflection),
+                             "throttle": list(self.controls.throttle)}}
+
+
+def paper_inertia(mass: float, span: float, length: float) -> np.ndarray:
+    """The paper's inertia (its eq. under eq_euler): Jxx = 0.02 m b^2, Jyy = 0.02 m l^2,
+    Jzz = 0.02 m (b^2 + l^2), products zero [kg m^2]."""
+    return np.diag([0.02 * mass * span ** 2, 0.02 * mass * length ** 2, 0.02 * mass * (span ** 2 + length ** 2)])
+
+
+def load_vehicle(path) -> Vehicle:
+    """A vehicle file: the geometry (`vlm.load_geometry`) and the checked flight-data tables."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+        doc = tomllib.loads(text)
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise GeometryError(f"{path}: cannot read vehicle: {exc}") from exc
+    for table in ("mass", "propulsion", "drag", "controls"):
+        if table not in doc:
+            raise GeometryError(f"{path}: a vehicle file needs a [{table}] table (flightsim.vehicle)")
+    _check(path, "[mass]", doc["mass"], "mass", ("weight_N", "cg", "length_m", "inertia_kg_m2"))
+    _check(path, "[propulsion]", doc["propulsion"], "propulsion", ("max_power_W", "efficiency"))
+    _check(path, "[drag]", doc["drag"], "drag", ("CD_f",))
+    _check(path, "[controls]", doc["controls"], "controls", ("max_deflection_deg", "throttle"))
+    lattice = load_geometry(path)
+    m = doc["mass"]
+    cg = np.array(m["cg"], float)
+    if not np.allclose(cg, lattice.reference.moment_point, atol=1e-9):
+        raise GeometryError(f"{path}: [mass] cg {cg.tolist()} differs from [reference] moment_point "
+                            f"{list(lattice.reference.moment_point)}: moments are taken about the c.g.")
+    for key, lo, hi in (("weight_N", 0, math.inf), ("length_m", 0, math.inf)):
+        if not lo < m[key] < hi:
+            raise GeometryError(f"{path}: [mass] {key} must be > 0, got {m[key]!r}")
+    j = np.diag(np.array(m["inertia_kg_m2"], float))
+    pxy, pxz, pyz = m.get("products_kg_m2", [0.0, 0.0, 0.0])
+    j[0, 1] = j[1, 0] = -pxy
+    j[0, 2] = j[2, 0] = -pxz
+    j[1, 2] = j[2, 1] = -pyz
+    if np.any(np.linalg.eigvalsh(j) <= 0):
+        raise GeometryError(f"{path}: [mass] the inertia tensor must be positive definite, got {j.tolist()}")
+    p = doc["propulsion"]
+    if not (p["max_power_W"] > 0 and 0 < p["efficiency"] <= 1):
+        raise GeometryError(f"{path}: [propulsion] needs max_power_W > 0 and 0 < efficiency <= 1, got {p}")
+    if not doc["drag"]["CD_f"] >= 0:
+        raise GeometryError(f"{path}: [drag] CD_f must be >= 0, got {doc['drag']['CD_f']!r}")
+    c = doc["controls"]
+    matrix = np.zeros((6, 6))
+    for r, coef in enumerate(CONTROL_COEFFICIENTS):
+        row = c.get(coef, {})
+        _check(path, f"[controls.{coef}]", row, "increment")
+        for k, term in enumerate(CONTROL_TERMS):
+            matrix[r, k] = float(row.get(term, 0.0))
+    lo, hi = c["throttle"]
+    if not (0 <= lo < hi <= 1) or not 0 < c["max_deflection_deg"] <= 90:
+        raise GeometryError(f"{path}: [controls] needs 0 <= throttle low < high <= 1 and 0 < max_deflection_deg "
+                            f"<= 90, got {c['throttle']!r}, {c['max_deflection_deg']!r}")
+    controls = Controls(matrix, math.radians(c["max_deflection_deg"]), (float(lo), float(hi)))
+    return Vehicle(str(doc.get("name", path.stem)), lattice, float(m["weight_N"]), cg, float(m["length_m"]), j,
+                   float(p["max_power_W"]), float(p["efficiency"]), float(doc["drag"]["CD_f"]), controls, text)
+
+
+def vehicle_json(vehicle: Vehicle) -> str:
+    return json.dumps(vehicle.as_dict(), sort_keys=True)
+
+
+__all__ = ["Vehicle", "Controls", "load_vehicle", "paper_inertia", "vehicle_json", "VEHICLE_SCHEMA", "G0",
+           "CONTROL_COEFFICIENTS", "CONTROL_TERMS"]

@@ -1,0 +1,104 @@
+"""The reference vehicle: its flight data as the paper gives them, and the free-air derivatives it was
+chosen for; Table 2 in ground effect as the comparison (not a fit)."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flightsim.vehicle import CONTROL_COEFFICIENTS, CONTROL_TERMS, G0, load_vehicle, paper_inertia
+from pipelines.derivatives import PAPER_TABLE2, longitudinal_derivatives
+from vlm import GeometryError
+
+ROOT = Path(__file__).resolve().parents[2]
+FILE = ROOT / "data" / "reference_vehicle.toml"
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return load_vehicle(FILE)
+
+
+def test_flight_data_are_the_papers(vehicle):
+    assert vehicle.weight == 9806.0 and vehicle.mass == pytest.approx(9806.0 / G0)
+    ref = vehicle.lattice.reference
+    assert (ref.S, ref.b, ref.c_ref) == (16.0, 6.8, pytest.approx(16.0 / 6.8, rel=1e-15))
+    np.testing.assert_allclose(vehicle.inertia, paper_inertia(vehicle.mass, 6.8, 6.0), rtol=1e-12)
+    assert (vehicle.max_power, vehicle.efficiency, vehicle.CD_f) == (200e3, 0.82, 0.047)
+    np.testing.assert_array_equal(vehicle.cg, ref.moment_point)
+    c = vehicle.controls
+    assert c.max_deflection == pytest.approx(math.radians(25.0)) and c.throttle == (0.0, 1.0)
+    eq27 = {("Cx", "de2"): -0.029, ("Cx", "dr2"): -0.0493, ("Cx", "da2"): -0.113, ("Cy", "dr"): 0.157,
+            ("Cz", "de"): -0.32, ("Cz", "dr2"): -0.0112, ("Cz", "da2"): 0.1352, ("Cl", "da"): -0.07,
+            ("Cl", "dr"): 0.04, ("Cm", "de"): -0.923, ("Cm", "da2"): 0.20, ("Cm", "dr2"): -0.0055,
+            ("Cn", "da"): 0.0035, ("Cn", "dr"): -0.072}
+    for i, coef in enumerate(CONTROL_COEFFICIENTS):
+        for k, term in enumerate(CONTROL_TERMS):
+            assert c.matrix[i, k] == eq27.get((coef, term), 0.0), (coef, term)
+    # the signs of eq. 27: elevator trailing edge down lifts and pitches nose down; right aileron
+    # down rolls left; rudder trailing edge left pushes the tail to starboard and yaws nose left
+    d = c.increments(math.radians(5), 0.0, 0.0)
+    assert d[2] < 0 and d[4] < 0
+    assert c.increments(0.0, math.radians(5), 0.0)[3] < 0
+    r = c.increments(0.0, 0.0, math.radians(5))
+    assert r[1] > 0 and r[5] < 0 and r[3] > 0
+    assert vehicle.as_dict()["mass_kg"] == pytest.approx(999.9337, abs=1e-4)
+
+
+def test_free_air_derivatives_are_table_2(vehicle):
+    """The file was chosen for these: CL_alpha 3.47, Cm_alpha -0.70 and Cm_q -4.20 per q c/(2V)
+    (-2.10 per q c/V, see the file's header); within 10% (measured 3.474, -0.707, -2.106)."""
+    d = longitudinal_derivatives(vehicle.lattice, None)
+    print(f"free air: CL_alpha {d['CL_alpha']:.3f}, Cm_alpha {d['Cm_alpha']:.3f}, Cm_q {d['Cm_q']:.3f} per q c/V")
+    t = PAPER_TABLE2["inf"]
+    assert d["CL_alpha"] == pytest.approx(t["CL_alpha"], rel=0.10)
+    assert d["Cm_alpha"] == pytest.approx(t["Cm_alpha"], rel=0.10)
+    assert 2.0 * d["Cm_q"] == pytest.approx(t["Cm_q"], rel=0.10)
+
+
+def test_in_ground_effect_table_2_is_the_comparison_and_irodov_holds(vehicle):
+    """At h/c 1 and 0.4 (not fitted): CL_alpha within 15% and CL_h within 15% of the paper
+    (measured 3.72 / -0.0445 at h/c 1 against 3.70 / -0.042; 4.52 / -0.422 at 0.4 against
+    4.02 / -0.38). Irodov's X_h - X_alpha > 0 from h/c 1 down to 0.25 (+0.037 to +0.107; the
+    paper +0.109 at h/c 1). Above h/c 1.5 both height derivatives are below 4% of their h/c 0.4
+    values and the margin turns negative (-0.025 at 2, -0.048 at 4): far from the ground the
+    image's upwash is nearly uniform, and the tail answers it without the downwash lag it has
+    in pitch, so the height centre falls behind the pitch centre (the notes give the numbers)."""
+    for h in ("1.0", "0.4"):
+        d = longitudinal_derivatives(vehicle.lattice, float(h))
+        t = PAPER_TABLE2[h]
+        print(f"h/c {h}: CL_alpha {d['CL_alpha']:.3f} ({t['CL_alpha']}), CL_h {d['CL_h']:.4f} ({t['CL_h']}), "
+              f"Cm_alpha {d['Cm_alpha']:.3f} ({t['Cm_alpha']}), Cm_h {d['Cm_h']:.4f} ({t['Cm_h']}), "
+              f"Irodov {d['X_h_minus_X_alpha']:+.3f}")
+        assert d["CL_alpha"] == pytest.approx(t["CL_alpha"], rel=0.15)
+        assert d["CL_h"] == pytest.approx(t["CL_h"], rel=0.15)
+    for h in (1.0, 0.7, 0.5, 0.3, 0.25):
+        assert longitudinal_derivatives(vehicle.lattice, h)["X_h_minus_X_alpha"] > 0.02, h
+
+
+@pytest.mark.parametrize("edit, words", [
+    (("weight_N = 9806.0", "weigth_N = 9806.0"), "unknown key 'weigth_N'; did you mean 'weight_N'?"),
+    (("weight_N = 9806.0", "weight_N = -1.0"), "weight_N must be > 0"),
+    (("cg = [-1.67, 0.0, -0.1]         #", "cg = [-1.5, 0.0, -0.1]         #"), "differs from [reference] moment_point"),
+    (("inertia_kg_m2 = [924.7387028190054", "inertia_kg_m2 = [-924.7387028190054"), "positive definite"),
+    (("efficiency = 0.82", "efficiency = 1.82"), "0 < efficiency <= 1"),
+    (("[controls.Cm]\nde = -0.923", "[controls.Cm]\nd_e = -0.923"), "[controls.Cm]: unknown key 'd_e'"),
+    (("throttle = [0.0, 1.0]", "throttle = [0.0]"), "throttle must be 2 numbers"),
+    (("[drag]\nCD_f = 0.047", "[drag]\nCDf = 0.047"), "did you mean 'CD_f'?"),
+])
+def test_a_bad_vehicle_file_is_refused_by_name(tmp_path, edit, words):
+    text = FILE.read_text()
+    assert edit[0] in text
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace(edit[0], edit[1], 1))
+    with pytest.raises(GeometryError) as exc:
+        load_vehicle(bad)
+    assert words in str(exc.value)
+
+
+def test_the_geometry_commands_read_a_vehicle_file_as_geometry():
+    from vlm import load_geometry
+
+    lat = load_geometry(FILE)
+    assert lat.surface_names == ("wing", "fin", "tailplane") and lat.notes == ()
