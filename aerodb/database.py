@@ -162,39 +162,141 @@ def _package_version() -> str:
         return "unknown"
 
 
-def _wake_nodes(cfg, form, alphas, betas, out, n, tick, label):
-    """dK at every (alpha_w, beta_w) node of one configuration (index n = (height, pitch node);
-    (0, 0) is the body-x wake: zero)."""
-    for a, al in enumerate(alphas):
-        for b, be in enumerate(betas):
+def _wake_nodes(cfg, form, plan, label) -> dict:
+    """dK at every (alpha_w, beta_w) node of one configuration, {"wake/dK_...": (A, B, 6, 6, 3)};
+    (0, 0) is the body-x wake: zero."""
+    out = {f"wake/{k}": np.zeros((len(plan.alphas_w), len(plan.betas_w), 6, 6, 3)) for k in WAKE_NAMES}
+    for a, al in enumerate(plan.alphas_w):
+        for b, be in enumerate(plan.betas_w):
             if al == 0.0 and be == 0.0:
                 continue
             d = wake_correction(cfg, al, be, form)
             for integ in INTEGRATIONS:
                 for kk in ("K_F", "K_Q"):
-                    out[f"d{kk}_{integ}"][n + (a, b)] = d[integ]["d" + kk]
-            tick(f"{label} wake alpha {math.degrees(al):.3g} beta {math.degrees(be):.3g} deg")
+                    out[f"wake/d{kk}_{integ}"][a, b] = d[integ]["d" + kk]
+    return out
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DatabasePlan:
+    """What a database samples: heights, attitude nodes, free-stream-wake nodes, check heights
+    (`plan_database`); `tasks()` lists the independent pieces of work (`run_task`)."""
+
+    hs: np.ndarray
+    thetas: np.ndarray
+    phis: np.ndarray
+    has_nodes: bool
+    mirrored: bool
+    symmetric: bool
+    box: tuple
+    origin: tuple
+    rho: float
+    height_point: object
+    hp_name: str
+    hp: tuple
+    has_wake: bool
+    thetas_w: np.ndarray
+    alphas_w: np.ndarray
+    betas_w: np.ndarray
+    check_h: tuple
+    margin_over_c: float
+
+    def tasks(self) -> list[tuple]:
+        """("level", n) per height (level attitude, its check cases and its wake nodes at pitch 0),
+        ("attitude", n, a, b) per attitude node but level, ("free",) for free air."""
+        out = [("level", n) for n in range(len(self.hs))]
+        if self.has_nodes:
+            out += [("attitude", n, a, b) for n in range(len(self.hs)) for a, th in enumerate(self.thetas)
+                    for b, ph in enumerate(self.phis) if not (th == 0.0 and ph == 0.0)]
+        return out + [("free",)]
+
+    def describe(self, task) -> str:
+        """A task's label for progress and for its cache key."""
+        if task[0] == "free":
+            return "free air"
+        h = f"h/c {self.hs[task[1]]:.6g}"
+        if task[0] == "level":
+            return h
+        return f"{h} pitch {math.degrees(self.thetas[task[2]]):.6g} roll {math.degrees(self.phis[task[3]]):.6g} deg"
+
+    def as_dict(self) -> dict:
+        """Everything a task's result depends on besides the lattice (part of its cache key)."""
+        return {"hs": self.hs.tolist(), "thetas": self.thetas.tolist(), "phis": self.phis.tolist(),
+                "has_nodes": self.has_nodes, "origin": list(self.origin), "rho": self.rho,
+                "height_point": list(self.hp), "has_wake": self.has_wake, "thetas_w": self.thetas_w.tolist(),
+                "alphas_w": self.alphas_w.tolist(), "betas_w": self.betas_w.tolist(), "check_h": list(self.check_h),
+                "h_step": H_STEP, "lambda_step": LAMBDA_STEP, "check_alphas_deg": list(CHECK_ALPHAS_DEG)}
+
+
+def _level_families(cfg, unit):
+    """Tensor families and K of a configuration at level attitude (its unit solution given)."""
+    fam = tensor_families(cfg, h_step=H_STEP, lam_step=LAMBDA_STEP, unit=unit)
+    form = solver_form(unit)
+    rem = remainder(form=form, tensors=fam)
+    level = dict(fam)
+    for integ in INTEGRATIONS:
+        for kk in ("K_F", "K_Q"):
+            level[f"{kk}_{integ}"] = rem[integ][kk]
+    return level, form
+
+
+def run_task(lattice, plan: DatabasePlan, task) -> dict:
+    """One piece of a database (a task of `plan.tasks()`): a flat dict of arrays, the same
+    whichever process computes it."""
+    c = lattice.reference.c_ref
+    origin, rho, hp = plan.origin, plan.rho, plan.height_point
+    if task[0] == "free":
+        cfg = Configuration(lattice, None, origin, rho)
+        unit = unit_solution(cfg)
+        free = dict(apparent_mass(unit))
+        form = solver_form(unit)
+        rem = remainder(form=form, tensors=free)
+        for integ in INTEGRATIONS:
+            for kk in ("K_F", "K_Q"):
+                free[f"{kk}_{integ}"] = rem[integ][kk]
+        out = {f"free/{k}": np.asarray(v) for k, v in free.items() if k in TENSORS + K_NAMES}
+        if plan.has_wake:
+            out.update(_wake_nodes(cfg, form, plan, "free air"))
+        return out
+    n = task[1]
+    h = float(plan.hs[n])
+    if task[0] == "level":
+        cfg = Configuration(lattice, ground_at_h_over_c(lattice, h, 0.0, 0.0, hp), origin, rho)
+        unit = unit_solution(cfg)
+        level, form = _level_families(cfg, unit)
+        out = {f"level/{k}": np.asarray(level[k]) for k in FAMILIES + K_NAMES}
+        if h in plan.check_h:
+            ci, co = _check_cases(lattice, {h: unit}, origin, rho)
+            out["check/inputs"], out["check/expected"] = ci, co
+        if plan.has_wake and 0.0 in plan.thetas_w:
+            out.update(_wake_nodes(cfg, form, plan, plan.describe(task)))
+        return out
+    th, ph = float(plan.thetas[task[2]]), float(plan.phis[task[3]])
+    ncfg = Configuration(lattice, ground_at_h_over_c(lattice, h, th, ph, hp), origin, rho)
+    gu = unit_solution(ncfg)
+    t = dict(apparent_mass(gu))
+    dh = H_STEP * h * c
+    t.update(sink_rate_tensors(gu, unit_at(ncfg, h=h * c + dh), unit_at(ncfg, h=h * c - dh), dh))
+    nform = solver_form(gu)
+    r = remainder(form=nform, tensors=t)
+    for integ in INTEGRATIONS:
+        for kk in ("K_F", "K_Q"):
+            t[f"{kk}_{integ}"] = r[integ][kk]
+    out = {f"att/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES}
+    if plan.has_wake and ph == 0.0 and th != 0.0 and th in plan.thetas_w:
+        out.update(_wake_nodes(ncfg, nform, plan, plan.describe(task)))
+    return out
 
 
 def _var(name, dims, values) -> xr.Variable:
     return xr.Variable(dims, values, schema.variable_attrs(name))
 
 
-def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
-                   degree: int = 3, fit_min: float = 0.25, name: str = "wing", progress=None,
-                   pitch_nodes="default", roll_nodes="default", wake_nodes="default",
-                   margin_over_c: float = CLEARANCE_MARGIN_OVER_C) -> xr.Dataset:
-    """The tensor database of `lattice`; see `_build` (BLAS kept to one thread: the small LU
-    factorisations gain nothing from more, and its spinning threads starve the numba kernels'
-    threads, 2.5 times slower on two cores)."""
-    with threadpool_limits(limits=1, user_api="blas"):
-        return _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, progress, pitch_nodes,
-                      roll_nodes, wake_nodes, margin_over_c)
-
-
-def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, progress, pitch_nodes, roll_nodes,
-           wake_nodes, margin_over_c) -> xr.Dataset:
-    """The tensor database of `lattice` over `h_over_c` (default: `default_grid`) and attitude nodes.
+def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
+                  pitch_nodes="default", roll_nodes="default", wake_nodes="default",
+                  margin_over_c: float = CLEARANCE_MARGIN_OVER_C) -> DatabasePlan:
+    """What the database of `lattice` samples: `h_over_c` (default: `default_grid`), attitude nodes,
+    free-stream-wake nodes (checked here, before any solve).
 
     pitch_nodes, roll_nodes [rad]: attitude nodes ("default": `PITCH_NODES_DEG`, `ROLL_NODES_DEG`);
     at every height and node the tensors and K are sampled, and the full model interpolates them
@@ -206,10 +308,7 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
     lambda0 ("default": `WAKE_ALPHA_NODES_DEG` x `WAKE_BETA_NODES_DEG`, beta mirrored); None: the
     model keeps the tensors' body-x wake.
 
-    progress(done, total, label): called after every unit problem set.
     """
-    ref = lattice.reference
-    c = ref.c_ref
     th_def, ph_def = default_attitude_nodes()
     if isinstance(pitch_nodes, str) and pitch_nodes == "default":
         pitch_nodes = th_def
@@ -248,79 +347,74 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
             thetas_w = np.zeros(1)
         elif thetas_w.size == 0:
             thetas_w = thetas
-        wake = {k: np.zeros((len(hs) + 1, len(thetas_w), len(alphas_w), len(betas_w), 6, 6, 3)) for k in WAKE_NAMES}
-    n_att = len(thetas) * len(phis) if has_nodes else 0
-    n_wake = len(alphas_w) * len(betas_w) - int(0.0 in alphas_w) if has_wake else 0
-    total = len(hs) * (1 + max(n_att - 1, 0) + n_wake * (len(thetas_w) if has_wake else 0)) + 1 + n_wake
-    done = 0
+    else:
+        thetas_w = alphas_w = betas_w = np.zeros(0)
+    return DatabasePlan(hs=hs, thetas=thetas, phis=phis, has_nodes=has_nodes, mirrored=mirrored, symmetric=symmetric,
+                        box=box, origin=origin, rho=float(rho), height_point=height_point, hp_name=hp_name,
+                        hp=tuple(float(x) for x in hp), has_wake=has_wake, thetas_w=thetas_w, alphas_w=alphas_w,
+                        betas_w=betas_w, check_h=tuple(float(x) for x in _check_heights(hs)),
+                        margin_over_c=margin_over_c)
 
-    def tick(label):
-        nonlocal done
-        done += 1
-        if progress:
-            progress(done, total, label)
 
-    samples = {k: [] for k in FAMILIES + K_NAMES}
-    att = {f: np.zeros((len(hs), len(thetas), len(phis)) + ((6, 6, 3) if f.startswith("K_") else (6, 3)))
-           for f in ATTITUDE_FAMILIES} if has_nodes else {}
-    check_h = _check_heights(hs)
-    check_units = {}
-    settings = None
-    for n, h in enumerate(hs):
-        g = ground_at_h_over_c(lattice, h, 0.0, 0.0, height_point)
-        cfg = Configuration(lattice, g, origin, rho)
-        settings = cfg.settings
-        unit = unit_solution(cfg)
-        fam = tensor_families(cfg, h_step=H_STEP, lam_step=LAMBDA_STEP, unit=unit)
-        form = solver_form(unit)
-        rem = remainder(form=form, tensors=fam)
-        level = dict(fam)
-        for integ in INTEGRATIONS:
-            for kk in ("K_F", "K_Q"):
-                level[f"{kk}_{integ}"] = rem[integ][kk]
-        for k in samples:
-            samples[k].append(level[k])
-        if h in check_h:
-            check_units[h] = unit
-        tick(f"h/c {h:.4g}")
-        for a, th in enumerate(thetas if has_nodes else ()):
-            for b, ph in enumerate(phis):
-                if th == 0.0 and ph == 0.0:
-                    t = level
-                else:
-                    ncfg = Configuration(lattice, ground_at_h_over_c(lattice, h, th, ph, height_point), origin, rho)
-                    gu = unit_solution(ncfg)
-                    t = dict(apparent_mass(gu))
-                    dh = H_STEP * h * c
-                    t.update(sink_rate_tensors(gu, unit_at(ncfg, h=h * c + dh), unit_at(ncfg, h=h * c - dh), dh))
-                    nform = solver_form(gu)
-                    r = remainder(form=nform, tensors=t)
-                    for integ in INTEGRATIONS:
-                        for kk in ("K_F", "K_Q"):
-                            t[f"{kk}_{integ}"] = r[integ][kk]
-                    tick(f"h/c {h:.4g} pitch {math.degrees(th):.3g} roll {math.degrees(ph):.3g} deg")
-                for f in ATTITUDE_FAMILIES:
-                    att[f][n, a, b] = t[f]
-                if has_wake and ph == 0.0 and th != 0.0 and th in thetas_w:
-                    _wake_nodes(ncfg, nform, alphas_w, betas_w, wake, (n, int(np.flatnonzero(thetas_w == th)[0])),
-                                tick, f"h/c {h:.4g} pitch {math.degrees(th):.3g} deg")
-        if has_wake and 0.0 in thetas_w:
-            _wake_nodes(cfg, form, alphas_w, betas_w, wake, (n, int(np.flatnonzero(thetas_w == 0.0)[0])), tick,
-                        f"h/c {h:.4g}")
-    free_cfg = Configuration(lattice, None, origin, rho)
-    free_unit = unit_solution(free_cfg)
-    free = dict(apparent_mass(free_unit))
-    free_form = solver_form(free_unit)
-    free_rem = remainder(form=free_form, tensors=free)
-    for integ in INTEGRATIONS:
-        for kk in ("K_F", "K_Q"):
-            free[f"{kk}_{integ}"] = free_rem[integ][kk]
-    tick("free air")
+def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
+                   degree: int = 3, fit_min: float = 0.25, name: str = "wing", progress=None,
+                   pitch_nodes="default", roll_nodes="default", wake_nodes="default",
+                   margin_over_c: float = CLEARANCE_MARGIN_OVER_C, run=None) -> xr.Dataset:
+    """The tensor database of `lattice`: `plan_database`, every task of the plan (`run_task`),
+    `assemble_database`. progress(done, total, label) after every task. run(lattice, plan, tasks,
+    progress) -> results (one dict per task) computes the tasks another way (cached, on workers:
+    `pipelines.regen`); default: one after the other here. BLAS is kept to one thread: the small
+    LU factorisations gain nothing from more, and its spinning threads starve the numba kernels'
+    threads (2.5 times slower on two cores)."""
+    plan = plan_database(lattice, h_over_c, height_point, origin, rho, pitch_nodes, roll_nodes, wake_nodes,
+                         margin_over_c)
+    tasks = plan.tasks()
+    if run is None:
+        results = []
+        with threadpool_limits(limits=1, user_api="blas"):
+            for k, task in enumerate(tasks):
+                results.append(run_task(lattice, plan, task))
+                if progress:
+                    progress(k + 1, len(tasks), plan.describe(task))
+    else:
+        results = run(lattice, plan, tasks, progress)
+    return assemble_database(lattice, plan, dict(zip(tasks, results)), degree, fit_min, name)
+
+
+def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 3, fit_min: float = 0.25,
+                      name: str = "wing") -> xr.Dataset:
+    """The Dataset of a plan from its tasks' results ({task: dict of arrays}), fits and attributes."""
+    ref = lattice.reference
+    c = ref.c_ref
+    hs, thetas, phis, has_nodes, has_wake = plan.hs, plan.thetas, plan.phis, plan.has_nodes, plan.has_wake
+    thetas_w, alphas_w, betas_w = plan.thetas_w, plan.alphas_w, plan.betas_w
+    origin, rho, symmetric, mirrored, box = plan.origin, plan.rho, plan.symmetric, plan.mirrored, plan.box
+    hp_name, hp, margin_over_c = plan.hp_name, np.array(plan.hp), plan.margin_over_c
+    samples = {k: [results[("level", n)][f"level/{k}"] for n in range(len(hs))] for k in FAMILIES + K_NAMES}
+    att = {}
+    if has_nodes:
+        for f in ATTITUDE_FAMILIES:
+            att[f] = np.zeros((len(hs), len(thetas), len(phis)) + samples[f][0].shape)
+            for n in range(len(hs)):
+                for a, th in enumerate(thetas):
+                    for b, ph in enumerate(phis):
+                        att[f][n, a, b] = (samples[f][n] if th == 0.0 and ph == 0.0
+                                           else results[("attitude", n, a, b)][f"att/{f}"])
+    free = {k[5:]: v for k, v in results[("free",)].items() if k.startswith("free/")}
     if has_wake:
-        _wake_nodes(free_cfg, free_form, alphas_w, betas_w, wake, (len(hs), 0), tick, "free air")
-        for k in wake:  # free air knows no pitch to the ground
-            wake[k][len(hs)] = wake[k][len(hs), 0]
-
+        wake = {k: np.zeros((len(hs) + 1, len(thetas_w), len(alphas_w), len(betas_w), 6, 6, 3)) for k in WAKE_NAMES}
+        for n in range(len(hs)):
+            for t, th in enumerate(thetas_w):
+                task = ("level", n) if th == 0.0 else ("attitude", n, int(np.flatnonzero(thetas == th)[0]),
+                                                       int(np.flatnonzero(phis == 0.0)[0]))
+                for k in WAKE_NAMES:
+                    wake[k][n, t] = results[task][f"wake/{k}"]
+        for k in WAKE_NAMES:  # free air knows no pitch to the ground
+            wake[k][len(hs)] = results[("free",)][f"wake/{k}"]
+    check = [results[("level", n)] for n in range(len(hs)) if "check/inputs" in results[("level", n)]]
+    ci = np.concatenate([r["check/inputs"] for r in check])
+    co = np.concatenate([r["check/expected"] for r in check])
+    settings = Configuration(lattice, None, origin, rho).settings
     points, point_surface = lattice_points(lattice)
     coords = {"h_over_c": ("h_over_c", hs, {"units": "1", "long_name": "height of the height point over c_ref"}),
               "i": list(LABELS_I), "i2": list(LABELS_I), "j": list(LABELS_J),
@@ -376,7 +470,6 @@ def _build(lattice, h_over_c, height_point, origin, rho, degree, fit_min, name, 
             fit_ok.append(int(0.0 <= r_d < FIT_TOLERANCE))
         coords["family"] = list(FAMILIES)
         data["fit_ok"] = _var("fit_ok", ("family",), np.array(fit_ok, dtype=np.int8))
-    ci, co = _check_cases(lattice, check_units, origin, rho)
     coords["check"] = np.arange(len(ci))
     coords["check_input"] = ["h_over_c", "alpha_deg", "speed"]
     coords["check_output"] = ["CL", "CD", "Cm"]
