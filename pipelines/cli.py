@@ -9,6 +9,7 @@ wig descent       time-marched descent toward the ground (unsteady lattice), tab
 wig validate      polhamus | damping | ground-drag | fig2 | sink-rate | le-separation:
                   validations with tables and figures
 wig tensors       the apparent-mass tensor database over heights and attitude nodes, to HDF5
+wig regen         a geometry file's database by cached, resumable tasks, in-process or on Dask
 wig db show       a database's contents, envelope, fit residuals and check cases
 wig model         a database's coefficients at given states (no solve), table or --json
 
@@ -458,6 +459,33 @@ def cmd_model(a):
     _emit(a, {"inputs": inputs, "rows": rows}, lambda: render_query(a.file, inputs, rows))
 
 
+def cmd_regen(a):
+    from .regen import regen
+
+    if a.workers is not None and a.workers < 1:
+        raise CommandError(f"--workers must be >= 1, got {a.workers}")
+    if a.workers is not None and a.scheduler:
+        raise CommandError("--workers starts a local cluster, --scheduler uses a running one: give one")
+    path = Path(a.geometry)
+    if not path.is_file():
+        raise CommandError(f"geometry file {a.geometry} not found")
+    out = _check_output(a.output, "output")
+    cache = _check_output(a.cache, "--cache", folder=True) if a.cache else None
+    hs = a.h_over_c
+    bad = [h for h in (hs or []) if not (math.isfinite(h) and h > 0)]
+    if bad:
+        raise CommandError(f"--h-over-c values must be > 0, got {bad}")
+    opts = {"h_over_c": hs} if hs else {}
+    with Progress("database tasks") as bar:
+        rep = regen(path, out, cache, a.workers, a.scheduler, _point(a.height_at), progress=bar.update, **opts)
+    result = {"database": str(rep.path), "tasks": rep.tasks, "computed": rep.computed, "cached": rep.cached,
+              "written": rep.written, "regen_key": rep.key}
+    text = (f"{rep.path}: up to date ({rep.tasks} tasks cached, nothing computed, file left as it was)"
+            if not rep.written else
+            f"{rep.path}: written; {rep.tasks} tasks, {rep.computed} computed, {rep.cached} from the cache")
+    _emit(a, result, lambda: text)
+
+
 #: the options each validation uses (the others are refused, not ignored)
 _VALIDATE_OPTIONS = {"polhamus": ("plot",), "damping": (), "ground-drag": (), "sink-rate": (),
                      "fig2": ("which", "reference", "attitude_convention", "outdir"),
@@ -597,6 +625,17 @@ def build_parser() -> argparse.ArgumentParser:
                    help="no free-stream-wake correction: the model keeps the tensors' body-x wake")
     t.add_argument("-o", "--output", required=True, help="database file (.h5)")
     t.set_defaults(func=cmd_tensors)
+    rg = sub.add_parser("regen", help="a geometry's database by cached, resumable tasks (in-process or Dask)")
+    rg.add_argument("geometry", help="geometry or vehicle file (.toml)")
+    rg.add_argument("-o", "--output", required=True, help="database file (.h5)")
+    rg.add_argument("--cache", default=None, help="task cache folder [OUTPUT.cache beside the output]")
+    rg.add_argument("--workers", type=int, default=None, help="run the tasks on N local Dask worker processes")
+    rg.add_argument("--scheduler", default=None,
+                    help="run the tasks on a running Dask scheduler (tcp://HOST:PORT) [$DASK_SCHEDULER_ADDRESS]")
+    rg.add_argument("--height-at", default=None, help="point of h [the file's cg if it names one, else trailing_edge]")
+    rg.add_argument("--h-over-c", type=_finite, nargs="+", default=None, help="heights over c_ref [default grid]")
+    rg.add_argument("--json", action="store_true", help="print one strict JSON object")
+    rg.set_defaults(func=cmd_regen)
     db = sub.add_parser("db", help="database files")
     dbs = db.add_subparsers(dest="db_command", required=True, parser_class=_Parser)
     show = dbs.add_parser("show", help="contents, fit quality, check cases replayed")

@@ -1,0 +1,230 @@
+"""Regenerate a vehicle's aero database by resumable, cached stages, in-process or on Dask.
+
+    geometry file -> lattice -> plan (heights, attitude and wake nodes) -> tasks (one per height,
+    attitude node and free air: unit solves, tensors, remainders, wake corrections) -> assembly
+    (splines' samples, tau fits, check cases) -> the HDF5 database
+
+Every task's result is cached on disk (`cache/<key>.npz`) under a key of the content of its
+inputs: the lattice (corner coordinates, surfaces, reference), the solver settings, the plan
+and the task itself, and a version of the tasks' own format, not the package version. So
+
+- an interrupted run (Ctrl-C, a killed worker, a killed process) resumes: a rerun computes only
+  the tasks whose result is not cached;
+- a rerun with unchanged inputs computes nothing, says so, and leaves the database file as it
+  was (byte-identical): the database records the key of all its inputs (`regen_key`).
+
+Where the tasks run: here, one after the other (default); on `workers` processes of a
+`dask.distributed.LocalCluster` started for the run; or on a running scheduler (`scheduler`
+address, as on a cluster; `DASK_SCHEDULER_ADDRESS` too). A worker runs one task at a time with
+numba and BLAS threads limited so that the workers share the cores without oversubscribing
+them. Results come back to this process, which writes the cache and the database.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from aerodb import store
+from aerodb.database import assemble_database, plan_database, run_task
+from aerodb.files import replacing
+from aerodb.tensors import Configuration
+
+#: version of the tasks' result format (a change of what a task computes must change it)
+TASK_FORMAT = "1"
+
+
+@dataclass
+class RegenReport:
+    """What a regeneration did: tasks in all, computed now, taken from the cache; whether the
+    database was written (False: it was up to date)."""
+
+    path: Path
+    tasks: int
+    computed: int
+    cached: int
+    written: bool
+    key: str
+
+
+def _digest(obj) -> str:
+    return hashlib.sha256(json.dumps(obj, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def lattice_key(lattice) -> str:
+    """Content key of a lattice: its ring corners, collocation points, surfaces and reference."""
+    h = hashlib.sha256()
+    for a in (lattice.corners, lattice.collocation, lattice.normal, lattice.surface):
+        h.update(np.ascontiguousarray(a).tobytes())
+    h.update(json.dumps([lattice.surface_names, lattice.reference.as_dict(), lattice.reference_points],
+                        sort_keys=True, default=str).encode())
+    return h.hexdigest()
+
+
+def task_key(lat_key: str, plan, settings: dict, task) -> str:
+    return _digest({"format": TASK_FORMAT, "lattice": lat_key, "plan": plan.as_dict(), "settings": settings,
+                    "task": list(task)})
+
+
+def _save(path: Path, result: dict) -> None:
+    with replacing(path) as tmp:
+        with open(tmp, "wb") as f:
+            np.savez(f, **{k.replace("/", "__"): v for k, v in result.items()})
+
+
+def _load(path: Path) -> dict | None:
+    try:
+        with np.load(path) as z:
+            return {k.replace("__", "/"): z[k] for k in z.files}
+    except (OSError, ValueError, EOFError):
+        return None  # absent or unreadable (a half-written file cannot exist): compute it again
+
+
+def _worker_init(threads: int):
+    """Limit a worker's numba and BLAS threads (before its first task)."""
+    import numba
+    from threadpoolctl import threadpool_limits
+
+    numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    threadpool_limits(limits=1, user_api="blas")
+
+
+def _run_remote(lattice, plan, task, threads):
+    _worker_init(threads)
+    return run_task(lattice, plan, task)
+
+
+class CachedRunner:
+    """`build_database`'s `run`: each task from the cache or computed (here or on Dask), then cached."""
+
+    def __init__(self, cache_dir, workers: int | None = None, scheduler: str | None = None, stop_after=None):
+        self.cache = Path(cache_dir)
+        self.workers, self.scheduler = workers, scheduler
+        self.stop_after = stop_after  # tests: raise KeyboardInterrupt after this many computed tasks
+        self.computed = self.cached = 0
+        self.keys = []
+
+    def __call__(self, lattice, plan, tasks, progress):
+        settings = _settings_dict(lattice, plan)
+        lat_key = lattice_key(lattice)
+        self.keys = [task_key(lat_key, plan, settings, t) for t in tasks]
+        self.cache.mkdir(parents=True, exist_ok=True)
+        results: list = [None] * len(tasks)
+        todo = []
+        for k, key in enumerate(self.keys):
+            results[k] = _load(self.cache / f"{key}.npz")
+            if results[k] is None:
+                todo.append(k)
+        self.cached = len(tasks) - len(todo)
+        done = self.cached
+
+        def finish(k, res):
+            nonlocal done
+            _save(self.cache / f"{self.keys[k]}.npz", res)
+            results[k] = res
+            self.computed += 1
+            done += 1
+            if progress:
+                progress(done, len(tasks), plan.describe(tasks[k]))
+            if self.stop_after is not None and self.computed >= self.stop_after:
+                raise KeyboardInterrupt("stopped by the test")
+
+        if todo and self.workers is None and self.scheduler is None:
+            from threadpoolctl import threadpool_limits
+
+            with threadpool_limits(limits=1, user_api="blas"):
+                for k in todo:
+                    finish(k, run_task(lattice, plan, tasks[k]))
+        elif todo:
+            self._run_dask(lattice, plan, tasks, todo, finish)
+        return results
+
+    def _run_dask(self, lattice, plan, tasks, todo, finish):
+        import dask
+        from dask.distributed import Client, LocalCluster, as_completed
+
+        cores = os.cpu_count() or 1
+        if self.scheduler is not None:
+            client, cluster = Client(self.scheduler), None
+            n = max(1, len(client.scheduler_info().get("workers", {})))
+        else:
+            n = int(self.workers)
+            threads = max(1, cores // n)
+            env = {"NUMBA_NUM_THREADS": str(threads), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+                   "MKL_NUM_THREADS": "1"}
+            with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+            client = Client(cluster)
+        threads = max(1, cores // n)
+        try:
+            lat_f, plan_f = client.scatter(lattice, broadcast=True), client.scatter(plan, broadcast=True)
+            futures = {client.submit(_run_remote, lat_f, plan_f, tasks[k], threads, pure=False, key=f"task-{self.keys[k]}"): k
+                       for k in todo}
+            for fut in as_completed(futures):
+                finish(futures[fut], fut.result())
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+
+def _settings_dict(lattice, plan) -> dict:
+    import dataclasses
+
+    return dataclasses.asdict(Configuration(lattice, None, plan.origin, plan.rho).settings)
+
+
+def regen(geometry, output, cache_dir=None, workers: int | None = None, scheduler: str | None = None,
+          height_point=None, degree: int = 3, progress=None, stop_after=None, **database_options) -> RegenReport:
+    """Regenerate the database of a geometry (or vehicle) file into `output` (HDF5).
+
+    cache_dir: the task cache (default `<output>.cache` beside it); workers: processes of a local
+    Dask cluster; scheduler: the address of a running Dask scheduler; height_point: where h is
+    measured (default the file's `height_point`, else its c.g. when it names one, else the
+    trailing edge); database_options: `aerodb.database.build_database`'s (h_over_c, pitch_nodes,
+    roll_nodes, wake_nodes, ...)."""
+    from aerodb.database import build_database
+    from vlm import load_geometry
+
+    geometry, output = Path(geometry), Path(output)
+    text = geometry.read_text()
+    lattice = load_geometry(geometry)
+    vehicle = None
+    if "[mass]" in text:
+        from flightsim.vehicle import load_vehicle, vehicle_json
+
+        vehicle = load_vehicle(geometry)
+    if height_point is None:
+        height_point = "cg" if "cg" in lattice.reference_points else "trailing_edge"
+    origin = tuple(lattice.reference.moment_point)
+    scheduler = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    runner = CachedRunner(cache_dir or output.with_name(output.name + ".cache"), workers, scheduler, stop_after)
+    plan = plan_database(lattice, database_options.get("h_over_c"), height_point, origin,
+                         **{k: v for k, v in database_options.items() if k in ("rho", "pitch_nodes", "roll_nodes",
+                                                                                 "wake_nodes", "margin_over_c")})
+    settings = _settings_dict(lattice, plan)
+    lat_key = lattice_key(lattice)
+    keys = [task_key(lat_key, plan, settings, t) for t in plan.tasks()]
+    name = vehicle.name if vehicle else str(tomllib.loads(text).get("name", geometry.stem))
+    overall = _digest({"tasks": keys, "degree": degree, "name": name, "geometry_text": text,
+                       "options": {k: str(v) for k, v in database_options.items()}})
+    if output.exists():
+        try:
+            if store.load(output).attrs.get("regen_key") == overall:
+                return RegenReport(output, len(keys), 0, len(keys), False, overall)
+        except store.DatabaseError:
+            pass  # an unreadable or foreign file is replaced
+    ds = build_database(lattice, height_point=height_point, origin=origin, degree=degree, name=name,
+                        progress=progress, run=runner, **database_options)
+    ds.attrs["regen_key"] = overall
+    ds.attrs["geometry_file"] = text
+    if vehicle is not None:
+        ds.attrs["vehicle_data"] = vehicle_json(vehicle)
+    store.write(ds, output)
+    return RegenReport(output, len(keys), runner.computed, runner.cached, True, overall)

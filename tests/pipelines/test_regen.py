@@ -1,0 +1,140 @@
+"""`wig regen`: cached, resumable database tasks; in-process, on local Dask workers and on a running
+scheduler give the same database."""
+
+import hashlib
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aerodb import store
+from pipelines.regen import regen
+
+SMALL = """name = "small_delta"
+[[surface]]
+name = "wing"
+mirrored = true
+n_chord = 3
+n_span = 3
+  [[surface.section]]
+  leading_edge = [0.0, 0.0, 0.0]
+  chord = 1.0
+  [[surface.section]]
+  leading_edge = [-1.0, 0.7, 0.0]
+  chord = 0.0
+"""
+HEIGHTS = {"h_over_c": [0.5, 1.0, 2.0, 4.0]}
+
+
+def _sha(path):
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _same(a_path, b_path):
+    """Databases equal but for creation time: data within rtol 1e-12 (bitwise here), attributes."""
+    a, b = store.load(a_path), store.load(b_path)
+    assert set(a.data_vars) == set(b.data_vars)
+    for k in a.data_vars:
+        np.testing.assert_allclose(a[k].values, b[k].values, rtol=1e-12, atol=0, err_msg=k)
+    assert {k: v for k, v in a.attrs.items() if k != "created"} == {k: v for k, v in b.attrs.items() if k != "created"}
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    d = tmp_path_factory.mktemp("regen")
+    geo = d / "small.toml"
+    geo.write_text(SMALL)
+    rep = regen(geo, d / "ref.h5", d / "cache", **HEIGHTS)
+    return geo, rep
+
+
+def test_a_rerun_computes_nothing_and_leaves_the_file_as_it_was(reference, tmp_path):
+    geo, rep = reference
+    assert rep.written and rep.computed == rep.tasks and rep.cached == 0
+    before = _sha(rep.path), rep.path.stat().st_mtime_ns
+    again = regen(geo, rep.path, rep.path.parent / "cache", **HEIGHTS)
+    assert not again.written and again.computed == 0 and again.cached == rep.tasks
+    assert (_sha(rep.path), rep.path.stat().st_mtime_ns) == before
+    # a changed input (one more height) is a new plan: every task's key changes with it
+    more = regen(geo, tmp_path / "more.h5", rep.path.parent / "cache", h_over_c=[0.5, 1.0, 2.0, 4.0, 8.0])
+    assert more.written and more.computed == more.tasks
+
+
+def test_an_interrupted_run_resumes_with_only_the_missing_tasks(reference, tmp_path):
+    geo, rep = reference
+    with pytest.raises(KeyboardInterrupt):
+        regen(geo, tmp_path / "db.h5", tmp_path / "cache", stop_after=20, **HEIGHTS)
+    assert not (tmp_path / "db.h5").exists() and len(list((tmp_path / "cache").glob("*.npz"))) == 20
+    assert not [p for p in tmp_path.rglob("*") if p.name.endswith(".tmp")]
+    resumed = regen(geo, tmp_path / "db.h5", tmp_path / "cache", **HEIGHTS)
+    print(f"{resumed.tasks} tasks: {resumed.cached} from the interrupted run, {resumed.computed} computed")
+    assert resumed.cached == 20 and resumed.computed == rep.tasks - 20
+    _same(rep.path, tmp_path / "db.h5")
+
+
+def test_local_dask_workers_give_the_same_database(reference, tmp_path):
+    geo, rep = reference
+    out = regen(geo, tmp_path / "db.h5", tmp_path / "cache", workers=2, **HEIGHTS)
+    assert out.computed == rep.tasks
+    _same(rep.path, out.path)
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_a_running_scheduler_gives_the_same_database(reference, tmp_path):
+    geo, rep = reference
+    dask = shutil.which("dask", path=str(Path(sys.executable).parent))
+    if dask is None:
+        pytest.skip("the dask command is not installed beside this Python")
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
+    sched = subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    worker = subprocess.Popen([dask, "worker", addr, "--nworkers", "1", "--nthreads", "1", "--no-dashboard"],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    try:
+        from dask.distributed import Client
+
+        t0 = time.monotonic()
+        while True:  # the worker registered
+            try:
+                with Client(addr, timeout=5) as c:
+                    if c.scheduler_info()["workers"]:
+                        break
+            except OSError:
+                pass
+            assert time.monotonic() - t0 < 60, "the scheduler or its worker did not start"
+            time.sleep(0.5)
+        out = regen(geo, tmp_path / "db.h5", tmp_path / "cache", scheduler=addr, **HEIGHTS)
+        assert out.computed == rep.tasks
+        _same(rep.path, out.path)
+    finally:
+        for p in (worker, sched):
+            p.terminate()
+            p.wait(timeout=30)
+
+
+def test_the_command_line_says_what_it_did(tmp_path):
+    geo = tmp_path / "small.toml"
+    geo.write_text(SMALL)
+    args = [sys.executable, "-m", "pipelines.cli", "regen", str(geo), "-o", str(tmp_path / "db.h5"),
+            "--h-over-c", "0.5", "1", "2", "4"]
+    p = subprocess.run(args, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "written;" in p.stdout and "0 from the cache" in p.stdout and "[1/" in p.stderr
+    q = subprocess.run(args, capture_output=True, text=True)
+    assert "up to date" in q.stdout and "nothing computed" in q.stdout
+    bad = subprocess.run(args + ["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], capture_output=True,
+                         text=True)
+    assert bad.returncode == 2 and "give one" in bad.stderr
