@@ -1,0 +1,134 @@
+"""The 6-DOF equations of motion of the paper (eq_motion, eq_euler), SI, flat non-rotating Earth.
+
+State vector (STATE_NAMES, in this order):
+
+    u, v, w      velocity of the c.g. in body axes [m/s] (still air)
+    p, q, r      body rates [rad/s]
+    x, y, z      c.g. position in Earth axes [m] (x north, y east, z down: h_cg = -z)
+    phi, theta, psi   Euler angles [rad] (roll, pitch, yaw; Earth to body in the order psi, theta, phi)
+
+    m (v_dot + omega x v) = F_aero + F_v + T + m g lambda_b
+    J omega_dot + omega x (J omega) = Q_aero + Q_controls
+    r_dot = L^T v,  (phi, theta, psi)_dot = R^-1 omega
+
+with lambda_b = frames.ground_normal(theta, phi) the downward vertical in body axes, g = 9.80665
+m/s^2, m = W / g; thrust T = Pi_max delta_T eta / u along x_B through the c.g. (refused for u <= 0,
+where it is unbounded); viscous drag F_v = -q S CD_f v / V; the control increments of eq. 27 on
+q S (b, c_ref) in body axes. The aerodynamics is any object with the `Aerodynamics` interface
+(the database's `DatabaseAerodynamics`, or a textbook model in the tests).
+
+Controls u_c = (delta_e, delta_a, delta_r, delta_T): radians and throttle fraction.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+import frames
+
+from .vehicle import G0
+
+STATE_NAMES = ("u", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi")
+CONTROL_NAMES = ("delta_e", "delta_a", "delta_r", "delta_T")
+
+
+class Aerodynamics(Protocol):
+    """The aerodynamic force F_b [N] and moment Q_b [N m] about the c.g., body axes, of a state:
+    velocity of the c.g. v_b [m/s], body rates omega_b [rad/s], ground normal lambda_b, height of
+    the c.g. h_cg [m] (inf: free air), air density rho [kg/m^3]. S, b, c_ref: reference [m^2, m]."""
+
+    S: float
+    b: float
+    c_ref: float
+
+    def loads(self, v_b, omega_b, lambda_b, h_cg: float, rho: float) -> tuple[np.ndarray, np.ndarray]: ...
+
+
+@dataclass
+class DatabaseAerodynamics:
+    """`aerodb.model.Model.loads` as flight aerodynamics: h of the database's height point from the
+    c.g. height and the attitude, the sink rate from the kinematics, moments about the c.g.
+    model: "full" or "paper"; attitude_effect False: lambda = lambda0 and H = 0 (the paper's
+    dashed curves)."""
+
+    model: object
+    cg: np.ndarray
+    model_name: str = "full"
+    attitude_effect: bool = True
+
+    def __post_init__(self):
+        self.S, self.b, self.c_ref = self.model.S, self.model.b, self.model.c
+        self.cg = np.asarray(self.cg, float)
+        self._hp_rel = self.model.height_point - self.cg
+
+    def loads(self, v_b, omega_b, lambda_b, h_cg, rho):
+        h = h_cg if math.isinf(h_cg) else h_cg - float(np.dot(self._hp_rel, lambda_b))
+        ld = self.model.loads(v_b, omega_b, lambda_b, h, about=self.cg, rho=rho, model=self.model_name,
+                              attitude_effect=self.attitude_effect)
+        return ld.F_b, ld.Q_b
+
+
+@dataclass
+class FlightModel:
+    """A vehicle's equations of motion: `flightsim.vehicle.Vehicle` data, its aerodynamics, rho."""
+
+    vehicle: object
+    aero: Aerodynamics
+    rho: float = 1.225
+
+    def __post_init__(self):
+        v = self.vehicle
+        self.mass = v.mass
+        self.J = np.asarray(v.inertia, float)
+        self.J_inv = np.linalg.inv(self.J)
+
+    def forces(self, x, controls):
+        """(F_b, Q_b, extras): total external force [N] and moment about the c.g. [N m], body axes,
+        with extras {"aero": (F, Q), "V", "alpha", "beta", "q_dyn"} of state x and controls."""
+        x = np.asarray(x, float)
+        v_b, om = x[0:3], x[3:6]
+        phi, theta = x[9], x[10]
+        lam = frames.ground_normal(theta, phi)
+        h_cg = -x[8]
+        speed = float(np.linalg.norm(v_b))
+        if not speed > 0:
+            raise ValueError("the flight model needs a non-zero airspeed")
+        if not v_b[0] > 0:
+            raise ValueError(f"thrust Pi delta_T eta / u needs u > 0, got u = {v_b[0]:.6g} m/s")
+        de, da, dr, dt = (float(c) for c in controls)
+        veh, aero, rho = self.vehicle, self.aero, self.rho
+        f_a, q_a = aero.loads(v_b, om, lam, h_cg, rho)
+        qd = 0.5 * rho * speed * speed
+        qs = qd * aero.S
+        dc = veh.controls.increments(de, da, dr)
+        f_c = qs * dc[0:3]
+        q_c = qs * dc[3:6] * np.array([aero.b, aero.c_ref, aero.b])
+        f_v = -qs * veh.CD_f * v_b / speed
+        thrust = np.array([veh.max_power * dt * veh.efficiency / v_b[0], 0.0, 0.0])
+        weight = self.mass * G0 * lam
+        force = f_a + f_c + f_v + thrust + weight
+        moment = q_a + q_c
+        _, alpha, beta = frames.wind_angles(v_b)
+        return force, moment, {"aero": (f_a, q_a), "V": speed, "alpha": alpha, "beta": beta, "q_dyn": qd}
+
+    def derivatives(self, x, controls) -> np.ndarray:
+        """dx/dt (12,) of eq_motion and eq_euler."""
+        x = np.asarray(x, float)
+        force, moment, _ = self.forces(x, controls)
+        v_b, om = x[0:3], x[3:6]
+        phi, theta, psi = x[9], x[10], x[11]
+        v_dot = force / self.mass - np.cross(om, v_b)
+        om_dot = self.J_inv @ (moment - np.cross(om, self.J @ om))
+        r_dot = frames.body_to_earth(theta, phi, psi) @ v_b
+        e_dot = frames.euler_rates(theta, phi, om)
+        return np.concatenate([v_dot, om_dot, r_dot, e_dot])
+
+
+def level_state(speed: float, h_cg: float, alpha: float, psi: float = 0.0) -> np.ndarray:
+    """The state of straight level flight: body velocity at alpha, theta = alpha, c.g. at h_cg."""
+    v = frames.body_velocity(speed, alpha)
+    return np.array([v[0], v[1], v[2], 0.0, 0.0, 0.0, 0.0, 0.0, -h_cg, 0.0, alpha, psi])

@@ -1,0 +1,113 @@
+"""Trim: the controls and attitude at which the forces and moments balance.
+
+`trim_level(model, speed, h_cg)`: straight level flight at speed V [m/s] with the c.g. at h_cg [m]
+(inf: free air): unknowns alpha, delta_e, delta_T (theta = alpha, no sideslip, roll or rates);
+balances X, Z [N] and M [N m] about the c.g., scaled by the weight W and W c_ref. Solved by
+scipy.optimize.least_squares from a free-air guess; the result is a `TrimResult` (as scipy's
+OptimizeResult: success, status, message, the scaled residuals fun, the iterate x) whose
+residuals are below `tol` (1e-8 scaled by default). A trim that does not converge, or needs a
+control or throttle beyond its limits, raises `TrimError` carrying the result; a state outside
+the database's envelope or in ground contact raises the database's own error, with the speed
+and height in front.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from aerodb.errors import ContactError, EnvelopeError
+
+from .dynamics import FlightModel, level_state
+from .vehicle import G0
+
+
+@dataclass
+class TrimResult:
+    """A trim: success, status, message, fun (scaled residuals), x (the unknowns' iterate),
+    names (of x), state (12,), controls (delta_e, delta_a, delta_r, delta_T), coefficients
+    (CL, CD, Cm of the aerodynamics, wind axes, about the c.g.), speed, h_cg."""
+
+    success: bool
+    status: int
+    message: str
+    fun: np.ndarray
+    x: np.ndarray
+    names: tuple
+    state: np.ndarray
+    controls: np.ndarray
+    speed: float
+    h_cg: float
+    coefficients: dict = field(default_factory=dict)
+
+    def as_dict(self) -> dict:
+        d = {n: float(v) for n, v in zip(self.names, self.x)}
+        d.update({"alpha_deg": math.degrees(self.state[10]), "delta_e_deg": math.degrees(self.controls[0]),
+                  "throttle": float(self.controls[3]), "speed": self.speed, "h_cg": self.h_cg,
+                  "residual": float(np.max(np.abs(self.fun))), "success": self.success, "message": self.message})
+        d.update(self.coefficients)
+        return d
+
+
+class TrimError(ValueError):
+    """No trim: `result` (a TrimResult) carries the residuals and the iterate."""
+
+    def __init__(self, message: str, result: TrimResult | None = None):
+        super().__init__(message)
+        self.result = result
+
+
+def _level_residual(model: FlightModel, speed, h_cg, z):
+    alpha, de, dt = z
+    x = level_state(speed, h_cg, alpha)
+    force, moment, _ = model.forces(x, (de, 0.0, 0.0, dt))
+    w = model.mass * G0
+    return np.array([force[0] / w, force[2] / w, moment[1] / (w * model.aero.c_ref)])
+
+
+def trim_level(model: FlightModel, speed: float, h_cg: float, guess=None, tol: float = 1e-8) -> TrimResult:
+    """Straight level flight at speed [m/s], c.g. height h_cg [m] (inf: free air); see the module."""
+    if not (math.isfinite(speed) and speed > 0):
+        raise ValueError(f"trim speed must be finite and > 0 m/s, got {speed!r}")
+    if not (h_cg > 0):
+        raise ValueError(f"trim height must be > 0 m (inf: free air), got {h_cg!r}")
+    veh = model.vehicle
+    w = model.mass * G0
+    qs = 0.5 * model.rho * speed ** 2 * model.aero.S
+    z0 = np.array([0.05, 0.0, 0.3]) if guess is None else np.asarray(guess, float)
+    if guess is None:  # a lift-slope guess of alpha (2 pi per radian), the throttle of the drag at it
+        z0[0] = min(max(w / (qs * 2 * math.pi), -0.05), 0.25)
+    names = ("alpha", "delta_e", "delta_T")
+    try:
+        sol = least_squares(lambda z: _level_residual(model, speed, h_cg, z), z0, method="lm", xtol=1e-14,
+                            ftol=1e-14, gtol=1e-14, max_nfev=400)
+    except (EnvelopeError, ContactError) as exc:  # the iterate left the database: no trim there
+        raise TrimError(f"level trim at {speed:g} m/s, h_cg {h_cg:g} m: {exc}") from exc
+    alpha, de, dt = sol.x
+    state = level_state(speed, h_cg, alpha)
+    controls = np.array([de, 0.0, 0.0, dt])
+    f, m, extra = model.forces(state, controls)
+    fa, qa = extra["aero"]
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    coef = {"CL": float(-(-sa * fa[0] + ca * fa[2]) / qs), "CD": float(-(ca * fa[0] + sa * fa[2]) / qs),
+            "Cm": float(qa[1] / (qs * model.aero.c_ref))}
+    res = TrimResult(bool(sol.success and np.max(np.abs(sol.fun)) < tol), int(sol.status), str(sol.message),
+                     sol.fun, sol.x, names, state, controls, float(speed), float(h_cg), coef)
+    where = f"level trim at {speed:g} m/s, h_cg {h_cg:g} m"
+    if not res.success:
+        raise TrimError(f"{where} did not converge: largest scaled residual {np.max(np.abs(sol.fun)):.3g} "
+                        f"(tolerance {tol:g}) at alpha {math.degrees(alpha):.3f} deg, delta_e "
+                        f"{math.degrees(de):.3f} deg, throttle {dt:.4f}; {sol.message}", res)
+    lim = veh.controls.max_deflection
+    if abs(de) > lim:
+        raise TrimError(f"{where} needs delta_e {math.degrees(de):.2f} deg, beyond the limit "
+                        f"+-{math.degrees(lim):g} deg", res)
+    lo, hi = veh.controls.throttle
+    if not lo <= dt <= hi:
+        raise TrimError(f"{where} needs throttle {dt:.4f}, outside [{lo:g}, {hi:g}]"
+                        + (": more power than the engine has" if dt > hi else ": less drag than thrust at idle"),
+                        res)
+    return res

@@ -1,0 +1,145 @@
+"""The equations of motion and the level trim: on a textbook aircraft (analytic checks) and on a
+coarse database of the reference vehicle."""
+
+import dataclasses
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import frames
+from flightsim.dynamics import STATE_NAMES, DatabaseAerodynamics, FlightModel, level_state
+from flightsim.trim import TrimError, trim_level
+from flightsim.vehicle import G0, load_vehicle
+
+ROOT = Path(__file__).resolve().parents[2]
+VEHICLE = load_vehicle(ROOT / "data" / "reference_vehicle.toml")
+
+
+@dataclasses.dataclass
+class Textbook:
+    """Linear aircraft aerodynamics: CL = CL0 + CLa a + CLq q-hat, CD = CD0 + k CL^2,
+    Cm = Cm0 + Cma a + Cmq q-hat (q-hat = q c / V), no lateral forces; zero = all off."""
+
+    S: float = 16.0
+    b: float = 6.8
+    c_ref: float = 16.0 / 6.8
+    CL0: float = 0.1
+    CLa: float = 3.5
+    CLq: float = 2.0
+    CD0: float = 0.01
+    k: float = 0.08
+    Cm0: float = 0.02
+    Cma: float = -0.7
+    Cmq: float = -2.1
+    Clp: float = -0.4
+    Cnr: float = -0.1
+    zero: bool = False
+
+    def loads(self, v_b, omega_b, lambda_b, h_cg, rho):
+        if self.zero:
+            return np.zeros(3), np.zeros(3)
+        V, a, b = frames.wind_angles(v_b)
+        p, q, r = omega_b
+        qh, ph, rh = q * self.c_ref / V, p * self.b / V, r * self.b / V
+        cl = self.CL0 + self.CLa * a + self.CLq * qh
+        cd = self.CD0 + self.k * cl * cl
+        cm = self.Cm0 + self.Cma * a + self.Cmq * qh
+        qs = 0.5 * rho * V * V * self.S
+        ca, sa = math.cos(a), math.sin(a)
+        f = qs * np.array([-cd * ca + cl * sa, 0.0, -cd * sa - cl * ca])
+        m = qs * np.array([self.b * self.Clp * ph, self.c_ref * cm, self.b * self.Cnr * rh])
+        return f, m
+
+
+def test_level_trim_balances_to_round_off_and_lifts_the_weight():
+    model = FlightModel(VEHICLE, Textbook())
+    r = trim_level(model, 40.0, 1000.0)
+    assert np.max(np.abs(r.fun)) < 1e-8 and r.success
+    force, moment, ex = model.forces(r.state, r.controls)
+    w = model.mass * G0
+    assert np.max(np.abs(force)) < 1e-8 * w and np.max(np.abs(moment)) < 1e-8 * w * model.aero.c_ref
+    # all but the weight (aerodynamics, elevator, thrust along x_B at alpha, viscous drag) hold it up
+    # and add no horizontal force: in Earth axes (z down) they sum to (0, 0, -W)
+    rest = frames.body_to_earth(r.state[10], 0.0) @ (force - model.mass * G0 * frames.ground_normal(r.state[10], 0.0))
+    np.testing.assert_allclose(rest, [0.0, 0.0, -w], atol=1e-8 * w)
+    # the elevator balances Cm0 + Cma alpha: Cm_aero + dCm/d delta_e delta_e (+ the quadratic terms: 0 here) = 0
+    a = r.state[10]
+    assert r.coefficients["Cm"] == pytest.approx(0.02 - 0.7 * a, abs=1e-9)
+    assert r.coefficients["Cm"] - 0.923 * r.controls[0] == pytest.approx(0.0, abs=1e-9)
+    print(f"textbook trim at 40 m/s: alpha {math.degrees(a):.4f} deg, delta_e {math.degrees(r.controls[0]):.4f} deg, "
+          f"throttle {r.controls[3]:.4f}")
+
+
+def test_a_ballistic_arc_conserves_energy():
+    """Aerodynamics, viscous drag and thrust off: the kinetic (translation and rotation) plus
+    potential energy of a tumbling arc is constant to 1e-8 relative over 5 s."""
+    veh = dataclasses.replace(VEHICLE, CD_f=0.0)
+    model = FlightModel(veh, Textbook(zero=True))
+    x0 = np.array([40.0, 2.0, 3.0, 0.3, -0.2, 0.1, 0.0, 0.0, -20.0, 0.1, 0.05, 0.0])
+    u0 = (0.0, 0.0, 0.0, 0.0)
+
+    def energy(x):
+        return (0.5 * model.mass * x[0:3] @ x[0:3] + 0.5 * x[3:6] @ model.J @ x[3:6]
+                + model.mass * G0 * (-x[8]))
+
+    sol = solve_ivp(lambda t, x: model.derivatives(x, u0), (0.0, 5.0), x0, rtol=1e-12, atol=1e-12, method="DOP853")
+    e = np.array([energy(x) for x in sol.y.T])
+    print(f"energy drift {np.max(np.abs(e / e[0] - 1)):.2e} over {sol.t.size} steps")
+    assert np.max(np.abs(e / e[0] - 1)) < 1e-8
+    assert sol.y[0].min() > 0  # u stayed positive: the thrust law never saw u = 0
+
+
+def test_from_an_exact_trim_nothing_moves_for_10_s():
+    model = FlightModel(VEHICLE, Textbook())
+    r = trim_level(model, 40.0, 1000.0)
+    sol = solve_ivp(lambda t, x: model.derivatives(x, r.controls), (0.0, 10.0), r.state, rtol=1e-11, atol=1e-11,
+                    method="DOP853", dense_output=True)
+    x10 = sol.y[:, -1]
+    expected = r.state.copy()
+    expected[6] += 10.0 * 40.0  # flying north at 40 m/s
+    scale = np.array([40, 40, 40, 1, 1, 1, 400, 400, 400, 1, 1, 1], float)
+    dev = np.abs(x10 - expected) / scale
+    worst = int(np.argmax(dev))
+    print(f"largest deviation after 10 s: {STATE_NAMES[worst]} {dev[worst]:.2e} (relative)")
+    assert dev.max() < 1e-6
+
+
+def test_thrust_needs_forward_speed():
+    model = FlightModel(VEHICLE, Textbook())
+    x = level_state(40.0, math.inf, 0.1)
+    x[0] = -1.0
+    with pytest.raises(ValueError, match="needs u > 0"):
+        model.forces(x, (0.0, 0.0, 0.0, 0.5))
+
+
+@pytest.fixture(scope="module")
+def vehicle_db():
+    """A coarse database of the reference vehicle (4 x 6 panels per segment, heights 1-8)."""
+    from aerodb.database import build_database
+    from aerodb.model import Model
+    from vlm import load_geometry
+
+    lat = load_geometry(ROOT / "data" / "reference_vehicle.toml", n_chord=4, n_span=6)
+    ds = build_database(lat, [1.0, 1.5, 2.0, 4.0, 8.0], "cg", origin=tuple(VEHICLE.cg), name=VEHICLE.name)
+    return Model.from_dataset(ds)
+
+
+def test_the_vehicle_trims_in_level_flight_and_the_ground_lowers_alpha_and_power(vehicle_db):
+    model = FlightModel(VEHICLE, DatabaseAerodynamics(vehicle_db, VEHICLE.cg))
+    c = vehicle_db.c
+    free = trim_level(model, 40.0, math.inf)
+    near = trim_level(model, 40.0, 1.2 * c)
+    for r in (free, near):
+        print({k: round(v, 5) for k, v in r.as_dict().items() if k in ("alpha_deg", "delta_e_deg", "throttle", "CL")})
+        assert np.max(np.abs(r.fun)) < 1e-8
+        assert 0.0 < r.controls[3] < 1.0 and abs(r.controls[0]) < math.radians(25.0)
+    assert near.state[10] < free.state[10] and near.controls[3] < free.controls[3]
+    # below stall speed for the envelope: the iterate leaves the database's alpha range
+    with pytest.raises(TrimError, match="alpha = .* outside the database's envelope"):
+        trim_level(model, 25.0, math.inf)
+    # more speed than power
+    with pytest.raises(TrimError, match="more power than the engine has"):
+        trim_level(model, 75.0, math.inf)
