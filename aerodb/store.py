@@ -55,7 +55,10 @@ def write(ds: xr.Dataset, path) -> Path:
     """Write the Dataset with data digests atomically to `path` (HDF5, netCDF4 layout)."""
     path = Path(path)
     with replacing(path) as tmp:
-        with_digests(ds).to_netcdf(tmp, engine=ENGINE, invalid_netcdf=False)
+        out = with_digests(ds)
+        # deflate (level 4) on every numeric variable: lossless, a quarter smaller (byte shuffling made it larger)
+        enc = {k: {"zlib": True, "complevel": 4} for k in out.data_vars if out[k].dtype.kind in "fiu" and out[k].ndim}
+        out.to_netcdf(tmp, engine=ENGINE, invalid_netcdf=False, encoding=enc)
     return path
 
 

@@ -53,11 +53,12 @@ class TrimResult:
 
 
 class TrimError(ValueError):
-    """No trim: `result` (a TrimResult) carries the residuals and the iterate."""
+    """No trim: "where: reason"; `result` (a TrimResult, None when the iterate left the database)
+    carries the residuals and the iterate."""
 
-    def __init__(self, message: str, result: TrimResult | None = None):
-        super().__init__(message)
-        self.result = result
+    def __init__(self, where: str, reason: str, result: TrimResult | None = None):
+        super().__init__(f"{where}: {reason}")
+        self.where, self.reason, self.result = where, reason, result
 
 
 def _level_residual(model: FlightModel, speed, h_cg, z):
@@ -85,7 +86,7 @@ def trim_level(model: FlightModel, speed: float, h_cg: float, guess=None, tol: f
         sol = least_squares(lambda z: _level_residual(model, speed, h_cg, z), z0, method="lm", xtol=1e-14,
                             ftol=1e-14, gtol=1e-14, max_nfev=400)
     except (EnvelopeError, ContactError) as exc:  # the iterate left the database: no trim there
-        raise TrimError(f"level trim at {speed:g} m/s, h_cg {h_cg:g} m: {exc}") from exc
+        raise TrimError(f"level trim at {speed:g} m/s, h_cg {h_cg:g} m", str(exc)) from exc
     alpha, de, dt = sol.x
     state = level_state(speed, h_cg, alpha)
     controls = np.array([de, 0.0, 0.0, dt])
@@ -98,16 +99,16 @@ def trim_level(model: FlightModel, speed: float, h_cg: float, guess=None, tol: f
                      sol.fun, sol.x, names, state, controls, float(speed), float(h_cg), coef)
     where = f"level trim at {speed:g} m/s, h_cg {h_cg:g} m"
     if not res.success:
-        raise TrimError(f"{where} did not converge: largest scaled residual {np.max(np.abs(sol.fun)):.3g} "
+        raise TrimError(where, f"no convergence: largest scaled residual {np.max(np.abs(sol.fun)):.3g} "
                         f"(tolerance {tol:g}) at alpha {math.degrees(alpha):.3f} deg, delta_e "
                         f"{math.degrees(de):.3f} deg, throttle {dt:.4f}; {sol.message}", res)
     lim = veh.controls.max_deflection
     if abs(de) > lim:
-        raise TrimError(f"{where} needs delta_e {math.degrees(de):.2f} deg, beyond the limit "
+        raise TrimError(where, f"delta_e {math.degrees(de):.2f} deg needed, beyond the limit "
                         f"+-{math.degrees(lim):g} deg", res)
     lo, hi = veh.controls.throttle
     if not lo <= dt <= hi:
-        raise TrimError(f"{where} needs throttle {dt:.4f}, outside [{lo:g}, {hi:g}]"
+        raise TrimError(where, f"throttle {dt:.4f} needed, outside [{lo:g}, {hi:g}]"
                         + (": more power than the engine has" if dt > hi else ": less drag than thrust at idle"),
                         res)
     return res

@@ -183,5 +183,23 @@ def vehicle_json(vehicle: Vehicle) -> str:
     return json.dumps(vehicle.as_dict(), sort_keys=True)
 
 
-__all__ = ["Vehicle", "Controls", "load_vehicle", "paper_inertia", "vehicle_json", "VEHICLE_SCHEMA", "G0",
+def vehicle_from_database(ds) -> Vehicle:
+    """The flight data a database carries (`wig regen` of a vehicle file writes them), without a
+    lattice; ValueError naming the database when it holds none."""
+    text = ds.attrs.get("vehicle_data")
+    if not text:
+        raise ValueError(f"database {ds.attrs.get('vehicle', '?')!r} carries no vehicle flight data (mass, inertia, "
+                         "propulsion, controls): build it with `wig regen VEHICLE.toml` from a vehicle file")
+    d = json.loads(text)
+    c = d["controls"]
+    if tuple(c["terms"]) != CONTROL_TERMS or tuple(c["coefficients"]) != CONTROL_COEFFICIENTS:
+        raise ValueError("the database's control increments are in another layout than this version reads")
+    controls = Controls(np.array(c["matrix"], float), math.radians(c["max_deflection_deg"]), tuple(c["throttle"]))
+    return Vehicle(d["name"], None, float(d["weight_N"]), np.array(d["cg"], float), float(d["length_m"]),
+                   np.array(d["inertia_kg_m2"], float), float(d["max_power_W"]), float(d["efficiency"]),
+                   float(d["CD_f"]), controls)
+
+
+__all__ = ["Vehicle", "Controls", "load_vehicle", "paper_inertia", "vehicle_json", "vehicle_from_database",
+           "VEHICLE_SCHEMA", "G0",
            "CONTROL_COEFFICIENTS", "CONTROL_TERMS"]

@@ -12,6 +12,7 @@ wig tensors       the apparent-mass tensor database over heights and attitude no
 wig regen         a geometry file's database by cached, resumable tasks, in-process or on Dask
 wig db show       a database's contents, envelope, fit residuals and check cases
 wig model         a database's coefficients at given states (no solve), table or --json
+wig trim          level-flight trim of a vehicle database over speeds and heights, table or --json
 
 `wig` alone lists the commands; `wig --version` prints the package version.
 
@@ -477,13 +478,63 @@ def cmd_regen(a):
         raise CommandError(f"--h-over-c values must be > 0, got {bad}")
     opts = {"h_over_c": hs} if hs else {}
     with Progress("database tasks") as bar:
-        rep = regen(path, out, cache, a.workers, a.scheduler, _point(a.height_at), progress=bar.update, **opts)
+        rep = regen(path, out, cache, a.workers, a.scheduler, _point(a.height_at), progress=bar.update,
+                    n_chord=a.n_chord, n_span=a.n_span, **opts)
     result = {"database": str(rep.path), "tasks": rep.tasks, "computed": rep.computed, "cached": rep.cached,
               "written": rep.written, "regen_key": rep.key}
     text = (f"{rep.path}: up to date ({rep.tasks} tasks cached, nothing computed, file left as it was)"
             if not rep.written else
             f"{rep.path}: written; {rep.tasks} tasks, {rep.computed} computed, {rep.cached} from the cache")
     _emit(a, result, lambda: text)
+
+
+def cmd_trim(a):
+    from aerodb import store
+    from aerodb.model import Model
+    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
+    from flightsim.trim import TrimError, trim_level
+    from flightsim.vehicle import vehicle_from_database
+
+    bad = [v for v in a.speed if not (math.isfinite(v) and v > 0)]
+    if bad:
+        raise CommandError(f"--speed values must be > 0 m/s, got {bad}")
+    try:
+        ds = store.load(a.db)
+        vehicle = vehicle_from_database(ds)
+        model = Model.from_dataset(ds)
+    except (store.DatabaseError, ValueError) as exc:
+        raise CommandError(str(exc)) from exc
+    fm = FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg, a.model, not a.no_attitude_effect))
+    rows = []
+    for h in a.h_over_c:
+        for v in a.speed:
+            row = {"speed": v, "h_over_c": None if math.isinf(h) else h}
+            try:
+                r = trim_level(fm, v, h * model.c)
+                row.update({"alpha_deg": math.degrees(r.state[10]), "delta_e_deg": math.degrees(r.controls[0]),
+                            "throttle": float(r.controls[3]), **r.coefficients,
+                            "residual": float(max(abs(r.fun)))})
+            except TrimError as exc:
+                row["error"] = exc.reason
+            rows.append(row)
+    inputs = {"db": a.db, "vehicle": vehicle.name, "model": a.model, "attitude_effect": not a.no_attitude_effect,
+              "weight_N": vehicle.weight, "h_measured_at": ds.attrs["height_point"]}
+
+    def render():
+        lines = [f"{a.db}: level trim of {vehicle.name} (W {vehicle.weight:g} N), {a.model} model, attitude effect "
+                 f"{'on' if not a.no_attitude_effect else 'off (H = 0)'}, h at the {ds.attrs['height_point']}",
+                 f"{'V [m/s]':>8} {'h/c':>8} {'alpha':>8} {'delta_e':>8} {'throttle':>8} {'CL':>8} {'CD':>8} "
+                 f"{'Cm':>8} {'residual':>9}"]
+        for r in rows:
+            h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:8.4g}"
+            if "error" in r:
+                lines.append(f"{r['speed']:8.4g} {h:>8}  no trim: {r['error']}")
+            else:
+                lines.append(f"{r['speed']:8.4g} {h:>8} {r['alpha_deg']:8.3f} {r['delta_e_deg']:8.3f} "
+                             f"{r['throttle']:8.4f} {r['CL']:8.4f} {r['CD']:8.4f} {r['Cm']:8.4f} {r['residual']:9.1e}")
+        return "\n".join(lines + ["angles in degrees; delta_e > 0 trailing edge down; CL, CD, Cm of the "
+                                   "aerodynamics (controls, thrust and viscous drag apart), moments about the c.g."])
+    _emit(a, {"inputs": inputs, "rows": rows}, render)
 
 
 #: the options each validation uses (the others are refused, not ignored)
@@ -634,8 +685,20 @@ def build_parser() -> argparse.ArgumentParser:
                     help="run the tasks on a running Dask scheduler (tcp://HOST:PORT) [$DASK_SCHEDULER_ADDRESS]")
     rg.add_argument("--height-at", default=None, help="point of h [the file's cg if it names one, else trailing_edge]")
     rg.add_argument("--h-over-c", type=_finite, nargs="+", default=None, help="heights over c_ref [default grid]")
+    rg.add_argument("--n-chord", type=int, default=None, help="every surface's chordwise panels [the file's]")
+    rg.add_argument("--n-span", type=int, default=None, help="every surface's spanwise panels per segment [the file's]")
     rg.add_argument("--json", action="store_true", help="print one strict JSON object")
     rg.set_defaults(func=cmd_regen)
+    tr = sub.add_parser("trim", help="level-flight trim of a vehicle database over speeds and heights")
+    tr.add_argument("db", help="vehicle database (.h5, from wig regen of a vehicle file)")
+    tr.add_argument("--speed", type=_finite, nargs="+", required=True, help="speeds [m/s]")
+    tr.add_argument("--h-over-c", type=_height, nargs="+", default=[math.inf],
+                    help="heights of the c.g. over c_ref (inf: free air) [inf]")
+    tr.add_argument("--model", choices=("full", "paper"), default="full", help="force model [full]")
+    tr.add_argument("--no-attitude-effect", action="store_true",
+                    help="lambda = lambda0 and H = 0 (the paper's dashed curves)")
+    tr.add_argument("--json", action="store_true", help="print one strict JSON object")
+    tr.set_defaults(func=cmd_trim)
     db = sub.add_parser("db", help="database files")
     dbs = db.add_subparsers(dest="db_command", required=True, parser_class=_Parser)
     show = dbs.add_parser("show", help="contents, fit quality, check cases replayed")

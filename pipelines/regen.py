@@ -181,20 +181,22 @@ def _settings_dict(lattice, plan) -> dict:
 
 
 def regen(geometry, output, cache_dir=None, workers: int | None = None, scheduler: str | None = None,
-          height_point=None, degree: int = 3, progress=None, stop_after=None, **database_options) -> RegenReport:
+          height_point=None, degree: int = 3, progress=None, stop_after=None, n_chord: int | None = None,
+          n_span: int | None = None, **database_options) -> RegenReport:
     """Regenerate the database of a geometry (or vehicle) file into `output` (HDF5).
 
     cache_dir: the task cache (default `<output>.cache` beside it); workers: processes of a local
     Dask cluster; scheduler: the address of a running Dask scheduler; height_point: where h is
     measured (default the file's `height_point`, else its c.g. when it names one, else the
-    trailing edge); database_options: `aerodb.database.build_database`'s (h_over_c, pitch_nodes,
+    trailing edge); n_chord, n_span: every surface's panel counts (`vlm.load_geometry`'s
+    overrides, to coarsen or refine a file uniformly); database_options: `aerodb.database.build_database`'s (h_over_c, pitch_nodes,
     roll_nodes, wake_nodes, ...)."""
     from aerodb.database import build_database
     from vlm import load_geometry
 
     geometry, output = Path(geometry), Path(output)
     text = geometry.read_text()
-    lattice = load_geometry(geometry)
+    lattice = load_geometry(geometry, n_chord, n_span)
     vehicle = None
     if "[mass]" in text:
         from flightsim.vehicle import load_vehicle, vehicle_json
@@ -213,6 +215,7 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
     keys = [task_key(lat_key, plan, settings, t) for t in plan.tasks()]
     name = vehicle.name if vehicle else str(tomllib.loads(text).get("name", geometry.stem))
     overall = _digest({"tasks": keys, "degree": degree, "name": name, "geometry_text": text,
+                       "counts": [n_chord, n_span],
                        "options": {k: str(v) for k, v in database_options.items()}})
     if output.exists():
         try:

@@ -138,3 +138,31 @@ def test_the_command_line_says_what_it_did(tmp_path):
     bad = subprocess.run(args + ["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], capture_output=True,
                          text=True)
     assert bad.returncode == 2 and "give one" in bad.stderr
+
+
+def test_a_vehicle_database_trims_from_the_command_line(tmp_path):
+    """`wig regen` of the vehicle file (coarse) carries its flight data; `wig trim` flies it: level trim
+    at 40 m/s in free air and at h/c 1.2, less alpha and power near the ground, 75 m/s beyond the engine."""
+    import json
+
+    db = tmp_path / "vehicle.h5"
+    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "regen", "data/reference_vehicle.toml", "-o", str(db),
+                        "--n-chord", "4", "--n-span", "6", "--h-over-c", "1", "1.5", "2", "4", "8"],
+                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[2])
+    assert p.returncode == 0, p.stderr
+    t = subprocess.run([sys.executable, "-m", "pipelines.cli", "trim", str(db), "--speed", "40", "75",
+                        "--h-over-c", "inf", "1.2", "--json"], capture_output=True, text=True)
+    assert t.returncode == 0, t.stderr
+    rows = json.loads(t.stdout)["rows"]
+    ok = {(r["speed"], r["h_over_c"]): r for r in rows if "error" not in r}
+    assert set(ok) == {(40.0, None), (40.0, 1.2)}
+    assert ok[(40.0, 1.2)]["alpha_deg"] < ok[(40.0, None)]["alpha_deg"]
+    assert ok[(40.0, 1.2)]["throttle"] < ok[(40.0, None)]["throttle"] < 1.0
+    assert all("more power than the engine has" in r["error"] for r in rows if r["speed"] == 75.0)
+    # a database without flight data is refused by name
+    small = tmp_path / "small.toml"
+    small.write_text(SMALL)
+    regen(small, tmp_path / "small.h5", **HEIGHTS)
+    q = subprocess.run([sys.executable, "-m", "pipelines.cli", "trim", str(tmp_path / "small.h5"), "--speed", "40"],
+                       capture_output=True, text=True)
+    assert q.returncode == 2 and "carries no vehicle flight data" in q.stderr
