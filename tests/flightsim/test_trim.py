@@ -115,18 +115,6 @@ def test_thrust_needs_forward_speed():
         model.forces(x, (0.0, 0.0, 0.0, 0.5))
 
 
-@pytest.fixture(scope="module")
-def vehicle_db():
-    """A coarse database of the reference vehicle (4 x 6 panels per segment, heights 1-8)."""
-    from aerodb.database import build_database
-    from aerodb.model import Model
-    from vlm import load_geometry
-
-    lat = load_geometry(ROOT / "data" / "reference_vehicle.toml", n_chord=4, n_span=6)
-    ds = build_database(lat, [1.0, 1.5, 2.0, 4.0, 8.0], "cg", origin=tuple(VEHICLE.cg), name=VEHICLE.name)
-    return Model.from_dataset(ds)
-
-
 def test_the_vehicle_trims_in_level_flight_and_the_ground_lowers_alpha_and_power(vehicle_db):
     model = FlightModel(VEHICLE, DatabaseAerodynamics(vehicle_db, VEHICLE.cg))
     c = vehicle_db.c

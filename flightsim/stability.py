@@ -1,0 +1,152 @@
+"""Linear stability: the linearised equations about a trim, and modes named from their eigenvectors.
+
+`linearise(model, state, controls, steps)`: A = d(x_dot)/dx and B = d(x_dot)/du by central
+differences of the nonlinear model (`flightsim.dynamics.FlightModel.derivatives`), each state
+stepped by its own `steps` entry (default `DEFAULT_STEPS`, chosen by the step study of the tests).
+
+`modes(A, states, E=None)`: the eigenvalues (generalised, A v = lambda E v, when E is given) with
+frequency [rad/s], damping ratio, time to half (stable) or double (unstable) amplitude [s], the
+eigenvector in one canonical phase and scale (its largest participating component real and
+positive, the vector of unit length), and a name. Names come from the participation factors
+p_k = |w_k v_k| (w the left eigenvector; invariant to the units and order of the states), never
+from the eigenvalue's rank:
+
+- symmetric (u, w, alpha, q, theta, z, h, x) or antisymmetric (v, beta, p, r, phi, psi, y) by
+  the larger participation sum;
+- symmetric pairs: "phugoid" when speed and pitch attitude (u, theta) participate more than
+  incidence and pitch rate (w, alpha, q), else "short period"; symmetric real roots: "height"
+  where the height (z, h) leads, "short period (real)" where w/alpha/q lead, "phugoid (real)"
+  where u/theta lead, "neutral (x)" for the along-track position;
+- antisymmetric pairs: "Dutch roll" when sideslip and yaw rate (v, beta, r) lead, else
+  "oscillating rolling" (the paper's name for roll and spiral merged into a pair); real roots:
+  "roll" when the roll rate p leads, "spiral" when the bank phi leads, "neutral (psi)",
+  "neutral (y)" for heading and cross-track position.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from .dynamics import STATE_NAMES
+
+#: central-difference steps of `linearise` per state (u v w [m/s], p q r [rad/s], x y z [m], angles [rad])
+DEFAULT_STEPS = np.array([1e-3, 1e-3, 1e-3, 1e-4, 1e-4, 1e-4, 1e-2, 1e-2, 1e-3, 1e-5, 1e-5, 1e-5])
+DEFAULT_CONTROL_STEPS = np.array([1e-5, 1e-5, 1e-5, 1e-5])
+
+_SYMMETRIC = {"u", "w", "alpha", "q", "theta", "z", "h", "x"}
+_ANTISYMMETRIC = {"v", "beta", "p", "r", "phi", "psi", "y"}
+_ZERO = 1e-9
+
+
+def linearise(model, state, controls, steps=None, control_steps=None) -> tuple[np.ndarray, np.ndarray]:
+    """(A (12, 12), B (12, 4)) of model.derivatives about (state, controls) by central differences."""
+    x0 = np.asarray(state, float)
+    u0 = np.asarray(controls, float)
+    hx = DEFAULT_STEPS if steps is None else np.asarray(steps, float)
+    hu = DEFAULT_CONTROL_STEPS if control_steps is None else np.asarray(control_steps, float)
+    a = np.empty((x0.size, x0.size))
+    b = np.empty((x0.size, u0.size))
+    for k in range(x0.size):
+        d = np.zeros_like(x0)
+        d[k] = hx[k]
+        a[:, k] = (model.derivatives(x0 + d, u0) - model.derivatives(x0 - d, u0)) / (2 * hx[k])
+    for k in range(u0.size):
+        d = np.zeros_like(u0)
+        d[k] = hu[k]
+        b[:, k] = (model.derivatives(x0, u0 + d) - model.derivatives(x0, u0 - d)) / (2 * hu[k])
+    return a, b
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One mode: name, eigenvalue [1/s], frequency [rad/s], damping ratio, time to half (< 0 stable)
+    or to double (unstable) amplitude [s] (`time_to_half`, `time_to_double`; inf when neutral),
+    vector (canonical phase and scale), participation (per state, summing to 1), symmetric."""
+
+    name: str
+    eigenvalue: complex
+    frequency: float
+    damping: float
+    time_to_half: float
+    time_to_double: float
+    vector: np.ndarray
+    participation: dict
+    symmetric: bool
+
+    @property
+    def stable(self) -> bool:
+        return self.eigenvalue.real < 0
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "real": float(self.eigenvalue.real), "imag": float(self.eigenvalue.imag),
+                "frequency": self.frequency, "damping": self.damping, "time_to_half": self.time_to_half,
+                "time_to_double": self.time_to_double, "symmetric": self.symmetric,
+                "participation": {k: float(v) for k, v in self.participation.items()}}
+
+
+def _share(part: dict, names) -> float:
+    return sum(v for k, v in part.items() if k in names)
+
+
+def _name(lam: complex, part: dict, symmetric: bool) -> str:
+    oscillating = abs(lam.imag) > _ZERO * max(1.0, abs(lam))
+    if symmetric:
+        pitch = _share(part, {"w", "alpha", "q"})
+        speed = _share(part, {"u", "theta"})
+        height = _share(part, {"z", "h"})
+        if oscillating:
+            return "phugoid" if speed > pitch else "short period"
+        if abs(lam) < _ZERO and _share(part, {"x"}) > 0.5:
+            return "neutral (x)"
+        if height >= max(pitch, speed):
+            return "height"
+        return "short period (real)" if pitch > speed else "phugoid (real)"
+    if oscillating:
+        return "Dutch roll" if _share(part, {"v", "beta", "r"}) > _share(part, {"p", "phi"}) else "oscillating rolling"
+    if abs(lam) < _ZERO:
+        for s in ("psi", "y"):
+            if part.get(s, 0.0) > 0.5:
+                return f"neutral ({s})"
+    return "roll" if part.get("p", 0.0) > part.get("phi", 0.0) else "spiral"
+
+
+def modes(a, states=STATE_NAMES, e=None) -> list[Mode]:
+    """The modes of x_dot = A x (E x_dot = A x when E is given); see the module docstring.
+    Complex pairs appear once (positive imaginary part); sorted by eigenvalue real part then frequency."""
+    a = np.asarray(a, float)
+    states = tuple(states)
+    if a.shape != (len(states), len(states)):
+        raise ValueError(f"A is {a.shape}, the states are {len(states)}: {states}")
+    unknown = [s for s in states if s not in _SYMMETRIC | _ANTISYMMETRIC]
+    if unknown:
+        raise ValueError(f"unknown state name(s) {unknown}: use {sorted(_SYMMETRIC | _ANTISYMMETRIC)}")
+    if e is None:
+        lam, vl, vr = sla.eig(a, left=True, right=True)
+    else:
+        lam, vl, vr = sla.eig(a, np.asarray(e, float), left=True, right=True)
+    out = []
+    for k in range(lam.size):
+        lk = complex(lam[k])
+        if lk.imag < -_ZERO * max(1.0, abs(lk)):
+            continue  # the conjugate of a pair kept once
+        v, w = vr[:, k], vl[:, k]
+        p = np.abs(np.conj(w) * v)
+        if p.sum() == 0:
+            p = np.abs(v)
+        p = p / p.sum()
+        part = dict(zip(states, p))
+        sym = _share(part, _SYMMETRIC) >= _share(part, _ANTISYMMETRIC)
+        j = int(np.argmax(p))
+        vec = v * np.exp(-1j * np.angle(v[j]))
+        vec = vec / np.linalg.norm(vec)
+        wn = abs(lk)
+        zeta = -lk.real / wn if wn > 0 else 0.0
+        t_half = math.log(2) / -lk.real if lk.real < 0 else math.inf
+        t_double = math.log(2) / lk.real if lk.real > 0 else math.inf
+        out.append(Mode(_name(lk, part, sym), lk, wn, zeta, t_half, t_double,
+                        vec.real if abs(lk.imag) <= _ZERO * max(1.0, wn) else vec, part, sym))
+    return sorted(out, key=lambda m: (m.eigenvalue.real, m.frequency))
