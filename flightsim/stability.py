@@ -16,7 +16,8 @@ from the eigenvalue's rank:
 - symmetric pairs: "phugoid" when speed and pitch attitude (u, theta) participate more than
   incidence and pitch rate (w, alpha, q), else "short period"; symmetric real roots: "height"
   where the height (z, h) leads, "short period (real)" where w/alpha/q lead, "phugoid (real)"
-  where u/theta lead, "neutral (x)" for the along-track position;
+  where u/theta lead, "neutral (x)" for the along-track position; beside an oscillating short
+  period and phugoid, a real root led by w or u/theta is the height mode coupled with pitch;
 - antisymmetric pairs: "Dutch roll" when sideslip and yaw rate (v, beta, r) lead, else
   "oscillating rolling" (the paper's name for roll and spiral merged into a pair); real roots:
   "roll" when the roll rate p leads, "spiral" when the bank phi leads, "neutral (psi)",
@@ -25,6 +26,7 @@ from the eigenvalue's rank:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -82,9 +84,12 @@ class Mode:
         return self.eigenvalue.real < 0
 
     def as_dict(self) -> dict:
+        def finite(x):  # JSON has no infinity: a time that never comes is null
+            return None if math.isinf(x) else float(x)
+
         return {"name": self.name, "real": float(self.eigenvalue.real), "imag": float(self.eigenvalue.imag),
-                "frequency": self.frequency, "damping": self.damping, "time_to_half": self.time_to_half,
-                "time_to_double": self.time_to_double, "symmetric": self.symmetric,
+                "frequency": self.frequency, "damping": self.damping, "time_to_half": finite(self.time_to_half),
+                "time_to_double": finite(self.time_to_double), "symmetric": self.symmetric,
                 "participation": {k: float(v) for k, v in self.participation.items()}}
 
 
@@ -149,4 +154,10 @@ def modes(a, states=STATE_NAMES, e=None) -> list[Mode]:
         t_double = math.log(2) / lk.real if lk.real > 0 else math.inf
         out.append(Mode(_name(lk, part, sym), lk, wn, zeta, t_half, t_double,
                         vec.real if abs(lk.imag) <= _ZERO * max(1.0, wn) else vec, part, sym))
+    # a real symmetric root beside an oscillating short period and phugoid is neither: the height
+    # mode, whose heave (w) and height (z) couple with pitch near the ground
+    names = [m.name for m in out]
+    if "short period" in names and "phugoid" in names and "height" not in names:
+        out = [dataclasses.replace(m, name="height") if m.name in ("short period (real)", "phugoid (real)") else m
+               for m in out]
     return sorted(out, key=lambda m: (m.eigenvalue.real, m.frequency))

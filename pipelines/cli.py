@@ -13,6 +13,7 @@ wig regen         a geometry file's database by cached, resumable tasks, in-proc
 wig db show       a database's contents, envelope, fit residuals and check cases
 wig model         a database's coefficients at given states (no solve), table or --json
 wig trim          level-flight trim of a vehicle database over speeds and heights, table or --json
+wig stability     modes of the level trim at heights (named from their eigenvectors), table or --json
 
 `wig` alone lists the commands; `wig --version` prints the package version.
 
@@ -489,22 +490,13 @@ def cmd_regen(a):
 
 
 def cmd_trim(a):
-    from aerodb import store
-    from aerodb.model import Model
-    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
     from flightsim.trim import TrimError, trim_level
-    from flightsim.vehicle import vehicle_from_database
 
     bad = [v for v in a.speed if not (math.isfinite(v) and v > 0)]
     if bad:
         raise CommandError(f"--speed values must be > 0 m/s, got {bad}")
-    try:
-        ds = store.load(a.db)
-        vehicle = vehicle_from_database(ds)
-        model = Model.from_dataset(ds)
-    except (store.DatabaseError, ValueError) as exc:
-        raise CommandError(str(exc)) from exc
-    fm = FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg, a.model, not a.no_attitude_effect))
+    fm, model, ds = _flight_model(a)
+    vehicle = fm.vehicle
     rows = []
     for h in a.h_over_c:
         for v in a.speed:
@@ -534,6 +526,68 @@ def cmd_trim(a):
                              f"{r['throttle']:8.4f} {r['CL']:8.4f} {r['CD']:8.4f} {r['Cm']:8.4f} {r['residual']:9.1e}")
         return "\n".join(lines + ["angles in degrees; delta_e > 0 trailing edge down; CL, CD, Cm of the "
                                    "aerodynamics (controls, thrust and viscous drag apart), moments about the c.g."])
+    _emit(a, {"inputs": inputs, "rows": rows}, render)
+
+
+def _flight_model(a):
+    """The flight model of a vehicle database (--db options): (FlightModel, Model, Dataset)."""
+    from aerodb import store
+    from aerodb.model import Model
+    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
+    from flightsim.vehicle import vehicle_from_database
+
+    try:
+        ds = store.load(a.db)
+        vehicle = vehicle_from_database(ds)
+        model = Model.from_dataset(ds)
+    except (store.DatabaseError, ValueError) as exc:
+        raise CommandError(str(exc)) from exc
+    return FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg, a.model, not a.no_attitude_effect)), model, ds
+
+
+def cmd_stability(a):
+    from flightsim.dynamics import STATE_NAMES
+    from flightsim.stability import linearise, modes
+    from flightsim.trim import TrimError, trim_level
+
+    if not (math.isfinite(a.speed) and a.speed > 0):
+        raise CommandError(f"--speed must be > 0 m/s, got {a.speed}")
+    if any(math.isinf(h) for h in a.h_over_c):
+        raise CommandError("--h-over-c must be finite here (the height is a state of the linear model): "
+                           "use a large value such as 100 for free air")
+    fm, model, ds = _flight_model(a)
+    rows = []
+    for h in a.h_over_c:
+        row = {"h_over_c": h}
+        try:
+            r = trim_level(fm, a.speed, h * model.c)
+        except TrimError as exc:
+            row["error"] = exc.reason
+            rows.append(row)
+            continue
+        lin, _ = linearise(fm, r.state, r.controls)
+        row["trim"] = {"alpha_deg": math.degrees(r.state[10]), "delta_e_deg": math.degrees(r.controls[0]),
+                       "throttle": float(r.controls[3])}
+        row["modes"] = [m.as_dict() for m in modes(lin, STATE_NAMES) if not m.name.startswith("neutral")]
+        rows.append(row)
+    inputs = {"db": a.db, "speed": a.speed, "model": a.model, "attitude_effect": not a.no_attitude_effect,
+              "h_measured_at": ds.attrs["height_point"], "states": list(STATE_NAMES)}
+
+    def render():
+        lines = [f"{a.db}: modes of the level trim at {a.speed:g} m/s, {a.model} model, attitude effect "
+                 f"{'on' if not a.no_attitude_effect else 'off (H = 0)'}; eigenvalue [1/s] (damping, period)"]
+        for row in rows:
+            if "error" in row:
+                lines.append(f"h/c {row['h_over_c']:g}: no trim: {row['error']}")
+                continue
+            t = row["trim"]
+            lines.append(f"h/c {row['h_over_c']:g} (alpha {t['alpha_deg']:.2f} deg, delta_e {t['delta_e_deg']:.2f} deg, "
+                         f"throttle {t['throttle']:.3f}):")
+            for m in row["modes"]:
+                osc = f", zeta {m['damping']:.3f}, period {2 * math.pi / m['imag']:.3g} s" if m["imag"] > 0 else ""
+                lines.append(f"   {m['name']:<20} {m['real']:+9.4f} {m['imag']:+9.4f}j  "
+                             f"{'stable' if m['real'] < 0 else 'UNSTABLE' if m['real'] > 1e-9 else 'neutral'}{osc}")
+        return "\n".join(lines)
     _emit(a, {"inputs": inputs, "rows": rows}, render)
 
 
@@ -699,6 +753,15 @@ def build_parser() -> argparse.ArgumentParser:
                     help="lambda = lambda0 and H = 0 (the paper's dashed curves)")
     tr.add_argument("--json", action="store_true", help="print one strict JSON object")
     tr.set_defaults(func=cmd_trim)
+    st = sub.add_parser("stability", help="modes of the level trim of a vehicle database at heights (root locus)")
+    st.add_argument("db", help="vehicle database (.h5, from wig regen of a vehicle file)")
+    st.add_argument("--speed", type=_finite, required=True, help="speed [m/s]")
+    st.add_argument("--h-over-c", type=_height, nargs="+", required=True, help="heights of the c.g. over c_ref")
+    st.add_argument("--model", choices=("full", "paper"), default="full", help="force model [full]")
+    st.add_argument("--no-attitude-effect", action="store_true",
+                    help="lambda = lambda0 and H = 0 (the paper's dashed curves)")
+    st.add_argument("--json", action="store_true", help="print one strict JSON object")
+    st.set_defaults(func=cmd_stability)
     db = sub.add_parser("db", help="database files")
     dbs = db.add_subparsers(dest="db_command", required=True, parser_class=_Parser)
     show = dbs.add_parser("show", help="contents, fit quality, check cases replayed")

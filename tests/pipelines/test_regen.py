@@ -142,7 +142,8 @@ def test_the_command_line_says_what_it_did(tmp_path):
 
 def test_a_vehicle_database_trims_from_the_command_line(tmp_path):
     """`wig regen` of the vehicle file (coarse) carries its flight data; `wig trim` flies it: level trim
-    at 40 m/s in free air and at h/c 1.2, less alpha and power near the ground, 75 m/s beyond the engine."""
+    at 40 m/s in free air and at h/c 1.2, less alpha and power near the ground, 75 m/s beyond the engine;
+    `wig stability` names the modes (spiral unstable out of ground effect)."""
     import json
 
     db = tmp_path / "vehicle.h5"
@@ -159,6 +160,15 @@ def test_a_vehicle_database_trims_from_the_command_line(tmp_path):
     assert ok[(40.0, 1.2)]["alpha_deg"] < ok[(40.0, None)]["alpha_deg"]
     assert ok[(40.0, 1.2)]["throttle"] < ok[(40.0, None)]["throttle"] < 1.0
     assert all("more power than the engine has" in r["error"] for r in rows if r["speed"] == 75.0)
+    st = subprocess.run([sys.executable, "-m", "pipelines.cli", "stability", str(db), "--speed", "40", "--h-over-c",
+                         "20", "--json"], capture_output=True, text=True)
+    assert st.returncode == 0, st.stderr
+    modes = {m["name"]: m for m in json.loads(st.stdout)["rows"][0]["modes"]}
+    assert {"phugoid", "short period", "Dutch roll", "roll", "spiral"} <= set(modes)
+    assert modes["spiral"]["real"] > 0 and modes["roll"]["real"] < 0 and modes["roll"]["time_to_double"] is None
+    inf = subprocess.run([sys.executable, "-m", "pipelines.cli", "stability", str(db), "--speed", "40",
+                          "--h-over-c", "inf"], capture_output=True, text=True)
+    assert inf.returncode == 2 and "must be finite here" in inf.stderr
     # a database without flight data is refused by name
     small = tmp_path / "small.toml"
     small.write_text(SMALL)
