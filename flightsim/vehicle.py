@@ -20,7 +20,6 @@ dCy/d delta_r > 0, dCn/d delta_r < 0). Angles in radians inside.
 
 from __future__ import annotations
 
-import difflib
 import json
 import math
 import tomllib
@@ -30,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from vlm import GeometryError, load_geometry
+from vlm.geometry import check_keys
 
 G0 = 9.80665  # m/s^2, standard gravity
 
@@ -57,19 +57,12 @@ def _is(value, kind: str) -> bool:
         return _number(value)
     if kind == "table":
         return isinstance(value, dict)
-    n = {"3 numbers": 3, "2 numbers": 2}[kind]
+    n = {"3 numbers": 3, "2 numbers": 2}[kind]  # finite numbers, unlike a geometry's
     return isinstance(value, list) and len(value) == n and all(_number(v) for v in value)
 
 
 def _check(path, where, table, schema, required=()):
-    allowed = VEHICLE_SCHEMA[schema]
-    for key, value in table.items():
-        if key not in allowed:
-            close = difflib.get_close_matches(key, list(allowed), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise GeometryError(f"{path}: {where}: unknown key {key!r}{hint} (allowed: {', '.join(allowed)})")
-        if not _is(value, allowed[key]):
-            raise GeometryError(f"{path}: {where}: {key} must be {allowed[key]} (finite), found {value!r}")
+    check_keys(path, where, table, VEHICLE_SCHEMA[schema], _is)
     missing = [k for k in required if k not in table]
     if missing:
         raise GeometryError(f"{path}: {where}: missing {', '.join(missing)}")

@@ -529,6 +529,14 @@ def cmd_trim(a):
     _emit(a, {"inputs": inputs, "rows": rows}, render)
 
 
+def _add_flight_options(p):
+    p.add_argument("db", help="vehicle database (.h5, from wig regen of a vehicle file)")
+    p.add_argument("--model", choices=("full", "paper"), default="full", help="force model [full]")
+    p.add_argument("--no-attitude-effect", action="store_true",
+                   help="lambda = lambda0 and H = 0 (the paper's dashed curves)")
+    p.add_argument("--json", action="store_true", help="print one strict JSON object")
+
+
 def _flight_model(a):
     """The flight model of a vehicle database (--db options): (FlightModel, Model, Dataset)."""
     from aerodb import store
@@ -744,23 +752,15 @@ def build_parser() -> argparse.ArgumentParser:
     rg.add_argument("--json", action="store_true", help="print one strict JSON object")
     rg.set_defaults(func=cmd_regen)
     tr = sub.add_parser("trim", help="level-flight trim of a vehicle database over speeds and heights")
-    tr.add_argument("db", help="vehicle database (.h5, from wig regen of a vehicle file)")
+    _add_flight_options(tr)
     tr.add_argument("--speed", type=_finite, nargs="+", required=True, help="speeds [m/s]")
     tr.add_argument("--h-over-c", type=_height, nargs="+", default=[math.inf],
                     help="heights of the c.g. over c_ref (inf: free air) [inf]")
-    tr.add_argument("--model", choices=("full", "paper"), default="full", help="force model [full]")
-    tr.add_argument("--no-attitude-effect", action="store_true",
-                    help="lambda = lambda0 and H = 0 (the paper's dashed curves)")
-    tr.add_argument("--json", action="store_true", help="print one strict JSON object")
     tr.set_defaults(func=cmd_trim)
     st = sub.add_parser("stability", help="modes of the level trim of a vehicle database at heights (root locus)")
-    st.add_argument("db", help="vehicle database (.h5, from wig regen of a vehicle file)")
+    _add_flight_options(st)
     st.add_argument("--speed", type=_finite, required=True, help="speed [m/s]")
     st.add_argument("--h-over-c", type=_height, nargs="+", required=True, help="heights of the c.g. over c_ref")
-    st.add_argument("--model", choices=("full", "paper"), default="full", help="force model [full]")
-    st.add_argument("--no-attitude-effect", action="store_true",
-                    help="lambda = lambda0 and H = 0 (the paper's dashed curves)")
-    st.add_argument("--json", action="store_true", help="print one strict JSON object")
     st.set_defaults(func=cmd_stability)
     db = sub.add_parser("db", help="database files")
     dbs = db.add_subparsers(dest="db_command", required=True, parser_class=_Parser)

@@ -1,4 +1,4 @@
-"""Shared fixtures: small lattices and the validation data folder."""
+"""Shared fixtures: small lattices, the validation data folder, databases (delta, vehicle)."""
 
 import math
 from pathlib import Path
@@ -37,3 +37,25 @@ def delta_db(tmp_path_factory):
     path = store.write(ds, tmp_path_factory.mktemp("db") / "delta.h5")
     ds = store.load(path)
     return lat, ds, path, Model.from_dataset(ds)
+
+
+@pytest.fixture(scope="session")
+def vehicle():
+    """The reference vehicle's flight data and lattice (data/reference_vehicle.toml)."""
+    from flightsim.vehicle import load_vehicle
+
+    return load_vehicle(DATA / "reference_vehicle.toml")
+
+
+@pytest.fixture(scope="session")
+def vehicle_db(vehicle):
+    """A coarse database of the reference vehicle (4 x 6 panels per segment, heights 1-8)."""
+    from aerodb.database import build_database
+    from aerodb.model import Model
+    from vlm import load_geometry
+
+    lat = load_geometry(DATA / "reference_vehicle.toml", n_chord=4, n_span=6)
+    ds = build_database(lat, [1.0, 1.5, 2.0, 4.0, 8.0], "cg", origin=tuple(vehicle.cg), name=vehicle.name)
+    return Model.from_dataset(ds)
+
+

@@ -625,15 +625,21 @@ def _is(value, kind: str) -> bool:
 
 def _check_table(path, where: str, table: dict, schema: str):
     """Refuse an unknown key (with the closest known one) or a value of the wrong type."""
+    check_keys(path, where, table, GEOMETRY_SCHEMA[schema], _is)
+
+
+def check_keys(path, where: str, table: dict, allowed: dict, is_kind) -> None:
+    """Refuse (GeometryError naming the file, the table and the key) a key not in `allowed`
+    ({key: kind}), with the closest known one, or a value for which is_kind(value, kind) fails.
+    The checker of every table of a geometry or vehicle file."""
     import difflib
 
-    allowed = GEOMETRY_SCHEMA[schema]
     for key, value in table.items():
         if key not in allowed:
             close = difflib.get_close_matches(key, list(allowed), n=1)
             hint = f"; did you mean {close[0]!r}?" if close else ""
             raise GeometryError(f"{path}: {where}: unknown key {key!r}{hint} (allowed: {', '.join(allowed)})")
-        if not _is(value, allowed[key]):
+        if not is_kind(value, allowed[key]):
             raise GeometryError(f"{path}: {where}: {key} must be {allowed[key]}, found {value!r}")
 
 
