@@ -146,7 +146,6 @@ class CachedRunner:
         return results
 
     def _run_dask(self, lattice, plan, tasks, todo, finish):
-        import dask
         from dask.distributed import Client, LocalCluster, as_completed
 
         cores = os.cpu_count() or 1
@@ -158,8 +157,15 @@ class CachedRunner:
             threads = max(1, cores // n)
             env = {"NUMBA_NUM_THREADS": str(threads), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
                    "MKL_NUM_THREADS": "1"}
-            with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
-                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+            # the nannies of a local cluster live in this process: their environment must not leak
+            # into it (numba refuses a changed NUMBA_NUM_THREADS once its threads run)
+            saved = dict(os.environ)
+            try:
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                       env=env)
+            finally:
+                os.environ.clear()
+                os.environ.update(saved)
             client = Client(cluster)
         threads = max(1, cores // n)
         try:
