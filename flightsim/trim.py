@@ -1,5 +1,7 @@
 """Trim: the controls and attitude at which the forces and moments balance.
 
+`trim_turn(model, speed, h_cg, turn_rate)`: the truly banked turn (eight unknowns, eight balances).
+
 `trim_level(model, speed, h_cg)`: straight level flight at speed V [m/s] with the c.g. at h_cg [m]
 (inf: free air): unknowns alpha, delta_e, delta_T (theta = alpha, no sideslip, roll or rates);
 balances X, Z [N] and M [N m] about the c.g., scaled by the weight W and W c_ref. Solved by
@@ -18,6 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import least_squares
+
+import frames
 
 from aerodb.errors import ContactError, EnvelopeError
 
@@ -111,4 +115,71 @@ def trim_level(model: FlightModel, speed: float, h_cg: float, guess=None, tol: f
         raise TrimError(where, f"throttle {dt:.4f} needed, outside [{lo:g}, {hi:g}]"
                         + (": more power than the engine has" if dt > hi else ": less drag than thrust at idle"),
                         res)
+    return res
+
+
+def turn_state(speed: float, h_cg: float, alpha: float, beta: float, phi: float, theta: float,
+               turn_rate: float) -> np.ndarray:
+    """The state of a truly banked turn: body velocity at (alpha, beta), body rates
+    (p, q, r) = (-sin theta, cos theta sin phi, cos theta cos phi) zeta (a vertical turn axis)."""
+    v = frames.body_velocity(speed, alpha, beta)
+    om = turn_rate * np.array([-math.sin(theta), math.cos(theta) * math.sin(phi), math.cos(theta) * math.cos(phi)])
+    return np.array([v[0], v[1], v[2], om[0], om[1], om[2], 0.0, 0.0, -h_cg, phi, theta, 0.0])
+
+
+def _turn_residual(model: FlightModel, speed, h_cg, zeta, z):
+    alpha, beta, phi, theta, de, da, dr, dt = z
+    x = turn_state(speed, h_cg, alpha, beta, phi, theta, zeta)
+    force, moment, _ = model.forces(x, (de, da, dr, dt))
+    v, om = x[0:3], x[3:6]
+    w = model.mass * G0
+    lam = frames.ground_normal(theta, phi)
+    f_bal = (force - model.mass * np.cross(om, v)) / w                    # steady: m (omega x v) = F
+    q_bal = (moment - np.cross(om, model.J @ om)) / (w * model.aero.c_ref)  # steady: omega x J omega = Q
+    level = float(lam @ v) / speed                                        # a level path
+    side = (force - model.mass * G0 * lam)[1] / w                         # weight + centrifugal in the symmetry plane
+    return np.concatenate([f_bal, q_bal, [level, side]])
+
+
+def trim_turn(model: FlightModel, speed: float, h_cg: float, turn_rate: float, guess=None,
+              tol: float = 1e-8) -> TrimResult:
+    """The truly banked turn at speed [m/s], c.g. height h_cg [m], turn rate zeta [rad/s] about the
+    vertical: unknowns alpha, beta, phi, theta, delta_e, delta_a, delta_r, delta_T; the six balances
+    of steady rotation (m omega x v = F, omega x J omega = Q), a level path (lambda . v = 0) and
+    no aerodynamic side force (weight plus centrifugal force in the plane of symmetry), scaled by
+    W and W c_ref. Limits and failures as `trim_level`."""
+    if not (math.isfinite(turn_rate)):
+        raise ValueError(f"turn rate must be finite, got {turn_rate!r}")
+    where = f"banked turn at {speed:g} m/s, h_cg {h_cg:g} m, {math.degrees(turn_rate):g} deg/s"
+    if guess is None:
+        lev = trim_level(model, speed, h_cg)
+        bank = math.atan(speed * turn_rate / G0)
+        guess = [lev.state[10], 0.0, bank, lev.state[10] * math.cos(bank), lev.controls[0], 0.0, 0.0, lev.controls[3]]
+    names = ("alpha", "beta", "phi", "theta", "delta_e", "delta_a", "delta_r", "delta_T")
+    try:
+        sol = least_squares(lambda z: _turn_residual(model, speed, h_cg, turn_rate, z), np.asarray(guess, float),
+                            method="lm", xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=2000)
+    except (EnvelopeError, ContactError) as exc:
+        raise TrimError(where, str(exc)) from exc
+    alpha, beta, phi, theta, de, da, dr, dt = sol.x
+    state = turn_state(speed, h_cg, alpha, beta, phi, theta, turn_rate)
+    controls = np.array([de, da, dr, dt])
+    _, _, extra = model.forces(state, controls)
+    fa, qa = extra["aero"]
+    qs = 0.5 * model.rho * speed ** 2 * model.aero.S
+    wc = frames.wind_coefficients(fa, qa, alpha, beta, qs, model.aero.b, model.aero.c_ref)
+    coef = {k: float(wc[k]) for k in ("CL", "CD", "CY", "Cl", "Cm", "Cn")}
+    res = TrimResult(bool(sol.success and np.max(np.abs(sol.fun)) < tol), int(sol.status), str(sol.message), sol.fun,
+                     sol.x, names, state, controls, float(speed), float(h_cg), coef)
+    if not res.success:
+        raise TrimError(where, f"no convergence: largest scaled residual {np.max(np.abs(sol.fun)):.3g} (tolerance "
+                        f"{tol:g}); {sol.message}", res)
+    lim = model.vehicle.controls.max_deflection
+    for name, d in (("delta_e", de), ("delta_a", da), ("delta_r", dr)):
+        if abs(d) > lim:
+            raise TrimError(where, f"{name} {math.degrees(d):.2f} deg needed, beyond the limit "
+                            f"+-{math.degrees(lim):g} deg", res)
+    lo, hi = model.vehicle.controls.throttle
+    if not lo <= dt <= hi:
+        raise TrimError(where, f"throttle {dt:.4f} needed, outside [{lo:g}, {hi:g}]", res)
     return res

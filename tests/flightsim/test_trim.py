@@ -131,3 +131,28 @@ def test_the_vehicle_trims_in_level_flight_and_the_ground_lowers_alpha_and_power
     # more speed than power
     with pytest.raises(TrimError, match="more power than the engine has"):
         trim_level(model, 75.0, math.inf)
+
+
+def test_the_truly_banked_turn_balances_and_follows_the_turn_kinematics(vehicle, vehicle_db):
+    """40 m/s, h/c 2, 2 deg/s (the roll envelope is +-10 deg): the eight balances to 1e-8, body rates
+    zeta (-sin theta, cos theta sin phi, cos theta cos phi), a level path, the bank of a coordinated
+    turn (tan phi = V zeta / g within 0.5 deg); with H = 0 (no attitude envelope) the paper's 5 deg/s
+    with near-zero sideslip."""
+    from flightsim.trim import trim_turn
+
+    c = vehicle_db.c
+    zeta = math.radians(2.0)
+    r = trim_turn(FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg)), 40.0, 2.0 * c, zeta)
+    alpha, beta, phi, theta = r.x[:4]
+    print({n: round(math.degrees(v) if n != "delta_T" else v, 4) for n, v in zip(r.names, r.x)})
+    assert np.max(np.abs(r.fun)) < 1e-8
+    np.testing.assert_allclose(r.state[3:6], zeta * np.array([-math.sin(theta), math.cos(theta) * math.sin(phi),
+                                                               math.cos(theta) * math.cos(phi)]), atol=1e-15)
+    assert abs(frames.ground_normal(theta, phi) @ r.state[0:3]) < 1e-8 * 40.0
+    assert abs(phi - math.atan(40.0 * zeta / G0)) < math.radians(0.5)
+    flat = trim_turn(FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg, attitude_effect=False)),
+                     40.0, 2.0 * c, math.radians(5.0))
+    print(f"H = 0, 5 deg/s: bank {math.degrees(flat.x[2]):.3f} deg, sideslip {math.degrees(flat.x[1]):.4f} deg")
+    assert abs(flat.x[1]) < math.radians(0.1) and np.max(np.abs(flat.fun)) < 1e-8
+    with pytest.raises(TrimError, match="phi = .* outside the database's envelope"):
+        trim_turn(FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg)), 40.0, 2.0 * c, math.radians(5.0))
