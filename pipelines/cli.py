@@ -490,11 +490,12 @@ def cmd_regen(a):
 
 
 def cmd_trim(a):
-    from flightsim.trim import TrimError, trim_level
+    from flightsim.trim import TrimError, trim_level, trim_turn
 
     bad = [v for v in a.speed if not (math.isfinite(v) and v > 0)]
     if bad:
         raise CommandError(f"--speed values must be > 0 m/s, got {bad}")
+    turn = a.turn_rate is not None and a.turn_rate != 0.0
     fm, model, ds = _flight_model(a)
     vehicle = fm.vehicle
     rows = []
@@ -502,30 +503,39 @@ def cmd_trim(a):
         for v in a.speed:
             row = {"speed": v, "h_over_c": None if math.isinf(h) else h}
             try:
-                r = trim_level(fm, v, h * model.c)
-                row.update({"alpha_deg": math.degrees(r.state[10]), "delta_e_deg": math.degrees(r.controls[0]),
-                            "throttle": float(r.controls[3]), **r.coefficients,
-                            "residual": float(max(abs(r.fun)))})
+                if turn:
+                    r = trim_turn(fm, v, h * model.c, math.radians(a.turn_rate))
+                    row.update({f"{n}_deg": math.degrees(x) for n, x in zip(r.names[:-1], r.x[:-1])})
+                else:
+                    r = trim_level(fm, v, h * model.c)
+                    row.update({"alpha_deg": math.degrees(r.state[10]), "delta_e_deg": math.degrees(r.controls[0])})
+                row.update({"throttle": float(r.controls[3]), **r.coefficients, "residual": float(max(abs(r.fun)))})
             except TrimError as exc:
                 row["error"] = exc.reason
             rows.append(row)
     inputs = {"db": a.db, "vehicle": vehicle.name, "model": a.model, "attitude_effect": not a.no_attitude_effect,
-              "weight_N": vehicle.weight, "h_measured_at": ds.attrs["height_point"]}
+              "weight_N": vehicle.weight, "h_measured_at": ds.attrs["height_point"], "turn_rate_deg_s": a.turn_rate}
+    cols = (("alpha_deg", "alpha"), ("beta_deg", "beta"), ("phi_deg", "phi"), ("theta_deg", "theta"),
+            ("delta_e_deg", "delta_e"), ("delta_a_deg", "delta_a"), ("delta_r_deg", "delta_r")) if turn else (
+        ("alpha_deg", "alpha"), ("delta_e_deg", "delta_e"))
 
     def render():
-        lines = [f"{a.db}: level trim of {vehicle.name} (W {vehicle.weight:g} N), {a.model} model, attitude effect "
+        kind = f"banked turn at {a.turn_rate:g} deg/s" if turn else "level trim"
+        lines = [f"{a.db}: {kind} of {vehicle.name} (W {vehicle.weight:g} N), {a.model} model, attitude effect "
                  f"{'on' if not a.no_attitude_effect else 'off (H = 0)'}, h at the {ds.attrs['height_point']}",
-                 f"{'V [m/s]':>8} {'h/c':>8} {'alpha':>8} {'delta_e':>8} {'throttle':>8} {'CL':>8} {'CD':>8} "
-                 f"{'Cm':>8} {'residual':>9}"]
+                 f"{'V [m/s]':>8} {'h/c':>8} " + " ".join(f"{t:>8}" for _, t in cols)
+                 + f" {'throttle':>8} {'CL':>8} {'CD':>8} {'Cm':>8} {'residual':>9}"]
         for r in rows:
             h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:8.4g}"
             if "error" in r:
                 lines.append(f"{r['speed']:8.4g} {h:>8}  no trim: {r['error']}")
             else:
-                lines.append(f"{r['speed']:8.4g} {h:>8} {r['alpha_deg']:8.3f} {r['delta_e_deg']:8.3f} "
-                             f"{r['throttle']:8.4f} {r['CL']:8.4f} {r['CD']:8.4f} {r['Cm']:8.4f} {r['residual']:9.1e}")
-        return "\n".join(lines + ["angles in degrees; delta_e > 0 trailing edge down; CL, CD, Cm of the "
-                                   "aerodynamics (controls, thrust and viscous drag apart), moments about the c.g."])
+                lines.append(f"{r['speed']:8.4g} {h:>8} " + " ".join(f"{r[k]:8.3f}" for k, _ in cols)
+                             + f" {r['throttle']:8.4f} {r['CL']:8.4f} {r['CD']:8.4f} {r['Cm']:8.4f} "
+                               f"{r['residual']:9.1e}")
+        return "\n".join(lines + ["angles in degrees; delta_e > 0 trailing edge down, delta_a > 0 right aileron "
+                                   "down, delta_r > 0 trailing edge left; CL, CD, Cm of the aerodynamics (controls, "
+                                   "thrust and viscous drag apart), moments about the c.g."])
     _emit(a, {"inputs": inputs, "rows": rows}, render)
 
 
@@ -756,6 +766,8 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--speed", type=_finite, nargs="+", required=True, help="speeds [m/s]")
     tr.add_argument("--h-over-c", type=_height, nargs="+", default=[math.inf],
                     help="heights of the c.g. over c_ref (inf: free air) [inf]")
+    tr.add_argument("--turn-rate", type=_finite, default=None,
+                    help="a truly banked turn at this rate [deg/s] (about the vertical) instead of level flight")
     tr.set_defaults(func=cmd_trim)
     st = sub.add_parser("stability", help="modes of the level trim of a vehicle database at heights (root locus)")
     _add_flight_options(st)

@@ -2,6 +2,7 @@
 scheduler give the same database."""
 
 import hashlib
+import math
 import os
 import shutil
 import socket
@@ -160,6 +161,10 @@ def test_a_vehicle_database_trims_from_the_command_line(tmp_path):
     assert ok[(40.0, 1.2)]["alpha_deg"] < ok[(40.0, None)]["alpha_deg"]
     assert ok[(40.0, 1.2)]["throttle"] < ok[(40.0, None)]["throttle"] < 1.0
     assert all("more power than the engine has" in r["error"] for r in rows if r["speed"] == 75.0)
+    turn = subprocess.run([sys.executable, "-m", "pipelines.cli", "trim", str(db), "--speed", "40", "--h-over-c", "2",
+                           "--turn-rate", "2", "--json"], capture_output=True, text=True)
+    row = json.loads(turn.stdout)["rows"][0]
+    assert abs(row["phi_deg"] - math.degrees(math.atan(40.0 * math.radians(2.0) / 9.80665))) < 0.5
     st = subprocess.run([sys.executable, "-m", "pipelines.cli", "stability", str(db), "--speed", "40", "--h-over-c",
                          "20", "--json"], capture_output=True, text=True)
     assert st.returncode == 0, st.stderr
