@@ -47,6 +47,9 @@ class Aerodynamics(Protocol):
 
     def loads(self, v_b, omega_b, lambda_b, h_cg: float, rho: float) -> tuple[np.ndarray, np.ndarray]: ...
 
+    # optional: clearance(h_cg, lambda_b) -> {"clearance": m, "index", "point", "surface"}, for the
+    # simulation's touchdown event
+
 
 @dataclass
 class DatabaseAerodynamics:
@@ -65,8 +68,16 @@ class DatabaseAerodynamics:
         self.cg = np.asarray(self.cg, float)
         self._hp_rel = self.model.height_point - self.cg
 
+    def height_point(self, h_cg, lambda_b) -> float:
+        """Height [m] of the database's height point for the c.g. at h_cg."""
+        return h_cg if math.isinf(h_cg) else h_cg - float(np.dot(self._hp_rel, lambda_b))
+
+    def clearance(self, h_cg, lambda_b) -> dict:
+        """The lowest lattice point's height [m], index and surface (`aerodb.model.Model.clearance`)."""
+        return self.model.clearance(self.height_point(h_cg, lambda_b), lambda_b)
+
     def loads(self, v_b, omega_b, lambda_b, h_cg, rho):
-        h = h_cg if math.isinf(h_cg) else h_cg - float(np.dot(self._hp_rel, lambda_b))
+        h = self.height_point(h_cg, lambda_b)
         ld = self.model.loads(v_b, omega_b, lambda_b, h, about=self.cg, rho=rho, model=self.model_name,
                               attitude_effect=self.attitude_effect)
         return ld.F_b, ld.Q_b
