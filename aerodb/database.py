@@ -359,25 +359,21 @@ def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=N
 def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
                    degree: int = 3, fit_min: float = 0.25, name: str = "wing", progress=None,
                    pitch_nodes="default", roll_nodes="default", wake_nodes="default",
-                   margin_over_c: float = CLEARANCE_MARGIN_OVER_C, run=None) -> xr.Dataset:
-    """The tensor database of `lattice`: `plan_database`, every task of the plan (`run_task`),
-    `assemble_database`. progress(done, total, label) after every task. run(lattice, plan, tasks,
-    progress) -> results (one dict per task) computes the tasks another way (cached, on workers:
-    `pipelines.regen`); default: one after the other here. BLAS is kept to one thread: the small
+                   margin_over_c: float = CLEARANCE_MARGIN_OVER_C) -> xr.Dataset:
+    """The tensor database of `lattice`: `plan_database`, every task of the plan (`run_task`) one
+    after the other here, `assemble_database` (`pipelines.regen` caches and distributes the
+    tasks). progress(done, total, label) after every task. BLAS is kept to one thread: the small
     LU factorisations gain nothing from more, and its spinning threads starve the numba kernels'
     threads (2.5 times slower on two cores)."""
     plan = plan_database(lattice, h_over_c, height_point, origin, rho, pitch_nodes, roll_nodes, wake_nodes,
                          margin_over_c)
     tasks = plan.tasks()
-    if run is None:
-        results = []
-        with threadpool_limits(limits=1, user_api="blas"):
-            for k, task in enumerate(tasks):
-                results.append(run_task(lattice, plan, task))
-                if progress:
-                    progress(k + 1, len(tasks), plan.describe(task))
-    else:
-        results = run(lattice, plan, tasks, progress)
+    results = []
+    with threadpool_limits(limits=1, user_api="blas"):
+        for k, task in enumerate(tasks):
+            results.append(run_task(lattice, plan, task))
+            if progress:
+                progress(k + 1, len(tasks), plan.describe(task))
     return assemble_database(lattice, plan, dict(zip(tasks, results)), degree, fit_min, name)
 
 

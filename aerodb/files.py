@@ -72,6 +72,13 @@ def replacing(path):
             tmp.unlink()
 
 
+def _existing_ancestor(path: Path) -> Path:
+    """The path itself or its first existing ancestor: it decides whether the folders can be made."""
+    while not path.exists():
+        path = path.parent
+    return path
+
+
 def check_writable(path, what: str = "output") -> Path:
     """Refuse (ValueError naming `what` and the reason) an output file that cannot be written:
     a folder in its place, a parent that is a file, a parent or file without write permission."""
@@ -79,9 +86,7 @@ def check_writable(path, what: str = "output") -> Path:
     target = target_of(path)
     if target.is_dir():
         raise ValueError(f"{what} {path} is a folder; give a file name")
-    parent = target.parent
-    while not parent.exists():  # the first existing ancestor decides whether the folders can be made
-        parent = parent.parent
+    parent = _existing_ancestor(target.parent)
     if not parent.is_dir():
         raise ValueError(f"{what} {path}: {parent} is not a folder")
     if not os.access(parent, os.W_OK | os.X_OK):
@@ -96,9 +101,7 @@ def check_folder(path, what: str = "output folder") -> Path:
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise ValueError(f"{what} {path} is a file, not a folder")
-    parent = path
-    while not parent.exists():
-        parent = parent.parent
+    parent = _existing_ancestor(path)
     if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
         raise ValueError(f"{what} {path}: {parent} is not a writable folder")
     return path

@@ -79,7 +79,6 @@ def trim_level(model: FlightModel, speed: float, h_cg: float, guess=None, tol: f
         raise ValueError(f"trim speed must be finite and > 0 m/s, got {speed!r}")
     if not (h_cg > 0):
         raise ValueError(f"trim height must be > 0 m (inf: free air), got {h_cg!r}")
-    veh = model.vehicle
     w = model.mass * G0
     qs = 0.5 * model.rho * speed ** 2 * model.aero.S
     z0 = np.array([0.05, 0.0, 0.3]) if guess is None else np.asarray(guess, float)
@@ -106,11 +105,18 @@ def trim_level(model: FlightModel, speed: float, h_cg: float, guess=None, tol: f
         raise TrimError(where, f"no convergence: largest scaled residual {np.max(np.abs(sol.fun)):.3g} "
                         f"(tolerance {tol:g}) at alpha {math.degrees(alpha):.3f} deg, delta_e "
                         f"{math.degrees(de):.3f} deg, throttle {dt:.4f}; {sol.message}", res)
-    lim = veh.controls.max_deflection
-    if abs(de) > lim:
-        raise TrimError(where, f"delta_e {math.degrees(de):.2f} deg needed, beyond the limit "
-                        f"+-{math.degrees(lim):g} deg", res)
-    lo, hi = veh.controls.throttle
+    return _within_limits(model, where, res)
+
+
+def _within_limits(model, where: str, res: TrimResult) -> TrimResult:
+    """res, or TrimError when a control or the throttle is beyond the vehicle's limits."""
+    c = model.vehicle.controls
+    for name, d in zip(("delta_e", "delta_a", "delta_r"), res.controls[:3]):
+        if abs(d) > c.max_deflection:
+            raise TrimError(where, f"{name} {math.degrees(d):.2f} deg needed, beyond the limit "
+                            f"+-{math.degrees(c.max_deflection):g} deg", res)
+    dt = res.controls[3]
+    lo, hi = c.throttle
     if not lo <= dt <= hi:
         raise TrimError(where, f"throttle {dt:.4f} needed, outside [{lo:g}, {hi:g}]"
                         + (": more power than the engine has" if dt > hi else ": less drag than thrust at idle"),
@@ -174,12 +180,4 @@ def trim_turn(model: FlightModel, speed: float, h_cg: float, turn_rate: float, g
     if not res.success:
         raise TrimError(where, f"no convergence: largest scaled residual {np.max(np.abs(sol.fun)):.3g} (tolerance "
                         f"{tol:g}); {sol.message}", res)
-    lim = model.vehicle.controls.max_deflection
-    for name, d in (("delta_e", de), ("delta_a", da), ("delta_r", dr)):
-        if abs(d) > lim:
-            raise TrimError(where, f"{name} {math.degrees(d):.2f} deg needed, beyond the limit "
-                            f"+-{math.degrees(lim):g} deg", res)
-    lo, hi = model.vehicle.controls.throttle
-    if not lo <= dt <= hi:
-        raise TrimError(where, f"throttle {dt:.4f} needed, outside [{lo:g}, {hi:g}]", res)
-    return res
+    return _within_limits(model, where, res)

@@ -101,7 +101,7 @@ def _run_remote(lattice, plan, task, threads):
 
 
 class CachedRunner:
-    """`build_database`'s `run`: each task from the cache or computed (here or on Dask), then cached."""
+    """A plan's tasks, each from the cache or computed (here or on Dask), then cached under its key."""
 
     def __init__(self, cache_dir, workers: int | None = None, scheduler: str | None = None, stop_after=None):
         self.cache = Path(cache_dir)
@@ -110,10 +110,9 @@ class CachedRunner:
         self.computed = self.cached = 0
         self.keys = []
 
-    def __call__(self, lattice, plan, tasks, progress):
-        settings = _settings_dict(lattice, plan)
-        lat_key = lattice_key(lattice)
-        self.keys = [task_key(lat_key, plan, settings, t) for t in tasks]
+    def __call__(self, lattice, plan, tasks, keys, progress):
+        """Results (one dict per task) of `tasks`, cached under `keys`."""
+        self.keys = keys
         self.cache.mkdir(parents=True, exist_ok=True)
         results: list = [None] * len(tasks)
         todo = []
@@ -195,9 +194,8 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
     Dask cluster; scheduler: the address of a running Dask scheduler; height_point: where h is
     measured (default the file's `height_point`, else its c.g. when it names one, else the
     trailing edge); n_chord, n_span: every surface's panel counts (`vlm.load_geometry`'s
-    overrides, to coarsen or refine a file uniformly); database_options: `aerodb.database.build_database`'s (h_over_c, pitch_nodes,
-    roll_nodes, wake_nodes, ...)."""
-    from aerodb.database import build_database
+    overrides, to coarsen or refine a file uniformly); database_options: those of
+    `aerodb.database.plan_database` (h_over_c, rho, pitch_nodes, roll_nodes, wake_nodes, margin_over_c)."""
     from vlm import load_geometry
 
     geometry, output = Path(geometry), Path(output)
@@ -213,12 +211,11 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
     origin = tuple(lattice.reference.moment_point)
     scheduler = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
     runner = CachedRunner(cache_dir or output.with_name(output.name + ".cache"), workers, scheduler, stop_after)
-    plan = plan_database(lattice, database_options.get("h_over_c"), height_point, origin,
-                         **{k: v for k, v in database_options.items() if k in ("rho", "pitch_nodes", "roll_nodes",
-                                                                                 "wake_nodes", "margin_over_c")})
+    plan = plan_database(lattice, height_point=height_point, origin=origin, **database_options)
+    tasks = plan.tasks()
     settings = _settings_dict(lattice, plan)
     lat_key = lattice_key(lattice)
-    keys = [task_key(lat_key, plan, settings, t) for t in plan.tasks()]
+    keys = [task_key(lat_key, plan, settings, t) for t in tasks]
     name = vehicle.name if vehicle else str(tomllib.loads(text).get("name", geometry.stem))
     overall = _digest({"tasks": keys, "degree": degree, "name": name, "geometry_text": text,
                        "counts": [n_chord, n_span],
@@ -229,8 +226,8 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
                 return RegenReport(output, len(keys), 0, len(keys), False, overall)
         except store.DatabaseError:
             pass  # an unreadable or foreign file is replaced
-    ds = build_database(lattice, height_point=height_point, origin=origin, degree=degree, name=name,
-                        progress=progress, run=runner, **database_options)
+    results = runner(lattice, plan, tasks, keys, progress)
+    ds = assemble_database(lattice, plan, dict(zip(tasks, results)), degree, name=name)
     ds.attrs["regen_key"] = overall
     ds.attrs["geometry_file"] = text
     if vehicle is not None:
