@@ -38,6 +38,7 @@ from vlm.forces import integrate_rings, segment_midpoints
 from . import fit as taufit
 from . import schema
 from .schema import ATTITUDE_FAMILIES, FAMILIES, INTEGRATIONS, K_NAMES, LABELS_I, LABELS_J, TENSORS, WAKE_NAMES
+from .tables import mirror_signs
 from .tensors import (Configuration, apparent_mass, remainder, sink_rate_tensors, solver_form, tensor_families,
                       unit_at, unit_solution, wake_correction)
 
@@ -60,6 +61,11 @@ CLEARANCE_MARGIN_OVER_C = 0.05
 TOP_H_OVER_C = 50.0
 H_STEP = 1e-2
 LAMBDA_STEP = 1e-2
+#: the attitude slopes at level attitude (central differences of step LAMBDA_STEP in pitch and
+#: roll, roll mirrored on a symmetric lattice) that fill the nodes too near the ground to solve
+SLOPE_AXES = ("pitch+", "pitch-", "roll+", "roll-")
+SLOPE_ATTITUDES = {"pitch+": (LAMBDA_STEP, 0.0), "pitch-": (-LAMBDA_STEP, 0.0), "roll+": (0.0, LAMBDA_STEP),
+                   "roll-": (0.0, -LAMBDA_STEP)}
 
 
 def default_attitude_nodes() -> tuple[np.ndarray, np.ndarray]:
@@ -85,11 +91,15 @@ def lowest_height(lattice, height_point, theta_range, phi_range, margin_over_c=C
 
 
 def default_grid(lattice=None, height_point="trailing_edge", pitch_nodes=None, roll_nodes=None,
-                 margin_over_c=CLEARANCE_MARGIN_OVER_C) -> np.ndarray:
-    """h/c samples: from the lowest clear height (or 0.1 without a lattice) geometric to 1 with
-    ratio about 1.29, 1..25 (13, denser), 25..50 (3)."""
+                 margin_over_c=CLEARANCE_MARGIN_OVER_C, h_over_c_min=None) -> np.ndarray:
+    """h/c samples: from h_over_c_min or the lowest clear height (or 0.1 without a lattice)
+    geometric to 1 with ratio about 1.29, 1..25 (13, denser), 25..50 (3)."""
     lo = 0.1
-    if lattice is not None:
+    if h_over_c_min is not None:
+        lo = float(h_over_c_min)
+        if not (math.isfinite(lo) and lo > 0):
+            raise ValueError(f"the lowest h/c must be finite and > 0, got {h_over_c_min}")
+    elif lattice is not None:
         th, ph = default_attitude_nodes()
         th = th if pitch_nodes is None else pitch_nodes
         ph = ph if roll_nodes is None else roll_nodes
@@ -200,14 +210,32 @@ class DatabasePlan:
     betas_w: np.ndarray
     check_h: tuple
     margin_over_c: float
+    att_index: np.ndarray
+    sampled: np.ndarray
+    precision: str
+
+    @property
+    def hs_att(self) -> np.ndarray:
+        """The heights of the attitude and free-stream-wake nodes (a subset of hs, hs[0] first)."""
+        return self.hs[self.att_index]
+
+    def wake_sampled(self) -> np.ndarray:
+        """(len(att_index), len(thetas_w)): the free-stream-wake pitch nodes that clear the ground."""
+        b0 = int(np.flatnonzero(self.phis == 0.0)[0]) if self.has_nodes else 0
+        cols = [int(np.flatnonzero(self.thetas == t)[0]) if self.has_nodes else 0 for t in self.thetas_w]
+        return self.sampled[:, cols, b0] if len(cols) else np.zeros((len(self.att_index), 0), bool)
 
     def tasks(self) -> list[tuple]:
         """("level", n) per height (level attitude, its check cases and its wake nodes at pitch 0),
-        ("attitude", n, a, b) per attitude node but level, ("free",) for free air."""
+        ("attitude", n, a, b) per attitude node but level where the lattice clears the ground,
+        ("free",) for free air."""
         out = [("level", n) for n in range(len(self.hs))]
         if self.has_nodes:
-            out += [("attitude", n, a, b) for n in range(len(self.hs)) for a, th in enumerate(self.thetas)
-                    for b, ph in enumerate(self.phis) if not (th == 0.0 and ph == 0.0)]
+            out += [("attitude", int(n), a, b) for m, n in enumerate(self.att_index)
+                    for a, th in enumerate(self.thetas) for b, ph in enumerate(self.phis)
+                    if not (th == 0.0 and ph == 0.0) and self.sampled[m, a, b]]
+            out += [("slope", int(n), axis) for m, n in enumerate(self.att_index) if not self.sampled[m].all()
+                    for axis in (SLOPE_AXES if not self.mirrored else SLOPE_AXES[:3])]
         return out + [("free",)]
 
     def describe(self, task) -> str:
@@ -217,6 +245,8 @@ class DatabasePlan:
         h = f"h/c {self.hs[task[1]]:.6g}"
         if task[0] == "level":
             return h
+        if task[0] == "slope":
+            return f"{h} attitude slope {task[2]}"
         return f"{h} pitch {math.degrees(self.thetas[task[2]]):.6g} roll {math.degrees(self.phis[task[3]]):.6g} deg"
 
     def as_dict(self) -> dict:
@@ -225,7 +255,7 @@ class DatabasePlan:
                 "has_nodes": self.has_nodes, "origin": list(self.origin), "rho": self.rho,
                 "height_point": list(self.hp), "has_wake": self.has_wake, "thetas_w": self.thetas_w.tolist(),
                 "alphas_w": self.alphas_w.tolist(), "betas_w": self.betas_w.tolist(), "check_h": list(self.check_h),
-                "h_step": H_STEP, "lambda_step": LAMBDA_STEP, "check_alphas_deg": list(CHECK_ALPHAS_DEG)}
+                "att_index": self.att_index.tolist(), "margin_over_c": self.margin_over_c, "h_step": H_STEP, "lambda_step": LAMBDA_STEP, "check_alphas_deg": list(CHECK_ALPHAS_DEG)}
 
 
 def _level_families(cfg, unit):
@@ -268,11 +298,26 @@ def run_task(lattice, plan: DatabasePlan, task) -> dict:
         if h in plan.check_h:
             ci, co = _check_cases(lattice, {h: unit}, origin, rho)
             out["check/inputs"], out["check/expected"] = ci, co
-        if plan.has_wake and 0.0 in plan.thetas_w:
+        if plan.has_wake and 0.0 in plan.thetas_w and n in plan.att_index:
             out.update(_wake_nodes(cfg, form, plan, plan.describe(task)))
         return out
+    if task[0] == "slope":
+        th, ph = SLOPE_ATTITUDES[task[2]]
+        t, _, _ = _attitude_families(lattice, plan, h, th, ph)
+        return {f"slope/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES}
     th, ph = float(plan.thetas[task[2]]), float(plan.phis[task[3]])
-    ncfg = Configuration(lattice, ground_at_h_over_c(lattice, h, th, ph, hp), origin, rho)
+    t, ncfg, nform = _attitude_families(lattice, plan, h, th, ph)
+    out = {f"att/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES}
+    if plan.has_wake and ph == 0.0 and th != 0.0 and th in plan.thetas_w:
+        out.update(_wake_nodes(ncfg, nform, plan, plan.describe(task)))
+    return out
+
+
+def _attitude_families(lattice, plan, h, th, ph):
+    """ATTITUDE_FAMILIES at h/c h, pitch th and roll th [rad] to the ground; the configuration and
+    its solver form (for the wake nodes)."""
+    c = lattice.reference.c_ref
+    ncfg = Configuration(lattice, ground_at_h_over_c(lattice, h, th, ph, plan.height_point), plan.origin, plan.rho)
     gu = unit_solution(ncfg)
     t = dict(apparent_mass(gu))
     dh = H_STEP * h * c
@@ -282,10 +327,48 @@ def run_task(lattice, plan: DatabasePlan, task) -> dict:
     for integ in INTEGRATIONS:
         for kk in ("K_F", "K_Q"):
             t[f"{kk}_{integ}"] = r[integ][kk]
-    out = {f"att/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES}
-    if plan.has_wake and ph == 0.0 and th != 0.0 and th in plan.thetas_w:
-        out.update(_wake_nodes(ncfg, nform, plan, plan.describe(task)))
+    return t, ncfg, nform
+
+
+def _slopes(results, att_index, sampled, family, mirrored):
+    """{m: (d/dtheta, d/dphi)} of a family at level attitude at the attitude heights m with nodes
+    too near the ground (central differences; roll mirrored on a symmetric lattice)."""
+    out = {}
+    for m, n in enumerate(att_index):
+        if sampled[m].all():
+            continue
+        val = {ax: results[("slope", int(n), ax)][f"slope/{family}"] for ax in SLOPE_AXES[:3]}
+        if mirrored:
+            signs = mirror_signs(family).reshape(val["roll+"].shape)
+            val["roll-"] = signs * val["roll+"]
+        else:
+            val["roll-"] = results[("slope", int(n), "roll-")][f"slope/{family}"]
+        out[m] = ((val["pitch+"] - val["pitch-"]) / (2 * LAMBDA_STEP), (val["roll+"] - val["roll-"]) / (2 * LAMBDA_STEP))
     return out
+
+
+def _fill_first_order(nodes, sampled, thetas, phis, level, slopes):
+    """Fill, in place, the attitude nodes (n_h, A, B, ...) not solved (sampled False: a lattice
+    point would come within the clearance margin of the ground) to first order about level
+    attitude at their height: level + theta dT/dtheta + phi dT/dphi (the slopes by `_slopes`).
+    Only attitudes near level are reachable there, where first order is what the ground allows."""
+    for m, a, b in zip(*np.nonzero(~sampled)):
+        d_th, d_ph = slopes[m]
+        nodes[m, a, b] = level[m] + thetas[a] * d_th + phis[b] * d_ph
+
+
+def _hold_increments(nodes, sampled, level=None):
+    """Fill, in place, the nodes not solved (sampled (n_h, ...) False: too near the ground) with the
+    level value at their height plus the node's increment over level at the lowest height where it
+    was solved (zero increment if it never was). nodes (n_h, *sampled.shape[1:], ...); level
+    (n_h, ...) the level attitude's values, None for increments (the wake's dK: level zero)."""
+    for idx in np.ndindex(*sampled.shape[1:]):
+        ok = np.flatnonzero(sampled[(slice(None),) + idx])
+        for m in np.flatnonzero(~sampled[(slice(None),) + idx]):
+            above = ok[ok > m]
+            base = 0.0 if level is None else level[m]
+            inc = 0.0 if above.size == 0 else nodes[(above[0],) + idx] - (0.0 if level is None else level[above[0]])
+            nodes[(m,) + idx] = base + inc
 
 
 def _var(name, dims, values) -> xr.Variable:
@@ -294,7 +377,8 @@ def _var(name, dims, values) -> xr.Variable:
 
 def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
                   pitch_nodes="default", roll_nodes="default", wake_nodes="default",
-                  margin_over_c: float = CLEARANCE_MARGIN_OVER_C) -> DatabasePlan:
+                  margin_over_c: float = CLEARANCE_MARGIN_OVER_C, h_over_c_min: float | None = None,
+                  attitude_heights="all", precision: str = "float64", wake_pitch_nodes=None) -> DatabasePlan:
     """What the database of `lattice` samples: `h_over_c` (default: `default_grid`), attitude nodes,
     free-stream-wake nodes (checked here, before any solve).
 
@@ -306,7 +390,20 @@ def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=N
 
     wake_nodes: (alpha_w, beta_w) nodes [rad] of the free-stream-wake correction dK, sampled at
     lambda0 ("default": `WAKE_ALPHA_NODES_DEG` x `WAKE_BETA_NODES_DEG`, beta mirrored); None: the
-    model keeps the tensors' body-x wake.
+    model keeps the tensors' body-x wake. Their alpha range is the envelope's. wake_pitch_nodes
+    [rad]: the correction's pitch nodes, among the attitude nodes (default `WAKE_PITCH_NODES_DEG`).
+
+    h_over_c_min: the lowest height of the default grid (default: where the whole attitude box
+    clears the ground by the margin). Below the height where a node's attitude clears the ground
+    by the margin the node is not solved (the lattice would touch the ground or come within the
+    margin of it): `assemble_database` holds its attitude increment from the lowest height where
+    it was solved, and the model refuses the states in contact (the envelope is the attitude box
+    and the ground clearance of every lattice point).
+
+    attitude_heights: the heights of the attitude and wake nodes: "all" the grid, "sparse" every
+    height up to h/c 1 and every other one above up to h/c 25 (the attitude effect varies slowly
+    there), or a list of grid heights. precision: "float64" or "float32" for the attitude and wake
+    node data (float32: 7 significant digits, a smaller file).
 
     """
     th_def, ph_def = default_attitude_nodes()
@@ -325,11 +422,26 @@ def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=N
     if has_nodes and (0.0 not in thetas or 0.0 not in phis):
         raise ValueError("the attitude nodes must contain level attitude (pitch 0 and roll 0)")
     box = _attitude_box(thetas, phis, mirrored) if has_nodes else _attitude_box(th_def, ph_def, True)
-    hs = np.unique(np.asarray(default_grid(lattice, height_point, thetas if has_nodes else None,
-                                           phis if has_nodes else None, margin_over_c)
-                              if h_over_c is None else h_over_c, float))
+    if h_over_c is None:
+        h_over_c = default_grid(lattice, height_point, thetas if has_nodes else None, phis if has_nodes else None,
+                                margin_over_c, h_over_c_min)
+    hs = np.unique(np.asarray(h_over_c, float))
     if np.any(~np.isfinite(hs)) or np.any(hs <= 0):
         raise ValueError(f"h/c samples must be finite and > 0, got {hs.tolist()}")
+    touch = lowest_height(lattice, height_point, (0.0, 0.0), (0.0, 0.0), 0.0)
+    if hs[0] <= touch:
+        raise ValueError(f"at h/c {hs[0]:g} (level attitude, h at {height_point}) the lattice touches the ground: "
+                         f"the lowest height is above h/c {touch:.4g}")
+    if precision not in ("float64", "float32"):
+        raise ValueError(f"precision must be 'float64' or 'float32', got {precision!r}")
+    att_index = _attitude_heights(hs, attitude_heights)
+    sampled = np.ones((att_index.size, thetas.size, phis.size), bool)
+    if has_nodes:
+        for m, n in enumerate(att_index):
+            for a, th in enumerate(thetas):
+                for b, ph in enumerate(phis):
+                    sampled[m, a, b] = (th == 0.0 and ph == 0.0) or \
+                        hs[n] >= lowest_height(lattice, height_point, (th, th), (ph, ph), margin_over_c)
     origin = tuple(np.asarray(lattice.reference_points["apex"] if origin is None else origin, float))
     hp_name, hp = lattice.point(height_point)
     if isinstance(wake_nodes, str) and wake_nodes == "default":
@@ -342,7 +454,8 @@ def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=N
             raise ValueError("free-stream-wake nodes need a mirror-symmetric lattice and beta nodes from 0 up")
         # the correction's pitch nodes: those of WAKE_PITCH_NODES_DEG among the attitude nodes (their
         # unit solutions serve both), all of them if the attitude nodes hold none of those
-        thetas_w = np.array([t for t in thetas if any(abs(math.degrees(t) - d) < 1e-9 for d in WAKE_PITCH_NODES_DEG)])
+        pitch_w = WAKE_PITCH_NODES_DEG if wake_pitch_nodes is None else np.degrees(wake_pitch_nodes)
+        thetas_w = np.array([t for t in thetas if any(abs(math.degrees(t) - d) < 1e-9 for d in pitch_w)])
         if not has_nodes:
             thetas_w = np.zeros(1)
         elif thetas_w.size == 0:
@@ -353,20 +466,40 @@ def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=N
                         box=box, origin=origin, rho=float(rho), height_point=height_point, hp_name=hp_name,
                         hp=tuple(float(x) for x in hp), has_wake=has_wake, thetas_w=thetas_w, alphas_w=alphas_w,
                         betas_w=betas_w, check_h=tuple(float(x) for x in _check_heights(hs)),
-                        margin_over_c=margin_over_c)
+                        margin_over_c=margin_over_c, att_index=att_index, sampled=sampled, precision=precision)
+
+
+def _attitude_heights(hs, rule) -> np.ndarray:
+    """Indices into hs of the attitude-node heights (`plan_database`'s attitude_heights)."""
+    if isinstance(rule, str):
+        if rule == "all":
+            return np.arange(hs.size)
+        if rule == "sparse":
+            low = [n for n in range(hs.size) if hs[n] <= 1.0 + 1e-12]
+            high = [n for n in range(hs.size) if 1.0 + 1e-12 < hs[n] <= 25.0 + 1e-9]
+            idx = low + high[1::2] + ([high[-1]] if high and len(high) % 2 == 1 else [])
+            return np.array(sorted(set(idx)), dtype=np.int64)
+        raise ValueError(f"attitude heights must be 'all', 'sparse' or a list of heights, got {rule!r}")
+    want = np.unique(np.asarray(rule, float))
+    idx = [int(np.argmin(np.abs(hs - w))) for w in want]
+    if any(abs(hs[i] - w) > 1e-9 * w for i, w in zip(idx, want)):
+        raise ValueError(f"attitude heights {want.tolist()} must be heights of the grid {hs.tolist()}")
+    if 0 not in idx:
+        raise ValueError(f"attitude heights must include the lowest height h/c {hs[0]:g}")
+    return np.array(idx, dtype=np.int64)
 
 
 def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
                    degree: int = 3, fit_min: float = 0.25, name: str = "wing", progress=None,
                    pitch_nodes="default", roll_nodes="default", wake_nodes="default",
-                   margin_over_c: float = CLEARANCE_MARGIN_OVER_C) -> xr.Dataset:
+                   margin_over_c: float = CLEARANCE_MARGIN_OVER_C, **plan_options) -> xr.Dataset:
     """The tensor database of `lattice`: `plan_database`, every task of the plan (`run_task`) one
     after the other here, `assemble_database` (`pipelines.regen` caches and distributes the
     tasks). progress(done, total, label) after every task. BLAS is kept to one thread: the small
     LU factorisations gain nothing from more, and its spinning threads starve the numba kernels'
-    threads (2.5 times slower on two cores)."""
+    threads (2.5 times slower on two cores). plan_options: the rest of `plan_database`'s."""
     plan = plan_database(lattice, h_over_c, height_point, origin, rho, pitch_nodes, roll_nodes, wake_nodes,
-                         margin_over_c)
+                         margin_over_c, **plan_options)
     tasks = plan.tasks()
     results = []
     with threadpool_limits(limits=1, user_api="blas"):
@@ -387,26 +520,39 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
     origin, rho, symmetric, mirrored, box = plan.origin, plan.rho, plan.symmetric, plan.mirrored, plan.box
     hp_name, hp, margin_over_c = plan.hp_name, np.array(plan.hp), plan.margin_over_c
     samples = {k: [results[("level", n)][f"level/{k}"] for n in range(len(hs))] for k in FAMILIES + K_NAMES}
+    att_index, sampled = plan.att_index, plan.sampled
+    dtype = np.dtype(plan.precision)
     att = {}
     if has_nodes:
         for f in ATTITUDE_FAMILIES:
-            att[f] = np.zeros((len(hs), len(thetas), len(phis)) + samples[f][0].shape)
-            for n in range(len(hs)):
+            att[f] = np.zeros((len(att_index), len(thetas), len(phis)) + samples[f][0].shape)
+            for m, n in enumerate(att_index):
                 for a, th in enumerate(thetas):
                     for b, ph in enumerate(phis):
-                        att[f][n, a, b] = (samples[f][n] if th == 0.0 and ph == 0.0
-                                           else results[("attitude", n, a, b)][f"att/{f}"])
+                        if th == 0.0 and ph == 0.0:
+                            att[f][m, a, b] = samples[f][n]
+                        elif sampled[m, a, b]:
+                            att[f][m, a, b] = results[("attitude", n, a, b)][f"att/{f}"]
+            _fill_first_order(att[f], sampled, thetas, phis, np.array([samples[f][n] for n in att_index]),
+                              _slopes(results, att_index, sampled, f, mirrored))
+            att[f] = att[f].astype(dtype)
     free = {k[5:]: v for k, v in results[("free",)].items() if k.startswith("free/")}
     if has_wake:
-        wake = {k: np.zeros((len(hs) + 1, len(thetas_w), len(alphas_w), len(betas_w), 6, 6, 3)) for k in WAKE_NAMES}
-        for n in range(len(hs)):
+        wake_sampled = plan.wake_sampled()
+        wake = {k: np.zeros((len(att_index) + 1, len(thetas_w), len(alphas_w), len(betas_w), 6, 6, 3))
+                for k in WAKE_NAMES}
+        for m, n in enumerate(att_index):
             for t, th in enumerate(thetas_w):
+                if not wake_sampled[m, t]:
+                    continue
                 task = ("level", n) if th == 0.0 else ("attitude", n, int(np.flatnonzero(thetas == th)[0]),
                                                        int(np.flatnonzero(phis == 0.0)[0]))
                 for k in WAKE_NAMES:
-                    wake[k][n, t] = results[task][f"wake/{k}"]
+                    wake[k][m, t] = results[task][f"wake/{k}"]
         for k in WAKE_NAMES:  # free air knows no pitch to the ground
-            wake[k][len(hs)] = results[("free",)][f"wake/{k}"]
+            wake[k][len(att_index)] = results[("free",)][f"wake/{k}"]
+            _hold_increments(wake[k][:-1], wake_sampled)
+            wake[k] = wake[k].astype(dtype)
     check = [results[("level", n)] for n in range(len(hs)) if "check/inputs" in results[("level", n)]]
     ci = np.concatenate([r["check/inputs"] for r in check])
     co = np.concatenate([r["check/expected"] for r in check])
@@ -423,11 +569,15 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
         data[k] = _var(k, dims, arr)
     for k in TENSORS + K_NAMES:
         data[k + "_inf"] = _var(k + "_inf", data[k].dims[1:], free[k])
+    if has_nodes or has_wake:
+        coords["h_over_c_att"] = ("h_over_c_att", plan.hs_att, {"units": "1", "long_name": "heights of the attitude "
+                                                                                       "and free-stream wake nodes"})
     if has_nodes:
         coords["theta"] = ("theta", thetas, {"units": "rad", "long_name": "pitch to the ground of the attitude nodes"})
         coords["phi"] = ("phi", phis, {"units": "rad", "long_name": "roll to the ground of the attitude nodes"})
         for f, arr in att.items():
-            data[f + "_att"] = _var(f + "_att", ("h_over_c", "theta", "phi") + data[f].dims[1:], arr)
+            data[f + "_att"] = _var(f + "_att", ("h_over_c_att", "theta", "phi") + data[f].dims[1:], arr)
+        data["attitude_sampled"] = _var("attitude_sampled", ("h_over_c_att", "theta", "phi"), sampled.astype(np.int8))
     if has_wake:
         coords["alpha_w"] = ("alpha_w", alphas_w, {"units": "rad", "long_name": "angle of attack of the free-stream "
                                                                                  "wake nodes"})
@@ -436,7 +586,7 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
         coords["theta_w"] = ("theta_w", thetas_w, {"units": "rad", "long_name": "pitch to the ground of the "
                                                                                "free-stream wake nodes (roll 0)"})
         for k, arr in wake.items():
-            data[k] = _var(k, ("h_over_c", "theta_w", "alpha_w", "beta_w", "i", "i2", "j"), arr[:-1])
+            data[k] = _var(k, ("h_over_c_att", "theta_w", "alpha_w", "beta_w", "i", "i2", "j"), arr[:-1])
             data[k + "_inf"] = _var(k + "_inf", ("theta_w", "alpha_w", "beta_w", "i", "i2", "j"), arr[-1])
     fits_done = int((hs >= fit_min).sum()) >= degree + 1
     if fits_done:
@@ -477,7 +627,8 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
     envelope = {"h_over_c": [float(hs[0]), "inf"],
                 "theta_deg": [math.degrees(box[0][0]), math.degrees(box[0][1])],
                 "phi_deg": [math.degrees(box[1][0]), math.degrees(box[1][1])],
-                "alpha_deg": [min(CHECK_ALPHAS_DEG), max(CHECK_ALPHAS_DEG)],
+                "alpha_deg": ([math.degrees(alphas_w[0]), math.degrees(alphas_w[-1])] if has_wake
+                              else [min(CHECK_ALPHAS_DEG), max(CHECK_ALPHAS_DEG)]),
                 "beta_deg": [-BETA_LIMIT_DEG, BETA_LIMIT_DEG]}
     solver = dataclasses.asdict(settings)
     solver.update({"n_rings": int(lattice.n_rings), "h_step": H_STEP, "lambda_step": LAMBDA_STEP})
@@ -503,6 +654,10 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
         "conventions": "body axes x forward, y starboard, z down; first index unit problem, last direction; "
                        "lambda0 = (0, 0, 1)",
         "attitude_nodes": int(has_nodes),
+        "attitude_precision": plan.precision,
+        "attitude_fill": "a node whose attitude brings a lattice point within the clearance margin of the ground "
+                         "is not solved: it holds its increment over level attitude from the lowest height where "
+                         "it was (attitude_sampled 0)",
         "attitude_model": ("cubic interpolation of the attitude nodes" + (", roll mirrored" if mirrored else ""))
                           if has_nodes else "first order in lambda - lambda0 through H (no attitude nodes)",
         "roll_symmetric": int(symmetric),

@@ -69,7 +69,7 @@ _SLACK = 1e-9
 #: the kernels' integer argument: sel (okf, okq, acols (4), wcols (4)), flags (6), then the packed
 #: float-table rows, the packed int-table rows and the int tables (`Model._config`)
 _INT_HEAD = 16
-_N_FLOAT_TABLES = 20
+_N_FLOAT_TABLES = 21
 _N_INT_TABLES = 3
 #: fewest states worth starting the threads for
 PARALLEL_FROM = 64
@@ -224,10 +224,11 @@ def _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, o
            tn, pn, acols, adest, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo,
            flags, env, out, status, info):
     """Loads of state n. geo = (c, b, S, rho_ratio, rho); flags = (paper, attitude_effect,
-    quasi_steady, has_att, has_hdot, free-stream wake correction); env = (h/c low, theta low, high, phi low, high, alpha low,
-    high, beta low, high) [rad]. status 0 ok, 1-5 envelope (_STATUS), 6 contact (info: point), 7 V = 0,
-    8 a non-finite velocity, rate or normal, 9 a ground normal not of unit length, 10 h not > 0 (inf:
-    free air) or a non-finite sink rate.
+    quasi_steady, has_att, has_hdot, free-stream wake correction); env = (h/c low, theta low, high,
+    phi low, high, alpha low, high, beta low, high) [rad], least clearance [m]. status 0 ok, 1-5
+    envelope (_STATUS), 6 contact (info: point), 7 V = 0, 8 a non-finite velocity, rate or normal,
+    9 a ground normal not of unit length, 10 h not > 0 (inf: free air) or a non-finite sink rate,
+    11 a lattice point nearer the ground than env[9] (info: point, clearance).
     out columns: F (3) [N], Q about the point (3) [N m], the coefficients of _KEYS, gamma, beta, V,
     alpha, clearance [m]."""
     c, b, S, rho_ratio, rho = geo[0], geo[1], geo[2], geo[3], geo[4]
@@ -274,6 +275,11 @@ def _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, o
             status[n] = 6
             info[n, 0] = kmin
             return
+        if clear < env[9] * (1.0 - _SLACK):  # nearer the ground than any solved attitude node
+            status[n] = 11
+            info[n, 0] = kmin
+            info[n, 1] = clear
+            return
         vals = (hc, theta, phi, alpha, beta)
         for s in (0, 3, 4, 1, 2):  # h/c, alpha, beta, then the attitude
             if s == 0:
@@ -312,7 +318,7 @@ def _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, o
         elif (not paper) and has_att:
             f1, w1 = _weights(wt, tn, theta)
             f2, w2 = _weights(wp, pn, phi)
-            _node_row(ax, acoef, atail, f1, w1, f2, w2, 0, np.ones(1), acols, adest, hc, row, False)
+            _node_row(ax, acoef, atail, f1, w1, f2, w2, 0, np.ones(1), acols, adest, hc, row, True)
             dlam[:] = 0.0  # the tensors are interpolated at this lambda
         if wake_on and not paper:
             # the rigid wake along the free stream of the tensor origin's velocity
@@ -385,8 +391,9 @@ def _tables(fb, ints):
     off = _v(ib, im, 0)
     adest = _v(ib, im, 1)
     wdest = _v(ib, im, 2)
+    ax = _v(fb, fm, 20)
     return (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel,
-            r_hp_rel, env, off, adest, wdest)
+            r_hp_rel, env, off, adest, wdest, ax)
 
 
 @njit(cache=True, fastmath=False)
@@ -395,13 +402,13 @@ def _evaluate(states, about_rel, fb, ints, geo):
     states (n, 11): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot [m/s];
     sel = (okf, okq, acols (4), wcols (4)) of the integration."""
     (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
-     env, off, adest, wdest) = _tables(fb, ints)
+     env, off, adest, wdest, ax) = _tables(fb, ints)
     sel, flags = ints[:10], ints[10:16] != 0
     out, status, info = _outputs(states.shape[0])
     bad = -1
     for n in range(states.shape[0]):
         _state(n, states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9], states[:, 10], about_rel, lx, lcoef,
-               ltail, off, sel[0], sel[1], lx, acoef, atail, wt, wp, tn, pn, sel[2:6], adest, wcoef, wtail, wtt, wtn,
+               ltail, off, sel[0], sel[1], ax, acoef, atail, wt, wp, tn, pn, sel[2:6], adest, wcoef, wtail, wtt, wtn,
                wat, wbt, wan, wbn, sel[6:10], wdest, pts_rel, r_hp_rel, geo, flags, env, out, status, info)
         if bad < 0 and status[n] != 0:
             bad = n
@@ -431,12 +438,12 @@ def _outputs(n):
 def _evaluate_parallel(states, about_rel, fb, ints, geo):
     """Loads of every state, states shared among the threads."""
     (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
-     env, off, adest, wdest) = _tables(fb, ints)
+     env, off, adest, wdest, ax) = _tables(fb, ints)
     sel, flags = ints[:10], ints[10:16] != 0
     out, status, info = _outputs(states.shape[0])
     for n in prange(states.shape[0]):
         _state(n, states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9], states[:, 10], about_rel, lx, lcoef,
-               ltail, off, sel[0], sel[1], lx, acoef, atail, wt, wp, tn, pn, sel[2:6], adest, wcoef, wtail, wtt, wtn,
+               ltail, off, sel[0], sel[1], ax, acoef, atail, wt, wp, tn, pn, sel[2:6], adest, wcoef, wtail, wtt, wtn,
                wat, wbt, wan, wbn, sel[6:10], wdest, pts_rel, r_hp_rel, geo, flags, env, out, status, info)
     for n in range(states.shape[0]):
         if status[n] != 0:
@@ -510,24 +517,33 @@ class Model:
         self._k = {i: (slices[f"K_F_{i}"].start, slices[f"K_Q_{i}"].start) for i in INTEGRATIONS}
         # attitude nodes
         self.has_attitude = "M_att" in ds
+        # the attitude and wake nodes have heights of their own (a subset of the level samples)
+        hs_att = ds["h_over_c_att"].values.astype(float) if "h_over_c_att" in ds.coords else hs
         if self.has_attitude:
             th = ds["theta"].values.astype(float)
             ph = ds["phi"].values.astype(float)
             parts = [_packed(f, ds[f + "_att"].values.reshape((-1,) + ds[f].shape[1:])).reshape(
-                hs.size, th.size, ph.size, -1) for f in ATTITUDE_FAMILIES]
+                hs_att.size, th.size, ph.size, -1) for f in ATTITUDE_FAMILIES]
             signs = np.concatenate([_packed(f, mirror_signs(f).reshape((1,) + ds[f].shape[1:])).reshape(-1)
                                     for f in ATTITUDE_FAMILIES])
-            data = np.concatenate(parts, axis=3)
+            # increments over level attitude at the node heights: the dense level splines carry the
+            # height variation, the sparser node heights only the attitude effect
+            at_level = np.searchsorted(hs, hs_att)
+            level = np.concatenate([_packed(f, ds[f].values[at_level]).reshape(hs_att.size, -1)
+                                    for f in ATTITUDE_FAMILIES], axis=1)
+            data = np.concatenate(parts, axis=3) - level[:, None, None, :]
+            solved = (ds["attitude_sampled"].values != 0 if "attitude_sampled" in ds
+                      else np.ones(data.shape[:3], bool))
             if int(at["roll_symmetric"]) and ph[0] >= 0.0 and ph.size > 1:
                 k0 = 1 if ph[0] == 0.0 else 0
                 data = np.concatenate([data[:, :, k0:][:, :, ::-1] * signs, data], axis=2)
+                solved = np.concatenate([solved[:, :, k0:][:, :, ::-1], solved], axis=2)
                 ph = np.concatenate([-ph[k0:][::-1], ph])
-            att_free = np.concatenate([_packed(f, ds[f + "_inf"].values[None]).reshape(-1) if f + "_inf" in ds
-                                       else np.zeros(int(np.prod(ds[f].shape[1:]))) for f in ATTITUDE_FAMILIES])
+            att_free = np.zeros(data.shape[3])  # free air knows no attitude
             ax_t, ax_p = SplineAxis.build(th), SplineAxis.build(ph)
-            data = ax_p.coefficients(ax_t.coefficients(data, 1), 2)
             free_b = np.broadcast_to(att_free, data.shape[1:3] + (data.shape[3],))
-            self._acoef, self._atail = _node_splines(hs, data[:, :, :, None], free_b[:, :, None])
+            self._acoef, self._atail = _node_splines(hs_att, data[:, :, :, None], free_b[:, :, None],
+                                                     solved[:, :, :, None], (ax_t, ax_p))
             self._theta_nodes, self._phi_nodes = th, ph
             self._tn, self._pn = ax_t.breaks, ax_p.breaks
             self._wt, self._wp = ax_t.table(), ax_p.table()
@@ -550,7 +566,7 @@ class Model:
             self._wt = self._wp = SplineAxis.build([0.0]).table()
             self._adest = np.zeros(1, dtype=np.int64)
             self._acols = {i: np.zeros(4, dtype=np.int64) for i in INTEGRATIONS}
-        self._ax = self._lx
+        self._ax = np.log(hs_att)  # the breaks of _node_splines (HeightSpline.x)
         # free-stream-wake correction of K on (alpha_w, beta_w) nodes at lambda0, beta mirrored
         self.has_wake = "dK_F_pressure_jump" in ds
         if self.has_wake:
@@ -558,7 +574,7 @@ class Model:
             an = ds["alpha_w"].values.astype(float)
             bn = ds["beta_w"].values.astype(float)
             shape = (tw.size, an.size, bn.size)
-            data = np.concatenate([_packed(k, ds[k].values.reshape((-1, 6, 6, 3))).reshape((hs.size,) + shape + (-1,))
+            data = np.concatenate([_packed(k, ds[k].values.reshape((-1, 6, 6, 3))).reshape((hs_att.size,) + shape + (-1,))
                                    for k in WAKE_NAMES], axis=4)
             wfree = np.concatenate([_packed(k, ds[k + "_inf"].values.reshape((-1, 6, 6, 3))).reshape(shape + (-1,))
                                     for k in WAKE_NAMES], axis=3)
@@ -569,9 +585,12 @@ class Model:
                 wfree = np.concatenate([wfree[:, :, 1:][:, :, ::-1] * signs, wfree], axis=2)
                 bn = np.concatenate([-bn[1:][::-1], bn])
             axes = [SplineAxis.build(x) for x in (tw, an, bn)]
-            for k, axis in enumerate(axes):
-                data, wfree = axis.coefficients(data, k + 1), axis.coefficients(wfree, k)
-            self._wcoef, self._wtail = _node_splines(hs, data, wfree)
+            solved = np.ones(data.shape[:2], bool)
+            if "attitude_sampled" in ds:
+                b0 = int(np.flatnonzero(ds["phi"].values == 0.0)[0])
+                cols = [int(np.argmin(np.abs(ds["theta"].values - t))) for t in tw]
+                solved = ds["attitude_sampled"].values[:, cols, b0] != 0
+            self._wcoef, self._wtail = _node_splines(hs_att, data, wfree, solved[:, :, None, None], axes)
             self._wtn, self._wan, self._wbn = (axis.breaks for axis in axes)
             self._wtt, self._wat, self._wbt = (axis.table() for axis in axes)
             self._wdest = np.concatenate([np.arange(slices[k[1:]].start, slices[k[1:]].stop)
@@ -590,15 +609,19 @@ class Model:
         self.point_surface = ds["lattice_point_surface"].values.astype(int)
         self.surface_names = json.loads(at["surface_names"])
         self._pts_rel = np.ascontiguousarray(self.points - self.height_point)
+        # the least clearance of the envelope [m]: the database holds no attitude node nearer the ground
+        self.clearance_margin = float(at.get("clearance_margin_over_c", 0.0)) * self.c
         self._r_hp_rel = self.height_point - self.origin
         d = math.radians
         self._env = np.array([float(env["h_over_c"][0]), d(env["theta_deg"][0]), d(env["theta_deg"][1]),
                               d(env["phi_deg"][0]), d(env["phi_deg"][1]), d(env["alpha_deg"][0]),
-                              d(env["alpha_deg"][1]), d(env["beta_deg"][0]), d(env["beta_deg"][1])])
+                              d(env["alpha_deg"][1]), d(env["beta_deg"][0]), d(env["beta_deg"][1]),
+                              self.clearance_margin])
         self.attitude_model = str(at.get("attitude_model", ""))
         self._fb, self._fm = _pack([self._lx, self._lcoef, self._ltail, self._acoef, self._atail, self._wt, self._wp,
                                     self._tn, self._pn, self._wcoef, self._wtail, self._wat, self._wbt, self._wan,
-                                    self._wbn, self._pts_rel, self._r_hp_rel, self._env, self._wtt, self._wtn],
+                                    self._wbn, self._pts_rel, self._r_hp_rel, self._env, self._wtt, self._wtn,
+                                    self._ax],
                                    np.float64)
         self._ib, self._im = _pack([self._off, self._adest, self._wdest], np.int64)
         assert self._fm.shape[0] == _N_FLOAT_TABLES and self._im.shape[0] == _N_INT_TABLES
@@ -676,6 +699,10 @@ class Model:
             raise ValueError(f"the ground normal must be a unit vector, got |lambda| = {info[1]:.12g}")
         if code == 10:
             raise ValueError(f"h must be > 0 m (inf: free air) and the sink rate finite, got h = {h!r}")
+        if code == 11:
+            k = int(info[0])
+            raise EnvelopeError(f"clearance of lattice point {k} ({self.surface_names[self.point_surface[k]]}) over c",
+                                float(info[1]) / self.c, self.clearance_margin / self.c, math.inf)
         name, unit = _STATUS[code]
         e = self.envelope
         if code == 1:
@@ -776,16 +803,22 @@ class Model:
 _UPPER = np.triu_indices(6)
 
 
-def _node_splines(hs, data, free):
-    """Height splines of node data (n_h, A, B, C, ncol) with free-air values (A, B, C, ncol):
-    coefficients (n_h - 1, A, B, C, 4, ncol) and tails (A, B, C, 3, ncol) for `_node_row`."""
+def _node_splines(hs, data, free, solved=None, axes=()):
+    """Height splines of node values (n_h, A, B, C, ncol) with free-air values (A, B, C, ncol),
+    solved (n_h, A, B, C) the nodes solved rather than filled (`HeightSpline.build_solved`), then
+    the B-spline coefficients over the node axes (axes: a `SplineAxis` per node axis, in order;
+    linear, so taken of the height polynomials): coefficients (n_h - 1, A, B, C, 4, ncol) and
+    tails (A, B, C, 3, ncol) for `_node_row`."""
     shape = data.shape[1:4]
+    solved = np.ones(data.shape[:4], bool) if solved is None else np.broadcast_to(solved, data.shape[:4])
     coef = np.empty((hs.size - 1,) + shape + (4, data.shape[4]))
     tail = np.empty(shape + (3, data.shape[4]))
     for idx in np.ndindex(*shape):
-        sp = HeightSpline.build(hs, data[(slice(None),) + idx], free[idx])
+        sp = HeightSpline.build_solved(hs, data[(slice(None),) + idx], free[idx], solved[(slice(None),) + idx])
         coef[(slice(None),) + idx] = sp.coef
         tail[idx] = sp.tail
+    for k, axis in enumerate(axes):
+        coef, tail = axis.coefficients(coef, k + 1), axis.coefficients(tail, k)
     return np.ascontiguousarray(coef), np.ascontiguousarray(tail)
 
 

@@ -12,7 +12,7 @@ load.
 
 from __future__ import annotations
 
-SCHEMA_VERSION = "2.0"
+SCHEMA_VERSION = "2.1"
 
 LABELS_I = ("u", "v", "w", "p", "q", "r")
 LABELS_J = ("x", "y", "z")
@@ -114,6 +114,9 @@ def variable_attrs(name: str) -> dict:
                                         "inputs, moments about the tensor origin", "units": "1"},
         "lattice_points": {"long_name": "lattice grid nodes and ring corners, body axes (clearance)", "units": "m"},
         "lattice_point_surface": {"long_name": "index into surface_names of each lattice point", "units": "1"},
+        "attitude_sampled": {"long_name": "1 where the attitude node was solved, 0 where a lattice point would come "
+                                          "within the clearance margin of the ground (increment held from above)",
+                             "units": "1"},
     }
     if name in fixed:
         return fixed[name]
@@ -139,12 +142,13 @@ def required_variables(attrs) -> dict:
         req["fit_ok"] = ("family",)
     if int(attrs.get("attitude_nodes", 0)):
         for f in TENSORS + SINK:
-            req[f + "_att"] = ("h_over_c", "theta", "phi", "i", "j")
+            req[f + "_att"] = ("h_over_c_att", "theta", "phi", "i", "j")
         for k in K_NAMES:
-            req[k + "_att"] = ("h_over_c", "theta", "phi", "i", "i2", "j")
+            req[k + "_att"] = ("h_over_c_att", "theta", "phi", "i", "i2", "j")
+        req["attitude_sampled"] = ("h_over_c_att", "theta", "phi")
     if int(attrs.get("wake_nodes", 0)):
         for k in WAKE_NAMES:
-            req[k] = ("h_over_c", "theta_w", "alpha_w", "beta_w", "i", "i2", "j")
+            req[k] = ("h_over_c_att", "theta_w", "alpha_w", "beta_w", "i", "i2", "j")
             req[k + "_inf"] = ("theta_w", "alpha_w", "beta_w", "i", "i2", "j")
     req["check_inputs"] = ("check", "check_input")
     req["check_expected"] = ("check", "check_output")

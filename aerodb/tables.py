@@ -74,6 +74,45 @@ class HeightSpline:
         c1 = slope_t - 2.0 * c2 * t_top
         return cls(x, coef, np.ascontiguousarray(np.stack([f_inf, c1, c2])))
 
+    @classmethod
+    def build_solved(cls, h_over_c, samples, free, solved) -> "HeightSpline":
+        """The spline of samples of which only some were solved (solved (n,) bool, the rest filled
+        by a rule of the caller's): all solved, `build`; else a C1 piecewise-cubic Hermite in
+        log(h/c) whose slope at a solved sample is the three-point one of solved samples alone
+        (one-sided at the edge of a solved run), so that filled samples shape only the intervals
+        that touch them; the free-air tail as in `build`."""
+        h = np.asarray(h_over_c, float)
+        ok = np.asarray(solved, bool)
+        if ok.all():
+            return cls.build(h, samples, free)
+        y = np.asarray(samples, float).reshape(h.size, -1)
+        f_inf = np.asarray(free, float).reshape(-1)
+        x = np.log(h)
+        slope = np.empty_like(y)
+        for k in range(h.size):
+            pool = [j for j in range(h.size) if ok[j] == ok[k]]
+            pos = pool.index(k)
+            near = pool[max(0, pos - 1):pos + 2]
+            if len(near) == 2 and len(pool) >= 3:  # one-sided: three points on one side
+                near = pool[:3] if pos == 0 else pool[-3:]
+            if len(near) == 1:  # a lone sample: the slope to the nearest other sample
+                j = k + 1 if k + 1 < h.size else k - 1
+                slope[k] = (y[j] - y[k]) / (x[j] - x[k])
+                continue
+            slope[k] = _parabola_slope(x[near], y[near], x[k])
+        coef = np.zeros((h.size - 1, 4, y.shape[1]))
+        for k in range(h.size - 1):
+            d = x[k + 1] - x[k]
+            dy = (y[k + 1] - y[k]) / d
+            coef[k, 0], coef[k, 1] = y[k], slope[k]
+            coef[k, 2] = (3.0 * dy - 2.0 * slope[k] - slope[k + 1]) / d
+            coef[k, 3] = (slope[k] + slope[k + 1] - 2.0 * dy) / d ** 2
+        t_top, dt_dh = tau_and_slope(float(h[-1]))
+        slope_t = slope[-1] / (h[-1] * dt_dh)
+        c2 = (slope_t * t_top - (y[-1] - f_inf)) / t_top ** 2
+        c1 = slope_t - 2.0 * c2 * t_top
+        return cls(x, np.ascontiguousarray(coef), np.ascontiguousarray(np.stack([f_inf, c1, c2])))
+
     def __call__(self, h_over_c: float) -> np.ndarray:
         """Plain-numpy evaluation at one h/c (the kernels' twin, for tests and set-up)."""
         h = float(h_over_c)
@@ -85,6 +124,17 @@ class HeightSpline:
         d = xv - self.x[k]
         c = self.coef[k]
         return c[0] + d * (c[1] + d * (c[2] + d * c[3]))
+
+
+def _parabola_slope(xs, ys, at):
+    """Slope at `at` of the polynomial through (xs, ys) (2 or 3 points; ys (m, ncol))."""
+    if len(xs) == 2:
+        return (ys[1] - ys[0]) / (xs[1] - xs[0])
+    x0, x1, x2 = xs
+    l0 = (2 * at - x1 - x2) / ((x0 - x1) * (x0 - x2))
+    l1 = (2 * at - x0 - x2) / ((x1 - x0) * (x1 - x2))
+    l2 = (2 * at - x0 - x1) / ((x2 - x0) * (x2 - x1))
+    return l0 * ys[0] + l1 * ys[1] + l2 * ys[2]
 
 
 def cardinal_weights(nodes) -> np.ndarray:

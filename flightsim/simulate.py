@@ -5,7 +5,8 @@ controls (or a function of time giving them) and returns an xarray Dataset over 
 states (`flightsim.dynamics.STATE_NAMES`), the controls, V, alpha, beta, the c.g. height, the
 clearance of the lowest lattice point (when the aerodynamics knows its lattice) and the
 aerodynamic CL, CD, Cm. The integration stops at touchdown, the terminal event of the clearance
-reaching zero: `attrs["end"]` says "touchdown" with the time and the lattice point, "envelope"
+reaching zero (a database's clearance margin, where its envelope ends: "envelope" then):
+`attrs["end"]` says "touchdown" with the time and the lattice point, "envelope"
 (with the database's message) when the state leaves the database (the lowest height is an event
 of its own, located exactly; another variable ends the run at the last step inside), or "t_end".
 """
@@ -43,8 +44,10 @@ def simulate(model, state0, controls, t_end: float, rtol: float = 1e-9, atol: fl
     has_clearance = hasattr(aero, "clearance")
     # the database's lowest height, an event of its own: a run down to it stops there exactly
     h_min = None
+    margin = 0.0  # a database's least clearance: it holds no attitude nearer the ground
     if hasattr(aero, "model") and hasattr(aero, "height_point"):
         h_min = float(aero.model.envelope["h_over_c"][0]) * aero.model.c
+        margin = float(getattr(aero.model, "clearance_margin", 0.0))
 
     def rhs(t, x):
         try:
@@ -52,6 +55,8 @@ def simulate(model, state0, controls, t_end: float, rtol: float = 1e-9, atol: fl
         except ContactError:  # a trial step probing below the ground: the event stops the run before
             return np.zeros_like(x)
         except EnvelopeError as exc:
+            if exc.variable.startswith("clearance") and margin > 0.0:
+                return np.zeros_like(x)  # as for contact: the clearance event ends the run before
             if exc.variable == "h/c" and h_min is not None:
                 # a trial step below the lowest height: continue the forces from it (the event
                 # below ends the run at the crossing)
@@ -62,7 +67,7 @@ def simulate(model, state0, controls, t_end: float, rtol: float = 1e-9, atol: fl
             raise _Left(t, exc) from None
 
     def touchdown(t, x):
-        return aero.clearance(-x[8], frames.ground_normal(x[10], x[9]))["clearance"]
+        return aero.clearance(-x[8], frames.ground_normal(x[10], x[9]))["clearance"] - margin
 
     def lowest_height(t, x):
         return aero.height_point(-x[8], frames.ground_normal(x[10], x[9])) - h_min
@@ -83,11 +88,16 @@ def simulate(model, state0, controls, t_end: float, rtol: float = 1e-9, atol: fl
                       f"{h_min / aero.model.c:.6g} (outside the database's envelope below)")
             t, y = np.append(t, te), np.column_stack([y, xe])
         elif has_clearance and sol.t_events[0].size:
-            end = "touchdown"
             te, xe = float(sol.t_events[0][0]), sol.y_events[0][0]
             c = aero.clearance(-xe[8], frames.ground_normal(xe[10], xe[9]))
-            reason = (f"lattice point {c['index']} of surface {c['surface']!r} at {tuple(round(v, 4) for v in c['point'])} m "
-                      f"touches the ground at t = {te:.4f} s")
+            where = f"lattice point {c['index']} of surface {c['surface']!r} at {tuple(round(v, 4) for v in c['point'])} m"
+            if margin > 0.0:
+                end = "envelope"
+                reason = (f"at t = {te:.4f} s {where} comes within the database's clearance margin, {margin:.4g} m, "
+                          "of the ground (no attitude node was solved nearer)")
+            else:
+                end = "touchdown"
+                reason = f"{where} touches the ground at t = {te:.4f} s"
             t, y = np.append(t, te), np.column_stack([y, xe])
     except _Left as left:
         end, reason = "envelope", f"at t = {left.t:.4f} s: {left.exc}"

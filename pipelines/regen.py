@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import tomllib
 from dataclasses import dataclass
@@ -185,6 +186,37 @@ def _settings_dict(lattice, plan) -> dict:
     return dataclasses.asdict(Configuration(lattice, None, plan.origin, plan.rho).settings)
 
 
+#: keys of a geometry file's [database] table: what its database samples (`plan_database`)
+DATABASE_TABLE = {"h_over_c_min": "number", "pitch_nodes_deg": "list of numbers", "roll_nodes_deg": "list of numbers",
+                  "attitude_heights": "string", "precision": "string", "margin_over_c": "number",
+                  "wake_alpha_nodes_deg": "list of numbers", "wake_beta_nodes_deg": "list of numbers",
+                  "wake_pitch_nodes_deg": "list of numbers"}
+
+
+def database_table(path, doc: dict) -> dict:
+    """`plan_database` options from a geometry file's [database] table (angles in degrees there)."""
+    from vlm.geometry import check_keys
+
+    table = doc.get("database", {})
+
+    def is_kind(v, kind):
+        num = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+        return {"number": num, "string": isinstance(v, str),
+                "list of numbers": isinstance(v, list) and len(v) > 0 and all(is_kind(x, "number") for x in v)}[kind]
+
+    check_keys(path, "[database]", table, DATABASE_TABLE, is_kind)
+    out = {k: v for k, v in table.items() if not k.endswith("_deg")}
+    for k in ("pitch", "roll", "wake_pitch"):
+        if f"{k}_nodes_deg" in table:
+            out[f"{k}_nodes"] = [math.radians(x) for x in table[f"{k}_nodes_deg"]]
+    if "wake_alpha_nodes_deg" in table or "wake_beta_nodes_deg" in table:
+        from aerodb.database import WAKE_ALPHA_NODES_DEG, WAKE_BETA_NODES_DEG
+
+        out["wake_nodes"] = tuple([math.radians(x) for x in table.get(f"wake_{k}_nodes_deg", default)]
+                                  for k, default in (("alpha", WAKE_ALPHA_NODES_DEG), ("beta", WAKE_BETA_NODES_DEG)))
+    return out
+
+
 def regen(geometry, output, cache_dir=None, workers: int | None = None, scheduler: str | None = None,
           height_point=None, degree: int = 3, progress=None, stop_after=None, n_chord: int | None = None,
           n_span: int | None = None, **database_options) -> RegenReport:
@@ -206,6 +238,7 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
         from flightsim.vehicle import load_vehicle, vehicle_json
 
         vehicle = load_vehicle(geometry)
+    database_options = {**database_table(geometry, tomllib.loads(text)), **database_options}
     if height_point is None:
         height_point = "cg" if "cg" in lattice.reference_points else "trailing_edge"
     origin = tuple(lattice.reference.moment_point)

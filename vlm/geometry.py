@@ -598,9 +598,11 @@ def _why(exc) -> str:
 
 #: the keys of every table of a geometry file and the type each takes (data/README.md)
 GEOMETRY_SCHEMA = {
-    # mass, propulsion, drag, controls: a vehicle file's flight data, checked by flightsim.vehicle
+    # mass, propulsion, drag, controls: a vehicle file's flight data, checked by flightsim.vehicle;
+    # database: what its database samples, checked by pipelines.regen
     "top": {"name": "string", "reference": "table", "points": "table", "surface": "array of tables",
-            "mass": "table", "propulsion": "table", "drag": "table", "controls": "table"},
+            "mass": "table", "propulsion": "table", "drag": "table", "controls": "table",
+            "database": "table"},
     "reference": {"S": "number", "b": "number", "c_ref": "number", "c_ref_definition": "string",
                   "moment_point": "3 numbers", "moment_point_name": "string"},
     "surface": {"name": "string", "mirrored": "boolean", "n_chord": "integer", "n_span": "integer or list of integers",

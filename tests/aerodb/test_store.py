@@ -104,7 +104,7 @@ def test_refusals(db, tmp_path):
     old = ds.copy()
     old.attrs["schema_version"] = "1.0"
     store.write(old, tmp_path / "old.h5")
-    _expect_refusal(tmp_path / "old.h5", "schema version '1.0', this program reads '2.0'")
+    _expect_refusal(tmp_path / "old.h5", f"schema version '1.0', this program reads '{schema.SCHEMA_VERSION}'")
     store.write(ds.drop_vars("Mw"), tmp_path / "missing.h5")
     _expect_refusal(tmp_path / "missing.h5", "variable 'Mw' missing")
     bad = ds.copy(deep=True)
