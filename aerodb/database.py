@@ -347,14 +347,49 @@ def _slopes(results, att_index, sampled, family, mirrored):
     return out
 
 
-def _fill_first_order(nodes, sampled, thetas, phis, level, slopes):
+def _fill_nodes(nodes, sampled, thetas, phis, level, slopes, signs=None):
     """Fill, in place, the attitude nodes (n_h, A, B, ...) not solved (sampled False: a lattice
-    point would come within the clearance margin of the ground) to first order about level
-    attitude at their height: level + theta dT/dtheta + phi dT/dphi (the slopes by `_slopes`).
-    Only attitudes near level are reachable there, where first order is what the ground allows."""
-    for m, a, b in zip(*np.nonzero(~sampled)):
+    point would come within the clearance margin of the ground) from the solved ones at their
+    height. Only attitudes near level are reachable there, and the fill shapes the interpolation
+    near the edge of that region:
+
+    1. roll (a mirror-symmetric lattice, signs the mirror signs of the components): in a pitch
+       row solved at roll 0 and at some roll phi_s > 0, a node beyond phi_s continues the even
+       components as f0 + (f_s - f0) (phi/phi_s)^2 and the odd ones as f_s phi/phi_s;
+    2. pitch: in a roll column, a node beyond the known ones (solved or filled by 1) continues
+       the two nearest known ones linearly, or the one known one with the level pitch slope;
+    3. a node with nothing known in its column: first order about level attitude, level +
+       theta dT/dtheta + phi dT/dphi (`_slopes`)."""
+    for m in np.flatnonzero(~sampled.reshape(sampled.shape[0], -1).all(axis=1)):
         d_th, d_ph = slopes[m]
-        nodes[m, a, b] = level[m] + thetas[a] * d_th + phis[b] * d_ph
+        known = sampled[m].copy()
+        b0 = int(np.flatnonzero(phis == 0.0)[0]) if 0.0 in phis else None
+        if signs is not None and b0 is not None:
+            for a in range(thetas.size):
+                solved = [b for b in range(phis.size) if sampled[m, a, b] and phis[b] > 0.0]
+                if not sampled[m, a, b0] or not solved:
+                    continue
+                bs = max(solved, key=lambda b: phis[b])
+                f0, fs = nodes[m, a, b0], nodes[m, a, bs]
+                for b in range(phis.size):
+                    if not known[a, b] and phis[b] > phis[bs]:
+                        t = phis[b] / phis[bs]
+                        nodes[m, a, b] = np.where(signs > 0, f0 + (fs - f0) * t * t, fs * t)
+                        known[a, b] = True
+        for b in range(phis.size):
+            col = np.flatnonzero(known[:, b])
+            for a in np.flatnonzero(~known[:, b]):
+                if col.size == 0:
+                    nodes[m, a, b] = level[m] + thetas[a] * d_th + phis[b] * d_ph
+                    continue
+                side = col[col < a] if (col < a).any() else col[col > a]
+                near = side[np.argsort(np.abs(thetas[side] - thetas[a]))][:2]
+                k = near[0]
+                if near.size == 2:
+                    slope = (nodes[m, near[1], b] - nodes[m, k, b]) / (thetas[near[1]] - thetas[k])
+                else:
+                    slope = d_th
+                nodes[m, a, b] = nodes[m, k, b] + (thetas[a] - thetas[k]) * slope
 
 
 def _hold_increments(nodes, sampled, level=None):
@@ -533,8 +568,9 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
                             att[f][m, a, b] = samples[f][n]
                         elif sampled[m, a, b]:
                             att[f][m, a, b] = results[("attitude", n, a, b)][f"att/{f}"]
-            _fill_first_order(att[f], sampled, thetas, phis, np.array([samples[f][n] for n in att_index]),
-                              _slopes(results, att_index, sampled, f, mirrored))
+            _fill_nodes(att[f], sampled, thetas, phis, np.array([samples[f][n] for n in att_index]),
+                        _slopes(results, att_index, sampled, f, mirrored),
+                        mirror_signs(f).reshape(samples[f][0].shape) if mirrored else None)
             att[f] = att[f].astype(dtype)
     free = {k[5:]: v for k, v in results[("free",)].items() if k.startswith("free/")}
     if has_wake:

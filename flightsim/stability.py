@@ -22,6 +22,12 @@ from the eigenvalue's rank:
   "oscillating rolling" (the paper's name for roll and spiral merged into a pair); real roots:
   "roll" when the roll rate p leads, "spiral" when the bank phi leads, "neutral (psi)",
   "neutral (y)" for heading and cross-track position.
+
+`root_locus(model, speed, heights)`: the modes of the level trim at each height, tracked from one
+height to the next by the correlation of their eigenvectors (an optimal assignment, not the
+order of the eigenvalues): a branch is one mode followed down in height, its name at each
+height its own (roll and spiral end where they merge into an oscillating rolling pair, which
+starts a branch of its own).
 """
 
 from __future__ import annotations
@@ -32,6 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
+from scipy.optimize import linear_sum_assignment
 
 from .dynamics import STATE_NAMES
 
@@ -161,3 +168,66 @@ def modes(a, states=STATE_NAMES, e=None) -> list[Mode]:
         out = [dataclasses.replace(m, name="height") if m.name in ("short period (real)", "phugoid (real)") else m
                for m in out]
     return sorted(out, key=lambda m: (m.eigenvalue.real, m.frequency))
+
+
+@dataclass(frozen=True)
+class LocusPoint:
+    """One mode at one height of a root locus."""
+
+    h_over_c: float
+    mode: Mode
+
+
+def track(mode_sets, min_correlation: float = 0.5) -> list[list[tuple[int, Mode]]]:
+    """Branches through successive mode sets (a list per height): modes of neighbouring sets are
+    paired by the largest total correlation |v_a^H v_b| of their unit eigenvectors (an optimal
+    assignment, scipy's linear_sum_assignment); a pair below min_correlation, or a mode left
+    over, ends a branch or starts one. Returns branches as [(set index, Mode), ...]."""
+    branches: list[list[tuple[int, Mode]]] = []
+    open_ = []  # indices into branches of those ending at the previous set
+    for k, ms in enumerate(mode_sets):
+        nxt = []
+        if open_ and ms:
+            prev = [branches[b][-1][1] for b in open_]
+            corr = np.array([[abs(np.vdot(p.vector, m.vector)) for m in ms] for p in prev])
+            rows, cols = linear_sum_assignment(-corr)
+            used = set()
+            for r, c in zip(rows, cols):
+                if corr[r, c] >= min_correlation:
+                    branches[open_[r]].append((k, ms[c]))
+                    nxt.append(open_[r])
+                    used.add(c)
+            fresh = [c for c in range(len(ms)) if c not in used]
+        else:
+            fresh = list(range(len(ms)))
+        for c in fresh:
+            branches.append([(k, ms[c])])
+            nxt.append(len(branches) - 1)
+        open_ = nxt
+    return branches
+
+
+def root_locus(model, speed: float, heights, steps=None) -> dict:
+    """Modes of the level trim at speed [m/s] and each h/c of heights (of the c.g.; in the
+    order given, free air first for a descent towards the ground), tracked by `track`.
+    Returns {"heights": [...], "trims": [trim dict or {"error": reason}], "modes": [[Mode] per height],
+    "branches": [{"name": first name, "points": [{"h_over_c", "real", "imag", "name"}]}]}."""
+    from .trim import TrimError, trim_level
+
+    c = model.aero.c_ref
+    trims, sets = [], []
+    for h in heights:
+        try:
+            r = trim_level(model, speed, h * c)
+        except TrimError as exc:
+            trims.append({"error": exc.reason})
+            sets.append([])
+            continue
+        a, _ = linearise(model, r.state, r.controls, steps)
+        trims.append(r.as_dict())
+        sets.append([m for m in modes(a, STATE_NAMES) if not m.name.startswith("neutral")])
+    branches = [{"name": br[0][1].name,
+                 "points": [{"h_over_c": float(heights[k]), "real": float(m.eigenvalue.real),
+                             "imag": float(m.eigenvalue.imag), "name": m.name} for k, m in br]}
+                for br in track(sets)]
+    return {"heights": [float(h) for h in heights], "trims": trims, "modes": sets, "branches": branches}

@@ -13,7 +13,11 @@ wig regen         a geometry file's database by cached, resumable tasks, in-proc
 wig db show       a database's contents, envelope, fit residuals and check cases
 wig model         a database's coefficients at given states (no solve), table or --json
 wig trim          level-flight trim of a vehicle database over speeds and heights, table or --json
-wig stability     modes of the level trim at heights (named from their eigenvectors), table or --json
+wig stability     modes of the level trim at heights (named from their eigenvectors), the root
+                  locus tracked by eigenvector correlation, table, PNG or --json
+wig simulate      time histories from a level trim plus initial body rates, table, PNG or --json
+wig report vehicle  a vehicle database's aerodynamics: Table 2, Irodov's criterion, Figs. 3-9, the
+                  lattice convergence study; text or --json, PNG figures
 
 `wig` alone lists the commands; `wig --version` prints the package version.
 
@@ -41,6 +45,7 @@ from aerodb.files import Terminated, check_folder, check_writable, terminate_as_
 from vlm import SteadySettings, VLMError, delta_wing, load_geometry, rectangular_wing
 from vlm.steady import MEMORY_FRACTION, FlightCondition, check_memory
 
+from .paths import data_dir
 from .progress import Progress
 from .steady_cases import (SteadyCase, height_sweep, plot_descent, plot_height_sweep, reference_dict,
                            render_descent, render_steady, render_sweep, run_steady)
@@ -489,6 +494,32 @@ def cmd_regen(a):
     _emit(a, result, lambda: text)
 
 
+def cmd_report_vehicle(a):
+    from aerodb import store
+
+    from .vehicle_figures import write_all
+    from .vehicle_report import render, vehicle_report
+
+    if not Path(a.db).is_file():
+        raise CommandError(f"database {a.db} not found (build it with `wig regen VEHICLE.toml -o {a.db}`)")
+    out = _check_output(a.output, "--output", folder=True)
+    if a.reference is not None and not Path(a.reference).is_dir():
+        raise CommandError(f"--reference {a.reference}: not a folder of reference CSV files")
+    try:
+        with Progress("vehicle report") as bar:
+            result = vehicle_report(a.db, not a.no_lattice, not (a.no_lattice or a.no_convergence), bar.update)
+    except (store.DatabaseError, ValueError) as exc:
+        raise CommandError(str(exc)) from exc
+
+    def figures(folder):
+        for p in write_all(result, folder, a.reference):
+            if not a.json:
+                print(f"figure: {p}")
+
+    _emit(a, result, lambda: render(result), figure=None)
+    figures(out)
+
+
 def cmd_trim(a):
     from flightsim.trim import TrimError, trim_level, trim_turn
 
@@ -536,11 +567,19 @@ def cmd_trim(a):
         return "\n".join(lines + ["angles in degrees; delta_e > 0 trailing edge down, delta_a > 0 right aileron "
                                    "down, delta_r > 0 trailing edge left; CL, CD, Cm of the aerodynamics (controls, "
                                    "thrust and viscous drag apart), moments about the c.g."])
-    _emit(a, {"inputs": inputs, "rows": rows}, render)
+    figure = None
+    if a.plot:
+        from .flight_cases import plot_trim
+
+        figure = (_png(a.plot), lambda p: plot_trim(rows, p, a.turn_rate if turn else None))
+    _emit(a, {"inputs": inputs, "rows": rows}, render, figure)
 
 
 def _add_flight_options(p):
-    p.add_argument("db", help="vehicle database (.h5, from wig regen of a vehicle file)")
+    p.add_argument("db_file", nargs="?", default=None, metavar="DB", help="vehicle database (.h5) [--db]")
+    p.add_argument("--db", default=None,
+                   help="vehicle database (.h5, from wig regen of a vehicle file) [data/reference_vehicle.h5]")
+    p.add_argument("--plot", default=None, help="figure file (.png)")
     p.add_argument("--model", choices=("full", "paper"), default="full", help="force model [full]")
     p.add_argument("--no-attitude-effect", action="store_true",
                    help="lambda = lambda0 and H = 0 (the paper's dashed curves)")
@@ -554,6 +593,9 @@ def _flight_model(a):
     from flightsim.dynamics import DatabaseAerodynamics, FlightModel
     from flightsim.vehicle import vehicle_from_database
 
+    if a.db and a.db_file and a.db != a.db_file:
+        raise CommandError(f"two databases given ({a.db_file} and --db {a.db}): give one")
+    a.db = a.db or a.db_file or str(data_dir() / "reference_vehicle.h5")
     try:
         ds = store.load(a.db)
         vehicle = vehicle_from_database(ds)
@@ -565,8 +607,7 @@ def _flight_model(a):
 
 def cmd_stability(a):
     from flightsim.dynamics import STATE_NAMES
-    from flightsim.stability import linearise, modes
-    from flightsim.trim import TrimError, trim_level
+    from flightsim.stability import root_locus
 
     if not (math.isfinite(a.speed) and a.speed > 0):
         raise CommandError(f"--speed must be > 0 m/s, got {a.speed}")
@@ -574,19 +615,16 @@ def cmd_stability(a):
         raise CommandError("--h-over-c must be finite here (the height is a state of the linear model): "
                            "use a large value such as 100 for free air")
     fm, model, ds = _flight_model(a)
+    locus = root_locus(fm, a.speed, a.h_over_c)
     rows = []
-    for h in a.h_over_c:
+    for h, trim, ms in zip(a.h_over_c, locus["trims"], locus["modes"]):
         row = {"h_over_c": h}
-        try:
-            r = trim_level(fm, a.speed, h * model.c)
-        except TrimError as exc:
-            row["error"] = exc.reason
-            rows.append(row)
-            continue
-        lin, _ = linearise(fm, r.state, r.controls)
-        row["trim"] = {"alpha_deg": math.degrees(r.state[10]), "delta_e_deg": math.degrees(r.controls[0]),
-                       "throttle": float(r.controls[3])}
-        row["modes"] = [m.as_dict() for m in modes(lin, STATE_NAMES) if not m.name.startswith("neutral")]
+        if "error" in trim:
+            row["error"] = trim["error"]
+        else:
+            row["trim"] = {"alpha_deg": trim["alpha_deg"], "delta_e_deg": trim["delta_e_deg"],
+                           "throttle": trim["throttle"]}
+            row["modes"] = [m.as_dict() for m in ms]
         rows.append(row)
     inputs = {"db": a.db, "speed": a.speed, "model": a.model, "attitude_effect": not a.no_attitude_effect,
               "h_measured_at": ds.attrs["height_point"], "states": list(STATE_NAMES)}
@@ -605,8 +643,76 @@ def cmd_stability(a):
                 osc = f", zeta {m['damping']:.3f}, period {2 * math.pi / m['imag']:.3g} s" if m["imag"] > 0 else ""
                 lines.append(f"   {m['name']:<20} {m['real']:+9.4f} {m['imag']:+9.4f}j  "
                              f"{'stable' if m['real'] < 0 else 'UNSTABLE' if m['real'] > 1e-9 else 'neutral'}{osc}")
+        if len(rows) > 1:
+            lines.append("branches (tracked by eigenvector correlation from the first height to the last):")
+            for br in locus["branches"]:
+                p0, p1 = br["points"][0], br["points"][-1]
+                names = " -> ".join(dict.fromkeys(p["name"] for p in br["points"]))
+                lines.append(f"   {names:<34} h/c {p0['h_over_c']:g}: {p0['real']:+.4f}{p0['imag']:+.4f}j   "
+                             f"h/c {p1['h_over_c']:g}: {p1['real']:+.4f}{p1['imag']:+.4f}j")
         return "\n".join(lines)
-    _emit(a, {"inputs": inputs, "rows": rows}, render)
+    figure = None
+    if a.plot:
+        from .flight_cases import plot_root_locus
+
+        figure = (_png(a.plot), lambda p: plot_root_locus(locus, p, f"Root locus of {fm.vehicle.name} at {a.speed:g} m/s"
+                                                                     f"{'' if not a.no_attitude_effect else ', H = 0'}"))
+    _emit(a, {"inputs": inputs, "rows": rows, "branches": locus["branches"]}, render, figure)
+
+
+def cmd_simulate(a):
+    from flightsim.trim import TrimError
+
+    from .flight_cases import plot_histories, simulate_case
+
+    if not (math.isfinite(a.speed) and a.speed > 0):
+        raise CommandError(f"--speed must be > 0 m/s, got {a.speed}")
+    if not (math.isfinite(a.time) and 0 < a.time <= 600):
+        raise CommandError(f"--time must be in (0, 600] s, got {a.time}")
+    fm, model, ds = _flight_model(a)
+    rates = (a.roll_rate, a.pitch_rate, a.yaw_rate)
+    runs, rows = [], []
+    for h in a.h_over_c:
+        try:
+            trim, hist = simulate_case(fm, a.speed, h, a.time, rates)
+        except TrimError as exc:
+            rows.append({"h_over_c": None if math.isinf(h) else h, "error": exc.reason})
+            continue
+        label = "free air" if math.isinf(h) else f"h0/c {h:g}"
+        runs.append((label, hist))
+        final = hist.isel(time=-1)
+        rows.append({"h_over_c": None if math.isinf(h) else h, "end": hist.attrs["end"],
+                     "end_reason": hist.attrs.get("end_reason", ""), "t_end": float(final["time"]),
+                     "trim_alpha_deg": math.degrees(trim.state[10]),
+                     "h_cg_range_m": [float(hist["h_cg"].min()), float(hist["h_cg"].max())],
+                     "alpha_range_deg": [math.degrees(float(hist["alpha"].min())),
+                                         math.degrees(float(hist["alpha"].max()))],
+                     "phi_range_deg": [math.degrees(float(hist["phi"].min())), math.degrees(float(hist["phi"].max()))],
+                     "time": hist["time"].values.tolist(),
+                     **{k: hist[k].values.tolist() for k in ("h_cg", "alpha", "beta", "phi", "theta", "p", "q", "r")}})
+    inputs = {"db": a.db, "speed": a.speed, "rates_rad_s": list(rates), "time_s": a.time, "model": a.model,
+              "attitude_effect": not a.no_attitude_effect}
+
+    def render():
+        lines = [f"{a.db}: {a.time:g} s from the level trim at {a.speed:g} m/s with (p, q, r) = {rates} rad/s added, "
+                 f"controls held; {a.model} model, attitude effect {'on' if not a.no_attitude_effect else 'off (H = 0)'}",
+                 f"{'h0/c':>9} {'alpha0':>7} {'h_cg min':>9} {'h_cg max':>9} {'alpha min':>9} {'alpha max':>9} "
+                 f"{'phi min':>8} {'phi max':>8}  end"]
+        for r in rows:
+            h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:g}"
+            if "error" in r:
+                lines.append(f"{h:>9}  no trim: {r['error']}")
+                continue
+            end = f"{r['end']} at {r['t_end']:.2f} s" + (f": {r['end_reason']}" if r["end"] != "t_end" else "")
+            lines.append(f"{h:>9} {r['trim_alpha_deg']:7.2f} {r['h_cg_range_m'][0]:9.3f} {r['h_cg_range_m'][1]:9.3f} "
+                         f"{r['alpha_range_deg'][0]:9.2f} {r['alpha_range_deg'][1]:9.2f} {r['phi_range_deg'][0]:8.2f} "
+                         f"{r['phi_range_deg'][1]:8.2f}  {end}")
+        return "\n".join(lines + ["angles in degrees, heights of the c.g. in metres"])
+    figure = None
+    if a.plot:
+        kind = "roll" if abs(a.roll_rate) > abs(a.pitch_rate) else "pitch"
+        figure = (_png(a.plot), lambda p: plot_histories(runs, p, kind))
+    _emit(a, {"inputs": inputs, "rows": rows}, render, figure)
 
 
 #: the options each validation uses (the others are refused, not ignored)
@@ -774,6 +880,28 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--speed", type=_finite, required=True, help="speed [m/s]")
     st.add_argument("--h-over-c", type=_height, nargs="+", required=True, help="heights of the c.g. over c_ref")
     st.set_defaults(func=cmd_stability)
+    rp = sub.add_parser("report", help="reports: the vehicle's aerodynamics (Table 2, Figs. 3-9)")
+    rps = rp.add_subparsers(dest="report_command", required=True, parser_class=_Parser)
+    rv = rps.add_parser("vehicle", help="a vehicle database's aerodynamics: Table 2, Irodov, Figs. 3-9, convergence")
+    rv.add_argument("db", help="vehicle database (.h5, from wig regen of a vehicle file)")
+    rv.add_argument("-o", "--output", default="vehicle_report", help="folder of the figures [vehicle_report]")
+    rv.add_argument("--reference", default=None,
+                    help="folder of reference curves (fig4.csv ... fig9.csv, irodov.csv: columns x, y[, label])")
+    rv.add_argument("--no-lattice", action="store_true",
+                    help="the database model alone: no steady-lattice symbols, no convergence study")
+    rv.add_argument("--no-convergence", action="store_true", help="skip the lattice convergence study")
+    rv.add_argument("--json", action="store_true", help="print one strict JSON object")
+    rv.set_defaults(func=cmd_report_vehicle)
+    sm = sub.add_parser("simulate", help="time histories of a vehicle database from a level trim plus initial rates")
+    _add_flight_options(sm)
+    sm.add_argument("--speed", type=_finite, required=True, help="speed [m/s]")
+    sm.add_argument("--h-over-c", type=_height, nargs="+", required=True,
+                    help="starting heights of the c.g. over c_ref (inf: free air)")
+    sm.add_argument("--pitch-rate", type=_finite, default=0.0, help="pitch rate added at t = 0 [rad/s] [0]")
+    sm.add_argument("--roll-rate", type=_finite, default=0.0, help="roll rate added at t = 0 [rad/s] [0]")
+    sm.add_argument("--yaw-rate", type=_finite, default=0.0, help="yaw rate added at t = 0 [rad/s] [0]")
+    sm.add_argument("--time", type=_finite, default=10.0, help="duration [s] [10]")
+    sm.set_defaults(func=cmd_simulate)
     db = sub.add_parser("db", help="database files")
     dbs = db.add_subparsers(dest="db_command", required=True, parser_class=_Parser)
     show = dbs.add_parser("show", help="contents, fit quality, check cases replayed")

@@ -263,6 +263,7 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
     ds = assemble_database(lattice, plan, dict(zip(tasks, results)), degree, name=name)
     ds.attrs["regen_key"] = overall
     ds.attrs["geometry_file"] = text
+    ds.attrs["geometry_counts"] = json.dumps([n_chord, n_span])  # the panel-count overrides (null: the file's)
     if vehicle is not None:
         ds.attrs["vehicle_data"] = vehicle_json(vehicle)
     store.write(ds, output)

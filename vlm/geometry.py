@@ -291,6 +291,8 @@ def _surface_grid(surf: Surface) -> np.ndarray:
     d /= seg_len[:, None]
     axes = np.empty_like(le)
     axes[0], axes[-1] = d[0], d[-1]
+    if surf.mirrored:  # the root turns about the mirror plane's normal: it stays in y = 0
+        axes[0] = np.array([0.0, 1.0, 0.0])
     for k in range(1, n_seg):
         a = d[k - 1] + d[k]
         axes[k] = a / np.linalg.norm(a)
@@ -646,16 +648,22 @@ def check_keys(path, where: str, table: dict, allowed: dict, is_kind) -> None:
 
 
 def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
-                  spacing_override: str | None = None) -> Lattice:
+                  spacing_override: str | None = None, refine: float = 1.0) -> Lattice:
     """Multi-surface geometry from a TOML file (format: data/README.md).
 
     Every table is checked against `GEOMETRY_SCHEMA`: an unknown key (a typo such as
     n_chrod, or [[surfaces]] for [[surface]]) or a value of the wrong type (a string for a
     boolean, a float for a count) is refused naming the file, table, key, what was found and
     what is allowed. `n_chord` and `n_span` (per segment, one side) override every surface's
-    counts when given, to refine or coarsen a geometry file uniformly.
+    counts when given, to refine or coarsen a geometry file uniformly; `refine` multiplies the
+    file's own counts instead (rounded, at least 1: a lattice convergence study).
     """
     path = Path(path)
+    if not (math.isfinite(refine) and refine > 0):
+        raise GeometryError(f"refine must be finite and > 0, got {refine!r}")
+
+    def scaled(n):
+        return max(1, int(round(n * refine)))
     try:
         doc = tomllib.loads(path.read_text())
     except (OSError, tomllib.TOMLDecodeError) as exc:
@@ -681,9 +689,10 @@ def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
             surfaces.append(Surface(
                 name=name,
                 sections=sections,
-                n_chord=int(n_chord or sd.get("n_chord", 8)),
+                n_chord=int(n_chord or scaled(sd.get("n_chord", 8))),
                 n_span=int(n_span) if n_span else (
-                    tuple(sd["n_span"]) if isinstance(sd.get("n_span", 8), list) else int(sd.get("n_span", 8))),
+                    tuple(scaled(n) for n in sd["n_span"]) if isinstance(sd.get("n_span", 8), list)
+                    else scaled(sd.get("n_span", 8))),
                 chord_spacing=spacing_override or sd.get("chord_spacing", "cosine"),
                 span_spacing=spacing_override or sd.get("span_spacing", "cosine"),
                 mirrored=sd.get("mirrored", True),
@@ -704,4 +713,4 @@ def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
             raise GeometryError(f"{path}: [reference]: {_why(exc)}") from exc
     pts = {k: v for k, v in doc.get("points", {}).items()}
     return build_lattice(surfaces, ref, pts, source={"file": path.name, "doc": doc,
-                                                     "n_chord": n_chord, "n_span": n_span})
+                                                     "n_chord": n_chord, "n_span": n_span, "refine": refine})

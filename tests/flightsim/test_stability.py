@@ -84,3 +84,56 @@ def test_the_vehicle_out_of_ground_effect_has_the_classical_modes(vehicle, vehic
     for name in ("phugoid", "short period", "Dutch roll", "roll", "spiral"):
         for f in (0.5, 2.0):
             assert abs(found[f][name].eigenvalue - ms[name].eigenvalue) < 1e-5 * abs(ms[name].eigenvalue), (name, f)
+
+
+def test_tracking_follows_eigenvectors_not_the_order_of_the_eigenvalues():
+    """The F-16's lateral model with its roll damping L_p swept from -3.673 to -0.3: the roll root
+    falls from above the Dutch roll's frequency to below it (sorting by size would swap them);
+    tracked by eigenvector correlation each branch keeps one name over all 25 steps, whatever the
+    order in which each step lists its modes. Swept on to L_p = 0, roll and spiral merge into the
+    oscillating rolling pair (the paper's name), which carries on one of their branches."""
+    from flightsim.stability import track
+
+    a0, states, _, _ = F16
+    rng = np.random.default_rng(5)
+
+    def sets(lps):
+        out = []
+        for lp in lps:
+            a = a0.copy()
+            a[2, 2] = lp
+            ms = modes(a, states)
+            out.append([ms[k] for k in rng.permutation(len(ms))])
+        return out
+    branches = track(sets(np.linspace(-3.673, -0.3, 25)))
+    assert len(branches) == 3
+    for br in branches:
+        assert len(br) == 25 and len({m.name for _, m in br}) == 1, [m.name for _, m in br]
+    roll = next(br for br in branches if br[0][1].name == "roll")
+    dutch = next(br for br in branches if br[0][1].name == "Dutch roll")
+    assert abs(roll[0][1].eigenvalue) > abs(dutch[0][1].eigenvalue)
+    assert abs(roll[-1][1].eigenvalue) < abs(dutch[-1][1].eigenvalue)
+    merged = track(sets(np.linspace(-3.673, 0.0, 40)))
+    names = [[m.name for _, m in br] for br in merged]
+    assert any(n[0] in ("roll", "spiral") and n[-1] == "oscillating rolling" for n in names), names
+    assert any(n == ["Dutch roll"] * 40 for n in names)
+
+
+def test_root_locus_of_the_vehicle_against_height(vehicle, vehicle_db):
+    """40 m/s, h/c 8 down to 1.2 (the coarse database): every height trims; the phugoid, short
+    period and Dutch roll branches run through every height, ordered by height (the time printed)."""
+    import time
+
+    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
+    from flightsim.stability import root_locus
+
+    fm = FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg))
+    hs = np.geomspace(8.0, 1.2, 8)  # the linearisation steps stay above the database's h/c 1
+    t0 = time.perf_counter()
+    rl = root_locus(fm, 40.0, hs)
+    print(f"root locus of {hs.size} heights: {time.perf_counter() - t0:.2f} s")
+    assert all("error" not in t for t in rl["trims"])
+    full = {br["name"] for br in rl["branches"] if len(br["points"]) == hs.size}
+    assert {"phugoid", "short period", "Dutch roll"} <= full
+    for br in rl["branches"]:
+        assert [p["h_over_c"] for p in br["points"]] == sorted((p["h_over_c"] for p in br["points"]), reverse=True)

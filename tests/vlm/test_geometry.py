@@ -109,3 +109,30 @@ def test_geometry_file_is_strict(tmp_path, edit, words):
                        text=True)
     lines = p.stderr.strip().splitlines()
     assert p.returncode == 2 and len(lines) == 1 and words in lines[0] and "Traceback" not in p.stderr
+
+
+def test_root_incidence_of_a_mirrored_wing_with_dihedral_stays_in_the_mirror_plane(tmp_path):
+    """A mirrored surface's root section turns about y: with anhedral and root incidence both
+    halves share the root chord (it turned about the segment's y-z axis before, 1 cm out of y = 0
+    on the reference vehicle, a gap between the halves)."""
+    from aerodb.database import is_mirror_symmetric
+
+    path = tmp_path / "w.toml"
+    path.write_text("""[[surface]]
+name = "w"
+n_chord = 4
+n_span = 4
+dihedral_deg = -3.0
+  [[surface.section]]
+  leading_edge = [0.0, 0.0, 0.0]
+  chord = 3.0
+  incidence_deg = -4.0
+  [[surface.section]]
+  leading_edge = [-2.0, 3.0, 0.0]
+  chord = 0.5
+""")
+    lat = load_geometry(path)
+    root = lat.grids[0][:, lat.grids[0].shape[1] // 2]
+    assert np.max(np.abs(root[:, 1])) < 1e-12
+    assert root[-1, 2] == pytest.approx(-3.0 * math.sin(math.radians(4.0)), rel=1e-12)  # nose down: TE up
+    assert is_mirror_symmetric(lat)

@@ -1,0 +1,278 @@
+"""Figures of the vehicle report (`pipelines.vehicle_report`): the paper's Fig. 3 (three-view) and
+Figs. 4-9 for the database's vehicle, and Irodov's criterion against height. Lines: the database
+model; open symbols: the steady lattice at the same point; black crosses: a user's reference
+curves (CSV files in the reference folder named after the figure: fig4.csv ... with columns x, y
+and an optional label)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from aerodb.files import save_png
+
+COLOURS = ("C0", "C1", "C2", "C3", "C4")
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path, title, caption):
+    fig.suptitle(title, fontsize=10)
+    fig.text(0.01, 0.005, caption, fontsize=7, ha="left", va="bottom", wrap=True)
+    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
+    save_png(fig, path)
+    _plt().close(fig)
+    return Path(path)
+
+
+def reference_points(reference_dir, name) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """(label, x, y) series of a user's reference CSV (columns x, y[, label]); [] when absent.
+    A malformed file raises ValueError naming it."""
+    if reference_dir is None:
+        return []
+    path = Path(reference_dir) / f"{name}.csv"
+    if not path.is_file():
+        return []
+    series: dict[str, list] = {}
+    try:
+        with path.open(newline="") as fh:
+            for row in csv.DictReader(fh):
+                series.setdefault(row.get("label") or "reference", []).append((float(row["x"]), float(row["y"])))
+    except (KeyError, ValueError, TypeError) as exc:
+        raise ValueError(f"{path}: reference curves need columns x, y[, label] of numbers ({exc})") from exc
+    return [(k, np.array(v)[:, 0], np.array(v)[:, 1]) for k, v in series.items()]
+
+
+def _overlay(ax, reference_dir, name):
+    for label, x, y in reference_points(reference_dir, name):
+        ax.plot(x, y, "kx", ms=5, label=label)
+
+
+def _hlabel(h):
+    return "free air" if h in ("inf", None) or (isinstance(h, float) and math.isinf(h)) else f"h/c {float(h):g}"
+
+
+def three_view(ds, lat, path):
+    """Fig. 3: top, side and front views of the lattice with the c.g., the height point and c_ref."""
+    plt = _plt()
+    ref = lat.reference
+    name, hp_name = ds.attrs["vehicle"], ds.attrs["height_point"]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.4), gridspec_kw={"width_ratios": [1.1, 1.1, 1.0]})
+    views = ((0, 1, "x [m] (forward)", "y [m] (starboard)", "top"), (0, 2, "x [m]", "z [m] (down)", "side"),
+             (1, 2, "y [m]", "z [m] (down)", "front"))
+    cg = np.asarray(ref.moment_point, float)
+    hp = np.array(json.loads(ds.attrs["height_point_coordinates"]), float)
+    for ax, (i, j, xl, yl, name) in zip(axes, views):
+        for k, grid in enumerate(lat.grids):
+            col = COLOURS[k % len(COLOURS)]
+            for line in list(grid) + list(np.swapaxes(grid, 0, 1)):
+                ax.plot(line[:, i], line[:, j], "-", color=col, lw=0.4)
+            ax.plot([], [], "-", color=col, label=lat.surface_names[k])
+        ax.plot(cg[i], cg[j], "k+", ms=12, mew=2, label=f"c.g. / moment point {tuple(round(float(v), 3) for v in cg)} m")
+        ax.plot(hp[i], hp[j], "o", mfc="none", mec="r", ms=9, label=f"height point ({hp_name})")
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+        ax.set_title(name, fontsize=9)
+        ax.set_aspect("equal")
+        ax.grid(alpha=0.3)
+        if j == 2:
+            ax.invert_yaxis()  # z down: the ground below
+    # the reference chord as a bar beside the c.g. in the top view
+    c = ref.c_ref
+    axes[0].plot([cg[0] - c / 2, cg[0] + c / 2], [-0.25 * ref.b] * 2, "k-", lw=3)
+    axes[0].annotate(f"c_ref = S/b = {c:.3f} m", (cg[0], -0.25 * ref.b), textcoords="offset points", xytext=(0, -12),
+                     ha="center", fontsize=7)
+    axes[0].legend(fontsize=6, loc="upper left")
+    return _save(fig, path, f"Fig. 3: {name}, three-view of the lattice ({lat.n_rings} rings)",
+                 f"S {ref.S:g} m^2, b {ref.b:g} m, c_ref {c:.4g} m ({ref.c_ref_definition}); h is measured at the "
+                 f"{hp_name}; moments about the {ref.moment_point_name}.")
+
+
+def fig4(data, path, reference_dir):
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for k, s in enumerate(data["series"]):
+        col = COLOURS[k]
+        lab = _hlabel(s["h_over_c"]) + ("" if s["asked"] == s["h_over_c"] else f" (lowest; {s['asked']} asked)")
+        axes[0].plot(s["alpha_deg"], s["CL"], "-", color=col, label=lab)
+        axes[1].plot(s["alpha_deg"], s["LD"], "--", color=col)
+        axes[1].plot(s["alpha_deg"][:len(s["LD_kutta_joukowski"])], s["LD_kutta_joukowski"], "-", color=col, label=lab)
+        if s["solver"]:
+            a, cl, ld, ld_kj = np.array(s["solver"]).T
+            axes[0].plot(a, cl, "o", mfc="none", color=col)
+            axes[1].plot(a, ld, "s", mfc="none", ms=4, color=col)
+            axes[1].plot(a, ld_kj, "o", mfc="none", color=col)
+    axes[0].plot([], [], "ko", mfc="none", label="steady lattice")
+    axes[1].plot([], [], "k-", label="Kutta-Joukowski (edge suction)")
+    axes[1].plot([], [], "k--", label="pressure jump (no suction)")
+    axes[1].legend(fontsize=7)
+    for ax, name in zip(axes, ("CL", "L/D = CL / (CD + CD_f)")):
+        ax.set_xlabel("alpha [deg]")
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    _overlay(axes[0], reference_dir, "fig4")
+    _overlay(axes[1], reference_dir, "fig4_ld")
+    axes[0].legend(fontsize=7)
+    return _save(fig, path, "Fig. 4: lift and aerodynamic efficiency in ground effect",
+                 f"Level flight (pitch = alpha, phi = beta = 0), full model; CD_f = {data['CD_f']:g} added to the "
+                 "lattice's drag; L/D solid: Kutta-Joukowski integration (a rounded leading edge's suction), dashed: "
+                 "pressure jump (none); lines: database model, symbols: steady lattice.")
+
+
+def fig5(data, path, reference_dir):
+    plt = _plt()
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.0))
+    for s in data["series"]:
+        ls = "-" if s["attitude_effect"] else "--"
+        lab = "H != 0 (attitude effect)" if s["attitude_effect"] else "H = 0 (lambda = lambda0)"
+        for ax, k in zip(axes, ("CL", "CD", "Cm")):
+            ax.plot(s["theta_deg"], s[k], ls, color="C0", label=lab)
+    for row in data.get("solver", []):
+        for ax, k in zip(axes, ("CL", "CD", "Cm")):
+            ax.plot(row["theta_deg"], row[k], "o", mfc="none", color="C0")
+    axes[0].plot([], [], "o", mfc="none", color="C0", label="steady lattice")
+    for ax, k in zip(axes, ("CL", "CD", "Cm")):
+        ax.set_xlabel("pitch theta [deg]")
+        ax.set_ylabel(k)
+        ax.grid(alpha=0.3)
+        _overlay(ax, reference_dir, f"fig5_{k}")
+    axes[0].legend(fontsize=7)
+    return _save(fig, path, f"Fig. 5: influence of the pitch angle, h/c {data['h_over_c']:g}",
+                 "gamma = beta = phi = 0 (alpha = theta); solid: attitude effect (H != 0), dashed: H = 0; "
+                 "symbols: steady lattice (its attitude is the true one); Cm about the moment point.")
+
+
+def fig6(data, path, reference_dir):
+    plt = _plt()
+    keys = ("Cx", "Cy", "Cz", "Cl", "Cm", "Cn")
+    fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))
+    for k, s in enumerate(data["series"]):
+        col = COLOURS[k]
+        for ax, key in zip(axes.flat, keys):
+            ax.plot(s["phi_deg"], s[key], "-", color=col, label=_hlabel(s["h_over_c"]))
+            if s["solver"]:
+                ax.plot([r["phi_deg"] for r in s["solver"]], [r[key] for r in s["solver"]], "o", mfc="none", color=col)
+    for ax, key in zip(axes.flat, keys):
+        ax.set_xlabel("roll phi [deg]")
+        ax.set_ylabel(key)
+        ax.grid(alpha=0.3)
+        _overlay(ax, reference_dir, f"fig6_{key}")
+    axes[0, 0].plot([], [], "ko", mfc="none", label="steady lattice")
+    axes[0, 0].legend(fontsize=7)
+    return _save(fig, path, f"Fig. 6: influence of the roll angle, alpha {data['alpha_deg']:g} deg",
+                 "beta = gamma = 0 (level flight: the pitch of a level path at this roll); body-axis coefficients, "
+                 "moments about the moment point; the curves stop where a lattice point nears the ground. The model's "
+                 "free-stream-wake correction is sampled at roll 0: Cy, Cn differ from the lattice by up to 1e-3.")
+
+
+def fig7(data, path, reference_dir):
+    plt = _plt()
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.0))
+    for k, s in enumerate(data["series"]):
+        for ax, key in zip(axes, ("CL", "CD", "Cm")):
+            ax.plot(s["h_over_c"], s[key], "-", color=COLOURS[k], label=f"gamma {s['gamma_deg']:+g} deg")
+    for row in data.get("solver", []):
+        for ax, key in zip(axes, ("CL", "CD", "Cm")):
+            ax.plot(row["h_over_c"], row[key], "o", mfc="none", color=COLOURS[1])
+    axes[0].plot([], [], "o", mfc="none", color=COLOURS[1], label="steady lattice (gamma 0)")
+    for ax, key in zip(axes, ("CL", "CD", "Cm")):
+        ax.set_xscale("log")
+        ax.set_xlabel("h/c")
+        ax.set_ylabel(key)
+        ax.grid(alpha=0.3, which="both")
+        _overlay(ax, reference_dir, f"fig7_{key}")
+    axes[0].legend(fontsize=7)
+    return _save(fig, path, f"Fig. 7: influence of the flight-path angle, alpha {data['alpha_deg']:g} deg",
+                 "beta = phi = 0, pitch = alpha + gamma, the sink rate V sin(gamma) through the model's height-rate "
+                 "terms (the steady lattice has none: symbols at gamma = 0 only).")
+
+
+def fig8(data, path, reference_dir):
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.0))
+    for k, s in enumerate(data["series"]):
+        for ax, key in zip(axes, ("CL_q", "Cm_q")):
+            ax.plot(s["alpha_deg"], s[key], "-", color=COLOURS[k], label=_hlabel(s["h_over_c"]))
+            if s["solver"]:
+                ax.plot([r["alpha_deg"] for r in s["solver"]], [r[key] for r in s["solver"]], "o", mfc="none",
+                        color=COLOURS[k])
+    for ax, key in zip(axes, ("CL_q", "Cm_q")):
+        ax.set_xlabel("alpha [deg]")
+        ax.set_ylabel(f"{key} [per rad, q-hat = q c/V]")
+        ax.grid(alpha=0.3)
+        _overlay(ax, reference_dir, f"fig8_{key}")
+    axes[0].plot([], [], "ko", mfc="none", label="steady lattice")
+    axes[0].legend(fontsize=7)
+    return _save(fig, path, "Fig. 8: rotational derivatives in ground effect",
+                 "Level flight, beta = phi = 0, pitch rate about the moment point; lines: database model (central "
+                 "differences in q-hat), symbols: steady lattice.")
+
+
+def fig9(data, path, reference_dir):
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.0))
+    axes[0].plot(data["alpha_deg"], data["CL_q"], "-", color="C0", label="CL_q, model")
+    if data["solver"]:
+        axes[0].plot([r["alpha_deg"] for r in data["solver"]], [r["CL_q"] for r in data["solver"]], "o", mfc="none",
+                     color="C0", label="CL_q, steady lattice")
+    axes[1].plot(data["alpha_deg"], data["CL_gamma"], "-", color="C1", label="CL_gamma")
+    axes[1].plot(data["alpha_deg"], data["Cm_gamma"], "-", color="C2", label="Cm_gamma")
+    _overlay(axes[0], reference_dir, "fig9a")
+    _overlay(axes[1], reference_dir, "fig9b")
+    for ax in axes:
+        ax.set_xlabel("alpha [deg]")
+        ax.set_ylabel("per rad")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    h = data["h_over_c"]
+    note = "" if h == data["asked"] else f" (the database's lowest height; h/c {data['asked']:g} is below it)"
+    return _save(fig, path, f"Fig. 9: derivatives at h/c {h:g}{note}",
+                 "CL_q (q-hat = q c/V) and the flight-path derivatives at constant alpha (pitch alpha + gamma with "
+                 "the sink rate); Kornev's ELA01 data are not reproduced here: a user's CSV overlays as crosses.")
+
+
+def irodov(rows, path, reference_dir):
+    plt = _plt()
+    fig, ax = plt.subplots(1, 1, figsize=(6.5, 4.0))
+    h = [r["h_over_c"] for r in rows]
+    ax.plot(h, [r["X_h_minus_X_alpha"] for r in rows], "o-", ms=3, label="X_h - X_alpha (model)")
+    ax.axhline(0.0, color="k", lw=0.8)
+    _overlay(ax, reference_dir, "irodov")
+    ax.set_xscale("log")
+    ax.set_xlabel("h/c")
+    ax.set_ylabel("X_h - X_alpha [chords]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    return _save(fig, path, "Irodov's criterion of height stability",
+                 "X_alpha = Cm_alpha/CL_alpha, X_h = Cm_h/CL_h (chords forward of the moment point), alpha 5 deg, "
+                 "level flight; height-stable where positive.")
+
+
+def write_all(result, out_dir, reference_dir=None) -> list[Path]:
+    """Every figure of a `vehicle_report` result into out_dir (the three-view from its database)."""
+    from aerodb import store
+
+    from .vehicle_report import database_lattice
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ds = store.load(result["database"])
+    paths = [three_view(ds, database_lattice(ds), out_dir / "fig3_three_view.png")]
+    data = result["figures_data"]
+    for key, fn, name in (("Fig. 4", fig4, "fig4_lift_efficiency"), ("Fig. 5", fig5, "fig5_pitch"),
+                          ("Fig. 6", fig6, "fig6_roll"), ("Fig. 7", fig7, "fig7_flight_path"),
+                          ("Fig. 8", fig8, "fig8_rotary"), ("Fig. 9", fig9, "fig9_low_height")):
+        paths.append(fn(data[key], out_dir / f"{name}.png", reference_dir))
+    paths.append(irodov(result["irodov"], out_dir / "irodov.png", reference_dir))
+    return paths

@@ -1,0 +1,443 @@
+"""The aerodynamics report of a vehicle database (`wig report vehicle DB.h5`): the paper's Fig. 3
+(three-view), its Table 2, Irodov's criterion against height, its Figs. 4-9 for the database's
+vehicle, and the lattice convergence of Table 2.
+
+Lines are the database model (the full model: tensors, attitude nodes, free-stream wake);
+symbols are the steady lattice at the same point (pressure-jump integration, wake along the free
+stream), as in the paper's figures, wherever the steady lattice can compute that point (not with a
+sink rate: Fig. 7's gamma != 0 and Fig. 9's CL_gamma, Cm_gamma have lines only). Angles in degrees
+on the axes, derivatives per radian; h/c is the height of the database's height point over c_ref;
+moments about the database's moment point (the c.g. of a vehicle file); CL_h = dCL/d(h/c),
+q-hat = q c / V.
+
+- `vehicle_report(db_path, out_dir, ...)` -> dict (the `--json` object), figures written to out_dir;
+- `render(result)` -> the text a terminal shows.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+import frames
+from aerodb import store
+from aerodb.errors import ContactError, EnvelopeError
+from aerodb.model import Model
+
+from .derivatives import PAPER_TABLE2, X113_TABLE2, irodov, longitudinal_derivatives
+
+#: heights of the paper's figures (h/c of the height point; inf: free air)
+FIG4_HEIGHTS = (0.167, 0.614, 2.792, math.inf)
+FIG5_HEIGHT = 1.0
+FIG6_HEIGHTS = (0.5, 1.0, 2.0)
+FIG7_GAMMAS_DEG = (-5.0, 0.0, 5.0)
+FIG8_HEIGHTS = (math.inf, 2.0, 1.0, 0.5)
+FIG9_HEIGHT = 0.1
+TABLE2_HEIGHTS = {"inf": math.inf, "1.0": 1.0, "0.4": 0.4}
+TABLE2_SPEED = 40.0  # m/s: Table 2 at the level-trim alpha of this speed
+ALPHA_FIG_DEG = 5.0
+#: lattice refinements of the convergence study (the file's panel counts times these)
+REFINEMENTS = (0.5, 1.0, 2.0)
+#: steps of the model's central differences
+D_ALPHA, D_Q_HAT = math.radians(0.5), 0.01
+
+
+def database_lattice(ds, refine: float = 1.0):
+    """The lattice a database was built from (its stored geometry file and panel counts), checked
+    against the database's lattice points; refine multiplies the file's panel counts."""
+    from vlm import load_geometry
+
+    text = ds.attrs.get("geometry_file")
+    if not text:
+        raise ValueError(f"database {ds.attrs.get('vehicle', '?')!r} stores no geometry file (built by `wig tensors`?): "
+                         "rebuild it with `wig regen GEOMETRY.toml`")
+    counts = json.loads(ds.attrs.get("geometry_counts", "[null, null]"))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / f"{ds.attrs.get('vehicle', 'vehicle')}.toml"
+        path.write_text(text)
+        lat = load_geometry(path, counts[0], counts[1], refine=refine)
+    if refine == 1.0 and lat.all_points().shape[0] < ds.sizes["point"]:
+        raise ValueError("the database's stored geometry does not give its lattice points: rebuild it with `wig regen`")
+    return lat
+
+
+class _Context:
+    """What every piece of the report needs: the database, its model, vehicle, lattice."""
+
+    def __init__(self, db_path, with_solver=True):
+        from flightsim.vehicle import vehicle_from_database
+
+        self.path = Path(db_path)
+        self.ds = store.load(self.path)
+        self.model = Model.from_dataset(self.ds)
+        self.vehicle = vehicle_from_database(self.ds)
+        self.lattice = database_lattice(self.ds) if with_solver else None
+        self.c = self.model.c
+        self.hp = self.ds.attrs["height_point"]
+        self.h_min = float(self.model.envelope["h_over_c"][0])
+        self.solves = 0
+
+    def coefficients(self, h, alpha, theta=None, phi=0.0, q_hat=0.0, attitude_effect=True, **kw):
+        """The model's coefficients, None outside the envelope or in contact."""
+        try:
+            return self.model.coefficients(h, alpha, 0.0, theta=theta, phi=phi, q_hat=q_hat,
+                                           attitude_effect=attitude_effect, **kw)
+        except (EnvelopeError, ContactError):
+            return None
+
+    def solver(self, h, alpha, theta=None, phi=0.0, q_hat=0.0, integration="pressure_jump"):
+        """The steady lattice's coefficients at the same point (moments about the moment point)."""
+        from vlm import FlightCondition, SteadySettings, ground_at_h_over_c, solve_steady
+
+        lat, ref = self.lattice, self.lattice.reference
+        th = alpha if theta is None else theta
+        speed = 10.0
+        flight = FlightCondition(speed, alpha, 0.0, (0.0, q_hat * speed / ref.c_ref, 0.0), tuple(ref.moment_point))
+        ground = None if math.isinf(h) else ground_at_h_over_c(lat, h, th, phi, self.hp)
+        self.solves += 1
+        res = solve_steady(lat, flight, ground, SteadySettings(wake_direction="freestream")).coefficients
+        return res if integration is None else res[integration]
+
+
+def model_derivatives(ctx: _Context, h, alpha, attitude_effect=True, quasi_steady=False) -> dict | None:
+    """Table 2's derivatives of the model at h/c and alpha [rad], level flight (pitch = alpha):
+    central differences in alpha (the attitude moving with it), q-hat and h/c (2% of it).
+    The pitch rate turns the ground normal in body axes: Cm_q holds that attitude-rate term
+    (quasi_steady=True drops it: the frozen configuration the steady lattice solves)."""
+    def c(hh=h, a=alpha, q=0.0):
+        return ctx.coefficients(hh, a, q_hat=q, attitude_effect=attitude_effect, quasi_steady=quasi_steady)
+
+    base, up, dn, qu, qd = c(), c(a=alpha + D_ALPHA), c(a=alpha - D_ALPHA), c(q=D_Q_HAT), c(q=-D_Q_HAT)
+    if any(x is None for x in (base, up, dn, qu, qd)):
+        return None
+    out = {"h_over_c": None if math.isinf(h) else h, "alpha_deg": math.degrees(alpha), "CL": base["CL"],
+           "CD": base["CD"], "Cm": base["Cm"],
+           "CL_alpha": (up["CL"] - dn["CL"]) / (2 * D_ALPHA), "Cm_alpha": (up["Cm"] - dn["Cm"]) / (2 * D_ALPHA),
+           "CL_q": (qu["CL"] - qd["CL"]) / (2 * D_Q_HAT), "Cm_q": (qu["Cm"] - qd["Cm"]) / (2 * D_Q_HAT)}
+    if math.isinf(h):
+        out.update({"CL_h": 0.0, "Cm_h": 0.0, "X_h_minus_X_alpha": None})
+        return out
+    dh = 0.02 * h
+    hu, hd = c(hh=h + dh), c(hh=max(h - dh, ctx.h_min))
+    if hu is None or hd is None:
+        return None
+    span = h + dh - max(h - dh, ctx.h_min)
+    out["CL_h"], out["Cm_h"] = (hu["CL"] - hd["CL"]) / span, (hu["Cm"] - hd["Cm"]) / span
+    out["X_h_minus_X_alpha"] = irodov(out)
+    return out
+
+
+def _trim_alpha(ctx, h) -> float | None:
+    """Level-trim alpha [rad] at TABLE2_SPEED and h/c (None when it does not trim)."""
+    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
+    from flightsim.trim import TrimError, trim_level
+
+    fm = FlightModel(ctx.vehicle, DatabaseAerodynamics(ctx.model, ctx.vehicle.cg))
+    try:
+        return float(trim_level(fm, TABLE2_SPEED, h * ctx.c).x[0])  # unknowns (alpha, delta_e, delta_T)
+    except (TrimError, ValueError):
+        return None
+
+
+def table2(ctx, with_solver=True) -> dict:
+    """Table 2 at h/c inf, 1.0, 0.4 at the level-trim alpha of 40 m/s: the model's, the steady
+    lattice's, the paper's, the X-113's. Cm_q is given per q c/V and per q c/(2V) (the reading of
+    the paper's -4.20 that this vehicle matches: see data/reference_vehicle.toml)."""
+    out = {"model": {}, "solver": {}, "paper": PAPER_TABLE2, "x113": X113_TABLE2, "alpha_deg": {},
+           "speed": TABLE2_SPEED, "alpha5": {}}
+    for key, h in TABLE2_HEIGHTS.items():
+        d5 = model_derivatives(ctx, h, math.radians(ALPHA_FIG_DEG))
+        if d5 is not None:
+            d5["Cm_q_per_qc_2V"] = 2.0 * d5["Cm_q"]
+        out["alpha5"][key] = d5  # the vehicle's design point (data/reference_vehicle.toml)
+        a = _trim_alpha(ctx, h)
+        alpha = a if a is not None else math.radians(ALPHA_FIG_DEG)
+        out["alpha_deg"][key] = math.degrees(alpha)
+        d = model_derivatives(ctx, h, alpha)
+        if d is not None:
+            d["Cm_q_per_qc_2V"] = 2.0 * d["Cm_q"]
+        out["model"][key] = d
+        if with_solver:
+            s = longitudinal_derivatives(ctx.lattice, None if math.isinf(h) else h, alpha, ctx.hp)
+            s["Cm_q_per_qc_2V"] = 2.0 * s["Cm_q"]
+            ctx.solves += 9
+            out["solver"][key] = s
+    return out
+
+
+def irodov_curve(ctx, alpha=math.radians(ALPHA_FIG_DEG)) -> list[dict]:
+    """X_h - X_alpha of the model at every level height of the database (alpha 5 deg)."""
+    rows = []
+    for h in ctx.ds["h_over_c"].values.astype(float):
+        d = model_derivatives(ctx, float(h), alpha)
+        if d is not None:
+            rows.append({"h_over_c": float(h), "X_h_minus_X_alpha": d["X_h_minus_X_alpha"],
+                         "X_h": d["Cm_h"] / d["CL_h"], "X_alpha": d["Cm_alpha"] / d["CL_alpha"]})
+    return rows
+
+
+def _reachable(ctx, h):
+    """h itself when inside the database's heights, else the lowest height (for "where reachable")."""
+    return h if h >= ctx.h_min else ctx.h_min
+
+
+def _sweep(fn, xs):
+    """(x, value) pairs of fn over xs where it answers."""
+    pts = [(x, fn(x)) for x in xs]
+    return [(x, v) for x, v in pts if v is not None]
+
+
+def fig4(ctx, with_solver) -> dict:
+    """CL and L/D = CL / (CD + CD_f) vs alpha, level flight, at FIG4_HEIGHTS (the lowest height of
+    the database where h/c 0.167 is below it); L/D of both integrations: the pressure jump (no
+    leading-edge suction: CD = CL tan(alpha) on a flat lattice) and Kutta-Joukowski (the suction
+    of a rounded leading edge in attached flow, the induced drag)."""
+    cdf = ctx.vehicle.CD_f
+    alphas = np.arange(-2.0, 20.01, 0.5)
+    out = {"CD_f": cdf, "series": [], "LD_max": {}, "LD_max_kutta_joukowski": {}}
+    for h0 in FIG4_HEIGHTS:
+        h = _reachable(ctx, h0)
+        pts = _sweep(lambda a: ctx.coefficients(h, math.radians(a)), alphas)
+        kj = _sweep(lambda a: ctx.coefficients(h, math.radians(a), integration="kutta_joukowski"), alphas)
+        a = np.array([p[0] for p in pts])
+        cl = np.array([p[1]["CL"] for p in pts])
+        ld = cl / (np.array([p[1]["CD"] for p in pts]) + cdf)
+        ld_kj = np.array([p[1]["CL"] / (p[1]["CD"] + cdf) for p in kj])
+        sym = []
+        if with_solver and a.size:
+            for aa in np.linspace(a[0], a[-1], 5):
+                r = ctx.solver(h, math.radians(aa), integration=None)
+                s, sk = r["pressure_jump"], r["kutta_joukowski"]
+                sym.append((float(aa), s["CL"], s["CL"] / (s["CD"] + cdf), sk["CL"] / (sk["CD"] + cdf)))
+        key = "inf" if math.isinf(h) else f"{h:g}"
+        for name, vals, aa in (("LD_max", ld, a), ("LD_max_kutta_joukowski", ld_kj, np.array([p[0] for p in kj]))):
+            k = int(np.argmax(vals)) if vals.size else None
+            # None: no alpha inside the envelope lifts (the vehicle cannot fly level there)
+            out[name][key] = None if k is None or vals[k] <= 0.0 else {
+                "LD": float(vals[k]), "alpha_deg": float(aa[k]), "CL": float(cl[min(k, cl.size - 1)])}
+        out.setdefault("alpha_range_deg", {})[key] = [float(a[0]), float(a[-1])] if a.size else None
+        out["series"].append({"h_over_c": key, "asked": "inf" if math.isinf(h0) else f"{h0:g}", "alpha_deg": a.tolist(),
+                              "CL": cl.tolist(), "LD": ld.tolist(), "LD_kutta_joukowski": ld_kj.tolist(),
+                              "solver": sym})
+    return out
+
+
+def fig5(ctx, with_solver) -> dict:
+    """CL, CD, Cm vs pitch (= alpha, gamma = 0) at h/c 1, attitude effect on (H != 0) and off (H = 0)."""
+    thetas = np.arange(-4.0, 20.01, 0.5)
+    out = {"h_over_c": FIG5_HEIGHT, "series": []}
+    for on in (True, False):
+        pts = _sweep(lambda t: ctx.coefficients(FIG5_HEIGHT, math.radians(t), attitude_effect=on), thetas)
+        out["series"].append({"attitude_effect": on, "theta_deg": [p[0] for p in pts],
+                              **{k: [p[1][k] for p in pts] for k in ("CL", "CD", "Cm")}})
+    if with_solver:
+        out["solver"] = [{"theta_deg": float(t), **{k: v for k, v in ctx.solver(FIG5_HEIGHT, math.radians(t)).items()
+                                                    if k in ("CL", "CD", "Cm")}} for t in (-2.0, 4.0, 10.0, 16.0)]
+    return out
+
+
+def fig6(ctx, with_solver) -> dict:
+    """The six body-axis coefficients vs roll at alpha 5 deg, level flight (gamma = 0)."""
+    a = math.radians(ALPHA_FIG_DEG)
+    phis = np.arange(-30.0, 30.01, 1.0)
+    keys = ("Cx", "Cy", "Cz", "Cl", "Cm", "Cn")
+    out = {"alpha_deg": ALPHA_FIG_DEG, "series": []}
+    for h in FIG6_HEIGHTS:
+        pts = _sweep(lambda p: ctx.coefficients(h, a, frames.level_pitch(a, 0.0, math.radians(p)), math.radians(p)),
+                     phis)
+        sym = []
+        if with_solver:
+            for p in (-10.0, 5.0, 15.0):
+                if ctx.coefficients(h, a, frames.level_pitch(a, 0.0, math.radians(p)), math.radians(p)) is not None:
+                    s = ctx.solver(h, a, frames.level_pitch(a, 0.0, math.radians(p)), math.radians(p))
+                    sym.append({"phi_deg": p, **{k: s[k] for k in keys}})
+        out["series"].append({"h_over_c": h, "phi_deg": [p[0] for p in pts],
+                              **{k: [p[1][k] for p in pts] for k in keys}, "solver": sym})
+    return out
+
+
+def fig7(ctx, with_solver) -> dict:
+    """CL, CD, Cm vs h/c at alpha 5 deg, flight-path angle gamma -5, 0, +5 deg (pitch alpha + gamma,
+    the sink rate V sin(gamma) of the descent or climb)."""
+    a = math.radians(ALPHA_FIG_DEG)
+    hs = np.geomspace(ctx.h_min, 10.0, 60)
+    out = {"alpha_deg": ALPHA_FIG_DEG, "series": []}
+    for g in FIG7_GAMMAS_DEG:
+        pts = _sweep(lambda h: ctx.coefficients(float(h), a, a + math.radians(g)), hs)
+        out["series"].append({"gamma_deg": g, "h_over_c": [float(p[0]) for p in pts],
+                              **{k: [p[1][k] for p in pts] for k in ("CL", "CD", "Cm")}})
+    if with_solver:
+        out["solver"] = [{"h_over_c": float(h), **{k: v for k, v in ctx.solver(float(h), a).items()
+                                                   if k in ("CL", "CD", "Cm")}}
+                         for h in np.geomspace(max(ctx.h_min, 0.2), 8.0, 5)]
+    return out
+
+
+def fig8(ctx, with_solver) -> dict:
+    """CL_q and Cm_q (q-hat = q c/V) vs alpha at FIG8_HEIGHTS, level flight."""
+    alphas = np.arange(0.0, 16.01, 1.0)
+    out = {"series": []}
+    for h in FIG8_HEIGHTS:
+        def rot(a_deg):
+            a = math.radians(a_deg)
+            up, dn = ctx.coefficients(h, a, q_hat=D_Q_HAT), ctx.coefficients(h, a, q_hat=-D_Q_HAT)
+            if up is None or dn is None:
+                return None
+            return {k: (up[k] - dn[k]) / (2 * D_Q_HAT) for k in ("CL", "Cm")}
+        pts = _sweep(rot, alphas)
+        sym = []
+        if with_solver:
+            for a_deg in (2.0, 8.0, 14.0):
+                if rot(a_deg) is None:
+                    continue
+                up = ctx.solver(h, math.radians(a_deg), q_hat=D_Q_HAT)
+                dn = ctx.solver(h, math.radians(a_deg), q_hat=-D_Q_HAT)
+                sym.append({"alpha_deg": a_deg, "CL_q": (up["CL"] - dn["CL"]) / (2 * D_Q_HAT),
+                            "Cm_q": (up["Cm"] - dn["Cm"]) / (2 * D_Q_HAT)})
+        out["series"].append({"h_over_c": "inf" if math.isinf(h) else h, "alpha_deg": [p[0] for p in pts],
+                              "CL_q": [p[1]["CL"] for p in pts], "Cm_q": [p[1]["Cm"] for p in pts], "solver": sym})
+    return out
+
+
+def fig9(ctx, with_solver) -> dict:
+    """CL_q, CL_gamma and Cm_gamma vs alpha at h/c 0.1 or the database's lowest height (gamma: the
+    flight-path angle at constant alpha, pitch alpha + gamma and the sink rate with it)."""
+    h = _reachable(ctx, FIG9_HEIGHT)
+    dg = math.radians(0.5)
+    alphas = np.arange(0.0, 12.01, 0.5)
+
+    def der(a_deg):
+        a = math.radians(a_deg)
+        qu, qd = ctx.coefficients(h, a, q_hat=D_Q_HAT), ctx.coefficients(h, a, q_hat=-D_Q_HAT)
+        gu, gd = ctx.coefficients(h, a, a + dg), ctx.coefficients(h, a, a - dg)
+        if any(x is None for x in (qu, qd, gu, gd)):
+            return None
+        return {"CL_q": (qu["CL"] - qd["CL"]) / (2 * D_Q_HAT), "CL_gamma": (gu["CL"] - gd["CL"]) / (2 * dg),
+                "Cm_gamma": (gu["Cm"] - gd["Cm"]) / (2 * dg)}
+    pts = _sweep(der, alphas)
+    sym = []
+    if with_solver:
+        for a_deg in [p[0] for p in pts][:: max(1, len(pts) // 3)][:3]:
+            up = ctx.solver(h, math.radians(a_deg), q_hat=D_Q_HAT)
+            dn = ctx.solver(h, math.radians(a_deg), q_hat=-D_Q_HAT)
+            sym.append({"alpha_deg": a_deg, "CL_q": (up["CL"] - dn["CL"]) / (2 * D_Q_HAT)})
+    return {"h_over_c": h, "asked": FIG9_HEIGHT, "alpha_deg": [p[0] for p in pts],
+            **{k: [p[1][k] for p in pts] for k in ("CL_q", "CL_gamma", "Cm_gamma")}, "solver": sym}
+
+
+def convergence(ctx, refinements=REFINEMENTS) -> list[dict]:
+    """Table 2's derivatives of the steady lattice at h/c inf, 1, 0.4 (alpha of Table 2) at the
+    file's panel counts times each refinement; the change against the finest in percent."""
+    rows = []
+    for f in refinements:
+        lat = database_lattice(ctx.ds, f)
+        row = {"refine": f, "n_rings": int(lat.n_rings), "derivatives": {}}
+        for key, h in TABLE2_HEIGHTS.items():
+            row["derivatives"][key] = longitudinal_derivatives(lat, None if math.isinf(h) else h,
+                                                               math.radians(ALPHA_FIG_DEG), ctx.hp)
+            ctx.solves += 9
+        rows.append(row)
+    fine = rows[-1]["derivatives"]
+    for row in rows:
+        row["change_percent"] = {key: {k: 100.0 * (d[k] / fine[key][k] - 1.0) if fine[key][k] else 0.0
+                                       for k in ("CL_alpha", "Cm_alpha", "Cm_q", "CL_h", "Cm_h") if k in d}
+                                 for key, d in row["derivatives"].items()}
+        row["largest_change_percent"] = max(abs(v) for d in row["change_percent"].values() for v in d.values())
+    return rows
+
+
+def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = True, progress=None) -> dict:
+    """The report's numbers (the `--json` object; `pipelines.vehicle_figures.write_all` draws
+    its figures). progress(done, total, label) after each part."""
+    ctx = _Context(db_path, with_solver or with_convergence)
+    steps = [("Table 2", lambda: table2(ctx, with_solver)), ("Irodov", lambda: irodov_curve(ctx)),
+             ("Fig. 4", lambda: fig4(ctx, with_solver)), ("Fig. 5", lambda: fig5(ctx, with_solver)),
+             ("Fig. 6", lambda: fig6(ctx, with_solver)), ("Fig. 7", lambda: fig7(ctx, with_solver)),
+             ("Fig. 8", lambda: fig8(ctx, with_solver)), ("Fig. 9", lambda: fig9(ctx, with_solver))]
+    if with_convergence:
+        steps.append(("lattice convergence", lambda: convergence(ctx)))
+    parts = {}
+    for k, (label, fn) in enumerate(steps):
+        parts[label] = fn()
+        if progress:
+            progress(k + 1, len(steps), label)
+    t2 = parts["Table 2"]
+    result = {
+        "database": str(ctx.path), "vehicle": ctx.model.name, "height_point": ctx.hp,
+        "c_ref": ctx.c, "lowest_h_over_c": ctx.h_min,
+        "table2": {k: _table2_row(v) for k, v in t2["model"].items()},
+        "table2_solver": {k: _table2_row(v) for k, v in t2["solver"].items()},
+        "table2_alpha_deg": t2["alpha_deg"], "table2_paper": PAPER_TABLE2, "table2_x113": X113_TABLE2,
+        "irodov": parts["Irodov"],
+        "LD_max": parts["Fig. 4"]["LD_max"], "LD_max_kutta_joukowski": parts["Fig. 4"]["LD_max_kutta_joukowski"],
+        "LD_alpha_range_deg": parts["Fig. 4"]["alpha_range_deg"],
+        "table2_alpha5": {k: _table2_row(v) for k, v in t2["alpha5"].items()},
+        "figures_data": {k: parts[k] for k in ("Fig. 4", "Fig. 5", "Fig. 6", "Fig. 7", "Fig. 8", "Fig. 9")},
+        "convergence": parts.get("lattice convergence"),
+        "solver_solves": ctx.solves,
+    }
+    return result
+
+
+def _table2_row(d):
+    if d is None:
+        return None
+    keys = ("alpha_deg", "CL", "CL_alpha", "CL_h", "Cm_alpha", "Cm_h", "Cm_q", "Cm_q_per_qc_2V", "X_h_minus_X_alpha")
+    return {k: d.get(k) for k in keys}
+
+
+def render(result: dict) -> str:
+    """Table 2, the L/D maxima, Irodov's criterion and the convergence study as text."""
+    lines = [f"{result['database']}: aerodynamics of {result['vehicle']} (h at the {result['height_point']}, "
+             f"c_ref {result['c_ref']:.4g} m, database from h/c {result['lowest_h_over_c']:g})", "",
+             f"Table 2 at the level-trim alpha for {TABLE2_SPEED:g} m/s, and the model at alpha {ALPHA_FIG_DEG:g} deg "
+             "(\"model 5\": the design point of the vehicle file); per rad, CL_h = dCL/d(h/c), q-hat = q c/V, "
+             "Cm_q2V per q c/(2V)"]
+    head = f"{'h/c':>5} {'source':>8} {'alpha':>6} {'CL_a':>7} {'CL_h':>8} {'Cm_a':>7} {'Cm_h':>8} {'Cm_q':>7} " \
+           f"{'Cm_q2V':>7} {'Xh-Xa':>7}"
+    lines.append(head)
+
+    def f(v, w=7, p=3):
+        return f"{'-':>{w}}" if v is None else f"{v:>{w}.{p}f}"
+    for key in TABLE2_HEIGHTS:
+        for src, tab in (("model", result["table2"]), ("lattice", result["table2_solver"]),
+                         ("model 5", result["table2_alpha5"])):
+            d = tab.get(key)
+            if d is None:
+                if src == "model":
+                    lines.append(f"{key:>5} {src:>8}  outside the database")
+                continue
+            lines.append(f"{key:>5} {src:>8} {f(d['alpha_deg'], 6, 2)} {f(d['CL_alpha'])} {f(d['CL_h'], 8, 4)} "
+                         f"{f(d['Cm_alpha'])} {f(d['Cm_h'], 8, 4)} {f(d['Cm_q'])} {f(d['Cm_q_per_qc_2V'])} "
+                         f"{f(d['X_h_minus_X_alpha'])}")
+        for src, tab in (("paper", result["table2_paper"]), ("X-113", result["table2_x113"])):
+            d = tab[key]
+            x = None if key == "inf" else irodov(d)
+            lines.append(f"{key:>5} {src:>8} {'':>6} {f(d['CL_alpha'])} {f(d['CL_h'], 8, 4)} {f(d['Cm_alpha'])} "
+                         f"{f(d['Cm_h'], 8, 4)} {'':>7} {f(d['Cm_q'])} {f(x)}")
+    lines += ["", "L/D max (CD with CD_f), level flight: pressure jump (no leading-edge suction) | Kutta-Joukowski "
+                  "(rounded-edge suction); paper: about 7 out of ground effect, above 12 at h/c 0.167"]
+    for key, v in result["LD_max"].items():
+        w = result["LD_max_kutta_joukowski"][key]
+        rng = result["LD_alpha_range_deg"].get(key)
+        if v is None and w is None:
+            lines.append(f"  h/c {key:>6}: no lift inside the envelope" + (
+                f" (alpha {rng[0]:g} to {rng[1]:g} deg reachable, lifting above the zero-lift angle only)" if rng else ""))
+            continue
+        lines.append(f"  h/c {key:>6}: " + " | ".join("-" if x is None else
+                                                     f"{x['LD']:5.2f} at alpha {x['alpha_deg']:4.1f} deg" for x in (v, w)))
+    bad = [r for r in result["irodov"] if r["X_h_minus_X_alpha"] is not None and r["X_h_minus_X_alpha"] <= 0]
+    lines += ["", f"Irodov's criterion X_h - X_alpha > 0 (alpha {ALPHA_FIG_DEG:g} deg) at "
+              f"{len(result['irodov']) - len(bad)} of {len(result['irodov'])} database heights"
+              + (": fails at h/c " + ", ".join(f"{r['h_over_c']:.3g} ({r['X_h_minus_X_alpha']:+.3f})" for r in bad)
+                 if bad else "")]
+    if result.get("convergence"):
+        lines += ["", f"lattice convergence of Table 2 (steady lattice, alpha {ALPHA_FIG_DEG:g} deg): largest change "
+                      "against the finest lattice"]
+        for row in result["convergence"]:
+            lines.append(f"  x{row['refine']:<4g} {row['n_rings']:>5} rings: {row['largest_change_percent']:.2f}%")
+    return "\n".join(lines)

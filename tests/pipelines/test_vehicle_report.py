@@ -1,0 +1,105 @@
+"""`wig report vehicle`: Table 2 of the database model against the steady lattice it was built from,
+the symmetry of the roll figure, the suction in the L/D, the figures and the one JSON object
+(a coarse database of the reference vehicle: 4 x 6 panels per segment)."""
+
+import json
+import math
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import DATA
+from pipelines.regen import regen
+from pipelines.vehicle_figures import write_all
+from pipelines.vehicle_report import render, vehicle_report
+
+HEIGHTS = [0.25, 0.32, 0.4, 0.5, 0.63, 0.8, 1.0, 1.5, 2.2, 3.5, 6.0]
+
+
+@pytest.fixture(scope="module")
+def coarse_report(tmp_path_factory):
+    d = tmp_path_factory.mktemp("report")
+    db = d / "coarse.h5"
+    regen(DATA / "reference_vehicle.toml", db, d / "cache", n_chord=4, n_span=6, h_over_c=HEIGHTS)
+    return db, vehicle_report(db, with_solver=True, with_convergence=False)
+
+
+def test_table2_of_the_model_is_the_lattice_it_was_built_from(coarse_report):
+    """At h/c inf, 1 and 0.4, alpha 5 deg (the vehicle's design point, inside the solved nodes) the
+    frozen model's CL_alpha, Cm_alpha and Cm_q are the steady lattice's within 0.5%, CL_h within 2.5%
+    (central differences of both); the report's dynamic Cm_q (the pitch rate turning the ground
+    normal) departs from the frozen one in ground effect only."""
+    from pipelines.derivatives import longitudinal_derivatives
+    from pipelines.vehicle_report import _Context, database_lattice, model_derivatives
+
+    db, r = coarse_report
+    ctx = _Context(db, with_solver=False)
+    lat = database_lattice(ctx.ds)
+    a5 = math.radians(5.0)
+    worst = {}
+    for key, h in (("inf", math.inf), ("1.0", 1.0), ("0.4", 0.4)):
+        s = longitudinal_derivatives(lat, None if math.isinf(h) else h, a5, "cg")
+        m = model_derivatives(ctx, h, a5, quasi_steady=True)
+        assert m is not None, key
+        assert (r["table2_alpha5"][key]["Cm_q"] == m["Cm_q"]) == (key == "inf"), key
+        for k in ("CL_alpha", "Cm_alpha", "Cm_q") + (("CL_h",) if key != "inf" else ()):
+            worst[(key, k)] = abs(m[k] / s[k] - 1)
+    print({f"{h} {k}": f"{v:.2%}" for (h, k), v in worst.items()})
+    assert max(v for (h, k), v in worst.items() if k != "CL_h") < 0.005
+    assert max(v for (h, k), v in worst.items() if k == "CL_h") < 0.025
+    assert all(r["table2"][k] is not None and r["table2_solver"][k] is not None for k in ("inf", "1.0", "0.4"))
+
+
+def test_roll_figure_has_the_vehicle_symmetry(coarse_report):
+    """Fig. 6: Cx, Cz, Cm even and Cy, Cl, Cn odd in roll (the model's mirrored roll nodes)."""
+    _, r = coarse_report
+    for s in r["figures_data"]["Fig. 6"]["series"]:
+        phi = np.array(s["phi_deg"])
+        assert phi.size > 10 and np.allclose(phi, -phi[::-1])
+        for k, parity in (("Cx", 1), ("Cz", 1), ("Cm", 1), ("Cy", -1), ("Cl", -1), ("Cn", -1)):
+            v = np.array(s[k])
+            scale = max(np.max(np.abs(v)), 1e-12)
+            assert np.max(np.abs(v - parity * v[::-1])) < 1e-9 * max(scale, 1.0), (s["h_over_c"], k)
+
+
+def test_edge_suction_raises_the_lift_to_drag_ratio(coarse_report):
+    """The Kutta-Joukowski integration (a rounded edge's suction) gives the larger L/D at every
+    height of Fig. 4, and ground effect raises it above the free-air value below h/c 1."""
+    _, r = coarse_report
+    pj, kj = r["LD_max"], r["LD_max_kutta_joukowski"]
+    for key in pj:
+        assert kj[key]["LD"] > pj[key]["LD"], key
+    low = [k for k in kj if k != "inf" and float(k) < 1.0]
+    assert low and all(kj[k]["LD"] > kj["inf"]["LD"] for k in low)
+
+
+def test_report_text_json_and_figures(coarse_report, tmp_path):
+    """One strict JSON object; the text names Table 2's rows; eight PNG figures."""
+    db, r = coarse_report
+    text = json.dumps(r, allow_nan=False)
+    assert json.loads(text)["vehicle"] == "reference_vehicle"
+    out = render(r)
+    assert "Table 2" in out and "paper" in out and "Irodov" in out
+    paths = write_all(r, tmp_path / "fig")
+    assert len(paths) == 8 and all(p.stat().st_size > 10_000 for p in paths)
+
+
+def test_cli_refuses_a_missing_database(tmp_path):
+    run = subprocess.run([sys.executable, "-m", "pipelines.cli", "report", "vehicle", str(tmp_path / "none.h5")],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and "not found" in run.stderr and len(run.stderr.strip().splitlines()) == 1
+
+
+def test_the_shipped_database_is_current(tmp_path):
+    """`wig regen data/reference_vehicle.toml` finds data/reference_vehicle.h5 current: no task to
+    compute, the file left as it was (the README's first command relies on it)."""
+    shipped = DATA / "reference_vehicle.h5"
+    copy = tmp_path / "reference_vehicle.h5"
+    shutil.copy(shipped, copy)
+    rep = regen(DATA / "reference_vehicle.toml", copy, tmp_path / "cache", stop_after=0)
+    assert not rep.written and rep.computed == 0
+    assert copy.read_bytes() == shipped.read_bytes()
+    assert shipped.stat().st_size < 2_000_000
