@@ -788,7 +788,7 @@ class Model:
             f1, w1 = _weights(self._wt, self._tn, th)
             f2, w2 = _weights(self._wp, self._pn, ph)
             _node_row(self._ax, self._acoef, self._atail, f1, w1, f2, w2, 0, np.ones(1), self._acols["pressure_jump"],
-                      self._adest, hc, row, False)
+                      self._adest, hc, row, True)  # node data: increments over level
         a = np.concatenate([row[self._slices["M"]].reshape(6, 3), row[self._slices["Ma"]].reshape(6, 3)], axis=1)
         pt = self.moment_point if about is None else np.asarray(about, float)
         d = self.origin - pt

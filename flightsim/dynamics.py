@@ -9,6 +9,12 @@ State vector (STATE_NAMES, in this order):
 
     m (v_dot + omega x v) = F_aero + F_v + T + m g lambda_b
     J omega_dot + omega x (J omega) = Q_aero + Q_controls
+
+(the paper's form: the fluid's apparent mass acts through F_aero, Q_aero without its acceleration
+term). With added_mass_inertia the M v_dot part of the fluid's d/dt(dT/dv) joins the left-hand
+side: (M_rigid + A^T(h, lambda)) (v, omega)_dot = the same right-hand side, E x_dot = f(x)
+(`FlightModel.mass_matrix`, `FlightModel.rhs`), and the linearisation is the generalised
+eigenproblem (A, E) (`flightsim.stability.linearise_generalised`).
     r_dot = L^T v,  (phi, theta, psi)_dot = R^-1 omega
 
 with lambda_b = frames.ground_normal(theta, phi) the downward vertical in body axes, g = 9.80665
@@ -48,7 +54,8 @@ class Aerodynamics(Protocol):
     def loads(self, v_b, omega_b, lambda_b, h_cg: float, rho: float) -> tuple[np.ndarray, np.ndarray]: ...
 
     # optional: clearance(h_cg, lambda_b) -> {"clearance": m, "index", "point", "surface"}, for the
-    # simulation's touchdown event
+    # simulation's touchdown event; apparent_mass(h_cg, lambda_b, rho) -> (6, 6) about the c.g.,
+    # for FlightModel's added_mass_inertia
 
 
 @dataclass
@@ -76,6 +83,14 @@ class DatabaseAerodynamics:
         """The lowest lattice point's height [m], index and surface (`aerodb.model.Model.clearance`)."""
         return self.model.clearance(self.height_point(h_cg, lambda_b), lambda_b)
 
+    def apparent_mass(self, h_cg, lambda_b, rho) -> np.ndarray:
+        """The fluid's generalised apparent mass A (6, 6) about the c.g. [kg, kg m, kg m^2] at the
+        c.g. height and attitude (`aerodb.model.Model.apparent_mass`, at this rho): the fluid
+        impulse is A^T (v, omega). With the attitude effect off, at lambda0."""
+        h = self.height_point(h_cg, lambda_b)
+        lam = lambda_b if self.attitude_effect else None
+        return self.model.apparent_mass(h, lam, about=self.cg) * (rho / self.model.rho)
+
     def loads(self, v_b, omega_b, lambda_b, h_cg, rho):
         h = self.height_point(h_cg, lambda_b)
         ld = self.model.loads(v_b, omega_b, lambda_b, h, about=self.cg, rho=rho, model=self.model_name,
@@ -90,12 +105,40 @@ class FlightModel:
     vehicle: object
     aero: Aerodynamics
     rho: float = 1.225
+    added_mass_inertia: bool = False
 
     def __post_init__(self):
         v = self.vehicle
         self.mass = v.mass
         self.J = np.asarray(v.inertia, float)
         self.J_inv = np.linalg.inv(self.J)
+        self.rigid = np.zeros((6, 6))
+        self.rigid[:3, :3] = self.mass * np.eye(3)
+        self.rigid[3:, 3:] = self.J
+        if self.added_mass_inertia and not hasattr(self.aero, "apparent_mass"):
+            raise ValueError("added_mass_inertia needs an aerodynamics with an apparent mass (a database's)")
+
+    def mass_matrix(self, x) -> np.ndarray:
+        """E (12, 12) of E x_dot = f(x): the rigid body's mass and inertia, plus with
+        added_mass_inertia the fluid's apparent mass A^T at the state's height and attitude (the
+        M v_dot part of d/dt(dT/dv) moved to the left-hand side); identity for the kinematics."""
+        x = np.asarray(x, float)
+        e = np.eye(12)
+        e[:6, :6] = self.rigid
+        if self.added_mass_inertia:
+            lam = frames.ground_normal(x[10], x[9])
+            e[:6, :6] += self.aero.apparent_mass(-x[8], lam, self.rho).T
+        return e
+
+    def rhs(self, x, controls) -> np.ndarray:
+        """f(x) (12,) of E x_dot = f: the external force and moment less the rigid body's gyroscopic
+        terms, and the kinematics."""
+        x = np.asarray(x, float)
+        force, moment, _ = self.forces(x, controls)
+        v_b, om = x[0:3], x[3:6]
+        phi, theta, psi = x[9], x[10], x[11]
+        return np.concatenate([force - self.mass * np.cross(om, v_b), moment - np.cross(om, self.J @ om),
+                               frames.body_to_earth(theta, phi, psi) @ v_b, frames.euler_rates(theta, phi, om)])
 
     def forces(self, x, controls):
         """(F_b, Q_b, extras): total external force [N] and moment about the c.g. [N m], body axes,
@@ -127,8 +170,12 @@ class FlightModel:
         return force, moment, {"aero": (f_a, q_a), "V": speed, "alpha": alpha, "beta": beta, "q_dyn": qd}
 
     def derivatives(self, x, controls) -> np.ndarray:
-        """dx/dt (12,) of eq_motion and eq_euler."""
+        """dx/dt (12,) of eq_motion and eq_euler (E^-1 f with added_mass_inertia)."""
         x = np.asarray(x, float)
+        if self.added_mass_inertia:
+            f = self.rhs(x, controls)
+            e = self.mass_matrix(x)
+            return np.concatenate([np.linalg.solve(e[:6, :6], f[:6]), f[6:]])
         force, moment, _ = self.forces(x, controls)
         v_b, om = x[0:3], x[3:6]
         phi, theta, psi = x[9], x[10], x[11]

@@ -51,10 +51,9 @@ _ANTISYMMETRIC = {"v", "beta", "p", "r", "phi", "psi", "y"}
 _ZERO = 1e-9
 
 
-def linearise(model, state, controls, steps=None, control_steps=None) -> tuple[np.ndarray, np.ndarray]:
-    """(A (12, 12), B (12, 4)) of model.derivatives about (state, controls) by central differences."""
-    x0 = np.asarray(state, float)
-    u0 = np.asarray(controls, float)
+def _jacobians(fn, state, controls, steps, control_steps):
+    """(d fn/dx, d fn/du) of fn(x, u) by central differences of the given steps."""
+    x0, u0 = np.asarray(state, float), np.asarray(controls, float)
     hx = DEFAULT_STEPS if steps is None else np.asarray(steps, float)
     hu = DEFAULT_CONTROL_STEPS if control_steps is None else np.asarray(control_steps, float)
     a = np.empty((x0.size, x0.size))
@@ -62,12 +61,25 @@ def linearise(model, state, controls, steps=None, control_steps=None) -> tuple[n
     for k in range(x0.size):
         d = np.zeros_like(x0)
         d[k] = hx[k]
-        a[:, k] = (model.derivatives(x0 + d, u0) - model.derivatives(x0 - d, u0)) / (2 * hx[k])
+        a[:, k] = (fn(x0 + d, u0) - fn(x0 - d, u0)) / (2 * hx[k])
     for k in range(u0.size):
         d = np.zeros_like(u0)
         d[k] = hu[k]
-        b[:, k] = (model.derivatives(x0, u0 + d) - model.derivatives(x0, u0 - d)) / (2 * hu[k])
+        b[:, k] = (fn(x0, u0 + d) - fn(x0, u0 - d)) / (2 * hu[k])
     return a, b
+
+
+def linearise(model, state, controls, steps=None, control_steps=None) -> tuple[np.ndarray, np.ndarray]:
+    """(A (12, 12), B (12, 4)) of model.derivatives about (state, controls) by central differences."""
+    return _jacobians(model.derivatives, state, controls, steps, control_steps)
+
+
+def linearise_generalised(model, state, controls, steps=None, control_steps=None):
+    """(A, B, E) of E x_dot = A x + B u about a trim: A = df/dx and B = df/du of `FlightModel.rhs`
+    by the central differences of `linearise`, E = `FlightModel.mass_matrix` at the trim (its
+    own variation multiplies x_dot = 0 there). For `modes(A, states, E)`."""
+    a, b = _jacobians(model.rhs, state, controls, steps, control_steps)
+    return a, b, model.mass_matrix(state)
 
 
 @dataclass(frozen=True)
@@ -139,7 +151,11 @@ def modes(a, states=STATE_NAMES, e=None) -> list[Mode]:
     if e is None:
         lam, vl, vr = sla.eig(a, left=True, right=True)
     else:
-        lam, vl, vr = sla.eig(a, np.asarray(e, float), left=True, right=True)
+        e = np.asarray(e, float)
+        lam, vl, vr = sla.eig(a, e, left=True, right=True)
+        # w^H A = lambda w^H E: E^H w is the left eigenvector of E^-1 A, whose participation
+        # factors name the mode as for the standard problem
+        vl = e.conj().T @ vl
     out = []
     for k in range(lam.size):
         lk = complex(lam[k])
@@ -223,9 +239,12 @@ def root_locus(model, speed: float, heights, steps=None) -> dict:
             trims.append({"error": exc.reason})
             sets.append([])
             continue
-        a, _ = linearise(model, r.state, r.controls, steps)
+        if getattr(model, "added_mass_inertia", False):
+            a, _, e = linearise_generalised(model, r.state, r.controls, steps)
+        else:
+            (a, _), e = linearise(model, r.state, r.controls, steps), None
         trims.append(r.as_dict())
-        sets.append([m for m in modes(a, STATE_NAMES) if not m.name.startswith("neutral")])
+        sets.append([m for m in modes(a, STATE_NAMES, e) if not m.name.startswith("neutral")])
     branches = [{"name": br[0][1].name,
                  "points": [{"h_over_c": float(heights[k]), "real": float(m.eigenvalue.real),
                              "imag": float(m.eigenvalue.imag), "name": m.name} for k, m in br]}

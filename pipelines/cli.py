@@ -580,6 +580,8 @@ def _add_flight_options(p):
     p.add_argument("--db", default=None,
                    help="vehicle database (.h5, from wig regen of a vehicle file) [data/reference_vehicle.h5]")
     p.add_argument("--plot", default=None, help="figure file (.png)")
+    p.add_argument("--added-mass-inertia", action="store_true",
+                   help="the fluid's apparent mass on the left-hand side (off: the paper's form)")
     p.add_argument("--model", choices=("full", "paper"), default="full", help="force model [full]")
     p.add_argument("--no-attitude-effect", action="store_true",
                    help="lambda = lambda0 and H = 0 (the paper's dashed curves)")
@@ -602,7 +604,8 @@ def _flight_model(a):
         model = Model.from_dataset(ds)
     except (store.DatabaseError, ValueError) as exc:
         raise CommandError(str(exc)) from exc
-    return FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg, a.model, not a.no_attitude_effect)), model, ds
+    aero = DatabaseAerodynamics(model, vehicle.cg, a.model, not a.no_attitude_effect)
+    return FlightModel(vehicle, aero, added_mass_inertia=a.added_mass_inertia), model, ds
 
 
 def cmd_stability(a):
@@ -627,7 +630,8 @@ def cmd_stability(a):
             row["modes"] = [m.as_dict() for m in ms]
         rows.append(row)
     inputs = {"db": a.db, "speed": a.speed, "model": a.model, "attitude_effect": not a.no_attitude_effect,
-              "h_measured_at": ds.attrs["height_point"], "states": list(STATE_NAMES)}
+              "added_mass_inertia": a.added_mass_inertia, "h_measured_at": ds.attrs["height_point"],
+              "states": list(STATE_NAMES)}
 
     def render():
         lines = [f"{a.db}: modes of the level trim at {a.speed:g} m/s, {a.model} model, attitude effect "

@@ -137,3 +137,36 @@ def test_root_locus_of_the_vehicle_against_height(vehicle, vehicle_db):
     assert {"phugoid", "short period", "Dutch roll"} <= full
     for br in rl["branches"]:
         assert [p["h_over_c"] for p in br["points"]] == sorted((p["h_over_c"] for p in br["points"]), reverse=True)
+
+
+def test_added_mass_inertia_is_a_generalised_eigenproblem(vehicle, vehicle_db):
+    """With the fluid's apparent mass on the left-hand side (E x_dot = f): the trim is the same
+    (E multiplies x_dot = 0); the generalised eigenproblem (A, E) gives the eigenvalues, names and
+    participation factors of the linearised E^-1 f to 1e-8; the apparent mass (heave, pitch) is
+    positive and grows toward the ground, and it lowers the short period's frequency."""
+    from flightsim.dynamics import STATE_NAMES, DatabaseAerodynamics, FlightModel
+    from flightsim.stability import linearise, linearise_generalised
+    from flightsim.trim import trim_level
+
+    aero = DatabaseAerodynamics(vehicle_db, vehicle.cg)
+    off, on = FlightModel(vehicle, aero), FlightModel(vehicle, aero, added_mass_inertia=True)
+    heave = {}
+    for h in (8.0, 1.2):
+        r, r_on = trim_level(off, 40.0, h * vehicle_db.c), trim_level(on, 40.0, h * vehicle_db.c)
+        np.testing.assert_allclose(r_on.state, r.state, rtol=0, atol=1e-12)
+        e = on.mass_matrix(r.state)
+        added = e[:6, :6] - off.mass_matrix(r.state)[:6, :6]
+        heave[h] = added[2, 2]
+        assert added[2, 2] > 0 and added[4, 4] > 0
+        a, _, e = linearise_generalised(on, r.state, r.controls)
+        gen = {m.name: m for m in modes(a, STATE_NAMES, e)}
+        std = {m.name: m for m in modes(linearise(on, r.state, r.controls)[0], STATE_NAMES)}
+        assert set(gen) == set(std)
+        for name, m in std.items():
+            assert abs(gen[name].eigenvalue - m.eigenvalue) < 1e-8 * max(1.0, abs(m.eigenvalue)), name
+            assert max(abs(gen[name].participation[s] - m.participation[s]) for s in STATE_NAMES) < 1e-8
+        plain = {m.name: m for m in modes(linearise(off, r.state, r.controls)[0], STATE_NAMES)}
+        print(f"h/c {h}: heave apparent mass {added[2, 2]:.1f} kg, pitch {added[4, 4]:.1f} kg m^2; short period "
+              f"{plain['short period'].eigenvalue:.4f} -> {std['short period'].eigenvalue:.4f}")
+        assert std["short period"].frequency < plain["short period"].frequency
+    assert heave[1.2] > heave[8.0]
