@@ -280,6 +280,13 @@ def test_apparent_mass_matrix_moves_with_the_reference_point(delta_db):
     a_o = model.apparent_mass(h, about=model.origin)
     assert np.allclose(a_o[:, :3], ds["M"].values[k], rtol=0, atol=1e-12)
     assert np.allclose(a_o[:, 3:], ds["Ma"].values[k], rtol=0, atol=1e-12)
+    # at an attitude node (pitch 4 deg, roll 5 deg) the node's own tensors
+    m = int(np.flatnonzero(ds["h_over_c_att"].values == ds["h_over_c"].values[k])[0])
+    a_n = model.apparent_mass(h, frames.ground_normal(math.radians(4.0), math.radians(5.0)), about=model.origin)
+    node = {"theta": math.radians(4.0), "phi": math.radians(5.0)}
+    assert np.allclose(a_n[:, :3], ds["M_att"].isel(h_over_c_att=m).sel(node, method="nearest").values, atol=1e-12)
+    assert np.allclose(a_n[:, 3:], ds["Ma_att"].isel(h_over_c_att=m).sel(node, method="nearest").values, atol=1e-12)
+    assert not np.allclose(a_n, a_o, atol=1e-6)
     r = np.array([-0.6, 0.05, -0.02])
     a_r = model.apparent_mass(h, about=r)
     nu_r = np.array([10.0, 0.5, 1.2, 0.3, -0.2, 0.1])
