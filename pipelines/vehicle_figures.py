@@ -59,6 +59,27 @@ def _overlay(ax, reference_dir, name):
         ax.plot(x, y, "kx", ms=5, label=label)
 
 
+def _dress(axes, keys, xlabel, name, reference_dir, ylabel="{}", log=False):
+    """Labels, grid and a user's reference overlay (name_KEY.csv) of one panel per key."""
+    for ax, key in zip(axes, keys):
+        if log:
+            ax.set_xscale("log")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel.format(key))
+        ax.grid(alpha=0.3, which="both" if log else "major")
+        _overlay(ax, reference_dir, f"{name}_{key}")
+
+
+def _series(axes, series, x, keys, label):
+    """One line per series and its steady-lattice symbols (series["solver"], rows with x and keys)."""
+    for k, s in enumerate(series):
+        col = COLOURS[k % len(COLOURS)]
+        for ax, key in zip(axes, keys):
+            ax.plot(s[x], s[key], "-", color=col, label=label(s))
+            if s.get("solver"):
+                ax.plot([r[x] for r in s["solver"]], [r[key] for r in s["solver"]], "o", mfc="none", color=col)
+
+
 def _hlabel(h):
     return "free air" if h in ("inf", None) or (isinstance(h, float) and math.isinf(h)) else f"h/c {float(h):g}"
 
@@ -142,11 +163,7 @@ def fig5(data, path, reference_dir):
         for ax, k in zip(axes, ("CL", "CD", "Cm")):
             ax.plot(row["theta_deg"], row[k], "o", mfc="none", color="C0")
     axes[0].plot([], [], "o", mfc="none", color="C0", label="steady lattice")
-    for ax, k in zip(axes, ("CL", "CD", "Cm")):
-        ax.set_xlabel("pitch theta [deg]")
-        ax.set_ylabel(k)
-        ax.grid(alpha=0.3)
-        _overlay(ax, reference_dir, f"fig5_{k}")
+    _dress(axes, ("CL", "CD", "Cm"), "pitch theta [deg]", "fig5", reference_dir)
     axes[0].legend(fontsize=7)
     return _save(fig, path, f"Fig. 5: influence of the pitch angle, h/c {data['h_over_c']:g}",
                  "gamma = beta = phi = 0 (alpha = theta); solid: attitude effect (H != 0), dashed: H = 0; "
@@ -157,17 +174,8 @@ def fig6(data, path, reference_dir):
     plt = _plt()
     keys = ("Cx", "Cy", "Cz", "Cl", "Cm", "Cn")
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))
-    for k, s in enumerate(data["series"]):
-        col = COLOURS[k]
-        for ax, key in zip(axes.flat, keys):
-            ax.plot(s["phi_deg"], s[key], "-", color=col, label=_hlabel(s["h_over_c"]))
-            if s["solver"]:
-                ax.plot([r["phi_deg"] for r in s["solver"]], [r[key] for r in s["solver"]], "o", mfc="none", color=col)
-    for ax, key in zip(axes.flat, keys):
-        ax.set_xlabel("roll phi [deg]")
-        ax.set_ylabel(key)
-        ax.grid(alpha=0.3)
-        _overlay(ax, reference_dir, f"fig6_{key}")
+    _series(axes.flat, data["series"], "phi_deg", keys, lambda s: _hlabel(s["h_over_c"]))
+    _dress(axes.flat, keys, "roll phi [deg]", "fig6", reference_dir)
     axes[0, 0].plot([], [], "ko", mfc="none", label="steady lattice")
     axes[0, 0].legend(fontsize=7)
     return _save(fig, path, f"Fig. 6: influence of the roll angle, alpha {data['alpha_deg']:g} deg",
@@ -186,12 +194,7 @@ def fig7(data, path, reference_dir):
         for ax, key in zip(axes, ("CL", "CD", "Cm")):
             ax.plot(row["h_over_c"], row[key], "o", mfc="none", color=COLOURS[1])
     axes[0].plot([], [], "o", mfc="none", color=COLOURS[1], label="steady lattice (gamma 0)")
-    for ax, key in zip(axes, ("CL", "CD", "Cm")):
-        ax.set_xscale("log")
-        ax.set_xlabel("h/c")
-        ax.set_ylabel(key)
-        ax.grid(alpha=0.3, which="both")
-        _overlay(ax, reference_dir, f"fig7_{key}")
+    _dress(axes, ("CL", "CD", "Cm"), "h/c", "fig7", reference_dir, log=True)
     axes[0].legend(fontsize=7)
     return _save(fig, path, f"Fig. 7: influence of the flight-path angle, alpha {data['alpha_deg']:g} deg",
                  "beta = phi = 0, pitch = alpha + gamma, the sink rate V sin(gamma) through the model's height-rate "
@@ -201,17 +204,8 @@ def fig7(data, path, reference_dir):
 def fig8(data, path, reference_dir):
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.0))
-    for k, s in enumerate(data["series"]):
-        for ax, key in zip(axes, ("CL_q", "Cm_q")):
-            ax.plot(s["alpha_deg"], s[key], "-", color=COLOURS[k], label=_hlabel(s["h_over_c"]))
-            if s["solver"]:
-                ax.plot([r["alpha_deg"] for r in s["solver"]], [r[key] for r in s["solver"]], "o", mfc="none",
-                        color=COLOURS[k])
-    for ax, key in zip(axes, ("CL_q", "Cm_q")):
-        ax.set_xlabel("alpha [deg]")
-        ax.set_ylabel(f"{key} [per rad, q-hat = q c/V]")
-        ax.grid(alpha=0.3)
-        _overlay(ax, reference_dir, f"fig8_{key}")
+    _series(axes, data["series"], "alpha_deg", ("CL_q", "Cm_q"), lambda s: _hlabel(s["h_over_c"]))
+    _dress(axes, ("CL_q", "Cm_q"), "alpha [deg]", "fig8", reference_dir, "{} [per rad, q-hat = q c/V]")
     axes[0].plot([], [], "ko", mfc="none", label="steady lattice")
     axes[0].legend(fontsize=7)
     return _save(fig, path, "Fig. 8: rotational derivatives in ground effect",
