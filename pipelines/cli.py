@@ -18,6 +18,8 @@ wig stability     modes of the level trim at heights (named from their eigenvect
 wig simulate      time histories from a level trim plus initial body rates, table, PNG or --json
 wig report vehicle  a vehicle database's aerodynamics: Table 2, Irodov's criterion, Figs. 3-9, the
                   lattice convergence study; text or --json, PNG figures
+wig report flight   its flight mechanics: trims, banked turn, root loci, time histories (Figs. 10-15)
+                  with and without the attitude effect, the paper's findings checked; text or --json
 
 `wig` alone lists the commands; `wig --version` prints the package version.
 
@@ -520,8 +522,28 @@ def cmd_report_vehicle(a):
     figures(out)
 
 
+def cmd_report_flight(a):
+    from aerodb import store
+
+    from .flight_report import flight_report, render, write_figures
+
+    a.db = a.db or a.db_file or str(data_dir() / "reference_vehicle.h5")
+    if not Path(a.db).is_file():
+        raise CommandError(f"database {a.db} not found (build it with `wig regen VEHICLE.toml -o {a.db}`)")
+    out = _check_output(a.output, "--output", folder=True)
+    try:
+        with Progress("flight report") as bar:
+            result = flight_report(a.db, bar.update)
+    except (store.DatabaseError, ValueError) as exc:
+        raise CommandError(str(exc)) from exc
+    _emit(a, result, lambda: render(result))
+    for p in write_figures(result, out):
+        if not a.json:
+            print(f"figure: {p}")
+
+
 def cmd_trim(a):
-    from flightsim.trim import TrimError, trim_level, trim_turn
+    from .flight_cases import trim_rows
 
     bad = [v for v in a.speed if not (math.isfinite(v) and v > 0)]
     if bad:
@@ -529,21 +551,7 @@ def cmd_trim(a):
     turn = a.turn_rate is not None and a.turn_rate != 0.0
     fm, model, ds = _flight_model(a)
     vehicle = fm.vehicle
-    rows = []
-    for h in a.h_over_c:
-        for v in a.speed:
-            row = {"speed": v, "h_over_c": None if math.isinf(h) else h}
-            try:
-                if turn:
-                    r = trim_turn(fm, v, h * model.c, math.radians(a.turn_rate))
-                    row.update({f"{n}_deg": math.degrees(x) for n, x in zip(r.names[:-1], r.x[:-1])})
-                else:
-                    r = trim_level(fm, v, h * model.c)
-                    row.update({"alpha_deg": math.degrees(r.state[10]), "delta_e_deg": math.degrees(r.controls[0])})
-                row.update({"throttle": float(r.controls[3]), **r.coefficients, "residual": float(max(abs(r.fun)))})
-            except TrimError as exc:
-                row["error"] = exc.reason
-            rows.append(row)
+    rows = trim_rows(fm, a.speed, a.h_over_c, a.turn_rate if turn else None)
     inputs = {"db": a.db, "vehicle": vehicle.name, "model": a.model, "attitude_effect": not a.no_attitude_effect,
               "weight_N": vehicle.weight, "h_measured_at": ds.attrs["height_point"], "turn_rate_deg_s": a.turn_rate}
     cols = (("alpha_deg", "alpha"), ("beta_deg", "beta"), ("phi_deg", "phi"), ("theta_deg", "theta"),
@@ -667,7 +675,7 @@ def cmd_stability(a):
 def cmd_simulate(a):
     from flightsim.trim import TrimError
 
-    from .flight_cases import plot_histories, simulate_case
+    from .flight_cases import history_row, plot_histories, simulate_case
 
     if not (math.isfinite(a.speed) and a.speed > 0):
         raise CommandError(f"--speed must be > 0 m/s, got {a.speed}")
@@ -675,25 +683,17 @@ def cmd_simulate(a):
         raise CommandError(f"--time must be in (0, 600] s, got {a.time}")
     fm, model, ds = _flight_model(a)
     rates = (a.roll_rate, a.pitch_rate, a.yaw_rate)
-    runs, rows = [], []
+    rows = []
     for h in a.h_over_c:
         try:
             trim, hist = simulate_case(fm, a.speed, h, a.time, rates)
         except TrimError as exc:
             rows.append({"h_over_c": None if math.isinf(h) else h, "error": exc.reason})
             continue
-        label = "free air" if math.isinf(h) else f"h0/c {h:g}"
-        runs.append((label, hist))
-        final = hist.isel(time=-1)
-        rows.append({"h_over_c": None if math.isinf(h) else h, "end": hist.attrs["end"],
-                     "end_reason": hist.attrs.get("end_reason", ""), "t_end": float(final["time"]),
-                     "trim_alpha_deg": math.degrees(trim.state[10]),
-                     "h_cg_range_m": [float(hist["h_cg"].min()), float(hist["h_cg"].max())],
-                     "alpha_range_deg": [math.degrees(float(hist["alpha"].min())),
-                                         math.degrees(float(hist["alpha"].max()))],
-                     "phi_range_deg": [math.degrees(float(hist["phi"].min())), math.degrees(float(hist["phi"].max()))],
-                     "time": hist["time"].values.tolist(),
-                     **{k: hist[k].values.tolist() for k in ("h_cg", "alpha", "beta", "phi", "theta", "p", "q", "r")}})
+        row = {"h_over_c": None if math.isinf(h) else h, "t_end": float(hist["time"].values[-1]),
+               "trim_alpha_deg": math.degrees(trim.state[10])}
+        row.update(history_row("free air" if math.isinf(h) else f"h0/c {h:g}", hist))
+        rows.append(row)
     inputs = {"db": a.db, "speed": a.speed, "rates_rad_s": list(rates), "time_s": a.time, "model": a.model,
               "attitude_effect": not a.no_attitude_effect}
 
@@ -708,14 +708,14 @@ def cmd_simulate(a):
                 lines.append(f"{h:>9}  no trim: {r['error']}")
                 continue
             end = f"{r['end']} at {r['t_end']:.2f} s" + (f": {r['end_reason']}" if r["end"] != "t_end" else "")
-            lines.append(f"{h:>9} {r['trim_alpha_deg']:7.2f} {r['h_cg_range_m'][0]:9.3f} {r['h_cg_range_m'][1]:9.3f} "
-                         f"{r['alpha_range_deg'][0]:9.2f} {r['alpha_range_deg'][1]:9.2f} {r['phi_range_deg'][0]:8.2f} "
-                         f"{r['phi_range_deg'][1]:8.2f}  {end}")
+            al, ph = np.degrees(r["alpha"]), np.degrees(r["phi"])
+            lines.append(f"{h:>9} {r['trim_alpha_deg']:7.2f} {min(r['h_cg']):9.3f} {max(r['h_cg']):9.3f} "
+                         f"{al.min():9.2f} {al.max():9.2f} {ph.min():8.2f} {ph.max():8.2f}  {end}")
         return "\n".join(lines + ["angles in degrees, heights of the c.g. in metres"])
     figure = None
     if a.plot:
         kind = "roll" if abs(a.roll_rate) > abs(a.pitch_rate) else "pitch"
-        figure = (_png(a.plot), lambda p: plot_histories(runs, p, kind))
+        figure = (_png(a.plot), lambda p: plot_histories([r for r in rows if "error" not in r], p, kind))
     _emit(a, {"inputs": inputs, "rows": rows}, render, figure)
 
 
@@ -896,6 +896,12 @@ def build_parser() -> argparse.ArgumentParser:
     rv.add_argument("--no-convergence", action="store_true", help="skip the lattice convergence study")
     rv.add_argument("--json", action="store_true", help="print one strict JSON object")
     rv.set_defaults(func=cmd_report_vehicle)
+    rf = rps.add_parser("flight", help="a vehicle database's flight mechanics: the paper's Figs. 10-15, both cases")
+    rf.add_argument("db_file", nargs="?", default=None, metavar="DB", help="vehicle database (.h5) [--db]")
+    rf.add_argument("--db", default=None, help="vehicle database [data/reference_vehicle.h5]")
+    rf.add_argument("-o", "--output", default="flight_report", help="folder of the figures [flight_report]")
+    rf.add_argument("--json", action="store_true", help="print one strict JSON object")
+    rf.set_defaults(func=cmd_report_flight)
     sm = sub.add_parser("simulate", help="time histories of a vehicle database from a level trim plus initial rates")
     _add_flight_options(sm)
     sm.add_argument("--speed", type=_finite, required=True, help="speed [m/s]")

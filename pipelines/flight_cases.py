@@ -38,9 +38,35 @@ def _hname(h):
     return "free air" if h is None or math.isinf(h) else f"h/c {h:g}"
 
 
-def plot_trim(rows, path, turn_rate=None, title=""):
+def trim_rows(model, speeds, heights, turn_rate_deg=None) -> list[dict]:
+    """The level trim (or, with turn_rate_deg, the truly banked turn) at every height (h/c of the
+    c.g., inf: free air) and speed [m/s]: a row each with the unknowns in degrees, the throttle,
+    CL, CD, Cm and the largest scaled residual, or the reason there is no trim ("error")."""
+    from flightsim.trim import TrimError, trim_level, trim_turn
+
+    c = model.aero.c_ref
+    rows = []
+    for h in heights:
+        for v in speeds:
+            row = {"speed": v, "h_over_c": None if math.isinf(h) else h}
+            try:
+                if turn_rate_deg:
+                    r = trim_turn(model, v, h * c, math.radians(turn_rate_deg))
+                    row.update({f"{n}_deg": math.degrees(x) for n, x in zip(r.names[:-1], r.x[:-1])})
+                else:
+                    r = trim_level(model, v, h * c)
+                    row.update({"alpha_deg": math.degrees(r.state[10]), "delta_e_deg": math.degrees(r.controls[0])})
+                row.update({"throttle": float(r.controls[3]), **r.coefficients, "residual": float(max(abs(r.fun)))})
+            except TrimError as exc:
+                row["error"] = exc.reason
+            rows.append(row)
+    return rows
+
+
+def plot_trim(rows, path, turn_rate=None, title="", group=None):
     """Fig. 10 (level trim: alpha, delta_e, throttle vs V per height) or Fig. 12 (banked turn:
-    alpha, beta, phi, theta, the three controls and the throttle vs V)."""
+    alpha, beta, phi, theta, the three controls and the throttle vs V); group(row) -> the label of
+    a row's line (default its height; Figs. 11 and 12 group by the attitude effect)."""
     plt = _plt()
     keys = (("alpha_deg", "alpha [deg]"), ("delta_e_deg", "delta_e [deg]"), ("throttle", "throttle")) \
         if turn_rate is None else (("alpha_deg", "alpha [deg]"), ("beta_deg", "beta [deg]"), ("phi_deg", "phi [deg]"),
@@ -50,12 +76,13 @@ def plot_trim(rows, path, turn_rate=None, title=""):
     ncol = 3 if turn_rate is None else 4
     nrow = math.ceil(len(keys) / ncol)
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow), squeeze=False)
-    heights = sorted({r["h_over_c"] if r["h_over_c"] is not None else math.inf for r in rows})
-    for k, h in enumerate(heights):
-        sel = [r for r in rows if (r["h_over_c"] if r["h_over_c"] is not None else math.inf) == h and "error" not in r]
+    group = group or (lambda r: _hname(r["h_over_c"]))
+    labels = list(dict.fromkeys(group(r) for r in rows))
+    for k, lab in enumerate(labels):
+        sel = [r for r in rows if group(r) == lab and "error" not in r]
         v = [r["speed"] for r in sel]
         for ax, (key, label) in zip(axes.flat, keys):
-            ax.plot(v, [r[key] for r in sel], "o-", ms=3, color=COLOURS[k % len(COLOURS)], label=_hname(h))
+            ax.plot(v, [r[key] for r in sel], "o-", ms=3, color=COLOURS[k % len(COLOURS)], label=lab)
             ax.set_xlabel("V [m/s]")
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
@@ -115,26 +142,33 @@ def simulate_case(model, speed, h_over_c, t_end, rates=(0.0, 0.0, 0.0)):
     return trim, simulate(model, x0, trim.controls, t_end)
 
 
-def plot_histories(runs, path, kind="pitch", title=""):
-    """Figs. 14 (pitch: height and alpha) and 15 (roll: phi, beta, p, r) against time, one line per
-    starting height. runs: [(label, Dataset)]."""
+def history_row(label, ds) -> dict:
+    """A time history (`flightsim.simulate` Dataset) as plain lists: the figure's and JSON's form."""
+    return {"start": label, "end": ds.attrs["end"], "end_reason": ds.attrs.get("end_reason", ""),
+            "time": ds["time"].values.tolist(),
+            **{k: ds[k].values.tolist() for k in ("h_cg", "alpha", "beta", "phi", "theta", "p", "q", "r")}}
+
+
+def plot_histories(rows, path, kind="pitch", title=""):
+    """Figs. 14 (pitch: height change, alpha, theta, q) and 15 (roll: phi, beta, p, r) against
+    time, one line per starting height; rows of `history_row`."""
     plt = _plt()
     keys = (("h_cg", "c.g. height change [m]"), ("alpha", "alpha [deg]"), ("theta", "theta [deg]"), ("q", "q [rad/s]")) \
         if kind == "pitch" else (("phi", "phi [deg]"), ("beta", "beta [deg]"), ("p", "p [rad/s]"), ("r", "r [rad/s]"))
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
-    for k, (label, ds) in enumerate(runs):
+    for k, row in enumerate(rows):
         for ax, (key, name) in zip(axes, keys):
-            y = ds[key].values
+            y = np.asarray(row[key], float)
             if key == "h_cg":
                 y = y - y[0]
             if "deg" in name:
                 y = np.degrees(y)
-            ax.plot(ds["time"].values, y, "-", color=COLOURS[k % len(COLOURS)], label=label)
+            ax.plot(row["time"], y, "-", color=COLOURS[k % len(COLOURS)], label=row["start"])
     for ax, (_, name) in zip(axes, keys):
         ax.set_xlabel("time [s]")
         ax.set_ylabel(name)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
-    ends = "; ".join(f"{label}: {ds.attrs['end']}" for label, ds in runs if ds.attrs["end"] != "t_end")
+    ends = "; ".join(f"{r['start']}: {r['end']}" for r in rows if r["end"] != "t_end")
     return _finish(fig, path, title or ("Pitch-rate disturbance" if kind == "pitch" else "Roll-rate disturbance"),
                    "From the level trim, controls held; " + (f"runs ended early: {ends}" if ends else "every run to t_end"))
