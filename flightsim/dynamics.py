@@ -115,6 +115,10 @@ class FlightModel:
         self.rigid = np.zeros((6, 6))
         self.rigid[:3, :3] = self.mass * np.eye(3)
         self.rigid[3:, 3:] = self.J
+        db_name = getattr(getattr(self.aero, "model", None), "name", None)
+        if db_name is not None and getattr(v, "name", db_name) != db_name:
+            raise ValueError(f"vehicle {v.name!r} cannot fly on the database of {db_name!r}: regenerate the database "
+                             "from this vehicle's file (wig regen)")
         if self.added_mass_inertia and not hasattr(self.aero, "apparent_mass"):
             raise ValueError("added_mass_inertia needs an aerodynamics with an apparent mass (a database's)")
 

@@ -108,3 +108,13 @@ def test_the_geometry_commands_read_a_vehicle_file_as_geometry():
 
     lat = load_geometry(FILE)
     assert lat.surface_names == ("wing", "fin", "tailplane") and lat.notes == ()
+
+
+def test_a_database_of_another_vehicle_is_refused_by_name(vehicle, delta_db):
+    """The delta wing's database under the reference vehicle's mass and controls: refused, both
+    names in the message (a database of another schema is refused by aerodb.store.load)."""
+    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
+
+    _, _, _, model = delta_db
+    with pytest.raises(ValueError, match=r"vehicle 'reference_vehicle' cannot fly on the database of 'delta"):
+        FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg))
