@@ -34,7 +34,8 @@ def _finish(fig, path, title, caption):
     return path
 
 
-def _hname(h):
+def height_label(h) -> str:
+    """"free air" or "h/c H" of a height (None or inf: free air)."""
     return "free air" if h is None or math.isinf(h) else f"h/c {h:g}"
 
 
@@ -76,7 +77,7 @@ def plot_trim(rows, path, turn_rate=None, title="", group=None):
     ncol = 3 if turn_rate is None else 4
     nrow = math.ceil(len(keys) / ncol)
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow), squeeze=False)
-    group = group or (lambda r: _hname(r["h_over_c"]))
+    group = group or (lambda r: height_label(r["h_over_c"]))
     labels = list(dict.fromkeys(group(r) for r in rows))
     for k, lab in enumerate(labels):
         sel = [r for r in rows if group(r) == lab and "error" not in r]

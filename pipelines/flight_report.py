@@ -147,10 +147,12 @@ def render(result) -> str:
     f = result["findings"]
 
     def heights(hs):
-        return f"h/c {max(hs):.3g} to {min(hs):.3g}" if hs else "nowhere"
+        if not hs:
+            return "nowhere"
+        return f"at h/c {hs[0]:.3g}" if len(set(hs)) == 1 else f"from h/c {max(hs):.3g} to {min(hs):.3g}"
     lines = [f"{result['database']}: flight mechanics of {result['vehicle']}", "",
              "level trim reached (Fig. 10): " + "; ".join(
-                 f"{fc._hname(h if h is not None else math.inf)} {reach([r for r in result['fig10'] if r['h_over_c'] == h])}"
+                 f"{fc.height_label(h)} {reach([r for r in result['fig10'] if r['h_over_c'] == h])}"
                  for h in dict.fromkeys(r["h_over_c"] for r in result["fig10"])),
              f"banked turn at {FIG12_TURN_DEG_S:g} deg/s, h/c {FIG12_HEIGHT:g} (Fig. 12): H != 0 "
              f"{reach([r for r in result['fig12'] if r['case'] == 'H != 0'])}, H = 0 "
