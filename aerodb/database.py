@@ -463,10 +463,11 @@ def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=N
     hs = np.unique(np.asarray(h_over_c, float))
     if np.any(~np.isfinite(hs)) or np.any(hs <= 0):
         raise ValueError(f"h/c samples must be finite and > 0, got {hs.tolist()}")
-    touch = lowest_height(lattice, height_point, (0.0, 0.0), (0.0, 0.0), 0.0)
+    # level attitude and the attitude-slope steps about it must clear the ground at every height
+    touch = lowest_height(lattice, height_point, (-LAMBDA_STEP, LAMBDA_STEP), (-LAMBDA_STEP, LAMBDA_STEP), 0.0)
     if hs[0] <= touch:
-        raise ValueError(f"at h/c {hs[0]:g} (level attitude, h at {height_point}) the lattice touches the ground: "
-                         f"the lowest height is above h/c {touch:.4g}")
+        raise ValueError(f"at h/c {hs[0]:g} (level attitude within {math.degrees(LAMBDA_STEP):.2g} deg, h at "
+                         f"{height_point}) the lattice touches the ground: the lowest height is above h/c {touch:.4g}")
     if precision not in ("float64", "float32"):
         raise ValueError(f"precision must be 'float64' or 'float32', got {precision!r}")
     att_index = _attitude_heights(hs, attitude_heights)

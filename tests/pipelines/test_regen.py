@@ -2,6 +2,7 @@
 scheduler give the same database."""
 
 import hashlib
+import re
 import math
 import os
 import shutil
@@ -181,3 +182,19 @@ def test_a_vehicle_database_trims_from_the_command_line(tmp_path):
     q = subprocess.run([sys.executable, "-m", "pipelines.cli", "trim", str(tmp_path / "small.h5"), "--speed", "40"],
                        capture_output=True, text=True)
     assert q.returncode == 2 and "carries no vehicle flight data" in q.stderr
+
+
+@pytest.mark.parametrize("table, words", [
+    ("[database]\npitch_node_deg = [0.0, 4.0]\n", "[database]: unknown key 'pitch_node_deg'; did you mean 'pitch_nodes_deg'?"),
+    ("[database]\nprecision = 32\n", "[database]"),
+    ("[database]\nprecision = \"float16\"\n", "precision must be 'float64' or 'float32'"),
+    ("[database]\nh_over_c_min = 0.0001\n", "the lattice touches the ground"),
+])
+def test_a_bad_database_table_is_refused_before_any_solve(tmp_path, table, words):
+    """The [database] table of a geometry file is checked key by key, and the plan before the
+    first task: a typo, a wrong type, an unknown precision, a lowest height in contact."""
+    geo = tmp_path / "g.toml"
+    geo.write_text(SMALL + "\n" + table)
+    with pytest.raises(Exception, match=re.escape(words)):
+        regen(geo, tmp_path / "g.h5", tmp_path / "cache", stop_after=0, **HEIGHTS if "h_over_c_min" not in table else {})
+    assert not (tmp_path / "g.h5").exists()
