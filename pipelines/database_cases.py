@@ -81,5 +81,7 @@ def render_summary(file, s: dict) -> str:
                      + ("" if e.get("fit_ok", True) else "  -> interpolated"))
         lines.append(line)
     cc = s["check_cases"]
-    lines.append(f"  check cases replayed: {len(cc['cases'])}, largest relative difference {cc['max_rel_diff']:.2e}")
+    lines.append(f"  check cases replayed: {len(cc['cases'])}, largest relative difference {cc['max_rel_diff']:.2e} "
+                 "(the tensors M, Mw, Nw without K against the solver's linearised pressure jump: round-off on a "
+                 "planar wing; on a non-planar vehicle K carries the rest)")
     return "\n".join(lines)
