@@ -12,11 +12,19 @@ coefficients) are stored with their inputs so that the file can be replayed.
 Names, dims and units: `aerodb.schema`.
 
 Envelope: the h/c samples (and free air above them), the attitude nodes, the
-alpha range of the check cases, and a stated sideslip range. The default
-height grid starts at the lowest h/c where every lattice point clears the
-ground by `CLEARANCE_MARGIN_OVER_C` at every attitude of the envelope.
+alpha range of the check cases (of the free-stream-wake nodes when there are
+some), a stated sideslip range, and the clearance margin. The default height
+grid starts at the lowest h/c where every lattice point clears the ground by
+`CLEARANCE_MARGIN_OVER_C` at every attitude of the envelope; a lower start
+(`h_over_c_min`) leaves the nodes nearer the ground than the margin unsolved,
+filled from the solved ones (`_fill_nodes`, marked in `attitude_sampled`), and
+the model refuses states nearer the ground than the margin. The attitude and
+wake nodes may sit on heights of their own (`attitude_heights`), a subset of
+the level samples.
 
 - `default_attitude_nodes()`, `default_grid(lattice, height_point, ...)`;
+- `plan_database(lattice, ...)` -> `DatabasePlan` (its `tasks()`), `run_task`,
+  `assemble_database`: the pieces `pipelines.regen` caches and distributes;
 - `build_database(lattice, h_over_c, ...)` -> xarray.Dataset.
 """
 
