@@ -38,7 +38,7 @@ from aerodb.files import replacing
 from aerodb.tensors import Configuration
 
 #: version of the tasks' result format (a change of what a task computes must change it)
-TASK_FORMAT = "1"
+TASK_FORMAT = "2"  # 2: floats rounded to KEY_DIGITS
 
 
 @dataclass
@@ -54,15 +54,35 @@ class RegenReport:
     key: str
 
 
+#: significant digits of the floats a key holds: the last bits of a machine's trigonometry (another
+#: CPU or numpy) must not make the shipped database stale
+KEY_DIGITS = 12
+
+
+def _portable(obj):
+    """obj with every float rounded to KEY_DIGITS significant digits (nested lists and dicts)."""
+    if isinstance(obj, float):
+        return float(f"{obj:.{KEY_DIGITS}g}") + 0.0  # + 0.0: no negative zero
+    if isinstance(obj, dict):
+        return {k: _portable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_portable(v) for v in obj]
+    return obj
+
+
 def _digest(obj) -> str:
-    return hashlib.sha256(json.dumps(obj, sort_keys=True, default=str).encode()).hexdigest()
+    return hashlib.sha256(json.dumps(_portable(obj), sort_keys=True, default=str).encode()).hexdigest()
 
 
 def lattice_key(lattice) -> str:
-    """Content key of a lattice: its ring corners, collocation points, surfaces and reference."""
+    """Content key of a lattice: its ring corners, collocation points, surfaces and reference
+    (coordinates rounded to 1e-12 of the lattice's size, portable between machines)."""
     h = hashlib.sha256()
-    for a in (lattice.corners, lattice.collocation, lattice.normal, lattice.surface):
-        h.update(np.ascontiguousarray(a).tobytes())
+    scale = float(np.max(np.abs(lattice.corners)))
+    for a in (lattice.corners, lattice.collocation):
+        h.update(np.ascontiguousarray(np.round(a / scale, KEY_DIGITS) + 0.0).tobytes())
+    for a in (lattice.normal, lattice.surface):
+        h.update(np.ascontiguousarray(np.round(a, KEY_DIGITS) + 0.0 if a.dtype.kind == "f" else a).tobytes())
     h.update(json.dumps([lattice.surface_names, lattice.reference.as_dict(), lattice.reference_points],
                         sort_keys=True, default=str).encode())
     return h.hexdigest()

@@ -198,3 +198,17 @@ def test_a_bad_database_table_is_refused_before_any_solve(tmp_path, table, words
     with pytest.raises(Exception, match=re.escape(words)):
         regen(geo, tmp_path / "g.h5", tmp_path / "cache", stop_after=0, **HEIGHTS if "h_over_c_min" not in table else {})
     assert not (tmp_path / "g.h5").exists()
+
+
+def test_keys_do_not_see_the_last_bits_of_a_machine(tmp_path):
+    """A lattice whose coordinates differ in the last bits (another CPU's trigonometry) keys the
+    same; one moved by 1e-9 of its size keys differently."""
+    import dataclasses
+
+    from pipelines.regen import lattice_key
+    from vlm import delta_wing
+
+    lat = delta_wing(aspect_ratio=1.456, n_chord=3, n_span=4)
+    ulp = dataclasses.replace(lat, corners=lat.corners * (1 + 4e-16), collocation=np.nextafter(lat.collocation, 1e9))
+    moved = dataclasses.replace(lat, corners=lat.corners * (1 + 1e-9))
+    assert lattice_key(ulp) == lattice_key(lat) != lattice_key(moved)
