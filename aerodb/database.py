@@ -92,8 +92,8 @@ def lowest_height(lattice, height_point, theta_range, phi_range, margin_over_c=C
     _, hp = lattice.point(height_point)
     pts = lattice.all_points() - hp
     worst = -math.inf
-    for th in np.linspace(*theta_range, 9):
-        for ph in np.linspace(*phi_range, 9):
+    for th in np.unique(np.linspace(*theta_range, 9)):  # unique: a single attitude is one evaluation
+        for ph in np.unique(np.linspace(*phi_range, 9)):
             worst = max(worst, float(np.max(pts @ frames.ground_normal(th, ph))))
     return (worst + margin_over_c * lattice.reference.c_ref) / lattice.reference.c_ref
 
@@ -263,7 +263,8 @@ class DatabasePlan:
                 "has_nodes": self.has_nodes, "origin": list(self.origin), "rho": self.rho,
                 "height_point": list(self.hp), "has_wake": self.has_wake, "thetas_w": self.thetas_w.tolist(),
                 "alphas_w": self.alphas_w.tolist(), "betas_w": self.betas_w.tolist(), "check_h": list(self.check_h),
-                "att_index": self.att_index.tolist(), "margin_over_c": self.margin_over_c, "h_step": H_STEP, "lambda_step": LAMBDA_STEP, "check_alphas_deg": list(CHECK_ALPHAS_DEG)}
+                "att_index": self.att_index.tolist(), "margin_over_c": self.margin_over_c, "h_step": H_STEP,
+                "lambda_step": LAMBDA_STEP, "check_alphas_deg": list(CHECK_ALPHAS_DEG)}
 
 
 def _level_families(cfg, unit):
@@ -322,7 +323,7 @@ def run_task(lattice, plan: DatabasePlan, task) -> dict:
 
 
 def _attitude_families(lattice, plan, h, th, ph):
-    """ATTITUDE_FAMILIES at h/c h, pitch th and roll th [rad] to the ground; the configuration and
+    """ATTITUDE_FAMILIES at h/c h, pitch th and roll ph [rad] to the ground; the configuration and
     its solver form (for the wake nodes)."""
     c = lattice.reference.c_ref
     ncfg = Configuration(lattice, ground_at_h_over_c(lattice, h, th, ph, plan.height_point), plan.origin, plan.rho)
@@ -400,18 +401,15 @@ def _fill_nodes(nodes, sampled, thetas, phis, level, slopes, signs=None):
                 nodes[m, a, b] = nodes[m, k, b] + (thetas[a] - thetas[k]) * slope
 
 
-def _hold_increments(nodes, sampled, level=None):
-    """Fill, in place, the nodes not solved (sampled (n_h, ...) False: too near the ground) with the
-    level value at their height plus the node's increment over level at the lowest height where it
-    was solved (zero increment if it never was). nodes (n_h, *sampled.shape[1:], ...); level
-    (n_h, ...) the level attitude's values, None for increments (the wake's dK: level zero)."""
+def _hold_increments(nodes, sampled):
+    """Fill, in place, the increments (the wake's dK) of the nodes not solved (sampled (n_h, ...)
+    False: too near the ground) with the node's value at the lowest height where it was solved
+    (zero if it never was). nodes (n_h, *sampled.shape[1:], ...)."""
     for idx in np.ndindex(*sampled.shape[1:]):
         ok = np.flatnonzero(sampled[(slice(None),) + idx])
         for m in np.flatnonzero(~sampled[(slice(None),) + idx]):
             above = ok[ok > m]
-            base = 0.0 if level is None else level[m]
-            inc = 0.0 if above.size == 0 else nodes[(above[0],) + idx] - (0.0 if level is None else level[above[0]])
-            nodes[(m,) + idx] = base + inc
+            nodes[(m,) + idx] = 0.0 if above.size == 0 else nodes[(above[0],) + idx]
 
 
 def _var(name, dims, values) -> xr.Variable:
@@ -439,9 +437,9 @@ def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=N
     h_over_c_min: the lowest height of the default grid (default: where the whole attitude box
     clears the ground by the margin). Below the height where a node's attitude clears the ground
     by the margin the node is not solved (the lattice would touch the ground or come within the
-    margin of it): `assemble_database` holds its attitude increment from the lowest height where
-    it was solved, and the model refuses the states in contact (the envelope is the attitude box
-    and the ground clearance of every lattice point).
+    margin of it): `assemble_database` fills it from the solved nodes at its height
+    (`_fill_nodes`), and the model refuses the states nearer the ground than the margin (the
+    envelope is the attitude box and the ground clearance of every lattice point).
 
     attitude_heights: the heights of the attitude and wake nodes: "all" the grid, "sparse" every
     height up to h/c 1 and every other one above up to h/c 25 (the attitude effect varies slowly

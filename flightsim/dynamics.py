@@ -174,20 +174,13 @@ class FlightModel:
         return force, moment, {"aero": (f_a, q_a), "V": speed, "alpha": alpha, "beta": beta, "q_dyn": qd}
 
     def derivatives(self, x, controls) -> np.ndarray:
-        """dx/dt (12,) of eq_motion and eq_euler (E^-1 f with added_mass_inertia)."""
-        x = np.asarray(x, float)
+        """dx/dt (12,) of eq_motion and eq_euler: E^-1 f (`mass_matrix`, `rhs`)."""
+        f = self.rhs(x, controls)
         if self.added_mass_inertia:
-            f = self.rhs(x, controls)
-            e = self.mass_matrix(x)
-            return np.concatenate([np.linalg.solve(e[:6, :6], f[:6]), f[6:]])
-        force, moment, _ = self.forces(x, controls)
-        v_b, om = x[0:3], x[3:6]
-        phi, theta, psi = x[9], x[10], x[11]
-        v_dot = force / self.mass - np.cross(om, v_b)
-        om_dot = self.J_inv @ (moment - np.cross(om, self.J @ om))
-        r_dot = frames.body_to_earth(theta, phi, psi) @ v_b
-        e_dot = frames.euler_rates(theta, phi, om)
-        return np.concatenate([v_dot, om_dot, r_dot, e_dot])
+            dyn = np.linalg.solve(self.mass_matrix(x)[:6, :6], f[:6])
+        else:
+            dyn = np.concatenate([f[:3] / self.mass, self.J_inv @ f[3:6]])
+        return np.concatenate([dyn, f[6:]])
 
 
 def level_state(speed: float, h_cg: float, alpha: float, psi: float = 0.0) -> np.ndarray:

@@ -26,8 +26,8 @@ from the eigenvalue's rank:
 `root_locus(model, speed, heights)`: the modes of the level trim at each height, tracked from one
 height to the next by the correlation of their eigenvectors (an optimal assignment, not the
 order of the eigenvalues): a branch is one mode followed down in height, its name at each
-height its own (roll and spiral end where they merge into an oscillating rolling pair, which
-starts a branch of its own).
+height its own (where roll and spiral merge into an oscillating rolling pair, the pair carries
+on the branch whose eigenvector it resembles most and the other branch ends).
 """
 
 from __future__ import annotations
@@ -186,14 +186,6 @@ def modes(a, states=STATE_NAMES, e=None) -> list[Mode]:
     return sorted(out, key=lambda m: (m.eigenvalue.real, m.frequency))
 
 
-@dataclass(frozen=True)
-class LocusPoint:
-    """One mode at one height of a root locus."""
-
-    h_over_c: float
-    mode: Mode
-
-
 def track(mode_sets, min_correlation: float = 0.5) -> list[list[tuple[int, Mode]]]:
     """Branches through successive mode sets (a list per height): modes of neighbouring sets are
     paired by the largest total correlation |v_a^H v_b| of their unit eigenvectors (an optimal
@@ -239,10 +231,11 @@ def root_locus(model, speed: float, heights, steps=None) -> dict:
             trims.append({"error": exc.reason})
             sets.append([])
             continue
+        e = None
         if getattr(model, "added_mass_inertia", False):
             a, _, e = linearise_generalised(model, r.state, r.controls, steps)
         else:
-            (a, _), e = linearise(model, r.state, r.controls, steps), None
+            a, _ = linearise(model, r.state, r.controls, steps)
         trims.append(r.as_dict())
         sets.append([m for m in modes(a, STATE_NAMES, e) if not m.name.startswith("neutral")])
     branches = [{"name": br[0][1].name,

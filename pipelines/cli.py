@@ -497,47 +497,38 @@ def cmd_regen(a):
 
 
 def cmd_report_vehicle(a):
-    from aerodb import store
-
     from .vehicle_figures import write_all
     from .vehicle_report import render, vehicle_report
 
-    if not Path(a.db).is_file():
-        raise CommandError(f"database {a.db} not found (build it with `wig regen VEHICLE.toml -o {a.db}`)")
-    out = _check_output(a.output, "--output", folder=True)
     if a.reference is not None and not Path(a.reference).is_dir():
         raise CommandError(f"--reference {a.reference}: not a folder of reference CSV files")
-    try:
-        with Progress("vehicle report") as bar:
-            result = vehicle_report(a.db, not a.no_lattice, not (a.no_lattice or a.no_convergence), bar.update)
-    except (store.DatabaseError, ValueError) as exc:
-        raise CommandError(str(exc)) from exc
-
-    def figures(folder):
-        for p in write_all(result, folder, a.reference):
-            if not a.json:
-                print(f"figure: {p}")
-
-    _emit(a, result, lambda: render(result), figure=None)
-    figures(out)
+    _report(a, "vehicle report",
+            lambda bar: vehicle_report(a.db, not a.no_lattice, not (a.no_lattice or a.no_convergence), bar.update),
+            render, lambda result, out: write_all(result, out, a.reference))
 
 
 def cmd_report_flight(a):
-    from aerodb import store
-
     from .flight_report import flight_report, render, write_figures
 
-    a.db = a.db or a.db_file or str(data_dir() / "reference_vehicle.h5")
+    a.db = _vehicle_db(a)
+    _report(a, "flight report", lambda bar: flight_report(a.db, bar.update), render, write_figures)
+
+
+def _report(a, label, run, render, figures):
+    """A report command: the database and the output folder checked, run(progress bar) -> result,
+    its text or JSON, then figures(result, folder) -> paths, each named."""
+    from aerodb import store
+
     if not Path(a.db).is_file():
         raise CommandError(f"database {a.db} not found (build it with `wig regen VEHICLE.toml -o {a.db}`)")
     out = _check_output(a.output, "--output", folder=True)
     try:
-        with Progress("flight report") as bar:
-            result = flight_report(a.db, bar.update)
+        with Progress(label) as bar:
+            result = run(bar)
     except (store.DatabaseError, ValueError) as exc:
         raise CommandError(str(exc)) from exc
     _emit(a, result, lambda: render(result))
-    for p in write_figures(result, out):
+    for p in figures(result, out):
         if not a.json:
             print(f"figure: {p}")
 
@@ -596,6 +587,13 @@ def _add_flight_options(p):
     p.add_argument("--json", action="store_true", help="print one strict JSON object")
 
 
+def _vehicle_db(a) -> str:
+    """The vehicle database of a flight command: DB or --db (one of them), else the shipped one."""
+    if a.db and a.db_file and a.db != a.db_file:
+        raise CommandError(f"two databases given ({a.db_file} and --db {a.db}): give one")
+    return a.db or a.db_file or str(data_dir() / "reference_vehicle.h5")
+
+
 def _flight_model(a):
     """The flight model of a vehicle database (--db options): (FlightModel, Model, Dataset)."""
     from aerodb import store
@@ -603,9 +601,7 @@ def _flight_model(a):
     from flightsim.dynamics import DatabaseAerodynamics, FlightModel
     from flightsim.vehicle import vehicle_from_database
 
-    if a.db and a.db_file and a.db != a.db_file:
-        raise CommandError(f"two databases given ({a.db_file} and --db {a.db}): give one")
-    a.db = a.db or a.db_file or str(data_dir() / "reference_vehicle.h5")
+    a.db = _vehicle_db(a)
     try:
         ds = store.load(a.db)
         vehicle = vehicle_from_database(ds)

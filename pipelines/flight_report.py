@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from . import flight_cases as fc
+from .progress import run_steps
 
 SPEEDS = (30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0, 65.0)
 FIG10_HEIGHTS = (math.inf, 2.0, 1.0, 0.5)
@@ -87,11 +88,7 @@ def flight_report(db_path, progress=None) -> dict:
         ("Fig. 14", lambda: _histories(on, (0.0, PITCH_RATE, 0.0))),
         ("Fig. 15", lambda: _histories(on, (ROLL_RATE, 0.0, 0.0))),
     ]
-    parts = {}
-    for k, (label, fn) in enumerate(steps):
-        parts[label] = fn()
-        if progress:
-            progress(k + 1, len(steps), label)
+    parts = run_steps(steps, progress)
     loci = parts["Fig. 13"]
     return {"database": str(db_path), "vehicle": on.vehicle.name, "speeds": list(SPEEDS),
             "fig10": parts["Fig. 10"], "fig11": parts["Fig. 11"], "fig12": parts["Fig. 12"],

@@ -73,3 +73,14 @@ class Progress:
     def __exit__(self, *exc):
         self.close()
         return False
+
+
+def run_steps(steps, progress=None) -> dict:
+    """{label: fn()} of steps [(label, fn)], one after the other, progress(done, total, label)
+    after each (a report's parts)."""
+    parts = {}
+    for k, (label, fn) in enumerate(steps):
+        parts[label] = fn()
+        if progress:
+            progress(k + 1, len(steps), label)
+    return parts

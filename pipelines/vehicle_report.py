@@ -29,6 +29,7 @@ from aerodb.errors import ContactError, EnvelopeError
 from aerodb.model import Model
 
 from .derivatives import PAPER_TABLE2, X113_TABLE2, irodov, longitudinal_derivatives
+from .progress import run_steps
 
 #: heights of the paper's figures (h/c of the height point; inf: free air)
 FIG4_HEIGHTS = (0.167, 0.614, 2.792, math.inf)
@@ -360,11 +361,7 @@ def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = T
              ("Fig. 8", lambda: fig8(ctx, with_solver)), ("Fig. 9", lambda: fig9(ctx, with_solver))]
     if with_convergence:
         steps.append(("lattice convergence", lambda: convergence(ctx)))
-    parts = {}
-    for k, (label, fn) in enumerate(steps):
-        parts[label] = fn()
-        if progress:
-            progress(k + 1, len(steps), label)
+    parts = run_steps(steps, progress)
     t2 = parts["Table 2"]
     result = {
         "database": str(ctx.path), "vehicle": ctx.model.name, "height_point": ctx.hp,
