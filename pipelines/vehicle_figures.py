@@ -80,6 +80,13 @@ def _series(axes, series, x, keys, label):
                 ax.plot([r[x] for r in s["solver"]], [r[key] for r in s["solver"]], "o", mfc="none", color=col)
 
 
+def _symbols(axes, rows, x, keys, colour, label):
+    """Steady-lattice symbols of rows (dicts with x and keys) on one panel per key, one legend entry."""
+    for ax, key in zip(axes, keys):
+        ax.plot([r[x] for r in rows], [r[key] for r in rows], "o", mfc="none", color=colour)
+    axes[0].plot([], [], "o", mfc="none", color=colour, label=label)
+
+
 def _hlabel(h):
     return "free air" if h in ("inf", None) or (isinstance(h, float) and math.isinf(h)) else f"h/c {float(h):g}"
 
@@ -159,10 +166,7 @@ def fig5(data, path, reference_dir):
         lab = "H != 0 (attitude effect)" if s["attitude_effect"] else "H = 0 (lambda = lambda0)"
         for ax, k in zip(axes, ("CL", "CD", "Cm")):
             ax.plot(s["theta_deg"], s[k], ls, color="C0", label=lab)
-    for row in data.get("solver", []):
-        for ax, k in zip(axes, ("CL", "CD", "Cm")):
-            ax.plot(row["theta_deg"], row[k], "o", mfc="none", color="C0")
-    axes[0].plot([], [], "o", mfc="none", color="C0", label="steady lattice")
+    _symbols(axes, data.get("solver", []), "theta_deg", ("CL", "CD", "Cm"), "C0", "steady lattice")
     _dress(axes, ("CL", "CD", "Cm"), "pitch theta [deg]", "fig5", reference_dir)
     axes[0].legend(fontsize=7)
     return _save(fig, path, f"Fig. 5: influence of the pitch angle, h/c {data['h_over_c']:g}",
@@ -190,10 +194,7 @@ def fig7(data, path, reference_dir):
     for k, s in enumerate(data["series"]):
         for ax, key in zip(axes, ("CL", "CD", "Cm")):
             ax.plot(s["h_over_c"], s[key], "-", color=COLOURS[k], label=f"gamma {s['gamma_deg']:+g} deg")
-    for row in data.get("solver", []):
-        for ax, key in zip(axes, ("CL", "CD", "Cm")):
-            ax.plot(row["h_over_c"], row[key], "o", mfc="none", color=COLOURS[1])
-    axes[0].plot([], [], "o", mfc="none", color=COLOURS[1], label="steady lattice (gamma 0)")
+    _symbols(axes, data.get("solver", []), "h_over_c", ("CL", "CD", "Cm"), COLOURS[1], "steady lattice (gamma 0)")
     _dress(axes, ("CL", "CD", "Cm"), "h/c", "fig7", reference_dir, log=True)
     axes[0].legend(fontsize=7)
     return _save(fig, path, f"Fig. 7: influence of the flight-path angle, alpha {data['alpha_deg']:g} deg",
