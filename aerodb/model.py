@@ -800,6 +800,35 @@ class Model:
         return t.T @ a @ u.T
 
 
+    # ------------------------------------------------------------------ terms, for exporters
+    @property
+    def columns(self) -> dict:
+        """family -> slice of its components in the evaluated row (K packed over i <= i2)."""
+        return dict(self._slices)
+
+    def terms(self, integration: str = "pressure_jump") -> "ModelTerms":
+        """The full model's row as its piecewise polynomials (`ModelTerms`): what the kernels
+        evaluate, for an exporter that writes them out exactly."""
+        if integration not in INTEGRATIONS:
+            raise ValueError(f"integration must be one of {INTEGRATIONS}, got {integration!r}")
+        lo1, hi1, lo2, hi2 = self._acols[integration]
+        acols = np.r_[lo1:hi1, lo2:hi2]
+        level = HeightPieces(self._lx, self._lcoef, self._ltail)
+        att = HeightPieces(self._ax, self._acoef[:, :, :, 0][..., acols], self._atail[:, :, 0][..., acols]) \
+            if self.has_attitude else None
+        axes = (AxisPieces(self._tn, self._wt), AxisPieces(self._pn, self._wp))
+        wake = wake_axes = None
+        wdest = np.zeros(0, dtype=np.int64)
+        if self.has_wake:
+            lo, hi = self._wcols[integration][:2]
+            wake = HeightPieces(self._ax, self._wcoef[..., lo:hi], self._wtail[..., lo:hi])
+            wake_axes = tuple(AxisPieces(b, t) for b, t in ((self._wtn, self._wtt), (self._wan, self._wat),
+                                                            (self._wbn, self._wbt)))
+            wdest = self._wdest[lo:hi]
+        return ModelTerms(level, att, self._adest[acols] if self.has_attitude else np.zeros(0, dtype=np.int64), axes,
+                          wake, wdest, wake_axes)
+
+
 _UPPER = np.triu_indices(6)
 
 
@@ -820,6 +849,85 @@ def _node_splines(hs, data, free, solved=None, axes=()):
     for k, axis in enumerate(axes):
         coef, tail = axis.coefficients(coef, k + 1), axis.coefficients(tail, k)
     return np.ascontiguousarray(coef), np.ascontiguousarray(tail)
+
+
+@dataclass(frozen=True)
+class HeightPieces:
+    """A height spline as the kernels hold it: breaks x = log(h/c) (n,), coef (n-1, ..., 4, ncol)
+    ascending powers of d = log(h/c) - x[k] on interval k (k clamped to [0, n-2]: the end
+    polynomials extrapolate), tail (..., 3, ncol): a quadratic in tau above h/c = exp(x[-1])."""
+
+    x: np.ndarray
+    coef: np.ndarray
+    tail: np.ndarray
+
+    def __call__(self, h_over_c) -> np.ndarray:
+        """Values (n, ..., ncol) at h/c (n,) (inf: free air)."""
+        hc = np.atleast_1d(np.asarray(h_over_c, float))
+        out = np.empty(hc.shape + self.coef.shape[1:-2] + self.coef.shape[-1:])
+        inside = hc <= math.exp(self.x[-1])
+        lx = np.log(hc[inside])
+        k = np.clip(np.searchsorted(self.x, lx) - 1, 0, self.x.size - 2)
+        d = (lx - self.x[k]).reshape((-1,) + (1,) * (self.coef.ndim - 2))
+        c = self.coef[k]
+        out[inside] = c[..., 0, :] + d * (c[..., 1, :] + d * (c[..., 2, :] + d * c[..., 3, :]))
+        h = hc[~inside]
+        hf = np.where(np.isinf(h), 0.0, h)
+        t = np.where(np.isinf(h), 0.0, np.sqrt(1.0 + 4.0 * hf * hf) - 2.0 * hf)
+        t = t.reshape((-1,) + (1,) * (self.coef.ndim - 2))
+        out[~inside] = self.tail[..., 0, :] + t * (self.tail[..., 1, :] + t * self.tail[..., 2, :])
+        return out
+
+
+@dataclass(frozen=True)
+class AxisPieces:
+    """The B-splines of one node axis as the kernels hold them (`SplineAxis.table`): breaks (m,),
+    table (m-1, 5, k+1): on span s (clamped: the end spans extrapolate) the polynomials in
+    x - breaks[s] of the B-splines first = table[s, 4, 0] ... first + k."""
+
+    breaks: np.ndarray
+    table: np.ndarray
+
+    @property
+    def size(self) -> int:
+        """The number of B-splines (coefficients) on the axis."""
+        return int(self.table[:, 4, 0].max()) + self.table.shape[2]
+
+    def polynomials(self) -> np.ndarray:
+        """(size, m-1, 4): B-spline a's ascending-power coefficients on each span (0 off its support)."""
+        out = np.zeros((self.size, self.table.shape[0], 4))
+        for s in range(self.table.shape[0]):
+            first = int(self.table[s, 4, 0])
+            for q in range(self.table.shape[2]):
+                out[first + q, s] = self.table[s, :4, q]
+        return out
+
+    def __call__(self, x) -> np.ndarray:
+        """(n, size): the B-splines at x (n,) (`_weights`, vectorised)."""
+        x = np.atleast_1d(np.asarray(x, float))
+        poly = self.polynomials()
+        if self.breaks.size == 1:
+            return np.broadcast_to(poly[:, 0, 0], (x.size, self.size)).copy()
+        k = np.clip(np.searchsorted(self.breaks, x) - 1, 0, self.breaks.size - 2)
+        d = (x - self.breaks[k])[:, None]
+        c = poly[:, k].transpose(1, 0, 2)
+        return c[..., 0] + d * (c[..., 1] + d * (c[..., 2] + d * c[..., 3]))
+
+
+@dataclass(frozen=True)
+class ModelTerms:
+    """The full model's row (`Model.terms`): level(h/c) + sum_ab B_theta,a B_phi,b attitude_ab(h/c)
+    on the columns attitude_dest + sum_abc B_theta_w,a B_alpha_o,b B_beta_o,c wake_abc(h/c) on the
+    columns wake_dest (K), with theta, phi the attitude and alpha_o, beta_o the tensor origin's wind
+    angles. attitude/wake None when the database has none."""
+
+    level: HeightPieces
+    attitude: HeightPieces | None
+    attitude_dest: np.ndarray
+    attitude_axes: tuple
+    wake: HeightPieces | None
+    wake_dest: np.ndarray
+    wake_axes: tuple | None
 
 
 def _packed(name, values):

@@ -514,6 +514,46 @@ def cmd_report_flight(a):
     _report(a, "flight report", lambda bar: flight_report(a.db, bar.update), render, write_figures)
 
 
+def cmd_report_jsbsim(a):
+    from .jsbsim_report import jsbsim_report, render, write_figures
+
+    _need_jsbsim()
+    a.db = _vehicle_db(a)
+    _report(a, "JSBSim cross-check", lambda bar: jsbsim_report(a.db, a.output, bar.update), render, write_figures)
+
+
+def _need_jsbsim():
+    try:
+        import jsbsim  # noqa: F401
+    except ImportError:
+        raise CommandError("this needs JSBSim: pip install 'wig-aero[jsbsim]' (the export itself does not)") from None
+
+
+def cmd_export_jsbsim(a):
+    from aerodb import store
+    from flightsim.jsbsim_export import export_jsbsim
+
+    if not Path(a.db).is_file():
+        raise CommandError(f"database {a.db} not found (build it with `wig regen VEHICLE.toml -o {a.db}`)")
+    density = None
+    if a.density != "atmosphere":
+        try:
+            density = float(a.density)
+        except ValueError:
+            raise CommandError(f"--density must be 'atmosphere' or a density in kg/m^3, got {a.density!r}") from None
+        if not (math.isfinite(density) and density > 0):
+            raise CommandError(f"--density must be > 0 kg/m^3, got {a.density}")
+    out = _check_output(a.output, "--output", folder=True)
+    try:
+        info = export_jsbsim(a.db, out, name=a.name, density=density)
+    except (store.DatabaseError, ValueError) as exc:
+        raise CommandError(str(exc)) from exc
+    _emit(a, info, lambda: (f"{info['aircraft']}: {info['name']} for JSBSim ({info['tables']} tables, "
+                            f"{info['rows']} rows, {info['properties']} properties; contacts at lattice points "
+                            f"{info['contacts']})\nfly it: jsbsim.FGFDMExec('{info['root']}', None)"
+                            f".load_model('{info['name']}')"))
+
+
 def _report(a, label, run, render, figures):
     """A report command: the database and the output folder checked, run(progress bar) -> result,
     its text or JSON, then figures(result, folder) -> paths, each named."""
@@ -880,7 +920,7 @@ def build_parser() -> argparse.ArgumentParser:
     st.add_argument("--speed", type=_finite, required=True, help="speed [m/s]")
     st.add_argument("--h-over-c", type=_height, nargs="+", required=True, help="heights of the c.g. over c_ref")
     st.set_defaults(func=cmd_stability)
-    rp = sub.add_parser("report", help="reports: the vehicle's aerodynamics (Table 2, Figs. 3-9)")
+    rp = sub.add_parser("report", help="reports: the vehicle's aerodynamics, flight mechanics, JSBSim cross-check")
     rps = rp.add_subparsers(dest="report_command", required=True, parser_class=_Parser)
     rv = rps.add_parser("vehicle", help="a vehicle database's aerodynamics: Table 2, Irodov, Figs. 3-9, convergence")
     rv.add_argument("db", help="vehicle database (.h5, from wig regen of a vehicle file)")
@@ -898,6 +938,22 @@ def build_parser() -> argparse.ArgumentParser:
     rf.add_argument("-o", "--output", default="flight_report", help="folder of the figures [flight_report]")
     rf.add_argument("--json", action="store_true", help="print one strict JSON object")
     rf.set_defaults(func=cmd_report_flight)
+    rj = rps.add_parser("jsbsim", help="the database exported to JSBSim and flown there against flightsim")
+    rj.add_argument("db_file", nargs="?", default=None, metavar="DB", help="vehicle database (.h5) [--db]")
+    rj.add_argument("--db", default=None, help="vehicle database [data/reference_vehicle.h5]")
+    rj.add_argument("-o", "--output", default="jsbsim_report", help="folder of the aircraft and figure [jsbsim_report]")
+    rj.add_argument("--json", action="store_true", help="print one strict JSON object")
+    rj.set_defaults(func=cmd_report_jsbsim)
+    ex = sub.add_parser("export", help="a vehicle database in another tool's format")
+    exs = ex.add_subparsers(dest="export_command", required=True, parser_class=_Parser)
+    ej = exs.add_parser("jsbsim", help="a JSBSim aircraft: DIR/aircraft/NAME/NAME.xml and DIR/engine/*")
+    ej.add_argument("db", help="vehicle database (.h5, from wig regen of a vehicle file)")
+    ej.add_argument("-o", "--output", required=True, help="JSBSim root folder to write")
+    ej.add_argument("--name", default=None, help="aircraft name [the database's vehicle]")
+    ej.add_argument("--density", default="atmosphere",
+                    help="air density: 'atmosphere' (JSBSim's, at its altitude) or a constant [kg/m^3] [atmosphere]")
+    ej.add_argument("--json", action="store_true", help="print one strict JSON object")
+    ej.set_defaults(func=cmd_export_jsbsim)
     sm = sub.add_parser("simulate", help="time histories of a vehicle database from a level trim plus initial rates")
     _add_flight_options(sm)
     sm.add_argument("--speed", type=_finite, required=True, help="speed [m/s]")

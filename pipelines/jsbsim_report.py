@@ -1,0 +1,240 @@
+"""JSBSim as the independent check of our 6-DOF (`wig report jsbsim`): the database exported
+(`flightsim.jsbsim_export`, density constant at the flight model's, like for like) and flown in
+JSBSim against `flightsim`:
+
+- loads: at random states inside the envelope, JSBSim's aerodynamic force and moment (after a
+  zero-time initialisation) against `FlightModel.forces` (the Lagrange model, the control
+  increments and the viscous drag), relative to q S and q S c_ref;
+- trim: JSBSim's own full trim in level flight at 40 m/s, h/c 1 and 4, against `trim_level`;
+- time history: from each code's trim, the pitch rate 0.8 rad/s added and 10 s integrated
+  (JSBSim: Adams-Bashforth 4 at 1/240 s; ours: DOP853 at rtol 1e-9), height and alpha compared
+  relative to their excursion, and a figure overlaying the two.
+
+`jsbsim_report(db_path, out_dir, progress)` -> dict (the `--json` object); `write_figures(result,
+out_dir)`; `render(result)` -> text; `random_states(fm, n, seed)` for the tests.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from . import flight_cases as fc
+from .progress import run_steps
+
+SPEED = 40.0
+HEIGHTS = (1.0, 4.0)
+PITCH_RATE, HISTORY_TIME = 0.8, 10.0
+N_STATES = 50
+#: the issue's tolerances: loads 0.5% of q S (q S c_ref); trim alpha 0.05 deg, elevator 0.1 deg,
+#: throttle 1% (relative); histories 1% of the height's and alpha's excursion
+TOLERANCES = {"loads": 5e-3, "alpha_deg": 0.05, "delta_e_deg": 0.1, "throttle": 0.01, "history": 0.01}
+
+
+def flight_model(db_path):
+    """(FlightModel, Model) of a vehicle database, the attitude effect on, no added-mass inertia
+    (JSBSim's rigid body has none)."""
+    from aerodb import store
+    from aerodb.model import Model
+    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
+    from flightsim.vehicle import vehicle_from_database
+
+    ds = store.load(db_path)
+    model = Model.from_dataset(ds)
+    vehicle = vehicle_from_database(ds)
+    return FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg)), model
+
+
+def random_states(fm, n: int = N_STATES, seed: int = 1):
+    """n (state, controls) inside the database's envelope and clear of the ground: speed 25-70 m/s,
+    alpha, beta, pitch and roll across the envelope, h/c 0.3-60 (log-uniform), rates of 0.3 rad/s
+    (normal), deflections within 20 deg, throttle 0-1. States the model refuses are redrawn."""
+    import frames
+    from aerodb.errors import ContactError, EnvelopeError
+
+    env = fm.aero.model.envelope
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        lo = lambda key: math.radians(env[key][0] + 0.5)  # noqa: E731 - half a degree inside
+        hi = lambda key: math.radians(env[key][1] - 0.5)  # noqa: E731
+        speed = rng.uniform(25.0, 70.0)
+        alpha, beta = rng.uniform(lo("alpha_deg"), hi("alpha_deg")), rng.uniform(lo("beta_deg"), hi("beta_deg"))
+        theta, phi = rng.uniform(lo("theta_deg"), hi("theta_deg")), rng.uniform(lo("phi_deg"), hi("phi_deg"))
+        h = math.exp(rng.uniform(math.log(0.3), math.log(60.0))) * fm.aero.c_ref
+        x = np.array([*frames.body_velocity(speed, alpha, beta), *rng.normal(0.0, 0.3, 3), 0.0, 0.0, -h, phi, theta,
+                      rng.uniform(-math.pi, math.pi)])
+        controls = np.array([*np.radians(rng.uniform(-20.0, 20.0, 3)), rng.uniform(0.0, 1.0)])
+        try:
+            fm.forces(x, controls)
+        except (EnvelopeError, ContactError):
+            continue
+        out.append((x, controls))
+    return out
+
+
+def aero_loads(fm, x, controls):
+    """Our aerodynamic force [N] and moment about the c.g. [N m] of a state: everything but the
+    thrust and the weight (what JSBSim calls aerodynamic)."""
+    import frames
+    from flightsim.vehicle import G0
+
+    force, moment, _ = fm.forces(x, controls)
+    v = fm.vehicle
+    thrust = np.array([v.max_power * controls[3] * v.efficiency / x[0], 0.0, 0.0])
+    return force - thrust - fm.mass * G0 * frames.ground_normal(x[10], x[9]), moment
+
+
+def compare_loads(fm, fdm, states) -> dict:
+    """Largest differences of JSBSim's aerodynamic loads from ours over the states, relative to
+    q S and q S c_ref."""
+    from flightsim import jsbsim_run as jr
+
+    df, dq = [], []
+    for x, controls in states:
+        f, q = aero_loads(fm, x, controls)
+        jr.set_state(fdm, x, controls, fm.vehicle.controls.max_deflection)
+        fj, qj = jr.aero_loads(fdm)
+        qs = 0.5 * fm.rho * float(x[0:3] @ x[0:3]) * fm.aero.S
+        df.append(np.max(np.abs(fj - f)) / qs)
+        dq.append(np.max(np.abs(qj - q)) / (qs * fm.aero.c_ref))
+    return {"states": len(states), "max_force_over_qS": float(max(df)), "max_moment_over_qSc": float(max(dq)),
+            "median_force_over_qS": float(np.median(df))}
+
+
+def compare_trim(fm, fdm, h_over_c) -> dict:
+    """JSBSim's full trim and ours in level flight at SPEED, h/c of the c.g."""
+    from flightsim import jsbsim_run as jr
+    from flightsim.trim import trim_level
+
+    ours = trim_level(fm, SPEED, h_over_c * fm.aero.c_ref)
+    js = jr.trim_level(fdm, SPEED, h_over_c * fm.aero.c_ref, alpha_guess=float(ours.state[10]))
+    row = {"h_over_c": h_over_c, "speed": SPEED,
+           "alpha_deg": [math.degrees(ours.state[10]), math.degrees(js["alpha"])],
+           "delta_e_deg": [math.degrees(ours.controls[0]), math.degrees(js["delta_e"])],
+           "throttle": [float(ours.controls[3]), float(js["throttle"])]}
+    row["differences"] = {"alpha_deg": row["alpha_deg"][1] - row["alpha_deg"][0],
+                          "delta_e_deg": row["delta_e_deg"][1] - row["delta_e_deg"][0],
+                          "throttle_relative": row["throttle"][1] / row["throttle"][0] - 1.0}
+    return row, ours, js
+
+
+def compare_history(fm, fdm, h_over_c) -> dict:
+    """From each code's trim, PITCH_RATE added and HISTORY_TIME integrated by both."""
+    from flightsim import jsbsim_run as jr
+
+    row, _, js = compare_trim(fm, fdm, h_over_c)
+    _, ds = fc.simulate_case(fm, SPEED, h_over_c, HISTORY_TIME, (0.0, PITCH_RATE, 0.0))
+    x = js["state"].copy()
+    x[4] += PITCH_RATE
+    jr.set_state(fdm, x)
+    js_h = jr.history(fdm, HISTORY_TIME)
+    ours = fc.history_row(f"h0/c {h_over_c:g}", ds)
+    t = np.asarray(ours["time"])
+    diff = {}
+    for key in ("h_cg", "alpha"):
+        a = np.asarray(ours[key])
+        b = np.interp(t, js_h["time"], js_h[key])
+        diff[key] = {"excursion": float(np.max(np.abs(a - a[0]))), "max_difference": float(np.max(np.abs(a - b)))}
+        diff[key]["relative"] = diff[key]["max_difference"] / diff[key]["excursion"]
+    return {"h_over_c": h_over_c, "ours": ours, "end": ds.attrs["end"],
+            "jsbsim": {k: v.tolist() for k, v in js_h.items()}, "differences": diff}
+
+
+def jsbsim_report(db_path, out_dir, progress=None) -> dict:
+    """Export, then the loads, trims and histories compared (see the module)."""
+    from flightsim import jsbsim_run as jr
+    from flightsim.jsbsim_export import export_jsbsim
+
+    fm, model = flight_model(db_path)
+    root = Path(out_dir) / "jsbsim"
+    state = {}
+
+    def export():
+        info = export_jsbsim(db_path, root, density=fm.rho)
+        state["fdm"] = jr.open_aircraft(root, info["name"])
+        return info
+
+    steps = [("export", export),
+             ("loads", lambda: compare_loads(fm, state["fdm"], random_states(fm))),
+             ("trims", lambda: [compare_trim(fm, state["fdm"], h)[0] for h in HEIGHTS]),
+             ("histories", lambda: [compare_history(fm, state["fdm"], h) for h in HEIGHTS])]
+    parts = run_steps(steps, progress)
+    result = {"database": str(db_path), "vehicle": model.name, "export": parts["export"], "loads": parts["loads"],
+              "trims": parts["trims"], "histories": parts["histories"], "tolerances": TOLERANCES}
+    result["passed"] = checks(result)
+    return result
+
+
+def checks(result) -> dict:
+    """Each comparison against its tolerance (TOLERANCES): {name: bool}."""
+    t = TOLERANCES
+    ld = result["loads"]
+    out = {"loads": ld["max_force_over_qS"] <= t["loads"] and ld["max_moment_over_qSc"] <= t["loads"]}
+    for r in result["trims"]:
+        d = r["differences"]
+        out[f"trim h/c {r['h_over_c']:g}"] = (abs(d["alpha_deg"]) <= t["alpha_deg"] and abs(d["delta_e_deg"])
+                                              <= t["delta_e_deg"] and abs(d["throttle_relative"]) <= t["throttle"])
+    for r in result["histories"]:
+        out[f"history h0/c {r['h_over_c']:g}"] = all(v["relative"] <= t["history"] for v in r["differences"].values())
+    return out
+
+
+def plot_histories(result, path):
+    """Height change, alpha, theta and q against time: ours solid, JSBSim dashed, per start height."""
+    plt = fc._plt()
+    keys = (("h_cg", "c.g. height change [m]"), ("alpha", "alpha [deg]"), ("theta", "theta [deg]"), ("q", "q [rad/s]"))
+    fig, axes = plt.subplots(1, 5, figsize=(18, 3.8))
+    for k, row in enumerate(result["histories"]):
+        colour = fc.COLOURS[k % len(fc.COLOURS)]
+        t = np.asarray(row["ours"]["time"])
+        diff = np.interp(t, row["jsbsim"]["time"], row["jsbsim"]["h_cg"]) - np.asarray(row["ours"]["h_cg"])
+        axes[4].plot(t, 1e3 * diff, "-", color=colour, label=f"h0/c {row['h_over_c']:g}")
+        for src, style, label in ((row["ours"], "-", "flightsim"), (row["jsbsim"], "--", "JSBSim")):
+            for ax, (key, name) in zip(axes, keys):
+                y = np.asarray(src[key], float)
+                y = y - y[0] if key == "h_cg" else y
+                ax.plot(src["time"], np.degrees(y) if "deg" in name else y, style, color=colour,
+                        label=f"{label}, h0/c {row['h_over_c']:g}")
+    for ax, (_, name) in zip(axes, keys + ((None, "height, JSBSim - flightsim [mm]"),)):
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    axes[4].legend(fontsize=7)
+    worst = max(v["relative"] for r in result["histories"] for v in r["differences"].values())
+    return fc._finish(fig, path, f"Pitch rate {PITCH_RATE:g} rad/s added to the level trim at {SPEED:g} m/s: "
+                      f"{result['vehicle']} in flightsim and in JSBSim",
+                      f"Each from its own trim; JSBSim AB4 at 1/240 s, flightsim DOP853; largest difference "
+                      f"{100 * worst:.2f}% of the excursion (height, alpha)")
+
+
+def write_figures(result, out_dir) -> list[Path]:
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return [plot_histories(result, out / "jsbsim_pitch_rate.png")]
+
+
+def render(result) -> str:
+    ld = result["loads"]
+    ex = result["export"]
+    lines = [f"{result['database']}: {result['vehicle']} in JSBSim ({ex['aircraft']}: {ex['tables']} tables, "
+             f"{ex['rows']} rows, {ex['properties']} properties)", "",
+             f"loads at {ld['states']} random states: force within {ld['max_force_over_qS']:.2e} of q S, moment "
+             f"within {ld['max_moment_over_qSc']:.2e} of q S c_ref (tolerance {TOLERANCES['loads']:g})", "",
+             "level trim at 40 m/s            alpha [deg]          delta_e [deg]        throttle"]
+    for r in result["trims"]:
+        lines.append(f"  h/c {r['h_over_c']:<4g} ours / JSBSim   " + "   ".join(
+            f"{r[k][0]:8.4f} / {r[k][1]:8.4f}" for k in ("alpha_deg", "delta_e_deg", "throttle")))
+    lines.append("")
+    for r in result["histories"]:
+        d = r["differences"]
+        lines.append(f"pitch rate {PITCH_RATE:g} rad/s from h0/c {r['h_over_c']:g}: height within "
+                     f"{d['h_cg']['max_difference']:.4f} m ({100 * d['h_cg']['relative']:.2f}% of "
+                     f"{d['h_cg']['excursion']:.3f} m), alpha within {math.degrees(d['alpha']['max_difference']):.4f} "
+                     f"deg ({100 * d['alpha']['relative']:.2f}%); flightsim run: {r['end']}")
+    lines.append("")
+    lines.append("checks: " + ", ".join(f"{k} {'pass' if v else 'FAIL'}" for k, v in result["passed"].items()))
+    return "\n".join(lines)

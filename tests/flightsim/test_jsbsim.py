@@ -1,0 +1,169 @@
+"""The JSBSim export: the written model is the database's, term for term; JSBSim flies it as we do.
+
+Without JSBSim: the export's program, evaluated in numpy, equals `FlightModel.forces` (the
+Lagrange model, controls, viscous drag) to rounding, and the aircraft file is well formed. With
+JSBSim (the optional extra; CI installs it): the file loads without warnings, JSBSim's loads,
+trim and a 10-s time history agree with ours within the issue's tolerances (and the loads to
+rounding: the export is exact).
+"""
+
+import importlib.util
+import math
+import re
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from flightsim.jsbsim_export import FT, LBF, RHO_SLUG_FT3, export_jsbsim, file_sha256, model_program
+from pipelines import jsbsim_report as jrep
+from pipelines.paths import data_dir
+
+DB = data_dir() / "reference_vehicle.h5"
+
+
+@pytest.fixture(scope="module")
+def fm():
+    return jrep.flight_model(DB)[0]
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory, fm):
+    root = tmp_path_factory.mktemp("jsbsim")
+    return export_jsbsim(DB, root, density=fm.rho)
+
+
+@pytest.fixture(scope="module")
+def program(fm):
+    return model_program(fm.aero.model, fm.vehicle)  # JSBSim's density
+
+
+def _inputs(xs, controls, rho):
+    """JSBSim's input properties of states (n, 12) (still air: the aero velocities are the body's)."""
+    xs, controls = np.atleast_2d(xs), np.atleast_2d(controls)
+    speed = np.linalg.norm(xs[:, 0:3], axis=1)
+    d = {f"velocities/{k}-aero-fps": xs[:, i] / FT for i, k in enumerate("uvw")}
+    d.update({f"velocities/{k}-aero-rad_sec": xs[:, 3 + i] for i, k in enumerate("pqr")})
+    d.update({"attitude/theta-rad": xs[:, 10], "attitude/phi-rad": xs[:, 9], "position/h-agl-ft": -xs[:, 8] / FT,
+              "atmosphere/rho-slugs_ft3": np.full(len(xs), rho / RHO_SLUG_FT3),
+              "fcs/elevator-pos-rad": controls[:, 0], "fcs/left-aileron-pos-rad": -controls[:, 1],
+              "fcs/rudder-pos-rad": controls[:, 2], "aero/alpha-rad": np.arctan2(xs[:, 2], xs[:, 0]),
+              "aero/beta-rad": np.arcsin(xs[:, 1] / speed)})
+    return d
+
+
+def test_the_exported_program_is_the_model_to_rounding(fm, program):
+    """At 50 random states inside the envelope (attitude, wake and height splines, every span):
+    the program's total aerodynamic force and moment, in lbf and lbf ft as JSBSim gets them,
+    equal ours within 1e-12 of q S (q S c_ref); the envelope flag says inside."""
+    states = jrep.random_states(fm)
+    xs, cs = np.array([s[0] for s in states]), np.array([s[1] for s in states])
+    env = program.evaluate(_inputs(xs, cs, fm.rho))
+    fj = np.stack([env[f"aero/wig/total-F{k}-lbs"] for k in "xyz"], axis=1) * LBF
+    qj = np.stack([env[f"aero/wig/total-Q{k}-lbsft"] for k in "xyz"], axis=1) * LBF * FT
+    ours = [jrep.aero_loads(fm, x, c) for x, c in states]
+    qs = 0.5 * fm.rho * np.sum(xs[:, 0:3] ** 2, axis=1) * fm.aero.S
+    df = np.max(np.abs(fj - np.array([o[0] for o in ours])), axis=1) / qs
+    dq = np.max(np.abs(qj - np.array([o[1] for o in ours])), axis=1) / (qs * fm.aero.c_ref)
+    assert np.all(env["aero/wig/in-envelope"] == 1.0)
+    assert max(df.max(), dq.max()) < 1e-12
+
+
+def test_the_envelope_flag_drops_outside(fm, program):
+    """Below the lowest h/c, or at a roll beyond the nodes, aero/wig/in-envelope is 0."""
+    import frames
+
+    x = np.array([*frames.body_velocity(40.0, 0.2), 0, 0, 0, 0, 0, -2.0 * fm.aero.c_ref, 0.0, 0.2, 0.0])
+    low, rolled = x.copy(), x.copy()
+    low[8] = -0.1 * fm.aero.c_ref
+    rolled[9] = math.radians(40.0)
+    flag = program.evaluate(_inputs(np.array([x, low, rolled]), np.tile([0.0, 0.0, 0.0, 0.5], (3, 1)), 1.225))
+    assert flag["aero/wig/in-envelope"].tolist() == [1.0, 0.0, 0.0]
+
+
+def test_the_aircraft_file_is_well_formed_and_names_its_database(exported):
+    """The XML parses; six axes (X, Y, Z, ROLL, PITCH, YAW) read the totals; the header names the
+    database's SHA-256; contacts sit at lattice points; the engine files exist."""
+    path = exported["aircraft"]
+    text = open(path).read()
+    assert file_sha256(DB) in text[:2000]
+    root = ET.parse(path).getroot()
+    axes = [a.get("name") for a in root.find("aerodynamics").findall("axis")]
+    assert axes == ["X", "Y", "Z", "ROLL", "PITCH", "YAW"]
+    assert len(root.find("ground_reactions").findall("contact")) == len(exported["contacts"]) >= 3
+    assert root.find("planet/rotation_rate").text == "0"
+    for f in ("wig_throttle.xml", "wig_direct.xml"):
+        assert (Path(exported["root"]) / "engine" / f).is_file()
+
+
+def test_a_database_with_products_of_inertia_is_refused(fm):
+    import dataclasses
+
+    from flightsim.jsbsim_export import Program, aircraft_xml
+
+    j = fm.vehicle.inertia.copy()
+    j[0, 2] = j[2, 0] = -10.0
+    v = dataclasses.replace(fm.vehicle, inertia=j)
+    with pytest.raises(ValueError, match="products of inertia"):
+        aircraft_xml(fm.aero.model, v, Program(), "x", "")
+
+
+# ---------------------------------------------------------------------- in JSBSim
+needs_jsbsim = pytest.mark.skipif(importlib.util.find_spec("jsbsim") is None,
+                                  reason="JSBSim is the optional extra 'jsbsim' (pip install 'wig-aero[jsbsim]')")
+
+
+@pytest.fixture(scope="module")
+def fdm(exported):
+    from flightsim import jsbsim_run
+
+    return jsbsim_run.open_aircraft(exported["root"], exported["name"])
+
+
+@pytest.mark.slow
+@needs_jsbsim
+def test_the_aircraft_loads_in_jsbsim_without_warnings(exported, capfd):
+    """Loaded with JSBSim's messages on (debug level 1), nothing it prints warns or complains."""
+    from flightsim import jsbsim_run
+
+    jsbsim_run.open_aircraft(exported["root"], exported["name"], debug=1)
+    out, err = capfd.readouterr()
+    assert "Reading Aircraft Configuration File" in out  # the messages were on
+    bad = [ln for ln in (out + err).splitlines()
+           if re.search(r"warn|error|ignored|unknown|not found|replaced|problem|may not", ln, re.I)]
+    assert not bad, bad[:5]
+
+
+@pytest.mark.slow
+@needs_jsbsim
+def test_jsbsim_loads_equal_ours(fm, fdm):
+    """At 50 random states inside the envelope, JSBSim's aerodynamic force and moment after a
+    zero-time initialisation equal ours within 0.5% of q S (q S c_ref), the issue's tolerance;
+    measured 1.3e-9: the export is exact, the rest is the state's ft/s round trip."""
+    r = jrep.compare_loads(fm, fdm, jrep.random_states(fm))
+    assert r["max_force_over_qS"] < 1e-7 and r["max_moment_over_qSc"] < 1e-7
+
+
+@pytest.mark.slow
+@needs_jsbsim
+@pytest.mark.parametrize("h_over_c", [1.0, 4.0])
+def test_jsbsim_trims_as_we_do(fm, fdm, h_over_c):
+    """JSBSim's own full trim, level at 40 m/s: alpha within 0.05 deg, elevator within 0.1 deg,
+    throttle within 1% of ours (measured: 3e-4 deg, 2e-4 deg, 2e-4)."""
+    row = jrep.compare_trim(fm, fdm, h_over_c)[0]
+    d = row["differences"]
+    assert abs(d["alpha_deg"]) < 0.05 and abs(d["delta_e_deg"]) < 0.1 and abs(d["throttle_relative"]) < 0.01
+
+
+@pytest.mark.slow
+@needs_jsbsim
+@pytest.mark.parametrize("h_over_c", [1.0, 4.0])
+def test_jsbsim_flies_the_pitch_rate_disturbance_as_we_do(fm, fdm, h_over_c):
+    """From each code's trim, 0.8 rad/s pitch rate added, 10 s: height and alpha within 1% of
+    their excursion (measured 0.15% and 0.08% at h/c 1); the run stays in the envelope."""
+    r = jrep.compare_history(fm, fdm, h_over_c)
+    assert r["end"] == "t_end"
+    assert r["differences"]["h_cg"]["excursion"] > 1.0  # a real disturbance: metres of climb
+    for key in ("h_cg", "alpha"):
+        assert r["differences"][key]["relative"] < 0.01, (key, r["differences"][key])
