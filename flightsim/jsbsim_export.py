@@ -33,8 +33,9 @@ through the c.g. (u held at >= 1 m/s); a dummy electric engine of no power gives
 throttle channel. Ground reactions: stiff contacts at the lattice points that are lowest somewhere
 in the envelope (for touchdown; no hydrodynamics).
 
-Outside the envelope the model would refuse the state; JSBSim extrapolates the end polynomials
-(as the kernels do) and aero/wig/in-envelope says 0. The planet: JSBSim's Earth replaced by a
+Outside the envelope the model would refuse the state; JSBSim holds the loads at the envelope's
+edge (the height, the attitude and wake angles held at their last node) and aero/wig/in-envelope
+says 0. The planet: JSBSim's Earth replaced by a
 non-rotating sphere of 3e8 m radius with the standard gravity at its surface (flat to 1e-6 rad
 over 300 m of flight), as `flightsim.dynamics`.
 """
@@ -203,15 +204,17 @@ def _xml(e, ind) -> str:
 
 
 def _span(pg, name, var, breaks):
-    """(k, (d, d^2, d^3)) properties of variable `var` over breaks, k clamped to [0, m-2] so that
-    the end polynomials extrapolate (`aerodb.model._locate`)."""
+    """(k, (d, d^2, d^3)) properties of variable `var` over breaks, the variable held within them:
+    inside, the model's polynomials (`aerodb.model._locate`); outside the nodes, where the model
+    refuses the state, the end value rather than an extrapolation that grows without bound."""
     m = breaks.size
+    held = pg.define(f"{name}-held", fn("min", fn("max", prop(var), value(breaks[0])), value(breaks[-1])))
     if m <= 2:
         k, start = None, value(breaks[0])
     else:
-        k = pg.define(f"{name}-span", fn("min", fn("floor", table(var, breaks, np.arange(m))), value(m - 2)))
+        k = pg.define(f"{name}-span", fn("min", fn("floor", table(held[1], breaks, np.arange(m))), value(m - 2)))
         start = table(k[1], np.arange(m - 1), breaks[:-1])
-    d = pg.define(f"{name}-d", sub(prop(var), start))
+    d = pg.define(f"{name}-d", sub(held, start))
     d2 = pg.define(f"{name}-d2", mul(d, d))
     return k, (d, d2, pg.define(f"{name}-d3", mul(d2, d)))
 
@@ -297,7 +300,9 @@ def model_program(model, vehicle, density=None, integration="pressure_jump") -> 
 
     # the row's columns: level + attitude increments (+ wake correction), exact piecewise polynomials
     terms_ = model.terms(integration)
-    hc = d("aero/wig/h-over-c", fn("max", mul(h, value(1.0 / c)), value(1e-3)))  # no log of a crash
+    # below the envelope's lowest height (the model refuses it; the contacts take over) the loads
+    # are held at that height: no extrapolated spline, no log of a crash
+    hc = d("aero/wig/h-over-c", fn("max", mul(h, value(1.0 / c)), value(float(model.envelope["h_over_c"][0]))))
     ln_hc = d("aero/wig/ln-h-over-c", fn("ln", hc))
     tau = d("aero/wig/tau", sub(fn("sqrt", add(value(1.0), mul(value(4.0), hc, hc))), mul(value(2.0), hc)))
     lvl_k, lvl_p = _height_span(pg, "aero/wig/level", terms_.level.x, hc, tau, ln_hc)
@@ -377,7 +382,7 @@ def model_program(model, vehicle, density=None, integration="pressure_jump") -> 
         d(f"aero/wig/total-Q{'xyz'[k]}-lbsft", mul(add(q_l[k], ctrl[3 + k]), value(1.0 / (LBF * FT))))
     # inside the envelope: h/c above its lowest, pitch, roll and the wind angles of the c.g. in range
     env = model.envelope
-    checks = [("aero/wig/ln-h-over-c", math.log(float(env["h_over_c"][0])), math.inf),
+    checks = [("aero/wig/h-m", float(env["h_over_c"][0]) * c, math.inf),
               ("attitude/theta-rad", *np.radians(env["theta_deg"])), ("attitude/phi-rad", *np.radians(env["phi_deg"])),
               ("aero/alpha-rad", *np.radians(env["alpha_deg"])), ("aero/beta-rad", *np.radians(env["beta_deg"]))]
     flags = []
@@ -578,8 +583,9 @@ def export_jsbsim(db_path, out_dir, name=None, density=None) -> dict:
     """Write DIR/aircraft/NAME/NAME.xml and DIR/engine/* for the database at db_path (its vehicle's
     flight data included); returns {"aircraft": path, "root": DIR, "name", "tables", "rows",
     "properties", "contacts"}. density None: JSBSim's atmosphere; a number: that constant [kg/m^3]
-    (as `flightsim.dynamics.FlightModel`, for a like-for-like check). Files are written whole
-    (temporary name, then renamed)."""
+    (as `flightsim.dynamics.FlightModel`, for a like-for-like check). Each file is written whole
+    (`aerodb.files.replacing`)."""
+    from aerodb.files import replacing
     from aerodb.model import Model
     from aerodb.store import load
 
@@ -608,10 +614,8 @@ def export_jsbsim(db_path, out_dir, name=None, density=None) -> dict:
     files = {root / "aircraft" / name / f"{name}.xml": aircraft_xml(model, vehicle, program, name, header),
              root / "engine" / "wig_throttle.xml": ENGINE_XML, root / "engine" / "wig_direct.xml": THRUSTER_XML}
     for path, text in files.items():
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".xml.tmp")
-        tmp.write_text(text)
-        tmp.replace(path)
+        with replacing(path) as tmp:
+            tmp.write_text(text)
     return {"aircraft": str(root / "aircraft" / name / f"{name}.xml"), "root": str(root), "name": name,
             "tables": n_tables, "rows": n_rows, "properties": len(program.items),
             "contacts": contact_points(model).tolist()}

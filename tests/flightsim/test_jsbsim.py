@@ -82,6 +82,29 @@ def test_the_envelope_flag_drops_outside(fm, program):
     assert flag["aero/wig/in-envelope"].tolist() == [1.0, 0.0, 0.0]
 
 
+def test_outside_the_envelope_the_loads_are_held_at_its_edge(fm, program):
+    """Below the lowest height the loads are those at it (no extrapolated spline); far beyond the
+    pitch and roll nodes they stay finite and equal to those at the last node."""
+    import frames
+
+    c = fm.aero.c_ref
+    x_edge = np.array([*frames.body_velocity(30.0, 0.05), 0, 0, 0, 0, 0, -0.16 * c, 0.0, 0.05, 0.0])
+    below = x_edge.copy()
+    below[8] = -0.01 * c
+    beyond, at_node = x_edge.copy(), x_edge.copy()
+    beyond[8] = at_node[8] = -3.0 * c
+    beyond[9], at_node[9] = math.radians(80.0), math.radians(32.0)
+    env = program.evaluate(_inputs(np.array([x_edge, below, beyond, at_node]), np.tile([0.0, 0.0, 0.0, 0.5], (4, 1)),
+                                   1.225))
+    for k in ("x", "y", "z"):
+        f = env[f"aero/wig/F-{k}-N"]
+        assert np.all(np.isfinite(f))
+        assert f[1] == pytest.approx(f[0], rel=1e-12, abs=1e-9)
+    assert env["aero/wig/in-envelope"].tolist() == [1.0, 0.0, 0.0, 1.0]
+    # the attitude held at 32 deg: the Lagrange terms' attitude factors equal, the kinematics not
+    assert env["aero/wig/phi-held"][2] == env["aero/wig/phi-held"][3]
+
+
 def test_the_aircraft_file_is_well_formed_and_names_its_database(exported):
     """The XML parses; six axes (X, Y, Z, ROLL, PITCH, YAW) read the totals; the header names the
     database's SHA-256; contacts sit at lattice points; the engine files exist."""
@@ -167,3 +190,21 @@ def test_jsbsim_flies_the_pitch_rate_disturbance_as_we_do(fm, fdm, h_over_c):
     assert r["differences"]["h_cg"]["excursion"] > 1.0  # a real disturbance: metres of climb
     for key in ("h_cg", "alpha"):
         assert r["differences"][key]["relative"] < 0.01, (key, r["differences"][key])
+
+
+@pytest.mark.slow
+@needs_jsbsim
+def test_a_touchdown_in_jsbsim_ends_on_the_contacts(fm, fdm):
+    """Pushed nose down from h/c 0.19 at 30 m/s with the throttle closed, the vehicle in JSBSim
+    reaches the ground within 1 s and rests on the lattice-point contacts: weight on them, the c.g.
+    within 10 cm of where the contacts' static deflection puts it, every load finite."""
+    import frames
+    from flightsim import jsbsim_run as jr
+
+    x = np.array([*frames.body_velocity(30.0, 0.05), 0, 0, 0, 0, 0, -0.45, 0.0, 0.05, 0.0])
+    jr.set_state(fdm, x, (0.1, 0.0, 0.0, 0.0), fm.vehicle.controls.max_deflection)
+    h = jr.history(fdm, 1.5)
+    assert np.all(np.isfinite(h["h_cg"])) and np.all(np.isfinite(jr.aero_loads(fdm)[0]))
+    assert fdm["gear/wow"] == 1.0
+    assert fdm["aero/wig/in-envelope"] == 0.0
+    assert 0.1 < h["h_cg"][-1] < 0.3
