@@ -20,12 +20,17 @@ wig report vehicle  a vehicle database's aerodynamics: Table 2, Irodov's criteri
                   lattice convergence study; text or --json, PNG figures
 wig report flight   its flight mechanics: trims, banked turn, root loci, time histories (Figs. 10-15)
                   with and without the attitude effect, the paper's findings checked; text or --json
+wig report all      the validation and study report as one HTML page (summary of checks,
+                  sections, figures, provenance), stages cached; --preset coarse | default
+wig report jsbsim   the database exported to JSBSim and flown there against flightsim: loads,
+                  trims, a 10-s history overlaid; text or --json, PNG
+wig export jsbsim   a vehicle database as a JSBSim aircraft (exact: the model's polynomial pieces)
 
 `wig` alone lists the commands; `wig --version` prints the package version.
 
 The case modules own the work and its text: `steady_cases` (steady, sweep-height, descent
 tables and figures), `fig2`, `validation`, `sink_rate`, `database_cases` (db show, model),
-`aerodb.database` (tensors). Every command ends in `_emit`: exactly one JSON object with
+`aerodb.database` (tensors), `jsbsim_report`, `flightsim.jsbsim_export`. Every command ends in `_emit`: exactly one JSON object with
 --json, or the text, and only then its figure. Angles on the command line are degrees,
 lengths metres, rates rad/s. Errors print one line on stderr and exit with status 2 (an
 unexpected one: 1, `--debug` for the traceback); Ctrl-C exits 130, SIGTERM 143.
@@ -514,6 +519,30 @@ def cmd_report_flight(a):
     _report(a, "flight report", lambda bar: flight_report(a.db, bar.update), render, write_figures)
 
 
+def cmd_report_all(a):
+    from .report_all import STAGES, build_report
+
+    out = _check_output(a.output, "--output", folder=True)
+    if a.reference and not Path(a.reference).is_dir():
+        raise CommandError(f"--reference {a.reference}: not a folder")
+    names = [s[0] for s in STAGES]
+    bad = [s for s in (a.stage or []) if s not in names]
+    if bad:
+        raise CommandError(f"unknown --stage {', '.join(bad)}; valid: {', '.join(names)}")
+    with Progress(f"report ({a.preset} preset)") as bar:
+        rep = build_report(out, a.preset, bar.update, a.stage, a.reference)
+    failed = [c["name"] for c in rep["summary"] if not c["passed"]]
+    result = {"index": str(Path(out) / "index.html"), "preset": a.preset, "checks": len(rep["summary"]),
+              "failed": failed, "stage_seconds": rep["provenance"]["stage_seconds"],
+              "reused": rep["provenance"]["reused"]}
+    _emit(a, result, lambda: "\n".join(
+        [f"{result['index']}: {len(rep['sections'])} sections, {result['checks']} checks, {len(failed)} failed"]
+        + [f"  {'pass' if c['passed'] else 'FAIL'}  {c['name']}: {c['measured']} (tolerance {c['tolerance']})"
+           for c in rep["summary"]]
+        + ["stages: " + ", ".join(f"{k} {'cached' if k in result['reused'] else f'{v:g} s'}"
+                                   for k, v in result["stage_seconds"].items())]))
+
+
 def cmd_report_jsbsim(a):
     from .jsbsim_report import jsbsim_report, render, write_figures
 
@@ -938,6 +967,14 @@ def build_parser() -> argparse.ArgumentParser:
     rf.add_argument("-o", "--output", default="flight_report", help="folder of the figures [flight_report]")
     rf.add_argument("--json", action="store_true", help="print one strict JSON object")
     rf.set_defaults(func=cmd_report_flight)
+    ra = rps.add_parser("all", help="the validation and study report: one HTML page (DIR/index.html)")
+    ra.add_argument("-o", "--output", default="report", help="folder of the page [report]")
+    ra.add_argument("--preset", choices=("coarse", "default"), default="default",
+                    help="lattices and time steps: coarse (minutes) or default [default]")
+    ra.add_argument("--stage", nargs="+", default=None, help="only these stages [all]")
+    ra.add_argument("--reference", default=None, help="folder of a user's reference curves (fig2a.csv, fig4.csv ...)")
+    ra.add_argument("--json", action="store_true", help="print one strict JSON object")
+    ra.set_defaults(func=cmd_report_all)
     rj = rps.add_parser("jsbsim", help="the database exported to JSBSim and flown there against flightsim")
     rj.add_argument("db_file", nargs="?", default=None, metavar="DB", help="vehicle database (.h5) [--db]")
     rj.add_argument("--db", default=None, help="vehicle database [data/reference_vehicle.h5]")

@@ -131,6 +131,82 @@ def run_case(name: str, n_chord=16, n_span=32, steps_per_chord=32.0, h_start=3.0
             "reference": {"c_ref": "root chord", "moment_point": "apex", "height_point": p["height_at"]}}
 
 
+#: the Lagrange models compared with the march (the paper's, and the full one of `aerodb.model`)
+MODELS = ("paper", "full")
+#: the heights of the comparison (the paper's Fig. 2 range)
+COMPARE_H_OVER_C = (0.4, 3.0)
+
+
+def case_database(name: str, aspect_ratio: float, n_chord=16, n_span=32, progress=None):
+    """The apparent-mass database of one Fig. 2 wing (the march's lattice and height point): pitch
+    nodes at the case's static and descent pitch (and 0), the free-stream-wake correction at its
+    angle of attack, heights from the lowest of the descent to h/c 50 (over the root chord)."""
+    from aerodb.database import build_database
+
+    p = PRESETS[name]
+    a = p["alpha_deg"]
+    pitches = sorted({0.0, a} | {a + g for g in p["gammas_deg"]})
+    nodes = sorted(set(pitches) | {pitches[0] - 4.0, pitches[-1] + 4.0})
+    lat = delta_wing(aspect_ratio=aspect_ratio, n_chord=n_chord, n_span=n_span, chord_spacing="uniform",
+                     span_spacing="cosine")
+    grid = sorted(set(np.round(np.geomspace(COMPARE_H_OVER_C[0], COMPARE_H_OVER_C[1], 10), 6)) | {5.0, 10.0, 20.0, 50.0})
+    return lat, build_database(lat, grid, p["height_at"], pitch_nodes=np.radians(nodes), roll_nodes=[0.0],
+                               wake_nodes=(np.radians([a - 8.0, a, a + 8.0]), [0.0]),
+                               wake_pitch_nodes=np.radians(pitches), name=f"delta AR {aspect_ratio:g} ({name})",
+                               progress=progress)
+
+
+def lagrange_rows(result: dict, n_chord=16, n_span=32, progress=None) -> list[dict]:
+    """The Lagrange model's rows along a `run_case` result's static and dynamic (attached) rows:
+    variant "model_<paper|full>_<static|dynamic>" at the march's heights within COMPARE_H_OVER_C,
+    from each wing's database (`case_database`); the model is attached, potential flow."""
+    from aerodb.model import Model
+
+    name = result["case"]
+    out = []
+    for ar in PRESETS[name]["aspect_ratios"]:
+        _, ds = case_database(name, ar, n_chord, n_span, progress)
+        model = Model.from_dataset(ds)
+        for r in result["rows"]:
+            if r["flow"] != "attached" or r["aspect_ratio"] != ar or r["variant"] not in ("static", "dynamic"):
+                continue
+            if not COMPARE_H_OVER_C[0] - 1e-9 <= r["h_over_c"] <= COMPARE_H_OVER_C[1] + 1e-9:
+                continue
+            alpha = math.radians(r["alpha_deg"])
+            theta = alpha if r["variant"] == "static" else math.radians(r["theta_deg"])
+            for m in MODELS:
+                c = model.coefficients(max(r["h_over_c"], COMPARE_H_OVER_C[0]), alpha, theta=theta, model=m)
+                out.append({**r, "variant": f"model_{m}_{r['variant']}", "CL": c["CL"], "CD": c["CD"],
+                            "Cm": c["Cm"]})
+    return out
+
+
+def lagrange_comparison(rows: list[dict]) -> list[dict]:
+    """The largest difference of each Lagrange model from the march over COMPARE_H_OVER_C, per wing,
+    descent and variant (static, dynamic), in CL, CD and Cm: max |model - march| over the largest
+    |march| of the range (a fraction), the paper's "always less than 6%"."""
+    out = []
+    first_gamma = {}
+    for r in rows:
+        first_gamma.setdefault(r["aspect_ratio"], r["gamma_deg"])
+    # the static rows repeat for every descent of a case: compare them once
+    keys = sorted({(r["aspect_ratio"], r["gamma_deg"], r["variant"].split("_")[1], r["variant"].split("_")[2])
+                   for r in rows if r["variant"].startswith("model_")
+                   and (r["variant"].endswith("dynamic") or r["gamma_deg"] == first_gamma[r["aspect_ratio"]])})
+    for ar, gd, m, v in keys:
+        model = {round(r["h_over_c"], 9): r for r in rows
+                 if r["variant"] == f"model_{m}_{v}" and r["aspect_ratio"] == ar and r["gamma_deg"] == gd}
+        march = [r for r in rows if r["variant"] == v and r["flow"] == "attached" and r["aspect_ratio"] == ar
+                 and r["gamma_deg"] == gd and round(r["h_over_c"], 9) in model]
+        row = {"aspect_ratio": ar, "gamma_deg": 0.0 if v == "static" else gd, "model": m, "variant": v,
+               "points": len(march)}
+        for k in ("CL", "CD", "Cm"):
+            scale = max(abs(r[k]) for r in march)
+            row[k] = max(abs(model[round(r["h_over_c"], 9)][k] - r[k]) for r in march) / scale
+        out.append(row)
+    return out
+
+
 def _sink_rate_effect(rows, ar, gd, flow="attached", at=SUMMARY_HEIGHTS):
     """Dynamic minus quasi-steady CL at chosen heights (interpolated in h/c)."""
     out = {"flow": flow, "aspect_ratio": ar, "gamma_deg": gd}
@@ -223,7 +299,8 @@ def write_case(result: dict, outdir, reference=None, reference_name: str = "refe
     name = result["case"]
     rows = result["rows"]
     written = []
-    for flow, v in ((f, v) for f in FLOWS for v in ("static", "quasi_steady", "dynamic")):
+    variants = ("static", "quasi_steady", "dynamic") + tuple(f"model_{m}_{w}" for m in MODELS for w in ("static", "dynamic"))
+    for flow, v in ((f, v) for f in FLOWS for v in variants):
         sel = [r for r in rows if r["variant"] == v and r["flow"] == flow]
         if not sel:
             continue
@@ -244,15 +321,17 @@ def write_case(result: dict, outdir, reference=None, reference_name: str = "refe
     flows = [f for f in FLOWS if any(r["flow"] == f for r in rows)]
     fig, axes = plt.subplots(len(flows), len(keys), figsize=(max(7.0, 4.3 * len(keys)), 3.9 * len(flows)),
                              squeeze=False)
-    styles = {"static": "-", "quasi_steady": "--", "dynamic": "-"}
+    styles = {"static": "-", "quasi_steady": "--", "dynamic": "-", "model_paper_static": ":",
+              "model_paper_dynamic": ":", "model_full_static": "-.", "model_full_dynamic": "-."}
     for ax, (flow, key) in zip(axes.flat, ((f, k) for f in flows for k in keys)):
         if key == "sink_rate":
             _sink_rate_panel(ax, rows, p, flow)
             continue
         for k_ar, ar in enumerate(p["aspect_ratios"]):
             for gd in p["gammas_deg"]:
-                for v in ("static", "quasi_steady", "dynamic"):
-                    if v == "static" and gd != p["gammas_deg"][0] and len(p["gammas_deg"]) > 1:
+                for v in ("static", "quasi_steady", "dynamic") + tuple(f"model_{m}_{w}" for m in MODELS
+                                                                        for w in ("static", "dynamic")):
+                    if v.endswith("static") and gd != p["gammas_deg"][0] and len(p["gammas_deg"]) > 1:
                         continue
                     sel = sorted((r["h_over_c"], r) for r in rows if r["variant"] == v and r["flow"] == flow
                                  and r["aspect_ratio"] == ar and r["gamma_deg"] == gd)
@@ -260,9 +339,10 @@ def write_case(result: dict, outdir, reference=None, reference_name: str = "refe
                         continue
                     h = np.array([s[0] for s in sel])
                     val = np.array([s[1]["CL"] - s[1]["CL_inf"] if key == "delta_CL" else s[1][key] for s in sel])
-                    lw = 2.0 if v == "dynamic" else 1.0
-                    ax.plot(h, val, styles[v], lw=lw, color=f"C{k_ar}" if v != "static" else "0.4",
-                            label=f"AR {ar:g}, gamma {gd:g}: {v.replace('_', '-')}")
+                    lw = 2.0 if v.endswith("dynamic") else 1.0
+                    label = v.replace("model_", "").replace("_", " ") + (" model" if v.startswith("model_") else "")
+                    ax.plot(h, val, styles[v], lw=lw, color="0.4" if v.endswith("static") else f"C{k_ar}",
+                            label=f"AR {ar:g}, gamma {gd:g}: {label.replace('quasi steady', 'quasi-steady')}")
         if ref is not None:
             col = "CL" if key == "delta_CL" else key
             if col in ref:
@@ -274,8 +354,11 @@ def write_case(result: dict, outdir, reference=None, reference_name: str = "refe
     conv = "alpha to the flight path (theta = alpha + gamma)" if result["convention"] == "path" else \
         "quoted angle = pitch to the ground"
     # a one-panel figure is narrow: wrap the conventions line to its width (about 15 characters an inch)
+    models = any(r["variant"].startswith("model_") for r in rows)
     notes = textwrap.fill(f"{conv}; c_ref = root chord; moments about the apex; h at {p['height_at']}; "
-                          "prescribed wake", width=int(15 * fig.get_figwidth()))
+                          "prescribed wake" + ("; the Lagrange models (paper's: dotted, full: dash-dot) from each "
+                                               "wing's database, attached flow" if models else ""),
+                          width=int(15 * fig.get_figwidth()))
     fig.suptitle(f"{p['title']}\n{notes}", fontsize=8)
     fig.tight_layout()
     png = outdir / f"fig{name}.png"

@@ -143,8 +143,8 @@ def compare_history(fm, fdm, h_over_c) -> dict:
             "jsbsim": {k: v.tolist() for k, v in js_h.items()}, "differences": diff}
 
 
-def jsbsim_report(db_path, out_dir, progress=None) -> dict:
-    """Export, then the loads, trims and histories compared (see the module)."""
+def jsbsim_report(db_path, out_dir, progress=None, histories: bool = True) -> dict:
+    """Export, then the loads, trims and (histories=True) histories compared (see the module)."""
     from flightsim import jsbsim_run as jr
     from flightsim.jsbsim_export import export_jsbsim
 
@@ -160,7 +160,7 @@ def jsbsim_report(db_path, out_dir, progress=None) -> dict:
     steps = [("export", export),
              ("loads", lambda: compare_loads(fm, state["fdm"], random_states(fm))),
              ("trims", lambda: [compare_trim(fm, state["fdm"], h)[0] for h in HEIGHTS]),
-             ("histories", lambda: [compare_history(fm, state["fdm"], h) for h in HEIGHTS])]
+             ("histories", lambda: [compare_history(fm, state["fdm"], h) for h in HEIGHTS] if histories else [])]
     parts = run_steps(steps, progress)
     result = {"database": str(db_path), "vehicle": model.name, "export": parts["export"], "loads": parts["loads"],
               "trims": parts["trims"], "histories": parts["histories"], "tolerances": TOLERANCES}
@@ -204,7 +204,7 @@ def plot_histories(result, path):
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
     axes[4].legend(fontsize=7)
-    worst = max(v["relative"] for r in result["histories"] for v in r["differences"].values())
+    worst = max((v["relative"] for r in result["histories"] for v in r["differences"].values()), default=0.0)
     return fc._finish(fig, path, f"Pitch rate {PITCH_RATE:g} rad/s added to the level trim at {SPEED:g} m/s: "
                       f"{result['vehicle']} in flightsim and in JSBSim",
                       f"Each from its own trim; JSBSim AB4 at 1/240 s, flightsim DOP853; largest difference "
@@ -214,7 +214,7 @@ def plot_histories(result, path):
 def write_figures(result, out_dir) -> list[Path]:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    return [plot_histories(result, out / "jsbsim_pitch_rate.png")]
+    return [plot_histories(result, out / "jsbsim_pitch_rate.png")] if result["histories"] else []
 
 
 def render(result) -> str:

@@ -1,0 +1,463 @@
+"""`wig report all`: the validation and study report as one self-contained HTML page.
+
+Every stage runs (or is reused from the report's cache) and becomes a section of DIR/index.html:
+its text, its tables (the paper's numbers beside ours where the paper gives numbers), its figures
+(PNG, each with a caption stating its conditions) and its checks. A summary at the top lists every
+check with its measured value, tolerance and a pass/fail mark; a provenance block at the end gives
+the package version, the git commit, the hashes of the databases read, the preset's solver
+settings, the date and each stage's run time. The page needs no network.
+
+Stages (`STAGES`, in page order):
+
+- fig2: the paper's Fig. 2 descents (`pipelines.fig2`: static, quasi-steady, dynamic; attached,
+  and with the leading edges separated in the default preset), the marched solver's panels;
+- polhamus, damping, ground-drag: the lattice against Polhamus' deltas, lifting-line rotary
+  damping and Wieselsberger's ground-effect induced drag (`pipelines.validation`);
+- vehicle: the reference vehicle's Table 2, Irodov's criterion and Figs. 3-9 (`vehicle_report`);
+- flight: its flight mechanics, Figs. 10-15 and the paper's findings (`flight_report`);
+- jsbsim: the database flown in JSBSim against flightsim (`jsbsim_report`; skipped, and said so,
+  when JSBSim is not installed).
+
+Presets: "coarse" (small lattices and time steps: the whole report in a few minutes, for the tests
+and a first look) and "default" (the lattices of the individual commands).
+
+The cache: DIR/.cache/STAGE.json holds a stage's section under a key of its inputs (the preset's
+settings, the files it reads, the source of the packages): a rerun with the same key and every
+figure present reuses it.
+
+`build_report(out_dir, preset, progress)` -> the report dict (also DIR/report.json);
+`write_html(report, out_dir)`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import html
+import json
+import math
+import subprocess
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+
+from aerodb.files import replacing
+
+from .paths import data_dir
+
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGES = ("frames", "vlm", "aerodb", "flightsim", "pipelines")
+
+PRESETS = {
+    "coarse": {"n_chord": 8, "n_span": 16, "steps_per_chord": 16.0, "fig2_flows": ["attached"],
+               "polhamus": {"n_chord": 16, "n_span": 32},
+               "damping": {"n_chord": 4, "n_span": 24}, "ground_drag": {"n_chord": 4, "n_span": 24},
+               "vehicle_solver": False, "vehicle_convergence": False, "jsbsim_histories": False},
+    "default": {"n_chord": 16, "n_span": 32, "steps_per_chord": 32.0, "fig2_flows": ["attached", "le_separated"],
+                "polhamus": {"n_chord": 16, "n_span": 32},
+                "damping": {"n_chord": 8, "n_span": 48}, "ground_drag": {"n_chord": 6, "n_span": 48},
+                "vehicle_solver": True, "vehicle_convergence": True, "jsbsim_histories": True},
+}
+
+
+# ---------------------------------------------------------------------- section pieces
+def check(name, measured, tolerance, passed, text=""):
+    """A summary row: what was compared, the measured difference and its tolerance (strings), pass/fail."""
+    return {"name": name, "measured": measured, "tolerance": tolerance, "passed": bool(passed), "text": text}
+
+
+def table(title, columns, rows, note=""):
+    return {"title": title, "columns": list(columns), "rows": [[_cell(v) for v in r] for r in rows], "note": note}
+
+
+def _cell(v):
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return "-" if not math.isfinite(v) else f"{v:.4g}"
+    return str(v)
+
+
+def figure(path, caption):
+    return {"file": str(path), "caption": caption}
+
+
+# ---------------------------------------------------------------------- stages
+def stage_fig2(p, folder, reference_dir=None):
+    from . import fig2
+
+    figs, rows, comp_rows, checks = [], [], [], []
+    for name in fig2.PRESETS:
+        res = fig2.run_case(name, n_chord=p["n_chord"], n_span=p["n_span"], steps_per_chord=p["steps_per_chord"],
+                            flows=tuple(p["fig2_flows"]))
+        res["rows"] += fig2.lagrange_rows(res, p["n_chord"], p["n_span"])
+        comparison = fig2.lagrange_comparison(res["rows"])
+        ref = None
+        if reference_dir and (Path(reference_dir) / f"fig{name}.csv").is_file():
+            ref = fig2.read_reference_csv(Path(reference_dir) / f"fig{name}.csv")
+        files = fig2.write_case(res, folder, ref, f"fig{name}.csv")
+        pr = fig2.PRESETS[name]
+        for f in files:
+            if str(f).endswith(".png"):
+                figs.append(figure(f, f"{pr['title']}; h/c at the {pr['height_at'].replace('_', ' ')}, c = root "
+                                      f"chord, moments about the apex; {p['n_chord']} x {p['n_span']} lattice "
+                                      f"(uniform chordwise, cosine spanwise), {p['steps_per_chord']:g} steps per "
+                                      f"chord; static (gamma 0), quasi-steady and time-marched dynamic "
+                                      f"({', '.join(fig2.FLOWS[fl][1] for fl in p['fig2_flows'])}); the Lagrange "
+                                      "models from each wing's database (the paper's dotted, the full dash-dot), "
+                                      "attached flow"))
+        for s in res["sink_rate_effect"]:
+            for h, v in s["dynamic_minus_quasi_steady"].items():
+                rows.append([f"Fig. {name}", s["flow"], s["aspect_ratio"], s["gamma_deg"], h, v])
+        for c in comparison:
+            comp_rows.append([f"Fig. {name}", c["aspect_ratio"], c["variant"], c["gamma_deg"], c["model"],
+                              *(f"{100 * c[k]:.2f}%" for k in ("CL", "CD", "Cm"))])
+        # what the paper's panel compares: Fig. 2a the lift (increment), 2b-d and 2e-g CL, CD, Cm
+        keys = ("CL",) if pr["quantity"] == "delta_CL" else ("CL", "CD", "Cm")
+        for variant in ("static", "dynamic"):
+            for m in fig2.MODELS:
+                sel = [c for c in comparison if c["variant"] == variant and c["model"] == m]
+                worst = max(max(c[k] for k in keys) for c in sel)
+                what = "static" if variant == "static" else f"descent gamma {sel[0]['gamma_deg']:g} deg"
+                checks.append(check(f"Fig. {name}, {what}: the {'paper' + chr(39) + 's' if m == 'paper' else m} "
+                                    "Lagrange model against the march in "
+                                    f"{', '.join(keys)}, h/c 0.4-3",
+                                    "; ".join(f"{k} {100 * max(c[k] for c in sel):.2f}%" for k in keys),
+                                    "6% (the paper's claim)", worst < 0.06))
+    return {"text": "The paper's Fig. 2 descents by our unsteady vortex-lattice solver (the Nuhait-Mook method), "
+                    "and the Lagrange model from each wing's apparent-mass database along the same states: the "
+                    "paper's model (first order in attitude, its solid lines) and the full one. The sink-rate effect "
+                    "is the dynamic minus the quasi-steady CL. The published curves are not available here "
+                    "(../shared/validation/README.md); a user's CSV curves are overlaid when present in the "
+                    "reference folder (fig2a.csv, fig2b.csv, fig2e.csv). Differences: the largest |model - march| "
+                    "over h/c 0.4-3 over the largest |march| there.",
+            "tables": [table("The Lagrange models against the march, h/c 0.4-3",
+                             ("case", "AR", "variant", "gamma [deg]", "model", "CL", "CD", "Cm"), comp_rows),
+                       table("Sink-rate effect on CL (dynamic minus quasi-steady)",
+                             ("case", "flow", "AR", "gamma [deg]", "h/c", "delta CL"), rows)],
+            "figures": figs, "checks": checks}
+
+
+def stage_polhamus(p, folder, reference_dir=None):
+    from . import validation
+
+    out = validation.polhamus_delta(**p["polhamus"])
+    path = validation.polhamus_figure(out, Path(folder) / "polhamus.png")
+    rows, worst = [], 0.0
+    for w in out["wings"]:
+        for pt in w["points"]:
+            rows.append([w["aspect_ratio"], pt["alpha_deg"], pt["CL_measured"], pt["CL_analogy"],
+                         f"{100 * pt['rel_error_analogy']:+.1f}%", pt["CL_attached"]])
+            worst = max(worst, abs(pt["rel_error_analogy"]))
+    return {"text": f"{out['reference']}: the steady lattice's potential lift and leading-edge suction turned into "
+                    "vortex lift by Polhamus' analogy, against his measured deltas.",
+            "tables": [table("CL of the deltas: measured, the analogy on our lattice, attached flow",
+                             ("AR", "alpha [deg]", "CL measured", "CL analogy", "difference", "CL attached"), rows)],
+            "figures": [figure(path, f"Deltas AR 0.5, 1, 2 in free air, {p['polhamus']['n_chord']} x "
+                                     f"{p['polhamus']['n_span']} cosine "
+                                     "lattice; Kp, Kv from the lattice at alpha 2 deg; points: Polhamus' experiments")],
+            "checks": [check("Polhamus deltas AR 0.5-2, alpha 8-15 deg: CL by the suction analogy",
+                             f"{100 * worst:.1f}%", "10%", worst < 0.10)]}
+
+
+def stage_damping(p, folder, reference_dir=None):
+    from . import validation
+
+    out = validation.rotary_damping(**p["damping"])
+    ll, base = out["lifting_line"], out["rows"][1]
+    rows = [[k, base[k], ll[k], f"{100 * (base[k] / ll[k] - 1):+.1f}%"] for k in ("Cl_p", "CL_q", "Cm_q")]
+    worst = max(abs(base[k] / ll[k] - 1) for k in ("Cl_p", "CL_q", "Cm_q"))
+    return {"text": f"Rotary damping of a flat rectangular AR-{out['aspect_ratio']:g} wing in free air, p-hat = p b/V "
+                    f"about the centre line, q-hat = q c/V about the leading edge; {out['reference']}.",
+            "tables": [table("Rotary derivatives: lattice and lifting line", ("derivative", "lattice",
+                                                                            "lifting line", "difference"), rows)],
+            "figures": [], "checks": [check("Rotary damping Cl_p, CL_q, Cm_q against lifting line",
+                                            f"{100 * worst:.1f}%", "10%", worst < 0.10)]}
+
+
+def stage_ground_drag(p, folder, reference_dir=None):
+    from . import validation
+
+    out = validation.ground_induced_drag(**p["ground_drag"])
+    rows = [[r["h_over_b"], r["CDi_ratio"], r["wieselsberger"], f"{100 * r['rel_error']:+.1f}%"] for r in out["rows"]]
+    worst = max(abs(r["rel_error"]) for r in out["rows"])
+    return {"text": f"Induced drag in ground effect at equal CL of a rectangular AR-{out['aspect_ratio']:g} wing "
+                    f"(Trefftz plane with its image, h at the root quarter chord); {out['reference']}.",
+            "tables": [table("CDi(h)/CDi(inf)", ("h/b", "lattice", "Wieselsberger", "difference"), rows)],
+            "figures": [], "checks": [check("Ground-effect induced drag against Wieselsberger, h/b 0.1-0.5",
+                                            f"{100 * worst:.1f}%", "10%", worst < 0.10)]}
+
+
+def _vehicle_db():
+    return data_dir() / "reference_vehicle.h5"
+
+
+def stage_vehicle(p, folder, reference_dir=None):
+    from . import vehicle_figures
+    from .vehicle_report import render, vehicle_report
+
+    db = _vehicle_db()
+    res = vehicle_report(db, with_solver=p["vehicle_solver"], with_convergence=p["vehicle_convergence"])
+    paths = vehicle_figures.write_all(res, folder, reference_dir)
+    keys = ("CL_alpha", "CL_h", "Cm_alpha", "Cm_h", "Cm_q_per_qc_2V")
+    rows = []
+    for key, paper in res["table2_paper"].items():
+        trim, at5 = res["table2"].get(key), res["table2_alpha5"].get(key)
+        for k in keys:
+            pk = "Cm_q" if k == "Cm_q_per_qc_2V" else k
+            vals = [None if d is None else d.get(k) for d in (at5, trim)]
+            if paper.get(pk) is None and all(v is None for v in vals):
+                continue
+            rows.append([key, k, *vals, paper.get(pk)])
+    free, paper_free = res["table2_alpha5"]["inf"], res["table2_paper"]["inf"]
+    worst = max(abs(free[k] / paper_free[pk] - 1) for k, pk in (("CL_alpha", "CL_alpha"), ("Cm_alpha", "Cm_alpha"),
+                                                                 ("Cm_q_per_qc_2V", "Cm_q")))
+    irodov = [r["X_h_minus_X_alpha"] for r in res["irodov"] if r["X_h_minus_X_alpha"] is not None]
+    captions = {"fig3": "Three-view of the lattice (body axes, m)", "fig4": "L/D against CL, level flight",
+                "fig5": "Longitudinal coefficients against pitch", "fig6": "Lateral coefficients against roll",
+                "fig7": "Coefficients against the flight-path angle", "fig8": "Rotary derivatives against height",
+                "fig9": "Low-height coefficients", "irodov": "Irodov's criterion X_h - X_alpha against height"}
+    figs = [figure(f, f"{captions.get(Path(f).stem.split('_')[0], Path(f).stem)} of {res['vehicle']}: h at the "
+                      f"{res['height_point']}, c_ref {res['c_ref']:.4g} m, moments about the c.g.; the database model"
+                      + ("; symbols: the steady lattice" if p["vehicle_solver"] else "")) for f in paths]
+    return {"text": render(res).split("\n\n")[0],
+            "tables": [table("Table 2: our database model at alpha 5 deg (the vehicle file's design point) and at "
+                             "the level-trim alpha for 40 m/s, and the paper's",
+                             ("h/c", "derivative", "ours, alpha 5 deg", "ours, trim alpha", "paper"), rows,
+                             "per rad; CL_h = dCL/d(h/c); Cm_q per q c/(2V)")],
+            "figures": figs,
+            "checks": [check("Table 2 in free air at alpha 5 deg: CL_alpha, Cm_alpha, Cm_q against the paper",
+                             f"{100 * worst:.1f}%",
+                             "10%", worst < 0.10),
+                       check("Irodov's criterion X_h - X_alpha > 0 at every database height", f"least {min(irodov):+.4f}",
+                             "> 0", min(irodov) > 0)]}
+
+
+def stage_flight(p, folder, reference_dir=None):
+    from .flight_report import flight_report, render, write_figures
+
+    res = flight_report(_vehicle_db())
+    paths = write_figures(res, folder)
+    return {"text": render(res), "tables": [],
+            "figures": [figure(f, f"{Path(f).stem.replace('_', ' ')}: {res['vehicle']}, h/c of the c.g., "
+                                  "H != 0 (the attitude effect) and H = 0 where shown") for f in paths],
+            "checks": []}
+
+
+def stage_jsbsim(p, folder, reference_dir=None):
+    import importlib.util
+
+    if importlib.util.find_spec("jsbsim") is None:
+        return {"text": "JSBSim is not installed (pip install 'wig-aero[jsbsim]'): the cross-check did not run.",
+                "tables": [], "figures": [], "checks": []}
+    from . import jsbsim_report as jr
+
+    res = jr.jsbsim_report(_vehicle_db(), folder, histories=p["jsbsim_histories"])
+    paths = jr.write_figures(res, folder)
+    rows = [[r["h_over_c"], *(f"{r[k][0]:.4f} / {r[k][1]:.4f}" for k in ("alpha_deg", "delta_e_deg", "throttle"))]
+            for r in res["trims"]]
+    return {"text": jr.render(res),
+            "tables": [table("Level trim at 40 m/s: flightsim / JSBSim", ("h/c", "alpha [deg]", "delta_e [deg]",
+                                                                          "throttle"), rows)],
+            "figures": [figure(f, "Pitch rate 0.8 rad/s added to the level trim at 40 m/s: flightsim solid, JSBSim "
+                                  "dashed; JSBSim Adams-Bashforth 4 at 1/240 s, flat non-rotating planet") for f in paths],
+            "checks": _jsbsim_checks(res)}
+
+
+def _jsbsim_checks(res):
+    t, ld = res["tolerances"], res["loads"]
+    out = [check(f"JSBSim: aerodynamic loads at {ld['states']} random states",
+                 f"force {ld['max_force_over_qS']:.1e} qS, moment {ld['max_moment_over_qSc']:.1e} qSc",
+                 f"{100 * t['loads']:g}%", res["passed"]["loads"])]
+    for r in res["trims"]:
+        d = r["differences"]
+        out.append(check(f"JSBSim: its own level trim at 40 m/s, h/c {r['h_over_c']:g}",
+                         f"alpha {d['alpha_deg']:+.1e} deg, elevator {d['delta_e_deg']:+.1e} deg, throttle "
+                         f"{100 * d['throttle_relative']:+.3f}%",
+                         f"{t['alpha_deg']:g} deg, {t['delta_e_deg']:g} deg, {100 * t['throttle']:g}%",
+                         res["passed"][f"trim h/c {r['h_over_c']:g}"]))
+    for r in res["histories"]:
+        d = r["differences"]
+        out.append(check(f"JSBSim: 10 s after 0.8 rad/s pitch rate from h0/c {r['h_over_c']:g}",
+                         f"height {100 * d['h_cg']['relative']:.2f}%, alpha {100 * d['alpha']['relative']:.2f}% of "
+                         "the excursion", f"{100 * t['history']:g}%", res["passed"][f"history h0/c {r['h_over_c']:g}"]))
+    return out
+
+
+STAGES = (("fig2", "Fig. 2: delta wings descending toward the ground", stage_fig2),
+          ("polhamus", "Leading-edge separation: Polhamus' deltas", stage_polhamus),
+          ("damping", "Rotary damping against lifting line", stage_damping),
+          ("ground-drag", "Induced drag in ground effect against Wieselsberger", stage_ground_drag),
+          ("vehicle", "The reference vehicle: Table 2, Irodov, Figs. 3-9", stage_vehicle),
+          ("flight", "Flight mechanics: Figs. 10-15", stage_flight),
+          ("jsbsim", "JSBSim cross-check of the 6-DOF", stage_jsbsim))
+
+
+# ---------------------------------------------------------------------- the build
+def source_digest() -> str:
+    """SHA-256 of the packages' Python source: a code change invalidates the report's cache."""
+    h = hashlib.sha256()
+    for pkg in PACKAGES:
+        for f in sorted((ROOT / pkg).rglob("*.py")):
+            h.update(str(f.relative_to(ROOT)).encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def _file_digest(path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _git_commit() -> str:
+    try:
+        out = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10)
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+        return out.stdout.strip() + (" (with uncommitted changes)" if dirty else "") if out.returncode == 0 else "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def build_report(out_dir, preset: str = "coarse", progress=None, stages=None, reference_dir=None) -> dict:
+    """Run (or reuse) every stage into out_dir and write index.html; progress(done, total, label)."""
+    from importlib.metadata import version
+
+    if preset not in PRESETS:
+        raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {preset!r}")
+    names = [s[0] for s in STAGES]
+    chosen = names if stages is None else list(stages)
+    unknown = [s for s in chosen if s not in names]
+    if unknown:
+        raise ValueError(f"unknown report stages {unknown}; valid: {', '.join(names)}")
+    out = Path(out_dir)
+    cache = out / ".cache"
+    cache.mkdir(parents=True, exist_ok=True)
+    p = PRESETS[preset]
+    src = source_digest()
+    db = _vehicle_db()
+    inputs = {"reference_vehicle.h5": _file_digest(db)}
+    ref_files = sorted(Path(reference_dir).glob("*.csv")) if reference_dir else []
+    sections = []
+    for k, (name, title, fn) in enumerate(s for s in STAGES if s[0] in chosen):
+        key = hashlib.sha256(json.dumps({"stage": name, "preset": p, "source": src, "inputs": inputs,
+                                         "reference": [(f.name, _file_digest(f)) for f in ref_files]},
+                                        sort_keys=True).encode()).hexdigest()
+        cached = cache / f"{name}.json"
+        section = None
+        if cached.is_file():
+            old = json.loads(cached.read_text())
+            if old.get("key") == key and all(Path(out / f["file"]).is_file() for f in old["section"]["figures"]):
+                section = dict(old["section"], reused=True)
+        if section is None:
+            folder = out / name
+            folder.mkdir(parents=True, exist_ok=True)
+            t0 = time.perf_counter()
+            section = fn(p, folder, reference_dir)
+            section["seconds"] = time.perf_counter() - t0
+            for f in section["figures"]:  # paths relative to the page
+                f["file"] = str(Path(f["file"]).resolve().relative_to(out.resolve()))
+            with replacing(cached) as tmp:
+                tmp.write_text(json.dumps({"key": key, "section": section}, default=_json_default))
+            section = dict(section, reused=False)
+        sections.append(dict(section, name=name, title=title))
+        if progress:
+            progress(k + 1, len(chosen), name)
+    report = {"preset": preset, "settings": p, "sections": sections,
+              "summary": [dict(c, section=s["title"]) for s in sections for c in s["checks"]],
+              "provenance": {"package": f"wig-aero {version('wig-aero')}", "commit": _git_commit(),
+                             "source_sha256": src, "databases": inputs,
+                             "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+                             "stage_seconds": {s["name"]: round(s["seconds"], 1) for s in sections},
+                             "reused": [s["name"] for s in sections if s["reused"]]}}
+    with replacing(out / "report.json") as tmp:
+        tmp.write_text(json.dumps(report, indent=1, default=_json_default))
+    write_html(report, out)
+    return report
+
+
+def _json_default(o):
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, (np.ndarray, tuple)):
+        return list(o)
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(f"not JSON serialisable: {type(o)}")
+
+
+# ---------------------------------------------------------------------- the page
+_CSS = """
+body { font-family: sans-serif; max-width: 1200px; margin: 2em auto; padding: 0 1em; color: #222; }
+h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
+table { border-collapse: collapse; margin: 1em 0; font-size: .9em; }
+th, td { border: 1px solid #ccc; padding: .25em .6em; text-align: right; }
+th { background: #f2f2f2; } td:first-child, th:first-child { text-align: left; }
+td.pass { color: #176317; font-weight: bold; } td.fail { color: #b00; font-weight: bold; }
+figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #eee; }
+figcaption { font-size: .85em; color: #444; margin-top: .3em; }
+pre { background: #f7f7f7; padding: .8em; white-space: pre-wrap; font-size: .8em; }
+table.summary td, table.provenance td { text-align: left; } table.summary td:nth-child(3) { text-align: right; }
+.note { font-size: .85em; color: #555; }
+"""
+
+
+def _table_html(t) -> str:
+    e = html.escape
+    head = "".join(f"<th>{e(c)}</th>" for c in t["columns"])
+    body = "\n".join("<tr>" + "".join(f"<td>{e(str(v))}</td>" for v in r) + "</tr>" for r in t["rows"])
+    note = f'<p class="note">{e(t["note"])}</p>' if t.get("note") else ""
+    return f'<h3>{e(t["title"])}</h3>\n<table class="data">\n<tr>{head}</tr>\n{body}\n</table>\n{note}'
+
+
+def write_html(report, out_dir) -> Path:
+    """DIR/index.html of a report: the summary, the sections, the provenance."""
+    e = html.escape
+    summary = "\n".join(
+        f'<tr><td>{e(c["name"])}</td><td>{e(c["section"])}</td><td>{e(c["measured"])}</td><td>{e(c["tolerance"])}</td>'
+        f'<td class="{"pass" if c["passed"] else "fail"}">{"&#10004; pass" if c["passed"] else "&#10008; FAIL"}</td></tr>'
+        for c in report["summary"])
+    parts = []
+    for s in report["sections"]:
+        figs = "\n".join(f'<figure><img src="{e(f["file"])}" alt="{e(Path(f["file"]).stem)}">'
+                         f'<figcaption>{e(f["caption"])}</figcaption></figure>' for f in s["figures"])
+        tables = "\n".join(_table_html(t) for t in s["tables"])
+        when = "reused from the cache" if s.get("reused") else f"{s['seconds']:.0f} s"
+        parts.append(f'<section id="{e(s["name"])}">\n<h2>{e(s["title"])}</h2>\n'
+                     f'<p class="note">stage {e(s["name"])}: {e(when)}</p>\n<pre>{e(s["text"])}</pre>\n'
+                     f"{tables}\n{figs}\n</section>")
+    pv = report["provenance"]
+    prov = "\n".join(f"<tr><td>{e(k)}</td><td>{e(json.dumps(v) if not isinstance(v, str) else v)}</td></tr>"
+                     for k, v in list(pv.items()) + [("preset", report["preset"]), ("settings", report["settings"])])
+    n_fail = sum(not c["passed"] for c in report["summary"])
+    page = f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>wig-aero report ({e(report["preset"])})</title>
+<style>{_CSS}</style></head>
+<body>
+<h1>Wing in ground effect: validation and study report</h1>
+<p>After de Divitiis, <i>Performance and stability of a winged vehicle in ground effect</i>; preset
+{e(report["preset"])}; {len(report["summary"])} checks, {n_fail} failed.</p>
+<h2 id="summary">Summary</h2>
+<table class="summary" id="summary-table">
+<tr><th>check</th><th>section</th><th>measured</th><th>tolerance</th><th>result</th></tr>
+{summary}
+</table>
+{chr(10).join(parts)}
+<h2 id="provenance">Provenance</h2>
+<table class="provenance">
+{prov}
+</table>
+</body></html>
+"""
+    path = Path(out_dir) / "index.html"
+    with replacing(path) as tmp:
+        tmp.write_text(page)
+    return path
+
+
+__all__ = ["build_report", "write_html", "STAGES", "PRESETS", "source_digest"]
