@@ -107,8 +107,30 @@ def check_folder(path, what: str = "output folder") -> Path:
     return path
 
 
-def save_png(fig, path, dpi: int = 110) -> Path:
-    """A matplotlib figure to `path` (PNG) through `replacing`."""
+def save_png(fig, path, dpi: int = 110, title: str | None = None, caption: str | None = None) -> Path:
+    """A matplotlib figure to `path` (PNG) through `replacing`; title and caption go into the PNG's
+    text chunks too (Title, Description: `png_caption` reads them back, a report's captions)."""
+    meta = {k: v for k, v in (("Title", title), ("Description", caption)) if v}
     with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=dpi, format="png")
+        fig.savefig(tmp, dpi=dpi, format="png", metadata=meta or None)
     return Path(path)
+
+
+def file_sha256(path) -> str:
+    """SHA-256 of a file's bytes (hex), read in 1-MiB chunks."""
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def png_caption(path) -> tuple[str, str]:
+    """(title, caption) a PNG written by `save_png` carries ("" where it has none)."""
+    from PIL import Image
+
+    with Image.open(path) as im:
+        info = getattr(im, "text", {}) or {}
+    return info.get("Title", ""), info.get("Description", "")

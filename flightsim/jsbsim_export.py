@@ -42,7 +42,6 @@ over 300 m of flight), as `flightsim.dynamics`.
 
 from __future__ import annotations
 
-import hashlib
 import math
 from datetime import datetime, timezone
 from pathlib import Path
@@ -571,21 +570,13 @@ THRUSTER_XML = """<?xml version="1.0"?>
 """
 
 
-def file_sha256(path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
-    return h.hexdigest()
-
-
 def export_jsbsim(db_path, out_dir, name=None, density=None) -> dict:
     """Write DIR/aircraft/NAME/NAME.xml and DIR/engine/* for the database at db_path (its vehicle's
     flight data included); returns {"aircraft": path, "root": DIR, "name", "tables", "rows",
     "properties", "contacts"}. density None: JSBSim's atmosphere; a number: that constant [kg/m^3]
     (as `flightsim.dynamics.FlightModel`, for a like-for-like check). Each file is written whole
     (`aerodb.files.replacing`)."""
-    from aerodb.files import replacing
+    from aerodb.files import file_sha256, replacing
     from aerodb.model import Model
     from aerodb.store import load
 

@@ -874,6 +874,16 @@ def cmd_validate(a):
     return _emit(a, out, lambda: validation.render_ground_induced_drag(out))
 
 
+def _add_db_report(rps, name, help_text, default_out, out_help, func):
+    """A report on a vehicle database: DB or --db (default the shipped one), -o, --json."""
+    r = rps.add_parser(name, help=help_text)
+    r.add_argument("db_file", nargs="?", default=None, metavar="DB", help="vehicle database (.h5) [--db]")
+    r.add_argument("--db", default=None, help="vehicle database [data/reference_vehicle.h5]")
+    r.add_argument("-o", "--output", default=default_out, help=f"{out_help} [{default_out}]")
+    r.add_argument("--json", action="store_true", help="print one strict JSON object")
+    r.set_defaults(func=func)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from importlib.metadata import PackageNotFoundError, version
 
@@ -961,12 +971,8 @@ def build_parser() -> argparse.ArgumentParser:
     rv.add_argument("--no-convergence", action="store_true", help="skip the lattice convergence study")
     rv.add_argument("--json", action="store_true", help="print one strict JSON object")
     rv.set_defaults(func=cmd_report_vehicle)
-    rf = rps.add_parser("flight", help="a vehicle database's flight mechanics: the paper's Figs. 10-15, both cases")
-    rf.add_argument("db_file", nargs="?", default=None, metavar="DB", help="vehicle database (.h5) [--db]")
-    rf.add_argument("--db", default=None, help="vehicle database [data/reference_vehicle.h5]")
-    rf.add_argument("-o", "--output", default="flight_report", help="folder of the figures [flight_report]")
-    rf.add_argument("--json", action="store_true", help="print one strict JSON object")
-    rf.set_defaults(func=cmd_report_flight)
+    _add_db_report(rps, "flight", "a vehicle database's flight mechanics: the paper's Figs. 10-15, both cases",
+                   "flight_report", "folder of the figures", cmd_report_flight)
     ra = rps.add_parser("all", help="the validation and study report: one HTML page (DIR/index.html)")
     ra.add_argument("-o", "--output", default="report", help="folder of the page [report]")
     ra.add_argument("--preset", choices=("coarse", "default"), default="default",
@@ -975,12 +981,8 @@ def build_parser() -> argparse.ArgumentParser:
     ra.add_argument("--reference", default=None, help="folder of a user's reference curves (fig2a.csv, fig4.csv ...)")
     ra.add_argument("--json", action="store_true", help="print one strict JSON object")
     ra.set_defaults(func=cmd_report_all)
-    rj = rps.add_parser("jsbsim", help="the database exported to JSBSim and flown there against flightsim")
-    rj.add_argument("db_file", nargs="?", default=None, metavar="DB", help="vehicle database (.h5) [--db]")
-    rj.add_argument("--db", default=None, help="vehicle database [data/reference_vehicle.h5]")
-    rj.add_argument("-o", "--output", default="jsbsim_report", help="folder of the aircraft and figure [jsbsim_report]")
-    rj.add_argument("--json", action="store_true", help="print one strict JSON object")
-    rj.set_defaults(func=cmd_report_jsbsim)
+    _add_db_report(rps, "jsbsim", "the database exported to JSBSim and flown there against flightsim",
+                   "jsbsim_report", "folder of the aircraft and figure", cmd_report_jsbsim)
     ex = sub.add_parser("export", help="a vehicle database in another tool's format")
     exs = ex.add_subparsers(dest="export_command", required=True, parser_class=_Parser)
     ej = exs.add_parser("jsbsim", help="a JSBSim aircraft: DIR/aircraft/NAME/NAME.xml and DIR/engine/*")

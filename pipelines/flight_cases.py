@@ -29,7 +29,7 @@ def _finish(fig, path, title, caption):
     fig.suptitle(title, fontsize=10)
     fig.text(0.01, 0.005, caption, fontsize=7, ha="left", va="bottom")
     fig.tight_layout(rect=(0, 0.05, 1, 0.95))
-    save_png(fig, path)
+    save_png(fig, path, title=title, caption=caption)
     plt.close(fig)
     return path
 

@@ -10,7 +10,11 @@ settings, the date and each stage's run time. The page needs no network.
 Stages (`STAGES`, in page order):
 
 - fig2: the paper's Fig. 2 descents (`pipelines.fig2`: static, quasi-steady, dynamic; attached,
-  and with the leading edges separated in the default preset), the marched solver's panels;
+  and with the leading edges separated in the default preset) by the marched solver, and the
+  paper's and the full Lagrange model from each wing's database along them (the paper's claim:
+  within 6%);
+- convergence: the delta's steady coefficients against the lattice, the descent against the
+  time step;
 - polhamus, damping, ground-drag: the lattice against Polhamus' deltas, lifting-line rotary
   damping and Wieselsberger's ground-effect induced drag (`pipelines.validation`);
 - vehicle: the reference vehicle's Table 2, Irodov's criterion and Figs. 3-9 (`vehicle_report`);
@@ -42,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aerodb.files import replacing
+from aerodb.files import file_sha256, replacing
 
 from .paths import data_dir
 
@@ -53,11 +57,14 @@ PRESETS = {
     "coarse": {"n_chord": 8, "n_span": 16, "steps_per_chord": 16.0, "fig2_flows": ["attached"],
                "polhamus": {"n_chord": 16, "n_span": 32},
                "damping": {"n_chord": 4, "n_span": 24}, "ground_drag": {"n_chord": 4, "n_span": 24},
-               "vehicle_solver": False, "vehicle_convergence": False, "jsbsim_histories": False},
+               "vehicle_solver": False, "vehicle_convergence": False, "jsbsim_histories": False,
+               "convergence_lattices": [[4, 8], [8, 16], [16, 32]], "convergence_steps": [8.0, 16.0, 32.0]},
     "default": {"n_chord": 16, "n_span": 32, "steps_per_chord": 32.0, "fig2_flows": ["attached", "le_separated"],
                 "polhamus": {"n_chord": 16, "n_span": 32},
                 "damping": {"n_chord": 8, "n_span": 48}, "ground_drag": {"n_chord": 6, "n_span": 48},
-                "vehicle_solver": True, "vehicle_convergence": True, "jsbsim_histories": True},
+                "vehicle_solver": True, "vehicle_convergence": True, "jsbsim_histories": True,
+                "convergence_lattices": [[4, 8], [8, 16], [16, 32], [32, 64]],
+                "convergence_steps": [8.0, 16.0, 32.0, 64.0]},
 }
 
 
@@ -81,6 +88,14 @@ def _cell(v):
 
 def figure(path, caption):
     return {"file": str(path), "caption": caption}
+
+
+def _captioned(path, where):
+    """A figure with the title and caption its PNG carries (`aerodb.files.save_png`), and where."""
+    from aerodb.files import png_caption
+
+    title, caption = png_caption(path)
+    return figure(path, " ".join(x for x in (f"{title}." if title else "", caption, where) if x))
 
 
 # ---------------------------------------------------------------------- stages
@@ -189,6 +204,79 @@ def stage_ground_drag(p, folder, reference_dir=None):
                                             f"{100 * worst:.1f}%", "10%", worst < 0.10)]}
 
 
+def stage_convergence(p, folder, reference_dir=None):
+    """The delta's steady CL, CD, Cm at h/c 0.5 against the lattice, and the Fig. 2b descent's CL
+    and sink-rate effect at h/c 0.5 against the time step (on the preset's lattice)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from aerodb.files import save_png
+    from vlm import FlightCondition, delta_wing, ground_at_h_over_c, solve_steady
+
+    from . import fig2
+
+    alpha, h = math.radians(10.0), 0.5
+    lat_rows = []
+    for nc, ns in p["convergence_lattices"]:
+        lat = delta_wing(aspect_ratio=1.456, n_chord=nc, n_span=ns)
+        c = solve_steady(lat, FlightCondition(10.0, alpha), ground_at_h_over_c(lat, h, alpha, 0.0, "trailing_edge"))
+        lat_rows.append([nc * ns, *(c.coefficients["pressure_jump"][k] for k in ("CL", "CD", "Cm"))])
+    step_rows = []
+    for spc in p["convergence_steps"]:
+        res = fig2.run_case("2b", n_chord=p["n_chord"], n_span=p["n_span"], steps_per_chord=spc, flows=("attached",),
+                            summary_heights=(h,))
+        s = next(x for x in res["sink_rate_effect"] if x["gamma_deg"] == -20.0)
+        step_rows.append([spc, s["dynamic"][f"{h:g}"], s["dynamic_minus_quasi_steady"][f"{h:g}"]])
+    lat_a, step_a = np.array(lat_rows), np.array(step_rows)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for k, name in enumerate(("CL", "CD", "Cm")):
+        axes[0].loglog(lat_a[:-1, 0], np.abs(lat_a[:-1, 1 + k] / lat_a[-1, 1 + k] - 1), "o-", label=name)
+    for k, name in enumerate(("CL", "sink-rate effect")):
+        axes[1].loglog(step_a[:-1, 0], np.abs(step_a[:-1, 1 + k] / step_a[-1, 1 + k] - 1), "o-", label=name)
+    axes[0].set_xlabel("rings (one half and its image's: the same)")
+    axes[1].set_xlabel("time steps per root chord travelled")
+    for ax in axes:
+        ax.set_ylabel("relative difference from the finest")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+    axes[0].set_title("steady, alpha 10 deg, h/c 0.5 at the trailing edge", fontsize=9)
+    axes[1].set_title(f"Fig. 2b descent (gamma -20 deg) at h/c 0.5, {p['n_chord']} x {p['n_span']}", fontsize=9)
+    fig.suptitle("Convergence: delta AR 1.456, moments about the apex, c = root chord", fontsize=10)
+    fig.tight_layout()
+    path = Path(folder) / "convergence.png"
+    save_png(fig, path)
+    plt.close(fig)
+    # Richardson: the observed order from the three finest lattices (spacing halved each time), and
+    # the finest lattice's error estimate d / (2^p - 1)
+    orders, errors = [], []
+    for k in range(3):
+        c1, c2, c3 = lat_a[-3:, 1 + k]
+        order = math.log2(abs(c2 - c1) / abs(c3 - c2))
+        orders.append(order)
+        errors.append(abs(c3 - c2) / (2.0 ** order - 1.0) / abs(c3))
+    d_cl = abs(step_a[-2, 1] / step_a[-1, 1] - 1)
+    d_sink = abs(step_a[-2, 2] / step_a[-1, 2] - 1)
+    return {"text": "Lattice: the steady AR-1.456 delta (cosine spacing) at alpha 10 deg, h/c 0.5 at the trailing "
+                    "edge, ground image included. Time step: the Fig. 2b descent's CL and its sink-rate effect "
+                    "(dynamic minus quasi-steady CL) at h/c 0.5; the sink-rate effect, a rate, converges more "
+                    "slowly than CL (the shed vortex lags a step).",
+            "tables": [table("Lattice convergence (pressure-jump integration)", ("rings", "CL", "CD", "Cm"), lat_rows),
+                       table("Time-step convergence, Fig. 2b descent at h/c 0.5",
+                             ("steps per chord", "CL", "sink-rate effect"), step_rows)],
+            "figures": [figure(path, "Relative differences from the finest lattice (left) and time step (right): "
+                                     "AR-1.456 delta, alpha 10 deg, h/c 0.5 at the trailing edge; Fig. 2b descent "
+                                     "at gamma -20 deg")],
+            "checks": [check("Lattice convergence: Richardson error of the finest lattice, CL, CD, Cm at h/c 0.5",
+                             ", ".join(f"{k} {100 * e:.2f}% (order {o:.2f})" for k, e, o in
+                                       zip(("CL", "CD", "Cm"), errors, orders)), "2%", max(errors) < 0.02),
+                       check("Time-step convergence: the two finest steps, descent CL at h/c 0.5", f"{100 * d_cl:.3f}%",
+                             "0.5%", d_cl < 0.005),
+                       check("Time-step convergence: the two finest steps, sink-rate effect at h/c 0.5",
+                             f"{100 * d_sink:.1f}%", "15%", d_sink < 0.15)]}
+
+
 def _vehicle_db():
     return data_dir() / "reference_vehicle.h5"
 
@@ -214,13 +302,9 @@ def stage_vehicle(p, folder, reference_dir=None):
     worst = max(abs(free[k] / paper_free[pk] - 1) for k, pk in (("CL_alpha", "CL_alpha"), ("Cm_alpha", "Cm_alpha"),
                                                                  ("Cm_q_per_qc_2V", "Cm_q")))
     irodov = [r["X_h_minus_X_alpha"] for r in res["irodov"] if r["X_h_minus_X_alpha"] is not None]
-    captions = {"fig3": "Three-view of the lattice (body axes, m)", "fig4": "L/D against CL, level flight",
-                "fig5": "Longitudinal coefficients against pitch", "fig6": "Lateral coefficients against roll",
-                "fig7": "Coefficients against the flight-path angle", "fig8": "Rotary derivatives against height",
-                "fig9": "Low-height coefficients", "irodov": "Irodov's criterion X_h - X_alpha against height"}
-    figs = [figure(f, f"{captions.get(Path(f).stem.split('_')[0], Path(f).stem)} of {res['vehicle']}: h at the "
-                      f"{res['height_point']}, c_ref {res['c_ref']:.4g} m, moments about the c.g.; the database model"
-                      + ("; symbols: the steady lattice" if p["vehicle_solver"] else "")) for f in paths]
+    where = (f"{res['vehicle']}: h at the {res['height_point']}, c_ref {res['c_ref']:.4g} m, moments about the c.g."
+             + ("" if p["vehicle_solver"] else " (the database model alone: no steady-lattice symbols)"))
+    figs = [_captioned(f, where) for f in paths]
     return {"text": render(res).split("\n\n")[0],
             "tables": [table("Table 2: our database model at alpha 5 deg (the vehicle file's design point) and at "
                              "the level-trim alpha for 40 m/s, and the paper's",
@@ -240,8 +324,7 @@ def stage_flight(p, folder, reference_dir=None):
     res = flight_report(_vehicle_db())
     paths = write_figures(res, folder)
     return {"text": render(res), "tables": [],
-            "figures": [figure(f, f"{Path(f).stem.replace('_', ' ')}: {res['vehicle']}, h/c of the c.g., "
-                                  "H != 0 (the attitude effect) and H = 0 where shown") for f in paths],
+            "figures": [_captioned(f, f"{res['vehicle']}, h/c of the c.g.") for f in paths],
             "checks": []}
 
 
@@ -260,8 +343,8 @@ def stage_jsbsim(p, folder, reference_dir=None):
     return {"text": jr.render(res),
             "tables": [table("Level trim at 40 m/s: flightsim / JSBSim", ("h/c", "alpha [deg]", "delta_e [deg]",
                                                                           "throttle"), rows)],
-            "figures": [figure(f, "Pitch rate 0.8 rad/s added to the level trim at 40 m/s: flightsim solid, JSBSim "
-                                  "dashed; JSBSim Adams-Bashforth 4 at 1/240 s, flat non-rotating planet") for f in paths],
+            "figures": [_captioned(f, "flightsim solid, JSBSim dashed; JSBSim on a flat non-rotating planet, "
+                                      "exported with the flight model's constant density") for f in paths],
             "checks": _jsbsim_checks(res)}
 
 
@@ -286,6 +369,7 @@ def _jsbsim_checks(res):
 
 
 STAGES = (("fig2", "Fig. 2: delta wings descending toward the ground", stage_fig2),
+          ("convergence", "Lattice and time-step convergence", stage_convergence),
           ("polhamus", "Leading-edge separation: Polhamus' deltas", stage_polhamus),
           ("damping", "Rotary damping against lifting line", stage_damping),
           ("ground-drag", "Induced drag in ground effect against Wieselsberger", stage_ground_drag),
@@ -302,14 +386,6 @@ def source_digest() -> str:
         for f in sorted((ROOT / pkg).rglob("*.py")):
             h.update(str(f.relative_to(ROOT)).encode())
             h.update(f.read_bytes())
-    return h.hexdigest()
-
-
-def _file_digest(path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for chunk in iter(lambda: f.read(1 << 20), b""):
-            h.update(chunk)
     return h.hexdigest()
 
 
@@ -340,12 +416,12 @@ def build_report(out_dir, preset: str = "coarse", progress=None, stages=None, re
     p = PRESETS[preset]
     src = source_digest()
     db = _vehicle_db()
-    inputs = {"reference_vehicle.h5": _file_digest(db)}
+    inputs = {"reference_vehicle.h5": file_sha256(db)}
     ref_files = sorted(Path(reference_dir).glob("*.csv")) if reference_dir else []
     sections = []
     for k, (name, title, fn) in enumerate(s for s in STAGES if s[0] in chosen):
         key = hashlib.sha256(json.dumps({"stage": name, "preset": p, "source": src, "inputs": inputs,
-                                         "reference": [(f.name, _file_digest(f)) for f in ref_files]},
+                                         "reference": [(f.name, file_sha256(f)) for f in ref_files]},
                                         sort_keys=True).encode()).hexdigest()
         cached = cache / f"{name}.json"
         section = None

@@ -31,7 +31,7 @@ def _save(fig, path, title, caption):
     fig.suptitle(title, fontsize=10)
     fig.text(0.01, 0.005, caption, fontsize=7, ha="left", va="bottom", wrap=True)
     fig.tight_layout(rect=(0, 0.06, 1, 0.95))
-    save_png(fig, path)
+    save_png(fig, path, title=title, caption=caption)
     _plt().close(fig)
     return Path(path)
 
