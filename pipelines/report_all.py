@@ -64,7 +64,7 @@ PRESETS = {
                 "damping": {"n_chord": 8, "n_span": 48}, "ground_drag": {"n_chord": 6, "n_span": 48},
                 "vehicle_solver": True, "vehicle_convergence": True, "jsbsim_histories": True,
                 "convergence_lattices": [[4, 8], [8, 16], [16, 32], [32, 64]],
-                "convergence_steps": [8.0, 16.0, 32.0, 64.0]},
+                "convergence_steps": [16.0, 32.0, 64.0]},  # the solver needs V dt within the 16 x 32 TE panel
 }
 
 

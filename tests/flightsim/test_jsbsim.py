@@ -174,7 +174,7 @@ def test_jsbsim_loads_equal_ours(fm, fdm):
 @pytest.mark.parametrize("h_over_c", [1.0, 4.0])
 def test_jsbsim_trims_as_we_do(fm, fdm, h_over_c):
     """JSBSim's own full trim, level at 40 m/s: alpha within 0.05 deg, elevator within 0.1 deg,
-    throttle within 1% of ours (measured: 3e-4 deg, 2e-4 deg, 2e-4)."""
+    throttle within 1% of ours (measured: 2.2e-4 deg, 1.7e-4 deg, 1.4e-5)."""
     row = jrep.compare_trim(fm, fdm, h_over_c)[0]
     d = row["differences"]
     assert abs(d["alpha_deg"]) < 0.05 and abs(d["delta_e_deg"]) < 0.1 and abs(d["throttle_relative"]) < 0.01

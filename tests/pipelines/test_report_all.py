@@ -175,3 +175,11 @@ def test_the_command_refuses_an_unknown_stage_in_one_line(tmp_path, capsys):
     assert cli.main(["report", "all", "-o", str(tmp_path / "r"), "--stage", "fig3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "unknown --stage fig3" in err[0]
+
+
+@pytest.mark.parametrize("preset", sorted(report_all.PRESETS))
+def test_every_preset_time_step_fits_the_lattice(preset):
+    """The march refuses V dt beyond the trailing-edge panel (uniform chordwise: c / n_chord): every
+    preset's steps per chord, the convergence study's included, are at least its chordwise count."""
+    p = report_all.PRESETS[preset]
+    assert min([p["steps_per_chord"], *p["convergence_steps"]]) >= p["n_chord"]
