@@ -305,7 +305,7 @@ def stage_vehicle(p, folder, reference_dir=None):
     where = (f"{res['vehicle']}: h at the {res['height_point']}, c_ref {res['c_ref']:.4g} m, moments about the c.g."
              + ("" if p["vehicle_solver"] else " (the database model alone: no steady-lattice symbols)"))
     figs = [_captioned(f, where) for f in paths]
-    return {"text": render(res).split("\n\n")[0],
+    return {"text": render(res),
             "tables": [table("Table 2: our database model at alpha 5 deg (the vehicle file's design point) and at "
                              "the level-trim alpha for 40 m/s, and the paper's",
                              ("h/c", "derivative", "ours, alpha 5 deg", "ours, trim alpha", "paper"), rows,
