@@ -977,7 +977,8 @@ def build_parser() -> argparse.ArgumentParser:
     ra.add_argument("-o", "--output", default="report", help="folder of the page [report]")
     ra.add_argument("--preset", choices=("coarse", "default"), default="default",
                     help="lattices and time steps: coarse (minutes) or default [default]")
-    ra.add_argument("--stage", nargs="+", default=None, help="only these stages [all]")
+    ra.add_argument("--stage", nargs="+", default=None,
+                    help="only these stages: fig2 convergence polhamus damping ground-drag vehicle flight jsbsim [all]")
     ra.add_argument("--reference", default=None, help="folder of a user's reference curves (fig2a.csv, fig4.csv ...)")
     ra.add_argument("--json", action="store_true", help="print one strict JSON object")
     ra.set_defaults(func=cmd_report_all)

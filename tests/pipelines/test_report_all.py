@@ -183,3 +183,15 @@ def test_every_preset_time_step_fits_the_lattice(preset):
     preset's steps per chord, the convergence study's included, are at least its chordwise count."""
     p = report_all.PRESETS[preset]
     assert min([p["steps_per_chord"], *p["convergence_steps"]]) >= p["n_chord"]
+
+
+def test_the_help_names_every_stage():
+    import argparse
+
+    from pipelines import cli
+
+    p = cli.build_parser()
+    sub = next(a for a in p._actions if isinstance(a, argparse._SubParsersAction)).choices["report"]
+    ra = next(a for a in sub._actions if isinstance(a, argparse._SubParsersAction)).choices["all"]
+    text = ra.format_help()
+    assert all(name in text for name, _, _ in report_all.STAGES)
