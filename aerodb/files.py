@@ -127,6 +127,19 @@ def file_sha256(path) -> str:
     return h.hexdigest()
 
 
+def json_default(o):
+    """json.dumps' default for the project's results: numpy scalars and arrays, paths."""
+    import numpy as np
+
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(f"not JSON serialisable: {type(o)}")
+
+
 def png_caption(path) -> tuple[str, str]:
     """(title, caption) a PNG written by `save_png` carries ("" where it has none)."""
     from PIL import Image

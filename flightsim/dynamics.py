@@ -146,7 +146,8 @@ class FlightModel:
 
     def forces(self, x, controls):
         """(F_b, Q_b, extras): total external force [N] and moment about the c.g. [N m], body axes,
-        with extras {"aero": (F, Q), "V", "alpha", "beta", "q_dyn"} of state x and controls."""
+        with extras {"aero": (F, Q) of the database model, "thrust" (3,), "weight" (3,) [N], "V",
+        "alpha", "beta", "q_dyn"} of state x and controls."""
         x = np.asarray(x, float)
         v_b, om = x[0:3], x[3:6]
         phi, theta = x[9], x[10]
@@ -171,7 +172,8 @@ class FlightModel:
         force = f_a + f_c + f_v + thrust + weight
         moment = q_a + q_c
         _, alpha, beta = frames.wind_angles(v_b)
-        return force, moment, {"aero": (f_a, q_a), "V": speed, "alpha": alpha, "beta": beta, "q_dyn": qd}
+        return force, moment, {"aero": (f_a, q_a), "thrust": thrust, "weight": weight, "V": speed, "alpha": alpha,
+                               "beta": beta, "q_dyn": qd}
 
     def derivatives(self, x, controls) -> np.ndarray:
         """dx/dt (12,) of eq_motion and eq_euler: E^-1 f (`mass_matrix`, `rhs`)."""

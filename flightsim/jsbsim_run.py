@@ -63,15 +63,20 @@ def set_controls(fdm, controls, max_deflection: float):
     fdm["fcs/throttle-cmd-norm[0]"] = dt
 
 
+def _place(fdm, h_cg):
+    """The initial position: the c.g. h_cg [m] above the ground at latitude and longitude 0."""
+    fdm["ic/lat-geod-rad"] = 0.0
+    fdm["ic/long-gc-rad"] = 0.0
+    fdm["ic/h-agl-ft"] = h_cg / FT
+
+
 def set_state(fdm, state, controls=None, max_deflection: float = 1.0):
     """Initialise JSBSim at a 12-state (zero time: the models run once, nothing integrates), with
     the commands of controls (None: as they are, a trim's included)."""
     x = np.asarray(state, float)
     if controls is not None:
         set_controls(fdm, controls, max_deflection)
-    fdm["ic/lat-geod-rad"] = 0.0
-    fdm["ic/long-gc-rad"] = 0.0
-    fdm["ic/h-agl-ft"] = -x[8] / FT
+    _place(fdm, -x[8])
     # the attitude first: the body velocities are set in the body axes it defines
     fdm["ic/phi-rad"], fdm["ic/theta-rad"], fdm["ic/psi-true-rad"] = x[9], x[10], x[11] % (2 * math.pi)
     for k, v in zip("uvw", x[0:3]):
@@ -101,9 +106,7 @@ def aero_loads(fdm) -> tuple[np.ndarray, np.ndarray]:
 def trim_level(fdm, speed: float, h_cg: float, alpha_guess: float = 0.2) -> dict:
     """JSBSim's own full trim in straight level flight at speed [m/s], c.g. height h_cg [m]:
     {"alpha", "delta_e" [rad], "throttle", "state" (12,)}; RuntimeError when it fails."""
-    fdm["ic/lat-geod-rad"] = 0.0
-    fdm["ic/long-gc-rad"] = 0.0
-    fdm["ic/h-agl-ft"] = h_cg / FT
+    _place(fdm, h_cg)
     fdm["ic/psi-true-rad"] = 0.0
     fdm["ic/phi-rad"] = 0.0
     fdm["ic/vt-fps"] = speed / FT

@@ -48,7 +48,7 @@ from pathlib import Path
 import numpy as np
 
 import frames
-from aerodb.files import Terminated, check_folder, check_writable, terminate_as_exception
+from aerodb.files import Terminated, check_folder, check_writable, json_default, terminate_as_exception
 from vlm import SteadySettings, VLMError, delta_wing, load_geometry, rectangular_wing
 from vlm.steady import MEMORY_FRACTION, FlightCondition, check_memory
 
@@ -243,17 +243,7 @@ def _inputs(a) -> dict:
 
 
 def _dump(obj):
-    print(json.dumps(obj, allow_nan=False, indent=1, default=_json_default))
-
-
-def _json_default(o):
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON serialisable: {type(o)}")
+    print(json.dumps(obj, allow_nan=False, indent=1, default=json_default))
 
 
 def _emit(a, result: dict, render, figure=None) -> None:

@@ -34,6 +34,20 @@ def _finish(fig, path, title, caption):
     return path
 
 
+def database_flight_models(db_path) -> dict:
+    """{attitude_effect: FlightModel} of a vehicle database (its flight data, the full model),
+    with the attitude effect (True: H != 0, the paper's solid lines) and without (False)."""
+    from aerodb import store
+    from aerodb.model import Model
+    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
+    from flightsim.vehicle import vehicle_from_database
+
+    ds = store.load(db_path)
+    model = Model.from_dataset(ds)
+    vehicle = vehicle_from_database(ds)
+    return {on: FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg, attitude_effect=on)) for on in (True, False)}
+
+
 def height_label(h) -> str:
     """"free air" or "h/c H" of a height (None or inf: free air)."""
     return "free air" if h is None or math.isinf(h) else f"h/c {h:g}"

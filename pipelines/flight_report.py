@@ -38,18 +38,6 @@ HISTORY_HEIGHTS = (math.inf, 4.0, 2.0, 1.0)
 PITCH_RATE, ROLL_RATE, HISTORY_TIME = 0.8, 0.2, 10.0
 
 
-def _models(db_path):
-    from aerodb import store
-    from aerodb.model import Model
-    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
-    from flightsim.vehicle import vehicle_from_database
-
-    ds = store.load(db_path)
-    model = Model.from_dataset(ds)
-    vehicle = vehicle_from_database(ds)
-    return {on: FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg, attitude_effect=on)) for on in (True, False)}
-
-
 def findings(locus_on, locus_off, turn_rows) -> dict:
     """The paper's findings, checked on our numbers: where the phugoid and the spiral are
     unstable against height (with and without the attitude effect), where roll and spiral merge
@@ -76,7 +64,7 @@ def findings(locus_on, locus_off, turn_rows) -> dict:
 
 def flight_report(db_path, progress=None) -> dict:
     """The report's numbers: trims, root loci, time histories and the findings (see the module)."""
-    models = _models(db_path)
+    models = fc.database_flight_models(db_path)
     on, off = models[True], models[False]
     steps = [
         ("Fig. 10", lambda: fc.trim_rows(on, SPEEDS, FIG10_HEIGHTS)),

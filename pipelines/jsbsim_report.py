@@ -36,15 +36,8 @@ TOLERANCES = {"loads": 5e-3, "alpha_deg": 0.05, "delta_e_deg": 0.1, "throttle": 
 def flight_model(db_path):
     """(FlightModel, Model) of a vehicle database, the attitude effect on, no added-mass inertia
     (JSBSim's rigid body has none)."""
-    from aerodb import store
-    from aerodb.model import Model
-    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
-    from flightsim.vehicle import vehicle_from_database
-
-    ds = store.load(db_path)
-    model = Model.from_dataset(ds)
-    vehicle = vehicle_from_database(ds)
-    return FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg)), model
+    fm = fc.database_flight_models(db_path)[True]
+    return fm, fm.aero.model
 
 
 def random_states(fm, n: int = N_STATES, seed: int = 1):
@@ -77,14 +70,9 @@ def random_states(fm, n: int = N_STATES, seed: int = 1):
 
 def aero_loads(fm, x, controls):
     """Our aerodynamic force [N] and moment about the c.g. [N m] of a state: everything but the
-    thrust and the weight (what JSBSim calls aerodynamic)."""
-    import frames
-    from flightsim.vehicle import G0
-
-    force, moment, _ = fm.forces(x, controls)
-    v = fm.vehicle
-    thrust = np.array([v.max_power * controls[3] * v.efficiency / x[0], 0.0, 0.0])
-    return force - thrust - fm.mass * G0 * frames.ground_normal(x[10], x[9]), moment
+    thrust and the weight (what JSBSim calls aerodynamic: the model, controls, viscous drag)."""
+    force, moment, extra = fm.forces(x, controls)
+    return force - extra["thrust"] - extra["weight"], moment
 
 
 def compare_loads(fm, fdm, states) -> dict:

@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aerodb.files import file_sha256, replacing
+from aerodb.files import file_sha256, json_default, replacing
 
 from .paths import data_dir
 
@@ -438,7 +438,7 @@ def build_report(out_dir, preset: str = "coarse", progress=None, stages=None, re
             for f in section["figures"]:  # paths relative to the page
                 f["file"] = str(Path(f["file"]).resolve().relative_to(out.resolve()))
             with replacing(cached) as tmp:
-                tmp.write_text(json.dumps({"key": key, "section": section}, default=_json_default))
+                tmp.write_text(json.dumps({"key": key, "section": section}, default=json_default))
             section = dict(section, reused=False)
         sections.append(dict(section, name=name, title=title))
         if progress:
@@ -451,19 +451,9 @@ def build_report(out_dir, preset: str = "coarse", progress=None, stages=None, re
                              "stage_seconds": {s["name"]: round(s["seconds"], 1) for s in sections},
                              "reused": [s["name"] for s in sections if s["reused"]]}}
     with replacing(out / "report.json") as tmp:
-        tmp.write_text(json.dumps(report, indent=1, default=_json_default))
+        tmp.write_text(json.dumps(report, indent=1, default=json_default))
     write_html(report, out)
     return report
-
-
-def _json_default(o):
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, (np.ndarray, tuple)):
-        return list(o)
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON serialisable: {type(o)}")
 
 
 # ---------------------------------------------------------------------- the page
