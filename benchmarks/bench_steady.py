@@ -5,7 +5,10 @@ Prints:
    panels: numba kernel vs the numpy reference (the reference is timed on a
    subset of rows and scaled by rows where the full matrix would not fit in
    memory; said so in the table), and the Biot-Savart segment evaluations per
-   second reached (rows x rings x 4 segments x 2 for the image);
+   second reached (rows x rings x 4 segments x 2 for the image); then the
+   production ring kernel against a plain numba ring kernel
+   (`reference_kernel.py`) on the same matrix, interleaved best-of timings,
+   and their ratio;
 2. the LU factorisation time;
 3. the steady solve of the AR-1.456 delta at 32 x 64 panels with its image
    (assembly, LU, solve, both force integrations), and PteraSoftware 5.1.0's
@@ -27,7 +30,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from vlm import FlightCondition, delta_wing, ground_from_attitude, solve_steady
-from vlm.kernels import ring_normalwash_matrix, ring_normalwash_matrix_numpy
+from vlm.kernels import _normalwash_rows, _ring_table, _soa_points, ring_normalwash_matrix, ring_normalwash_matrix_numpy
 from vlm.steady import SteadySettings, build_wake, wake_direction
 
 ALPHA = math.radians(10.0)
@@ -42,6 +45,51 @@ def best_of(fn, repeat):
         out = fn()
         best = min(best, time.perf_counter() - t)
     return best, out
+
+
+def best_interleaved(fns, repeat):
+    """Best time of each function, the functions run in turn (so that machine noise hits each alike)."""
+    best = {k: math.inf for k in fns}
+    out = {k: f() for k, f in fns.items()}  # compile or load the cache
+    for _ in range(repeat):
+        for k, f in fns.items():
+            t = time.perf_counter()
+            f()
+            best[k] = min(best[k], time.perf_counter() - t)
+    return best, out
+
+
+def bench_reference_kernel(repeat):
+    """Production ring kernel vs the plain reference kernels, the same matrix, one run."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    import reference_kernel as ref
+
+    print("\n1b. ring kernel vs a plain numba ring kernel (reference_kernel.py), matrix with image, "
+          "interleaved best of", max(repeat, 5))
+    print(f"   {'panels':>7} {'production':>11} {'plain':>11} {'naive':>11} {'ratio':>6}  (segment evaluations/s; "
+          "ratio = production / faster reference)")
+    rc = 1e-6
+    ratios = []
+    for nc, ns in ((16, 32), (32, 64)):
+        lat, corners, images, column = assembly_inputs(nc, ns)
+        p, nrm = _soa_points(lat.collocation), _soa_points(lat.normal)
+        t, ti = _ring_table(corners), _ring_table(images)
+        c, ci = ref.corner_rows(corners), ref.corner_rows(images)
+        fns = {"production": lambda: _normalwash_rows(p, nrm, t, ti, True, rc),
+               "plain": lambda: ref.plain_matrix(p, nrm, c, ci, rc)}
+        if nc <= 16:
+            fns["naive"] = lambda: ref.naive_matrix(p, nrm, c, ci, rc)
+        best, out = best_interleaved(fns, max(repeat, 5))
+        for k in out:
+            err = np.max(np.abs(out[k] - out["production"])) / np.max(np.abs(out["production"]))
+            assert err < 1e-12, f"{k} kernel differs from production by {err:.1e}"
+        evals = lat.n_rings * len(corners) * 8
+        rate = {k: evals / v for k, v in best.items()}
+        ratio = rate["production"] / max(rate["plain"], rate.get("naive", 0.0))
+        ratios.append(ratio)
+        naive = f"{rate['naive']:11.3e}" if "naive" in rate else f"{'-':>11}"
+        print(f"   {lat.n_rings:7d} {rate['production']:11.3e} {rate['plain']:11.3e} {naive} {ratio:6.2f}")
+    return ratios
 
 
 def assembly_inputs(n_chord, n_span):
@@ -125,6 +173,7 @@ def main(argv=None):
     print(f"numba {numba.__version__}, {numba.get_num_threads()} threads; compile/cache load "
           f"{time.perf_counter() - t0:.1f} s (excluded below)\n")
     t_lu2k = bench_assembly(a.repeat)
+    bench_reference_kernel(a.repeat)
     print(f"   LU of the 2048-panel matrix: {t_lu2k:.4f} s")
     t, _ = bench_solve(a.repeat)
     if not a.no_peer:

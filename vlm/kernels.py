@@ -10,9 +10,9 @@ eq. 10.115)
     v = Gamma / (4 pi) (r1 x r2) / |r1 x r2|^2  r0 . (r1/|r1| - r2/|r2|),
     r0 = B - A, r1 = P - A, r2 = P - B,
 
-with r0 formed as r1 - r2 and every dot product taken directly (the
-shortcut (|r1| + |r2|)/(|r1||r2|(|r1||r2| + r1.r2)) loses digits beside long
-segments). Two vortex cores of radius rc:
+with r0 = B - A taken once per segment (outside the target loops) and every
+dot product taken directly (the shortcut (|r1| + |r2|)/(|r1||r2|(|r1||r2| +
+r1.r2)) loses digits beside long segments). Two vortex cores of radius rc:
 
 - "cutoff" (the lattice, prescribed wakes): inside the core (distance to the
   line below rc, or to an end point) the velocity is set to zero, so a segment
@@ -26,6 +26,14 @@ segments). Two vortex cores of radius rc:
 
 Inside the numba kernels a smooth core is passed as a negative radius -rc; the
 public functions take `core="cutoff"` or `"smooth"` and a positive rc.
+
+Speed: on 2 cores the influence-matrix kernel evaluates 5-7e8 segments per
+second, 1.1-1.2x a plain numba ring kernel timed in the same run
+(`benchmarks/bench_steady.py`, section 1b). What the plain kernel does not
+have: each ring's corners, segment vectors r0 and |r0|^2 read into registers
+before the target loop, one corner norm shared by its two segments, one
+division per segment, and one formula for both cores (a branch on the core
+cost a third of the speed).
 
 The ground plane is {r : lambda . r = d} in body axes (lambda pointing into
 the ground, any length: the homogeneous extension used by the attitude
@@ -56,62 +64,84 @@ _JIT = dict(parallel=True, fastmath=False, cache=True)
 
 
 @njit(inline="always", fastmath=False, cache=True)
-def _seg(r1x, r1y, r1z, n1, i1, r2x, r2y, r2z, n2, i2, rc):
-    """Velocity per unit circulation of the segment with end vectors r1 = P - A, r2 = P - B.
+def _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, r0x, r0y, r0z, l2, core):
+    """Velocity per unit circulation, times 4 pi, of the segment with end vectors r1 = P - A, r2 = P - B.
 
-    n1, n2 are |r1|, |r2| and i1, i2 their inverses (taken with |r| >= rc).
-    Branch-free in the targets, so that loops over rings or targets vectorise;
-    the cutoff is a select, not a branch, and never divides by zero. rc < 0
-    selects the smooth core of radius -rc (the same for every call of a kernel).
+    n1, n2 are |r1|, |r2|; r0 = B - A and l2 = |r0|^2 are the segment's own
+    constants (hoisted out of the target loop by the callers); core is
+    `_core_constants(rc)`. One division per segment:
+    k = (r0.r1 |r2| - r0.r2 |r1|) / (|r1| |r2| (|r1 x r2|^2 + add2 l2)) is the
+    textbook factor with the two inverse norms over one denominator. Both
+    cores are one branch-free formula (a branch on the core, even one fixed
+    per call, kept LLVM from vectorising the target loops well): the cutoff
+    tests |r1 x r2|^2 > rc^2 l2 and |r1|, |r2| > rc with add2 = 0; the smooth
+    core adds rc^2 l2 to the denominator with the thresholds at zero. The
+    cutoff is a select, never a division by zero.
     """
+    rcut, cut2, add2 = core
     cx = r1y * r2z - r1z * r2y
     cy = r1z * r2x - r1x * r2z
     cz = r1x * r2y - r1y * r2x
     c2 = cx * cx + cy * cy + cz * cz
-    r0x = r1x - r2x
-    r0y = r1y - r2y
-    r0z = r1z - r2z
-    l2 = r0x * r0x + r0y * r0y + r0z * r0z
-    num = (r0x * r1x + r0y * r1y + r0z * r1z) * i1 - (r0x * r2x + r0y * r2y + r0z * r2z) * i2
-    if rc >= 0.0:
-        ok = (c2 > rc * rc * l2) & (n1 > rc) & (n2 > rc)
-        den = c2 if ok else 1.0
-    else:
-        den = c2 + rc * rc * l2
-        ok = den > 0.0
-        den = den if ok else 1.0
-    k = FOUR_PI_INV * num / den
+    num = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (r0x * r2x + r0y * r2y + r0z * r2z) * n1
+    ok = (c2 > cut2 * l2) & (n1 > rcut) & (n2 > rcut)
+    den = n1 * n2 * (c2 + add2 * l2)
+    den = den if ok else 1.0
+    k = num / den
     k = k if ok else 0.0
     return k * cx, k * cy, k * cz
 
 
 @njit(inline="always", fastmath=False, cache=True)
-def _corner(px, py, pz, c, k, r, rc):
-    """P - corner k of ring r (c in (12, R) layout), its norm and inverse norm."""
-    x = px - c[3 * k, r]
-    y = py - c[3 * k + 1, r]
-    z = pz - c[3 * k + 2, r]
-    n = math.sqrt(x * x + y * y + z * z)
-    return x, y, z, n, 1.0 / max(n, rc, 1e-300)
+def _core_constants(rc):
+    """(rcut, cut2, add2) of the kernels' signed core radius: rc >= 0 cutoff, rc < 0 smooth of radius -rc."""
+    if rc >= 0.0:
+        return rc, rc * rc, 0.0
+    return 0.0, 0.0, rc * rc
 
 
 @njit(inline="always", fastmath=False, cache=True)
-def _ring(px, py, pz, c, r, rc):
-    """Velocity per unit circulation at P of ring r of corners c, (12, R) layout."""
-    ax, ay, az, na, ia = _corner(px, py, pz, c, 0, r, rc)
-    bx, by, bz, nb, ib = _corner(px, py, pz, c, 1, r, rc)
-    cx, cy, cz, nc, ic = _corner(px, py, pz, c, 2, r, rc)
-    dx, dy, dz, nd, id_ = _corner(px, py, pz, c, 3, r, rc)
-    u1, v1, w1 = _seg(ax, ay, az, na, ia, bx, by, bz, nb, ib, rc)
-    u2, v2, w2 = _seg(bx, by, bz, nb, ib, cx, cy, cz, nc, ic, rc)
-    u3, v3, w3 = _seg(cx, cy, cz, nc, ic, dx, dy, dz, nd, id_, rc)
-    u4, v4, w4 = _seg(dx, dy, dz, nd, id_, ax, ay, az, na, ia, rc)
+def _node(px, py, pz, x, y, z):
+    """P - node and its norm."""
+    x = px - x
+    y = py - y
+    z = pz - z
+    return x, y, z, math.sqrt(x * x + y * y + z * z)
+
+
+@njit(inline="always", fastmath=False, cache=True)
+def _ring_constants(t, r):
+    """Ring r of a (28, R) ring table as a tuple: corners A, B, C, D, then (r0, |r0|^2) of AB, BC, CD, DA.
+
+    Read once per ring into registers before a target loop: loads from the
+    table inside the loop would keep it from vectorising.
+    """
+    return (t[0, r], t[1, r], t[2, r], t[3, r], t[4, r], t[5, r], t[6, r], t[7, r], t[8, r], t[9, r], t[10, r],
+            t[11, r], t[12, r], t[13, r], t[14, r], t[15, r], t[16, r], t[17, r], t[18, r], t[19, r], t[20, r],
+            t[21, r], t[22, r], t[23, r], t[24, r], t[25, r], t[26, r], t[27, r])
+
+
+@njit(inline="always", fastmath=False, cache=True)
+def _ring(px, py, pz, q, core):
+    """Velocity per unit circulation, times 4 pi, at P of the ring q (`_ring_constants`)."""
+    ax, ay, az, na = _node(px, py, pz, q[0], q[1], q[2])
+    bx, by, bz, nb = _node(px, py, pz, q[3], q[4], q[5])
+    cx, cy, cz, nc = _node(px, py, pz, q[6], q[7], q[8])
+    dx, dy, dz, nd = _node(px, py, pz, q[9], q[10], q[11])
+    u1, v1, w1 = _seg(ax, ay, az, na, bx, by, bz, nb, q[12], q[13], q[14], q[15], core)
+    u2, v2, w2 = _seg(bx, by, bz, nb, cx, cy, cz, nc, q[16], q[17], q[18], q[19], core)
+    u3, v3, w3 = _seg(cx, cy, cz, nc, dx, dy, dz, nd, q[20], q[21], q[22], q[23], core)
+    u4, v4, w4 = _seg(dx, dy, dz, nd, ax, ay, az, na, q[24], q[25], q[26], q[27], core)
     return u1 + u2 + u3 + u4, v1 + v2 + v3 + v4, w1 + w2 + w3 + w4
 
 
-def _soa(corners):
-    """(R, 4, 3) ring corners -> (12, R) contiguous rows A.x, A.y, A.z, B.x, ..., D.z."""
-    return np.ascontiguousarray(np.asarray(corners, dtype=np.float64).reshape(-1, 12).T)
+def _ring_table(corners):
+    """(R, 4, 3) ring corners -> (28, R) contiguous rows: A.x, A.y, A.z, B.x, ..., D.z, then for each
+    segment AB, BC, CD, DA its r0 = end - start (3 rows) and |r0|^2."""
+    c = np.asarray(corners, dtype=np.float64).reshape(-1, 4, 3)
+    r0 = np.roll(c, -1, axis=1) - c
+    seg = np.concatenate([r0, np.sum(r0 * r0, axis=2)[..., None]], axis=2)
+    return np.ascontiguousarray(np.concatenate([c.reshape(-1, 12), seg.reshape(-1, 16)], axis=1).T)
 
 
 def _soa_points(points):
@@ -143,23 +173,19 @@ def _segment_velocity(p, sa, sb, gamma, rc):
     m = p.shape[1]
     out = np.zeros((3, m))
     nblk = (m + BLOCK - 1) // BLOCK
+    core = _core_constants(rc)
     for blk in prange(nblk):
         i0, nb, px, py, pz, su, sv, sw = _block(p, blk)
         for s in range(sa.shape[1]):
             ax, ay, az = sa[0, s], sa[1, s], sa[2, s]
             bx, by, bz = sb[0, s], sb[1, s], sb[2, s]
-            g = gamma[s]
+            r0x, r0y, r0z = bx - ax, by - ay, bz - az
+            l2 = r0x * r0x + r0y * r0y + r0z * r0z
+            g = gamma[s] * FOUR_PI_INV
             for i in range(nb):
-                r1x = px[i] - ax
-                r1y = py[i] - ay
-                r1z = pz[i] - az
-                r2x = px[i] - bx
-                r2y = py[i] - by
-                r2z = pz[i] - bz
-                n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-                n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-                u, v, w = _seg(r1x, r1y, r1z, n1, 1.0 / max(n1, rc, 1e-300), r2x, r2y, r2z, n2,
-                               1.0 / max(n2, rc, 1e-300), rc)
+                r1x, r1y, r1z, n1 = _node(px[i], py[i], pz[i], ax, ay, az)
+                r2x, r2y, r2z, n2 = _node(px[i], py[i], pz[i], bx, by, bz)
+                u, v, w = _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, r0x, r0y, r0z, l2, core)
                 su[i] += g * u
                 sv[i] += g * v
                 sw[i] += g * w
@@ -188,32 +214,28 @@ def segment_velocity(points, seg_a, seg_b, gamma, rc, core="cutoff"):
 
 
 @njit(**_JIT)
-def _ring_velocity(p, c, gamma, ci, has_image, rc):
+def _ring_velocity(p, t, gamma, ti, has_image, rc):
     m = p.shape[1]
     out = np.zeros((3, m))
     nblk = (m + BLOCK - 1) // BLOCK
+    core = _core_constants(rc)
     for blk in prange(nblk):
-        i0 = blk * BLOCK
-        nb = min(m, i0 + BLOCK) - i0
         # block-local targets and sums in 1-D arrays: the target loop vectorises
-        px = p[0, i0:i0 + nb].copy()
-        py = p[1, i0:i0 + nb].copy()
-        pz = p[2, i0:i0 + nb].copy()
-        su = np.zeros(nb)
-        sv = np.zeros(nb)
-        sw = np.zeros(nb)
-        for r in range(c.shape[1]):
-            g = gamma[r]
+        i0, nb, px, py, pz, su, sv, sw = _block(p, blk)
+        for r in range(t.shape[1]):
+            g = gamma[r] * FOUR_PI_INV
             if g == 0.0:
                 continue
+            q = _ring_constants(t, r)
             for i in range(nb):
-                u, v, w = _ring(px[i], py[i], pz[i], c, r, rc)
+                u, v, w = _ring(px[i], py[i], pz[i], q, core)
                 su[i] += g * u
                 sv[i] += g * v
                 sw[i] += g * w
             if has_image:
+                q = _ring_constants(ti, r)
                 for i in range(nb):
-                    u, v, w = _ring(px[i], py[i], pz[i], ci, r, rc)
+                    u, v, w = _ring(px[i], py[i], pz[i], q, core)
                     su[i] -= g * u
                     sv[i] -= g * v
                     sw[i] -= g * w
@@ -228,19 +250,22 @@ def ring_velocity(points, corners, gamma, image_corners, rc, core="cutoff"):
     Vectorised over the targets; each target sums the rings in order, so the
     result does not depend on the thread count.
     """
-    c = _soa(corners)
+    rc = _core_radius(rc, core)
+    t = _ring_table(corners)
     has_image = len(image_corners) == len(corners) and len(corners) > 0
-    ci = _soa(image_corners) if has_image else c
-    out = _ring_velocity(_soa_points(points), c, np.ascontiguousarray(gamma, dtype=np.float64), ci,
-                         has_image, _core_radius(rc, core))
+    ti = _ring_table(image_corners) if has_image else t
+    out = _ring_velocity(_soa_points(points), t, np.ascontiguousarray(gamma, dtype=np.float64), ti, has_image, rc)
     return out.T.copy()
 
 
 @njit(inline="always", fastmath=False, cache=True)
-def _add_segment(g, ax, ay, az, an, ai, bx, by, bz, bn, bi, rc, su, sv, sw):
-    """Add g times the velocity of the segment a -> b (node vectors of a block of targets) to the sums."""
+def _add_segment(g, a, b, ax, ay, az, an, bx, by, bz, bn, core, su, sv, sw):
+    """Add g times the velocity of the segment from node a to node b (node vectors of a block of targets)."""
+    r0x, r0y, r0z = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    l2 = r0x * r0x + r0y * r0y + r0z * r0z
+    g = g * FOUR_PI_INV
     for i in range(su.shape[0]):
-        u, v, w = _seg(ax[i], ay[i], az[i], an[i], ai[i], bx[i], by[i], bz[i], bn[i], bi[i], rc)
+        u, v, w = _seg(ax[i], ay[i], az[i], an[i], bx[i], by[i], bz[i], bn[i], r0x, r0y, r0z, l2, core)
         su[i] += g * u
         sv[i] += g * v
         sw[i] += g * w
@@ -252,14 +277,15 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
     spanwise segments port[t] -> star[t] on every row edge with strength span_g (E, T),
     chordwise segments node j of edge e -> edge e+1 with strength chord_g (E-1, J).
 
-    Each target's vector to a node, its norm and inverse are computed once and
-    shared by the (up to four) segments meeting there.
+    Each target's vector to a node and its norm are computed once and shared
+    by the (up to four) segments meeting there.
     """
     m = p.shape[1]
     ne, nj = nodes.shape[0], nodes.shape[1]
     nt = port.shape[0]
     out = np.zeros((3, m))
     nblk = (m + BLOCK - 1) // BLOCK
+    core = _core_constants(rc)
     for blk in prange(nblk):
         i0, nb, px, py, pz, su, sv, sw = _block(p, blk)
         # node vectors of the current and previous row edge, one array per quantity
@@ -267,12 +293,10 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
         cy = np.empty((nj, nb))
         cz = np.empty((nj, nb))
         cn = np.empty((nj, nb))
-        ci = np.empty((nj, nb))
         qx = np.empty((nj, nb))
         qy = np.empty((nj, nb))
         qz = np.empty((nj, nb))
         qn = np.empty((nj, nb))
-        qi = np.empty((nj, nb))
         for e in range(ne):
             for j in range(nj):
                 nx, ny, nz = nodes[e, j, 0], nodes[e, j, 1], nodes[e, j, 2]
@@ -280,36 +304,27 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
                 ry = cy[j]
                 rz = cz[j]
                 rn = cn[j]
-                ri = ci[j]
                 for i in range(nb):
-                    x = px[i] - nx
-                    y = py[i] - ny
-                    z = pz[i] - nz
-                    n = math.sqrt(x * x + y * y + z * z)
-                    rx[i] = x
-                    ry[i] = y
-                    rz[i] = z
-                    rn[i] = n
-                    ri[i] = 1.0 / max(n, rc, 1e-300)
+                    rx[i], ry[i], rz[i], rn[i] = _node(px[i], py[i], pz[i], nx, ny, nz)
             for t in range(nt):
                 g = span_g[e, t]
                 if g == 0.0:
                     continue
                 a = port[t]
                 b = star[t]
-                _add_segment(g, cx[a], cy[a], cz[a], cn[a], ci[a], cx[b], cy[b], cz[b], cn[b], ci[b], rc, su, sv, sw)
+                _add_segment(g, nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b], cn[b],
+                             core, su, sv, sw)
             if e > 0:
                 for j in range(nj):
                     g = chord_g[e - 1, j]
                     if g == 0.0:
                         continue
-                    _add_segment(g, qx[j], qy[j], qz[j], qn[j], qi[j], cx[j], cy[j], cz[j], cn[j], ci[j], rc,
-                                 su, sv, sw)
+                    _add_segment(g, nodes[e - 1, j], nodes[e, j], qx[j], qy[j], qz[j], qn[j], cx[j], cy[j], cz[j],
+                                 cn[j], core, su, sv, sw)
             cx, qx = qx, cx
             cy, qy = qy, cy
             cz, qz = qz, cz
             cn, qn = qn, cn
-            ci, qi = qi, ci
         _put(out, i0, su, sv, sw)
     return out
 
@@ -332,10 +347,10 @@ def grid_velocity_numpy(points, nodes, span_g, chord_g, port, star, rc, core="cu
 
 
 @njit(**_JIT)
-def _normalwash_rows(p, nrm, c, ci, has_image, rc):
+def _normalwash_rows(p, nrm, t, ti, has_image, rc):
     """W (R, M): normal velocity at every target of each unit ring (and its image)."""
     m = p.shape[1]
-    nr = c.shape[1]
+    nr = t.shape[1]
     out = np.empty((nr, m))
     px = p[0]
     py = p[1]
@@ -343,15 +358,19 @@ def _normalwash_rows(p, nrm, c, ci, has_image, rc):
     nx = nrm[0]
     ny = nrm[1]
     nz = nrm[2]
+    core = _core_constants(rc)
     for r in prange(nr):
-        # vectorised over targets: the ring's corners are broadcast, the targets contiguous
+        # vectorised over targets: the ring's constants are broadcast, the targets contiguous
+        o = out[r]
+        q = _ring_constants(t, r)
         for i in range(m):
-            u, v, w = _ring(px[i], py[i], pz[i], c, r, rc)
-            out[r, i] = u * nx[i] + v * ny[i] + w * nz[i]
+            u, v, w = _ring(px[i], py[i], pz[i], q, core)
+            o[i] = FOUR_PI_INV * (u * nx[i] + v * ny[i] + w * nz[i])
         if has_image:
+            q = _ring_constants(ti, r)
             for i in range(m):
-                u, v, w = _ring(px[i], py[i], pz[i], ci, r, rc)
-                out[r, i] -= u * nx[i] + v * ny[i] + w * nz[i]
+                u, v, w = _ring(px[i], py[i], pz[i], q, core)
+                o[i] -= FOUR_PI_INV * (u * nx[i] + v * ny[i] + w * nz[i])
     return out
 
 
@@ -363,11 +382,12 @@ def ring_normalwash_matrix(points, normals, corners, image_corners, column, n_co
     a trailing-edge ring's adds to that ring's column (the steady Kutta condition).
     The matrix is returned in Fortran order (LAPACK's), built without a copy.
     """
-    c = _soa(corners)
+    rc = _core_radius(rc, "cutoff")
+    t = _ring_table(corners)
     has_image = len(image_corners) == len(corners) and len(corners) > 0
-    ci = _soa(image_corners) if has_image else c
+    ti = _ring_table(image_corners) if has_image else t
     column = np.asarray(column, dtype=np.int64)
-    rows = _normalwash_rows(_soa_points(points), _soa_points(normals), c, ci, has_image, _core_radius(rc, "cutoff"))
+    rows = _normalwash_rows(_soa_points(points), _soa_points(normals), t, ti, has_image, rc)
     direct = min(int(n_cols), len(column))
     if direct == n_cols and np.array_equal(column[:direct], np.arange(direct)):
         at = rows[:direct]

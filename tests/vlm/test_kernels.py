@@ -89,6 +89,23 @@ def test_influence_matrix_matches_numpy(case, with_image):
     assert _rel_err(got, ref) < 1e-12
 
 
+def test_benchmark_reference_kernel_matches(case):
+    """The plain kernel that benchmarks/bench_steady.py times the production kernel against builds the
+    same matrix (else the speed ratio it prints means nothing)."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
+    import reference_kernel as ref
+
+    _, rings, images, _, pts, normals = case
+    p, n = K._soa_points(pts), K._soa_points(normals)
+    prod = K._normalwash_rows(p, n, K._ring_table(rings), K._ring_table(images), True, RC)
+    for kernel in (ref.plain_matrix, ref.naive_matrix):
+        got = kernel(p, n, ref.corner_rows(rings), ref.corner_rows(images), RC)
+        assert _rel_err(got, prod) < 1e-12
+
+
 def test_smooth_core_kernels_match_numpy(case):
     """The smooth core (free sheets) in the segment, ring and grid kernels against the numpy twin,
     at points anywhere, also within the core and on the segments' lines."""
