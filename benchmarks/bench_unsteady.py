@@ -8,7 +8,9 @@ quarter of a triangle-wave plunge with its ground plane fixed (its unsteady
 solver hard-codes a 3%-chord vortex core: compare timings, not forces).
 
 Prints the total time, the per-step cost as the wake grows, the fitted cost
-per wake panel, and the ratio PteraSoftware / ours.
+per wake panel, the profile of a step (ms per step in each phase of
+`vlm.unsteady.STEP_PHASES`, averaged over the march), and the ratio
+PteraSoftware / ours.
 Run: python benchmarks/bench_unsteady.py [--no-peer]
 """
 
@@ -23,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from vlm import delta_wing
-from vlm.unsteady import Kinematics, UnsteadySettings, march
+from vlm.unsteady import STEP_PHASES, Kinematics, UnsteadySettings, march
 
 
 def run(free_wake: bool):
@@ -52,6 +54,10 @@ def main(argv=None):
         print(f"ours, {name}: {secs:.2f} s for {len(st) - 1} steps ({res.dt:.4g} s each); per-step cost "
               + ", ".join(f"{st[k] * 1e3:.1f} ms at {wp[k]} wake panels" for k in (1, len(st) // 2, len(st) - 1)))
         print(f"   per-step cost ~ {icpt * 1e3:.2f} ms + {slope * 1e6:.2f} us per wake panel (linear fit)")
+        steps = len(st)
+        print("   profile, ms per step: " + ", ".join(f"{k} {res.step_profile[k] * 1e3 / steps:.2f}"
+                                                   for k in STEP_PHASES if res.step_profile[k] > 0)
+              + f"; {res.refactorisations} LU factorisations in {steps} steps")
     if a.no_peer:
         return
     sys.path.insert(0, str(Path(__file__).parent))

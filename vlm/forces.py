@@ -72,6 +72,13 @@ def segment_midpoints(lattice) -> np.ndarray:
     return 0.5 * (lattice.seg_a + lattice.seg_b)
 
 
+def segment_strengths(lattice, gamma) -> np.ndarray:
+    """Net circulation (S,) [m^2/s] of each unique segment a -> b: the sum of the strengths of the
+    rings that share it, each with the sign of its direction along the segment."""
+    g = np.asarray(gamma, float)[:, None] * lattice.ring_segment_sign
+    return np.bincount(lattice.ring_segments.reshape(-1), weights=g.reshape(-1), minlength=len(lattice.seg_a))
+
+
 def integrate_rings(lattice, gamma, seg_velocity, rho: float, moment_point,
                     dgamma_dt=None) -> tuple[Loads, Loads]:
     """Pressure-jump and full Kutta-Joukowski loads of ring strengths `gamma` (N,) [m^2/s].
@@ -89,23 +96,38 @@ def integrate_rings(lattice, gamma, seg_velocity, rho: float, moment_point,
     (pressure_jump, kutta_joukowski) : `Loads` about `moment_point`.
     """
     gamma = np.asarray(gamma, float)
-    mid = segment_midpoints(lattice)[lattice.ring_segments]
-    f = _segment_forces(lattice, gamma, seg_velocity, rho)
+    mp = np.asarray(moment_point, float)
+    f = _segment_forces(lattice, gamma, seg_velocity, rho)           # (N, 4, 3)
     n = lattice.ring_normal
     fp = np.einsum("rsk,rk->rs", f, n)[..., None] * n[:, None, :]
-    r = mid - np.asarray(moment_point, float)
-    kj_f = f.sum(axis=(0, 1))
-    kj_m = np.cross(r, f).sum(axis=(0, 1))
-    pj_f = fp.sum(axis=(0, 1))
-    pj_m = np.cross(r, fp).sum(axis=(0, 1))
+    r = (segment_midpoints(lattice)[lattice.ring_segments] - mp).reshape(-1, 3)
+    f, fp = f.reshape(-1, 3), fp.reshape(-1, 3)
+    kj_f, kj_m = f.sum(axis=0), _moment_sum(r, f)
+    pj_f, pj_m = fp.sum(axis=0), _moment_sum(r, fp)
     if dgamma_dt is not None:
         # positive Gamma lifts along -n (n points down on a wing), and so does a growing Gamma
         fu = -rho * np.asarray(dgamma_dt, float)[:, None] * lattice.ring_area[:, None] * n
-        mu = np.cross(lattice.collocation - np.asarray(moment_point, float), fu).sum(axis=0)
+        mu = _moment_sum(lattice.collocation - mp, fu)
         fu = fu.sum(axis=0)
         kj_f, kj_m, pj_f, pj_m = kj_f + fu, kj_m + mu, pj_f + fu, pj_m + mu
-    mp = np.asarray(moment_point, float)
     return Loads(pj_f, pj_m, mp), Loads(kj_f, kj_m, mp)
+
+
+def _cross(a, b):
+    """a x b over the last axis (numpy's cross takes twice as long on these small arrays)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
+    bx, by, bz = b[..., 0], b[..., 1], b[..., 2]
+    np.subtract(ay * bz, az * by, out=out[..., 0])
+    np.subtract(az * bx, ax * bz, out=out[..., 1])
+    np.subtract(ax * by, ay * bx, out=out[..., 2])
+    return out
+
+
+def _moment_sum(r, f):
+    """Sum over rows of r x f, (M, 3) each, as three dot products."""
+    return np.array([r[:, 1] @ f[:, 2] - r[:, 2] @ f[:, 1], r[:, 2] @ f[:, 0] - r[:, 0] @ f[:, 2],
+                     r[:, 0] @ f[:, 1] - r[:, 1] @ f[:, 0]])
 
 
 def integrate_rings_bilinear(lattice, gammas, seg_velocities, rho: float, moment_point) -> dict:
@@ -162,7 +184,7 @@ def _segment_forces(lattice, gamma, seg_velocity, rho):
     """Kutta-Joukowski forces (N, 4, 3) rho Gamma V x dl of the rings' bound segments [N]."""
     idx = lattice.ring_segments
     dl = (lattice.seg_b - lattice.seg_a)[idx] * lattice.ring_segment_sign[..., None]
-    f = rho * np.asarray(gamma, float)[:, None, None] * np.cross(seg_velocity[idx], dl)
+    f = rho * np.asarray(gamma, float)[:, None, None] * _cross(seg_velocity[idx], dl)
     f[lattice.shed] = 0.0
     return f
 

@@ -51,7 +51,8 @@ from threadpoolctl import threadpool_limits
 from frames import body_to_earth
 
 from .errors import GroundContactError, InputError
-from .forces import checked_le_model, coefficients, integrate_rings, segment_midpoints, with_le_separation
+from .forces import (checked_le_model, coefficients, integrate_rings, segment_midpoints, segment_strengths,
+                     with_le_separation)
 from .ground import Ground
 from .kernels import CORES, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity, segment_velocity
 from .steady import FlightCondition, SteadySettings, solve_steady
@@ -278,6 +279,11 @@ class UnsteadyResult:
         sheet_rings : the leading-edge rings its strips continue.
     wake_history : per step, (nodes, strengths) of every wake (with keep_wake_history).
     step_seconds, wake_panels : cost of each step and the wake size it had.
+    step_profile : seconds spent in each phase of the steps, summed over the march
+        (`STEP_PHASES`: pose and wake shedding, the image matrix's assembly, its LU,
+        the wakes' velocity at the collocation points and segment midpoints, the solve,
+        the lattice's own and its image's velocity at the midpoints, the force
+        integrations, the free-wake convection); `refactorisations`: LUs of the march.
     """
 
     series: list
@@ -291,6 +297,78 @@ class UnsteadyResult:
     sheet_nodes: np.ndarray | None = None
     sheet_strength: np.ndarray | None = None
     sheet_rings: np.ndarray | None = None
+    step_profile: dict = field(default_factory=dict)
+    refactorisations: int = 0
+
+
+#: phases of a time step, in order (UnsteadyResult.step_profile)
+STEP_PHASES = ("pose_and_shed", "assembly", "factorisation", "wake_influence", "solve", "lattice_on_midpoints",
+               "force_integration", "wake_convection")
+
+
+class _ReusedLU:
+    """Solves A x = b for a matrix that changes a little from step to step (the image part of a
+    descent): an LU of an earlier A with iterative refinement, x += LU^-1 (b - A x), until the
+    residual is at round-off (|b - A x| <= tol |b|, max norms); the LU is refactored when the
+    refinement needs more than `max_sweeps` sweeps or contracts by less than 10x a sweep.
+    One LU of a 512-ring lattice costs about 20 refinement sweeps here.
+
+    The result equals the direct solve's to round-off times the condition number, as a
+    direct solve's own error is; `refactorisations` counts the LUs.
+    """
+
+    def __init__(self, tol=1e-14, max_sweeps=6):
+        self.tol = tol
+        self.max_sweeps = max_sweeps
+        self.a = None
+        self.lu = None
+        self.fresh = False
+        self.refactorisations = 0
+
+    def update(self, a):
+        self.a = a
+        self.fresh = False
+
+    def _factor(self):
+        self.lu = sla.lu_factor(self.a, check_finite=False)
+        self.fresh = True
+        self.refactorisations += 1
+
+    def solve(self, b):
+        if self.lu is None:
+            self._factor()
+        x = sla.lu_solve(self.lu, b, check_finite=False)
+        if self.fresh:
+            return x
+        scale = self.tol * max(np.max(np.abs(b)), 1e-300)
+        last = np.inf
+        for _ in range(self.max_sweeps):
+            res = b - self.a @ x
+            err = np.max(np.abs(res))
+            if err <= scale:
+                return x
+            if not np.isfinite(err) or err > 0.1 * last:
+                break
+            last = err
+            x = x + sla.lu_solve(self.lu, res, check_finite=False)
+        self._factor()
+        return sla.lu_solve(self.lu, b, check_finite=False)
+
+
+class _PhaseClock:
+    """Seconds per phase, summed over the steps: `lap(name)` charges the time since the last lap."""
+
+    def __init__(self):
+        self.seconds = dict.fromkeys(STEP_PHASES, 0.0)
+        self._t = time.perf_counter()
+
+    def start(self):
+        self._t = time.perf_counter()
+
+    def lap(self, name):
+        t = time.perf_counter()
+        self.seconds[name] += t - self._t
+        self._t = t
 
 
 class _Wake:
@@ -539,15 +617,17 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     history = [gamma_prev.copy()]
     series = []
     step_seconds, wake_panels, wake_hist = [], [], []
-    lu = None
+    solver = _ReusedLU()
     lu_key = None
     # lattice-on-itself influences do not change with the body's motion: once, in body axes
     cols = np.arange(n)
     a_self = ring_normalwash_matrix(lattice.collocation, lattice.normal, lattice.corners, EMPTY_RINGS, cols, n, rc)
     b_self = [ring_normalwash_matrix(mids_b, np.broadcast_to(e, mids_b.shape), lattice.corners, EMPTY_RINGS, cols,
                                      n, rc) for e in np.eye(3)]
+    clock = _PhaseClock()
     for step in range(n_steps + 1):
         t0 = time.perf_counter()
+        clock.start()
         t = times[step]
         r, pos, theta, h = kin.pose(t)
         # shed: the previous row stays where it was (or was convected); a new row starts at the edge
@@ -558,31 +638,42 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         colloc = to_earth(lattice.collocation, r, pos)
         normals = lattice.normal @ r.T
         img = reflect_points(corners, GROUND_PLANE) if settings.ground else EMPTY_RINGS
+        if settings.ground:
+            seg_img = [reflect_points(to_earth(x, r, pos), GROUND_PLANE) for x in (lattice.seg_a, lattice.seg_b)]
         key = (round(h, 14), round(theta, 14))
+        clock.lap("pose_and_shed")
         if key != lu_key:
             a = a_self.copy(order="F")
             if settings.ground:
                 a -= ring_normalwash_matrix(colloc, normals, img, EMPTY_RINGS, cols, n, rc)
-            lu = sla.lu_factor(a, overwrite_a=True)
+            clock.lap("assembly")
+            solver.update(a)
             lu_key = key
+            clock.lap("factorisation")
         # kinematic air velocity at the collocation points (Earth axes)
         om_e = r @ omega_b
         v_pt = ve + np.cross(om_e, colloc - pos)
-        v_w = _wakes_velocity(wakes, colloc, rc, rc_w, settings.ground, exact_rows, edge_core=rc, sheet_core=s_core)
+        # the wakes at the collocation points and the segment midpoints (the loads) in one pass:
+        # the wakes do not move between the solve and the loads
+        mids = to_earth(mids_b, r, pos)
+        v_w = _wakes_velocity(wakes, np.concatenate([colloc, mids]), rc, rc_w, settings.ground, exact_rows,
+                              edge_core=rc, sheet_core=s_core)
+        v_w, v_w_mids = v_w[:n], v_w[n:]
+        clock.lap("wake_influence")
         rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
-        gamma = sla.lu_solve(lu, rhs)
+        gamma = solver.solve(rhs)
         if not np.all(np.isfinite(gamma)):
             raise InputError(f"non-finite ring strengths at t = {t:.4g} s (singular configuration)")
+        clock.lap("solve")
 
         # loads: local velocity at the segment midpoints, back in body axes
-        mids = to_earth(mids_b, r, pos)
         v_self = np.stack([bk @ gamma for bk in b_self], axis=1) @ r.T
         if settings.ground:
-            v_self -= ring_velocity(mids, img, gamma, EMPTY_RINGS, rc)
-        v_loc = (-(ve + np.cross(om_e, mids - pos)) + v_self
-                 + _wakes_velocity(wakes, mids, rc, rc_w, settings.ground, exact_rows, edge_core=rc,
-                                   sheet_core=s_core))
-        v_loc_b = v_loc @ r
+            # the image lattice by its unique segments, each with the net strength of its rings
+            # (half the Biot-Savart evaluations of ring by ring)
+            v_self -= segment_velocity(mids, seg_img[0], seg_img[1], segment_strengths(lattice, gamma), rc)
+        v_loc_b = (-(ve + np.cross(om_e, mids - pos)) + v_self + v_w_mids) @ r
+        clock.lap("lattice_on_midpoints")
         # dGamma/dt at this step: second-order backward difference once two earlier steps exist
         # (the first-order one lags by dt / 2; on the Fig. 2b descent it put the sink-rate effect
         # at h/c 0.5 25% low at 16 steps per chord, the second-order one 17%); it weighs a jump
@@ -604,6 +695,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                "kutta_joukowski": ckj}
         series.append(rec)
         history.append(gamma.copy())
+        clock.lap("force_integration")
 
         # free wake: convect the nodes with the local velocity (air at rest far away)
         if settings.free_wake and step < n_steps:
@@ -626,6 +718,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
             for wk, new in zip(wakes, moved):
                 if new is not None:
                     wk.nodes = new
+            clock.lap("wake_convection")
         gamma_prev = gamma
         if keep_wake_history:
             wake_hist.append(tuple((wk.nodes.copy(), wk.strength.copy()) for wk in wakes))
@@ -634,7 +727,8 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         if progress:
             progress(step, n_steps, rec)
     out = UnsteadyResult(series, np.array(history[1:]), wake.nodes, wake.strength, wake_hist, step_seconds,
-                         wake_panels, dt)
+                         wake_panels, dt, step_profile=clock.seconds)
+    out.refactorisations = solver.refactorisations
     if len(wakes) > 1:
         out.sheet_nodes, out.sheet_strength = wakes[1].nodes, wakes[1].strength
         out.sheet_rings = wakes[1].rings

@@ -287,3 +287,43 @@ def test_dgamma_dt_is_the_second_order_backward_difference(coarse, monkeypatch):
         assert len(seen) == len(g) >= 4
         for k, (a, b) in enumerate(zip(seen, expected)):
             assert np.allclose(a, b, rtol=1e-12, atol=1e-12 * np.abs(b).max()), k
+
+
+def test_reused_lu_equals_the_direct_solve():
+    """The march's solver (an earlier LU with iterative refinement) gives the direct solve's strengths
+    to round-off on a drifting matrix, refactors when the drift outgrows the refinement, and after a
+    refactorisation returns the direct solve itself."""
+    from scipy.linalg import solve
+
+    from vlm.unsteady import _ReusedLU
+
+    rng = np.random.default_rng(11)
+    n = 60
+    base = np.eye(n) * 4 + rng.normal(size=(n, n)) / math.sqrt(n)
+    drift = rng.normal(size=(n, n)) / math.sqrt(n)
+    s = _ReusedLU()
+    for k, eps in enumerate([0.0, 1e-4, 2e-4, 1e-3, 3e-3, 0.3, 0.31]):
+        a = base + eps * drift
+        b = rng.normal(size=n)
+        s.update(a)
+        x = s.solve(b)
+        ref = solve(a, b)
+        assert np.max(np.abs(x - ref)) < 1e-13 * np.max(np.abs(ref)), k
+    # the small drifts reused the first LU; the jump to 0.3 could not
+    assert 2 <= s.refactorisations <= 3
+
+
+def test_image_lattice_by_its_segments_equals_ring_by_ring(coarse):
+    """The velocity of the image lattice at the segment midpoints from its unique segments carrying
+    the net strength of their rings (the march's form) equals the ring-by-ring sum."""
+    from vlm.forces import segment_midpoints, segment_strengths
+    from vlm.kernels import reflect_points, ring_velocity, segment_velocity
+
+    rng = np.random.default_rng(5)
+    gamma = rng.normal(size=coarse.n_rings)
+    plane = np.array([-math.sin(A10), 0.0, math.cos(A10), 0.3])
+    mids = segment_midpoints(coarse)
+    rings = ring_velocity(mids, reflect_points(coarse.corners, plane), gamma, np.zeros((0, 4, 3)), 1e-6)
+    segs = segment_velocity(mids, reflect_points(coarse.seg_a, plane), reflect_points(coarse.seg_b, plane),
+                            segment_strengths(coarse, gamma), 1e-6)
+    assert np.max(np.abs(segs - rings)) < 1e-12 * np.max(np.abs(rings))
