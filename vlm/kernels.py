@@ -15,7 +15,7 @@ dot product taken directly (the shortcut (|r1| + |r2|)/(|r1||r2|(|r1||r2| +
 r1.r2)) loses digits beside long segments). Two vortex cores of radius rc:
 
 - "cutoff" (the lattice, prescribed wakes): inside the core (distance to the
-  line below rc, or to an end point) the velocity is set to zero, so a segment
+  segment below rc: a capsule) the velocity is set to zero, so a segment
   induces nothing on itself;
 - "smooth" (free vortex sheets): the denominator becomes |r1 x r2|^2 +
   rc^2 |r0|^2, i.e. the singular law times h^2 / (h^2 + rc^2) at distance h
@@ -46,8 +46,10 @@ Contents
 - `segment_velocity(points, seg_a, seg_b, gamma, rc)`
 - `ring_velocity(points, corners, gamma, image_corners, rc)`
 - `ring_normalwash_matrix(points, normals, corners, image_corners, column, n_cols, rc)`
-- `grid_velocity(points, nodes, span_g, chord_g, port, star, rc)`: a wake grid
+- `grid_velocity(points, nodes, span_g, chord_g, port, star, rc)`: a wake grid;
+  `grid_segments(...)`: its segments as a list
 - `reflect_points(points, plane)`
+- `_quadrature_near_correction`: the near field of the FMM (`vlm.fmm`).
 - numpy twins of each, suffixed `_numpy`.
 """
 
@@ -63,13 +65,20 @@ FOUR_PI_INV = 1.0 / (4.0 * math.pi)
 _JIT = dict(parallel=True, fastmath=False, cache=True)
 
 
+ALIGNED = 1e-12  # |r1 x r2|^2 / (|r1| |r2|)^2 below which a point beyond a segment's ends is on its line
+
+
 @njit(inline="always", fastmath=False, cache=True)
 def _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, r0x, r0y, r0z, l2, core):
     """Velocity per unit circulation, times 4 pi, of the segment with end vectors r1 = P - A, r2 = P - B.
 
     n1, n2 are |r1|, |r2|; r0 = B - A and l2 = |r0|^2 are the segment's own
     constants (hoisted out of the target loop by the callers); core is
-    `_core_constants(rc)`. One division per segment:
+    `_core_constants(rc)`. The cutoff core zeroes the points within rc of the
+    segment (its capsule); a cylinder around the whole line, as first written,
+    also zeroed points a few lengths beyond the ends, a jump in the velocity
+    of up to 1e-2 of a free-wake node's (and what a far-field expansion cannot
+    reproduce, `vlm.fmm`). One division per segment:
     k = (r0.r1 |r2| - r0.r2 |r1|) / (|r1| |r2| (|r1 x r2|^2 + add2 l2)) is the
     textbook factor with the two inverse norms over one denominator. Both
     cores are one branch-free formula (a branch on the core, even one fixed
@@ -83,9 +92,16 @@ def _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, r0x, r0y, r0z, l2, core):
     cy = r1z * r2x - r1x * r2z
     cz = r1x * r2y - r1y * r2x
     c2 = cx * cx + cy * cy + cz * cz
-    num = (r0x * r1x + r0y * r1y + r0z * r1z) * n2 - (r0x * r2x + r0y * r2y + r0z * r2z) * n1
-    ok = (c2 > cut2 * l2) & (n1 > rcut) & (n2 > rcut)
-    den = n1 * n2 * (c2 + add2 * l2)
+    d1 = r0x * r1x + r0y * r1y + r0z * r1z
+    d2 = r0x * r2x + r0y * r2y + r0z * r2z
+    num = d1 * n2 - d2 * n1
+    n12 = n1 * n2
+    # the cutoff core is the capsule around the segment, not a cylinder around its whole line:
+    # beyond the end points only the exactly aligned points (angle between r1 and r2 below
+    # 1e-6, where the true velocity is below 1e-6 of a neighbour's and round-off is not) are zero
+    beyond = (d1 < 0.0) | (d2 > 0.0)
+    ok = ((c2 > cut2 * l2) | (beyond & (c2 > ALIGNED * n12 * n12))) & (n1 > rcut) & (n2 > rcut)
+    den = n12 * (c2 + add2 * l2)
     den = den if ok else 1.0
     k = num / den
     k = k if ok else 0.0
@@ -338,12 +354,17 @@ def grid_velocity(points, nodes, span_g, chord_g, port, star, rc, core="cutoff")
     return out.T.copy()
 
 
-def grid_velocity_numpy(points, nodes, span_g, chord_g, port, star, rc, core="cutoff"):
-    """numpy twin of `grid_velocity` (through the segment twin)."""
+def grid_segments(nodes, span_g, chord_g, port, star):
+    """The segments (a, b, gamma) of a vortex grid (`_grid_velocity`'s layout), spanwise then chordwise."""
     a = np.concatenate([nodes[:, port].reshape(-1, 3), nodes[:-1].reshape(-1, 3)])
     b = np.concatenate([nodes[:, star].reshape(-1, 3), nodes[1:].reshape(-1, 3)])
     g = np.concatenate([np.asarray(span_g).reshape(-1), np.asarray(chord_g).reshape(-1)])
-    return segment_velocity_numpy(points, a, b, g, rc, core)
+    return a, b, g
+
+
+def grid_velocity_numpy(points, nodes, span_g, chord_g, port, star, rc, core="cutoff"):
+    """numpy twin of `grid_velocity` (through the segment twin)."""
+    return segment_velocity_numpy(points, *grid_segments(nodes, span_g, chord_g, port, star), rc, core)
 
 
 @njit(**_JIT)
@@ -399,6 +420,54 @@ def ring_normalwash_matrix(points, normals, corners, image_corners, column, n_co
     return at.T
 
 
+@njit(parallel=True, fastmath=False, cache=True)
+def _quadrature_near_correction(p, ptr, idx, a, b, g, t, w, rc):
+    """Near field of `vlm.fmm` (3, M): for each target i and its near segments idx[ptr[i]:ptr[i+1]],
+    the exact velocity (cutoff core rc) minus that of the segment's Gauss-point charges
+    (nodes t, weights w on [-1, 1]) as the FMM sums them (a coincident point dropped).
+
+    Here, not in vlm.fmm, because numba's cache keys a kernel on its own file: a kernel
+    elsewhere that inlines `_seg` would keep a stale copy of it after `_seg` changes."""
+    m = p.shape[1]
+    out = np.zeros((3, m))
+    core = _core_constants(rc)
+    for i in prange(m):
+        px, py, pz = p[0, i], p[1, i], p[2, i]
+        su = 0.0
+        sv = 0.0
+        sw = 0.0
+        for k in range(ptr[i], ptr[i + 1]):
+            s = idx[k]
+            ax, ay, az = a[0, s], a[1, s], a[2, s]
+            bx, by, bz = b[0, s], b[1, s], b[2, s]
+            r0x, r0y, r0z = bx - ax, by - ay, bz - az
+            l2 = r0x * r0x + r0y * r0y + r0z * r0z
+            r1x, r1y, r1z, n1 = _node(px, py, pz, ax, ay, az)
+            r2x, r2y, r2z, n2 = _node(px, py, pz, bx, by, bz)
+            u, v, ww = _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, r0x, r0y, r0z, l2, core)
+            gs = g[s] * FOUR_PI_INV
+            su += gs * u
+            sv += gs * v
+            sw += gs * ww
+            # the quadrature charges alpha = g r0 w_q / 2 at y_q: alpha x (x - y) / (4 pi |x - y|^3)
+            for q in range(t.shape[0]):
+                f = 0.5 * (1.0 + t[q])
+                dx = px - (ax + f * r0x)
+                dy = py - (ay + f * r0y)
+                dz = pz - (az + f * r0z)
+                d2 = dx * dx + dy * dy + dz * dz
+                if d2 == 0.0:
+                    continue
+                c = gs * 0.5 * w[q] / (d2 * math.sqrt(d2))
+                su -= c * (r0y * dz - r0z * dy)
+                sv -= c * (r0z * dx - r0x * dz)
+                sw -= c * (r0x * dy - r0y * dx)
+        out[0, i] = su
+        out[1, i] = sv
+        out[2, i] = sw
+    return out
+
+
 @njit(**_JIT)
 def _reflect(p, plane):
     out = np.empty_like(p)
@@ -443,7 +512,9 @@ def segment_velocity_numpy(points, seg_a, seg_b, gamma, rc, core="cutoff"):
         n1, n2 = np.maximum(n1, 1e-300), np.maximum(n2, 1e-300)
     else:
         den = c2
-        bad = (c2 <= rc * rc * l2) | (n1 <= rc) | (n2 <= rc)
+        beyond = (np.sum(r0 * r1, axis=-1) < 0) | (np.sum(r0 * r2, axis=-1) > 0)
+        aligned = c2 <= ALIGNED * (n1 * n2) ** 2
+        bad = ((c2 <= rc * rc * l2) & ~(beyond & ~aligned)) | (n1 <= rc) | (n2 <= rc)
     with np.errstate(divide="ignore", invalid="ignore"):
         k = np.sum(r0 * (r1 / n1[..., None] - r2 / n2[..., None]), axis=-1) / (4 * np.pi * den)
     k = np.where(bad, 0.0, k) * np.asarray(gamma, float)[None]

@@ -53,8 +53,10 @@ from frames import body_to_earth
 from .errors import GroundContactError, InputError
 from .forces import (checked_le_model, coefficients, integrate_rings, segment_midpoints, segment_strengths,
                      with_le_separation)
+from .fmm import segment_velocity_fmm
 from .ground import Ground
-from .kernels import CORES, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity, segment_velocity
+from .kernels import (CORES, grid_segments, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity,
+                      segment_velocity)
 from .steady import FlightCondition, SteadySettings, solve_steady
 
 GROUND_PLANE = np.array([0.0, 0.0, 1.0, 0.0])
@@ -231,6 +233,18 @@ class UnsteadySettings:
     sheet_core : vortex core of the leading-edge sheets ("smooth" or "cutoff",
         radius wake_core_radius_over_c), also used for the lattice seen by the
         free-wake nodes when the sheets are on.
+    fmm_above_wake_panels : once the trailing wake has more panels than this, its
+        velocities (wake on wake nodes, lattice on wake nodes, wake on lattice; images
+        included) are summed by the fast multipole method of `vlm.fmm` (fmm3dpy, the
+        'fmm' extra) instead of directly; None: always directly. Not with the
+        leading-edge sheets (their smooth core has no far-field expansion).
+        Default None: on the machines measured, fmm3dpy 2.1.0's FMM (one thread)
+        overtakes the direct kernels only beyond about 1e5 wake panels
+        (`benchmarks/bench_free_wake.py` prints the crossover of the machine it runs on).
+    fmm_tolerance : the FMM's requested precision (fmm3dpy eps).
+    fmm_near_factor : (target, segment) pairs closer than this many segment lengths
+        are summed exactly (`vlm.fmm`); 3 keeps the 4-point quadrature's error
+        below 1e-8 of a pair's velocity.
     """
 
     steps_per_chord: float = 16.0
@@ -247,6 +261,9 @@ class UnsteadySettings:
     le_sheet_start: float = 0.1
     sheet_core: str = "smooth"
     max_steps: int = 20000
+    fmm_above_wake_panels: int | None = None
+    fmm_tolerance: float = 1e-8
+    fmm_near_factor: float = 3.0
 
     def __post_init__(self):
         for k in ("steps_per_chord", "min_clearance_over_c", "core_radius_over_c", "wake_core_radius_over_c",
@@ -265,6 +282,17 @@ class UnsteadySettings:
             raise InputError(f"unsteady settings: max_steps must be an integer >= 1, got {self.max_steps!r}")
         if self.le_separation == "free_sheets" and not self.free_wake:
             raise InputError("leading-edge sheets need a free wake (free_wake=True)")
+        if self.fmm_above_wake_panels is not None:
+            if not (isinstance(self.fmm_above_wake_panels, int) and self.fmm_above_wake_panels >= 0):
+                raise InputError("unsteady settings: fmm_above_wake_panels must be None or an integer >= 0, "
+                                 f"got {self.fmm_above_wake_panels!r}")
+            if self.le_separation == "free_sheets":
+                raise InputError("unsteady settings: the FMM (fmm_above_wake_panels) does not apply to the "
+                                 "leading-edge sheets' smooth core; set it to None")
+        if not (math.isfinite(self.fmm_tolerance) and 0 < self.fmm_tolerance < 1e-2):
+            raise InputError(f"unsteady settings: fmm_tolerance must lie in (0, 1e-2), got {self.fmm_tolerance!r}")
+        if not (math.isfinite(self.fmm_near_factor) and self.fmm_near_factor >= 1.5):
+            raise InputError(f"unsteady settings: fmm_near_factor must be >= 1.5, got {self.fmm_near_factor!r}")
 
 
 @dataclass
@@ -447,6 +475,17 @@ class _Wake:
         np.add.at(chord_g, (slice(None), self.port), -g)
         return w, span_g, chord_g
 
+    def segments(self, ground: bool, exact_rows: int | None = None):
+        """(a, b, gamma) of the wake grid's segments, and with the ground their images (strength -gamma)."""
+        a, b, g = grid_segments(*self.grid(exact_rows), self.port, self.star)
+        keep = g != 0.0
+        a, b, g = a[keep], b[keep], g[keep]
+        if ground:
+            a = np.concatenate([a, reflect_points(a, GROUND_PLANE)])
+            b = np.concatenate([b, reflect_points(b, GROUND_PLANE)])
+            g = np.concatenate([g, -g])
+        return a, b, g
+
     def velocity(self, points, rc, ground: bool, exact_rows: int | None = None, core: str = "cutoff"):
         """Velocity (M, 3) of the wake and, with the ground, its image (strength -Gamma)."""
         if self.n_rows == 0:
@@ -478,6 +517,14 @@ def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_c
                 v += (segment_velocity(points, a, b, g, edge_core)
                       - segment_velocity(points, a, b, g, rc_sheet, sheet_core))
     return v
+
+
+def _fmm_velocity(points, segment_sets, rc, settings, c_ref):
+    """Velocity at points of the segment sets [(a, b, gamma), ...] by `vlm.fmm` (cutoff core rc);
+    segments longer than c_ref / 4 (the steady starting wake's long row) are split first."""
+    a, b, g = (np.concatenate(x) for x in zip(*segment_sets))
+    return segment_velocity_fmm(points, a, b, g, rc, settings.fmm_tolerance, settings.fmm_near_factor,
+                                max_length=0.25 * c_ref)
 
 
 def _aero_angles(v_b, speed):
@@ -638,8 +685,9 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         colloc = to_earth(lattice.collocation, r, pos)
         normals = lattice.normal @ r.T
         img = reflect_points(corners, GROUND_PLANE) if settings.ground else EMPTY_RINGS
+        seg_e = [to_earth(x, r, pos) for x in (lattice.seg_a, lattice.seg_b)]
         if settings.ground:
-            seg_img = [reflect_points(to_earth(x, r, pos), GROUND_PLANE) for x in (lattice.seg_a, lattice.seg_b)]
+            seg_img = [reflect_points(x, GROUND_PLANE) for x in seg_e]
         key = (round(h, 14), round(theta, 14))
         clock.lap("pose_and_shed")
         if key != lu_key:
@@ -656,8 +704,13 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # the wakes at the collocation points and the segment midpoints (the loads) in one pass:
         # the wakes do not move between the solve and the loads
         mids = to_earth(mids_b, r, pos)
-        v_w = _wakes_velocity(wakes, np.concatenate([colloc, mids]), rc, rc_w, settings.ground, exact_rows,
-                              edge_core=rc, sheet_core=s_core)
+        use_fmm = settings.fmm_above_wake_panels is not None and wake.strength.size > settings.fmm_above_wake_panels
+        if use_fmm:
+            v_w = _fmm_velocity(np.concatenate([colloc, mids]), [wake.segments(settings.ground, exact_rows)], rc,
+                                settings, c)
+        else:
+            v_w = _wakes_velocity(wakes, np.concatenate([colloc, mids]), rc, rc_w, settings.ground, exact_rows,
+                                  edge_core=rc, sheet_core=s_core)
         v_w, v_w_mids = v_w[:n], v_w[n:]
         clock.lap("wake_influence")
         rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
@@ -705,8 +758,13 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                     moved.append(None)
                     continue
                 pts = wk.nodes.reshape(-1, 3)
-                u = (ring_velocity(pts, corners, gamma, img, rc_w, s_core)
-                     + _wakes_velocity(wakes, pts, rc_w, rc_w, settings.ground, sheet_core=s_core))
+                if use_fmm:
+                    g_l = segment_strengths(lattice, gamma)
+                    lat_segs = [(*seg_e, g_l)] + ([(*seg_img, -g_l)] if settings.ground else [])
+                    u = _fmm_velocity(pts, lat_segs + [wk.segments(settings.ground)], rc_w, settings, c)
+                else:
+                    u = (ring_velocity(pts, corners, gamma, img, rc_w, s_core)
+                         + _wakes_velocity(wakes, pts, rc_w, rc_w, settings.ground, sheet_core=s_core))
                 new = pts + u * dt
                 if settings.ground:
                     floor = settings.wake_floor_over_c * c
