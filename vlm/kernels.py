@@ -416,7 +416,11 @@ def ring_normalwash_matrix(points, normals, corners, image_corners, column, n_co
     else:
         at = np.zeros((int(n_cols), rows.shape[1]))
         rest = slice(0, None)
-    np.add.at(at, column[rest], rows[rest])
+    idx = column[rest]
+    if len(np.unique(idx)) == len(idx):
+        at[idx] += rows[rest]  # distinct columns (one wake ring per strip): a plain indexed add
+    else:
+        np.add.at(at, idx, rows[rest])  # ten times slower, but sums repeated columns
     return at.T
 
 
