@@ -212,6 +212,22 @@ class Lattice:
     def n_panels(self) -> int:
         return self.corners.shape[0]
 
+    def ring_grids(self):
+        """The unique segments as vortex grids, one per surface: [(nodes (nc+1, ns+1, 3), span, chord)], where
+        span and chord are the slices of the surface's spanwise segments (row-major (nc+1, ns)) and chordwise
+        ones ((nc, ns+1)) in `seg_a`/`seg_b` (the layout of `vlm.kernels.grid_velocity`, strips j -> j+1)."""
+        out, off = [], 0
+        for g in self.grids:
+            nc, ns = g.shape[0] - 1, g.shape[1] - 1
+            span = slice(off, off + (nc + 1) * ns)
+            chord = slice(span.stop, span.stop + nc * (ns + 1))
+            nodes = np.empty((nc + 1, ns + 1, 3))
+            nodes[:, :ns] = self.seg_a[span].reshape(nc + 1, ns, 3)
+            nodes[:, ns] = self.seg_b[span].reshape(nc + 1, ns, 3)[:, -1]
+            out.append((nodes, span, chord))
+            off = chord.stop
+        return out
+
     def all_points(self) -> np.ndarray:
         """Every geometric point of the lattice (grid nodes and ring corners), (P, 3) [m]."""
         pts = [g.reshape(-1, 3) for g in self.grids]

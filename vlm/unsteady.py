@@ -668,6 +668,8 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     lu_key = None
     # lattice-on-itself influences do not change with the body's motion: once, in body axes
     cols = np.arange(n)
+    ring_grids = lattice.ring_grids()
+    strips = np.arange(max(nodes.shape[1] for nodes, _, _ in ring_grids))
     a_self = ring_normalwash_matrix(lattice.collocation, lattice.normal, lattice.corners, EMPTY_RINGS, cols, n, rc)
     b_self = [ring_normalwash_matrix(mids_b, np.broadcast_to(e, mids_b.shape), lattice.corners, EMPTY_RINGS, cols,
                                      n, rc) for e in np.eye(3)]
@@ -685,9 +687,6 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         colloc = to_earth(lattice.collocation, r, pos)
         normals = lattice.normal @ r.T
         img = reflect_points(corners, GROUND_PLANE) if settings.ground else EMPTY_RINGS
-        seg_e = [to_earth(x, r, pos) for x in (lattice.seg_a, lattice.seg_b)]
-        if settings.ground:
-            seg_img = [reflect_points(x, GROUND_PLANE) for x in seg_e]
         key = (round(h, 14), round(theta, 14))
         clock.lap("pose_and_shed")
         if key != lu_key:
@@ -722,9 +721,14 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         # loads: local velocity at the segment midpoints, back in body axes
         v_self = np.stack([bk @ gamma for bk in b_self], axis=1) @ r.T
         if settings.ground:
-            # the image lattice by its unique segments, each with the net strength of its rings
-            # (half the Biot-Savart evaluations of ring by ring)
-            v_self -= segment_velocity(mids, seg_img[0], seg_img[1], segment_strengths(lattice, gamma), rc)
+            # the image lattice as grids of its unique segments, each with the net strength of its rings
+            # (half the Biot-Savart evaluations of ring by ring, node vectors shared by four segments)
+            g_seg = segment_strengths(lattice, gamma)
+            for nodes, span, chord in ring_grids:
+                ns = nodes.shape[1] - 1
+                v_self -= grid_velocity(mids, reflect_points(to_earth(nodes, r, pos), GROUND_PLANE),
+                                        g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1),
+                                        strips[:ns], strips[1:ns + 1], rc)
         v_loc_b = (-(ve + np.cross(om_e, mids - pos)) + v_self + v_w_mids) @ r
         clock.lap("lattice_on_midpoints")
         # dGamma/dt at this step: second-order backward difference once two earlier steps exist
@@ -760,7 +764,10 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                 pts = wk.nodes.reshape(-1, 3)
                 if use_fmm:
                     g_l = segment_strengths(lattice, gamma)
-                    lat_segs = [(*seg_e, g_l)] + ([(*seg_img, -g_l)] if settings.ground else [])
+                    seg_e = [to_earth(x, r, pos) for x in (lattice.seg_a, lattice.seg_b)]
+                    lat_segs = [(*seg_e, g_l)]
+                    if settings.ground:
+                        lat_segs.append((*(reflect_points(x, GROUND_PLANE) for x in seg_e), -g_l))
                     u = _fmm_velocity(pts, lat_segs + [wk.segments(settings.ground)], rc_w, settings, c)
                 else:
                     u = (ring_velocity(pts, corners, gamma, img, rc_w, s_core)

@@ -327,3 +327,29 @@ def test_image_lattice_by_its_segments_equals_ring_by_ring(coarse):
     segs = segment_velocity(mids, reflect_points(coarse.seg_a, plane), reflect_points(coarse.seg_b, plane),
                             segment_strengths(coarse, gamma), 1e-6)
     assert np.max(np.abs(segs - rings)) < 1e-12 * np.max(np.abs(rings))
+
+
+def test_image_lattice_by_its_grids_equals_ring_by_ring():
+    """The march's form of the image lattice's velocity at the segment midpoints (each surface's unique
+    segments as a vortex grid, `Lattice.ring_grids`) equals the ring-by-ring sum, on the reference
+    vehicle's lattice (wing, fin, tail)."""
+    from pathlib import Path
+
+    from vlm.forces import segment_midpoints, segment_strengths
+    from vlm.geometry import load_geometry
+    from vlm.kernels import grid_velocity, reflect_points, ring_velocity
+
+    lat = load_geometry(Path(__file__).parents[2] / "data" / "reference_vehicle.toml", n_chord=4, n_span=8)
+    assert len(lat.grids) >= 3
+    rng = np.random.default_rng(9)
+    gamma = rng.normal(size=lat.n_rings)
+    plane = np.array([-math.sin(A10), 0.0, math.cos(A10), 2.5])
+    mids = segment_midpoints(lat)
+    rings = ring_velocity(mids, reflect_points(lat.corners, plane), gamma, np.zeros((0, 4, 3)), 1e-6)
+    g = segment_strengths(lat, gamma)
+    grids = np.zeros_like(rings)
+    for nodes, span, chord in lat.ring_grids():
+        ns = nodes.shape[1] - 1
+        grids += grid_velocity(mids, reflect_points(nodes, plane), g[span].reshape(-1, ns),
+                               g[chord].reshape(-1, ns + 1), np.arange(ns), np.arange(1, ns + 1), 1e-6)
+    assert np.max(np.abs(grids - rings)) < 1e-12 * np.max(np.abs(rings))
