@@ -147,6 +147,23 @@ def test_smooth_core_line_profile():
     assert abs(v[-1] / cut - 1.0) < 1.01 * (rc / h[-1]) ** 2
 
 
+def test_cutoff_core_is_a_capsule_around_the_segment():
+    """Within rc of the segment (its side or an end) the cutoff core induces nothing; beyond an end,
+    within rc of the line's extension, the singular law holds (the kernel once zeroed a cylinder
+    around the whole line); exactly on the extension the velocity is zero."""
+    rc = 0.01
+    a, b, g = np.array([[0.0, 0.0, 0.0]]), np.array([[1.0, 0.0, 0.0]]), np.ones(1)
+    inside = np.array([[0.5, 0.005, 0.0], [1.004, 0.003, 0.0], [-0.002, 0.0, 0.009]])
+    assert np.all(K.segment_velocity(inside, a, b, g, rc) == 0.0)
+    beyond = np.array([[1.5, 0.005, 0.0], [-0.3, 0.0, -0.008]])
+    singular = K.segment_velocity(beyond, a, b, g, 1e-12)
+    got = K.segment_velocity(beyond, a, b, g, rc)
+    assert np.all(np.abs(singular[:, 1:]).max(axis=1) > 1e-4)
+    assert np.allclose(got, singular, rtol=1e-12, atol=0.0)
+    assert np.allclose(K.segment_velocity_numpy(beyond, a, b, g, rc), singular, rtol=1e-12, atol=0.0)
+    assert np.all(K.segment_velocity(np.array([[1.5, 0.0, 0.0], [-2.0, 0.0, 0.0]]), a, b, g, rc) == 0.0)
+
+
 def test_segment_inside_core_induces_nothing():
     a = np.array([[0.0, 0, 0]])
     b = np.array([[1.0, 0, 0]])
