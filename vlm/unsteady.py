@@ -55,7 +55,7 @@ from .forces import (checked_le_model, coefficients, integrate_rings, segment_mi
                      with_le_separation)
 from .fmm import segment_velocity_fmm
 from .ground import Ground
-from .kernels import (CORES, grid_segments, grid_velocity, reflect_points, ring_normalwash_matrix, ring_velocity,
+from .kernels import (CORES, grid_segments, grid_velocity, reflect_points, ring_normalwash_matrix,
                       segment_velocity)
 from .steady import FlightCondition, SteadySettings, solve_steady
 
@@ -519,6 +519,23 @@ def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_c
     return v
 
 
+def _lattice_velocity(points, grids, g_seg, rc, core, ground=False, image_only=False):
+    """Velocity at points of the lattice (and with the ground its image; or the image alone) as grids of
+    its unique segments, each carrying the net strength g_seg of its rings (`Lattice.ring_grids`, nodes
+    in Earth axes): half the Biot-Savart evaluations of ring by ring, node vectors shared by four
+    segments. The image has strength -g_seg (and image_only returns its velocity, with that sign)."""
+    v = np.zeros((len(points), 3))
+    for nodes, span, chord in grids:
+        ns = nodes.shape[1] - 1
+        sg, cg = g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1)
+        port, star = np.arange(ns), np.arange(1, ns + 1)
+        if not image_only:
+            v += grid_velocity(points, nodes, sg, cg, port, star, rc, core)
+        if ground or image_only:
+            v -= grid_velocity(points, reflect_points(nodes, GROUND_PLANE), sg, cg, port, star, rc, core)
+    return v
+
+
 def _fmm_velocity(points, segment_sets, rc, settings, c_ref):
     """Velocity at points of the segment sets [(a, b, gamma), ...] by `vlm.fmm` (cutoff core rc);
     segments longer than c_ref / 4 (the steady starting wake's long row) are split first."""
@@ -669,7 +686,6 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     # lattice-on-itself influences do not change with the body's motion: once, in body axes
     cols = np.arange(n)
     ring_grids = lattice.ring_grids()
-    strips = np.arange(max(nodes.shape[1] for nodes, _, _ in ring_grids))
     a_self = ring_normalwash_matrix(lattice.collocation, lattice.normal, lattice.corners, EMPTY_RINGS, cols, n, rc)
     b_self = [ring_normalwash_matrix(mids_b, np.broadcast_to(e, mids_b.shape), lattice.corners, EMPTY_RINGS, cols,
                                      n, rc) for e in np.eye(3)]
@@ -720,15 +736,10 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
 
         # loads: local velocity at the segment midpoints, back in body axes
         v_self = np.stack([bk @ gamma for bk in b_self], axis=1) @ r.T
+        g_seg = segment_strengths(lattice, gamma)
+        grids_e = [(to_earth(nodes, r, pos), span, chord) for nodes, span, chord in ring_grids]
         if settings.ground:
-            # the image lattice as grids of its unique segments, each with the net strength of its rings
-            # (half the Biot-Savart evaluations of ring by ring, node vectors shared by four segments)
-            g_seg = segment_strengths(lattice, gamma)
-            for nodes, span, chord in ring_grids:
-                ns = nodes.shape[1] - 1
-                v_self -= grid_velocity(mids, reflect_points(to_earth(nodes, r, pos), GROUND_PLANE),
-                                        g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1),
-                                        strips[:ns], strips[1:ns + 1], rc)
+            v_self += _lattice_velocity(mids, grids_e, g_seg, rc, "cutoff", image_only=True)
         v_loc_b = (-(ve + np.cross(om_e, mids - pos)) + v_self + v_w_mids) @ r
         clock.lap("lattice_on_midpoints")
         # dGamma/dt at this step: second-order backward difference once two earlier steps exist
@@ -770,7 +781,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                         lat_segs.append((*(reflect_points(x, GROUND_PLANE) for x in seg_e), -g_l))
                     u = _fmm_velocity(pts, lat_segs + [wk.segments(settings.ground)], rc_w, settings, c)
                 else:
-                    u = (ring_velocity(pts, corners, gamma, img, rc_w, s_core)
+                    u = (_lattice_velocity(pts, grids_e, g_seg, rc_w, s_core, settings.ground)
                          + _wakes_velocity(wakes, pts, rc_w, rc_w, settings.ground, sheet_core=s_core))
                 new = pts + u * dt
                 if settings.ground:

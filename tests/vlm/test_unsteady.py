@@ -329,27 +329,33 @@ def test_image_lattice_by_its_segments_equals_ring_by_ring(coarse):
     assert np.max(np.abs(segs - rings)) < 1e-12 * np.max(np.abs(rings))
 
 
-def test_image_lattice_by_its_grids_equals_ring_by_ring():
-    """The march's form of the image lattice's velocity at the segment midpoints (each surface's unique
-    segments as a vortex grid, `Lattice.ring_grids`) equals the ring-by-ring sum, on the reference
-    vehicle's lattice (wing, fin, tail)."""
+def test_lattice_by_its_grids_equals_ring_by_ring():
+    """The march's form of the lattice's velocity (each surface's unique segments as a vortex grid with
+    the net strengths of its rings, `Lattice.ring_grids`) equals the ring-by-ring sum, image alone
+    (the loads) and lattice with image (the free-wake nodes), both cores, on the reference vehicle's
+    lattice (wing, fin, tail)."""
     from pathlib import Path
 
     from vlm.forces import segment_midpoints, segment_strengths
     from vlm.geometry import load_geometry
-    from vlm.kernels import grid_velocity, reflect_points, ring_velocity
+    from vlm.kernels import reflect_points, ring_velocity
+    from vlm.unsteady import GROUND_PLANE, _lattice_velocity
 
     lat = load_geometry(Path(__file__).parents[2] / "data" / "reference_vehicle.toml", n_chord=4, n_span=8)
     assert len(lat.grids) >= 3
     rng = np.random.default_rng(9)
     gamma = rng.normal(size=lat.n_rings)
-    plane = np.array([-math.sin(A10), 0.0, math.cos(A10), 2.5])
-    mids = segment_midpoints(lat)
-    rings = ring_velocity(mids, reflect_points(lat.corners, plane), gamma, np.zeros((0, 4, 3)), 1e-6)
+    shift = np.array([0.0, 0.0, -2.5])  # Earth axes, z down: the lattice 2.5 m above the ground
+    grids = [(nodes + shift, span, chord) for nodes, span, chord in lat.ring_grids()]
+    corners = lat.corners + shift
+    img = reflect_points(corners, GROUND_PLANE)
     g = segment_strengths(lat, gamma)
-    grids = np.zeros_like(rings)
-    for nodes, span, chord in lat.ring_grids():
-        ns = nodes.shape[1] - 1
-        grids += grid_velocity(mids, reflect_points(nodes, plane), g[span].reshape(-1, ns),
-                               g[chord].reshape(-1, ns + 1), np.arange(ns), np.arange(1, ns + 1), 1e-6)
-    assert np.max(np.abs(grids - rings)) < 1e-12 * np.max(np.abs(rings))
+    mids = segment_midpoints(lat) + shift
+    off = mids + rng.uniform(-0.05, 0.05, size=mids.shape)
+    cases = [(mids, "cutoff", True, -ring_velocity(mids, img, gamma, np.zeros((0, 4, 3)), 1e-6)),
+             (off, "cutoff", False, ring_velocity(off, corners, gamma, img, 0.02)),
+             (off, "smooth", False, ring_velocity(off, corners, gamma, img, 0.02, "smooth"))]
+    for pts, core, image_only, rings in cases:
+        rc = 1e-6 if image_only else 0.02
+        got = _lattice_velocity(pts, grids, g, rc, core, ground=True, image_only=image_only)
+        assert np.max(np.abs(got - rings)) < 1e-12 * np.max(np.abs(rings)), core
