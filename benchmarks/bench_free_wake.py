@@ -96,7 +96,7 @@ def main(argv=None):
     ax.set_ylabel("velocity at every wake node [s]")
     ax.set_title("Free-wake convection sum: wake on its nodes, with ground image")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    ax.legend(loc="lower right")
     fig.tight_layout()
     fig.savefig(a.output, dpi=120)
     print(f"figure: {a.output}")
