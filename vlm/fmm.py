@@ -13,25 +13,34 @@ alpha_k = Gamma (B - A) w_k / 2 (one per component) at the Gauss points; the
 Flatiron Institute's FMM (`fmm3dpy.lfmm3d`, three densities, gradients at the
 targets) sums them, and u = curl psi from the gradients.
 
-The quadrature is accurate only away from a segment: at a distance d from its
-midpoint of at least `near_factor` times its length l, the error of the
-4-point rule is below (d/l + sqrt((d/l)^2 + 1/4))^-8 / ... ~ 1e-8 of the
-segment's own velocity (the Bernstein-ellipse bound: the integrand's nearest
-singularity is the target). Every (target, segment) pair closer than that is
-corrected exactly: the quadrature's contribution, as the FMM computed it, is
-taken away and the exact cutoff-core Biot-Savart of `vlm.kernels` put in
-(pairs found with scipy's k-d tree). Segments longer than `max_length` are
-first split into equal pieces, so that one 30-chord starting-wake segment
-does not make every point near it a near pair.
+The quadrature is accurate only away from a segment. For a target at a
+distance d from the midpoint of a segment of length l (on the segment's
+axis, the worst case), the n-point rule's error falls like rho^(-2n) with
+rho = 2d/l + sqrt((2d/l)^2 - 1), the Bernstein ellipse through the target:
+at d = `near_factor` l = 3 l, rho = 11.9 and the 4-point rule is within
+about 3e-9 of the segment's own velocity. Every (target, segment) pair
+closer than that is corrected exactly: the quadrature's contribution, as the
+FMM computed it, is taken away and the exact cutoff-core Biot-Savart of
+`vlm.kernels` put in (pairs found with scipy's k-d tree). Segments longer
+than `max_length` are first split into equal pieces, so that one 30-chord
+starting-wake segment does not make every point near it a near pair.
 
 The result equals `vlm.kernels.segment_velocity` (cutoff core) to the FMM
-tolerance: only the cutoff itself differs far from a segment (points within
-rc of the extension of its line get the tiny singular value, not zero).
+tolerance, because that core is a capsule around each segment: beyond 3
+lengths the direct kernel follows the singular law too (with the cylinder
+around the whole line it once had, the two differed by up to 7% of a
+free-wake node's velocity).
 
 Contents
 --------
 - `segment_velocity_fmm(points, seg_a, seg_b, gamma, rc, tol, near_factor, max_length)`
-- `FMM_DEFAULTS`: tolerance and near-field factor used by the time march.
+- `FMM_DEFAULTS`: tolerance and near-field factor (those of `UnsteadySettings`).
+
+Speed (`benchmarks/bench_free_wake.py`, 2-core AMD EPYC): with fmm3dpy 2.1.0's
+PyPI wheel (generic x86-64, one thread) the FMM costs 160x the direct numba
+sum at 1e3 wake panels and 9x at 3e4; it grows like N, the direct sum like
+N^2, so they would cross near 2.5e5 panels, but at 1e5 panels the FMM's 1.6M
+charges ran out of 24 GiB. Hence the time march leaves it off by default.
 """
 
 from __future__ import annotations
@@ -45,7 +54,7 @@ from .kernels import _quadrature_near_correction
 
 GAUSS_ORDER = 4
 _T, _W = np.polynomial.legendre.leggauss(GAUSS_ORDER)
-FMM_DEFAULTS = {"tol": 1e-10, "near_factor": 3.0}
+FMM_DEFAULTS = {"tol": 1e-8, "near_factor": 3.0}
 
 
 def _fmm3d():
