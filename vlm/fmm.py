@@ -28,8 +28,8 @@ starting-wake segment does not make every point near it a near pair.
 The result equals `vlm.kernels.segment_velocity` (cutoff core) to the FMM
 tolerance, because that core is a capsule around each segment: beyond 3
 lengths the direct kernel follows the singular law too (with the cylinder
-around the whole line it once had, the two differed by up to 7% of a
-free-wake node's velocity).
+around the whole line it once had, the two differed by 3e-3 of the largest
+velocity on a rolled wake).
 
 Contents
 --------

@@ -76,9 +76,9 @@ def _seg(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, r0x, r0y, r0z, l2, core):
     constants (hoisted out of the target loop by the callers); core is
     `_core_constants(rc)`. The cutoff core zeroes the points within rc of the
     segment (its capsule); a cylinder around the whole line, as first written,
-    also zeroed points a few lengths beyond the ends, a jump in the velocity
-    of up to 1e-2 of a free-wake node's (and what a far-field expansion cannot
-    reproduce, `vlm.fmm`). One division per segment:
+    also zeroed points a few lengths beyond the ends, jumps of 3e-3 of the
+    largest velocity on a rolled wake with rc = 0.02 c (and what a far-field
+    expansion cannot reproduce, `vlm.fmm`). One division per segment:
     k = (r0.r1 |r2| - r0.r2 |r1|) / (|r1| |r2| (|r1 x r2|^2 + add2 l2)) is the
     textbook factor with the two inverse norms over one denominator. Both
     cores are one branch-free formula (a branch on the core, even one fixed
