@@ -238,9 +238,10 @@ class UnsteadySettings:
         included) are summed by the fast multipole method of `vlm.fmm` (fmm3dpy, the
         'fmm' extra) instead of directly; None: always directly. Not with the
         leading-edge sheets (their smooth core has no far-field expansion).
-        Default None: on the machines measured, fmm3dpy 2.1.0's FMM (one thread)
-        overtakes the direct kernels only beyond about 1e5 wake panels
-        (`benchmarks/bench_free_wake.py` prints the crossover of the machine it runs on).
+        Default None: on a 2-core machine fmm3dpy 2.1.0's FMM (one thread) took 160x
+        to 9x the direct kernels' time from 1e3 to 3e4 wake panels (fitted crossover
+        2.5e5) and ran out of 24 GiB at 1e5 (`benchmarks/bench_free_wake.py` prints
+        the crossover of the machine it runs on).
     fmm_tolerance : the FMM's requested precision (fmm3dpy eps).
     fmm_near_factor : (target, segment) pairs closer than this many segment lengths
         are summed exactly (`vlm.fmm`); 3 keeps the 4-point quadrature's error
