@@ -57,7 +57,8 @@ _T, _W = np.polynomial.legendre.leggauss(GAUSS_ORDER)
 FMM_DEFAULTS = {"tol": 1e-8, "near_factor": 3.0}
 
 
-def _fmm3d():
+def fmm3d():
+    """The fmm3dpy module, or an ImportError that says how to install it."""
     try:
         import fmm3dpy
     except ImportError as exc:  # pragma: no cover - depends on the environment
@@ -131,7 +132,7 @@ def segment_velocity_fmm(points, seg_a, seg_b, gamma, rc, tol=FMM_DEFAULTS["tol"
     f = 0.5 * (1.0 + _T)
     y = (a[:, None, :] + f[None, :, None] * r0[:, None, :]).reshape(-1, 3)
     alpha = (g[:, None, None] * r0[:, None, :] * (0.5 * _W)[None, :, None]).reshape(-1, 3)
-    out = _fmm3d().lfmm3d(eps=tol, sources=np.ascontiguousarray(y.T), charges=np.ascontiguousarray(alpha.T),
+    out = fmm3d().lfmm3d(eps=tol, sources=np.ascontiguousarray(y.T), charges=np.ascontiguousarray(alpha.T),
                           targets=np.ascontiguousarray(pts.T), pgt=2, nd=3)
     gr = out.gradtarg  # (3 densities, 3 derivatives, M): d psi_d / d x_j
     u = np.stack([gr[2, 1] - gr[1, 2], gr[0, 2] - gr[2, 0], gr[1, 0] - gr[0, 1]], axis=1)

@@ -53,7 +53,7 @@ from frames import body_to_earth
 from .errors import GroundContactError, InputError
 from .forces import (checked_le_model, coefficients, integrate_rings, segment_midpoints, segment_strengths,
                      with_le_separation)
-from .fmm import segment_velocity_fmm
+from .fmm import fmm3d, segment_velocity_fmm
 from .ground import Ground
 from .kernels import (CORES, grid_segments, grid_velocity, reflect_points, ring_normalwash_matrix,
                       segment_velocity)
@@ -600,6 +600,8 @@ def march(lattice, kin: Kinematics, settings: UnsteadySettings = UnsteadySetting
 
 def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     kin.validate()
+    if settings.fmm_above_wake_panels is not None:
+        fmm3d()  # a missing fmm3dpy is said before the first step, not hours into the march
     ref = reference or lattice.reference
     c = ref.c_ref
     dx = c / settings.steps_per_chord
