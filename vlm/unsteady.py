@@ -309,10 +309,11 @@ class UnsteadyResult:
     wake_history : per step, (nodes, strengths) of every wake (with keep_wake_history).
     step_seconds, wake_panels : cost of each step and the wake size it had.
     step_profile : seconds spent in each phase of the steps, summed over the march
-        (`STEP_PHASES`: pose and wake shedding, the image matrix's assembly, its LU,
-        the wakes' velocity at the collocation points and segment midpoints, the solve,
-        the lattice's own and its image's velocity at the midpoints, the force
-        integrations, the free-wake convection); `refactorisations`: LUs of the march.
+        (`STEP_PHASES`: pose and wake shedding, the image matrix's assembly, the wakes'
+        velocity at the collocation points and segment midpoints, the solve (refinement
+        sweeps, and the LU when one is due), the lattice's own and its image's velocity
+        at the midpoints, the force integrations, the free-wake convection);
+        `refactorisations`: LUs of the march.
     """
 
     series: list
@@ -331,8 +332,8 @@ class UnsteadyResult:
 
 
 #: phases of a time step, in order (UnsteadyResult.step_profile)
-STEP_PHASES = ("pose_and_shed", "assembly", "factorisation", "wake_influence", "solve", "lattice_on_midpoints",
-               "force_integration", "wake_convection")
+STEP_PHASES = ("pose_and_shed", "assembly", "wake_influence", "solve", "lattice_on_midpoints", "force_integration",
+               "wake_convection")
 
 
 class _ReusedLU:
@@ -478,14 +479,7 @@ class _Wake:
 
     def segments(self, ground: bool, exact_rows: int | None = None):
         """(a, b, gamma) of the wake grid's segments, and with the ground their images (strength -gamma)."""
-        a, b, g = grid_segments(*self.grid(exact_rows), self.port, self.star)
-        keep = g != 0.0
-        a, b, g = a[keep], b[keep], g[keep]
-        if ground:
-            a = np.concatenate([a, reflect_points(a, GROUND_PLANE)])
-            b = np.concatenate([b, reflect_points(b, GROUND_PLANE)])
-            g = np.concatenate([g, -g])
-        return a, b, g
+        return _segment_set(*grid_segments(*self.grid(exact_rows), self.port, self.star), ground)
 
     def velocity(self, points, rc, ground: bool, exact_rows: int | None = None, core: str = "cutoff"):
         """Velocity (M, 3) of the wake and, with the ground, its image (strength -Gamma)."""
@@ -520,16 +514,32 @@ def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_c
     return v
 
 
-def _lattice_velocity(points, grids, g_seg, rc, core, ground=False, image_only=False):
-    """Velocity at points of the lattice (and with the ground its image; or the image alone) as grids of
-    its unique segments, each carrying the net strength g_seg of its rings (`Lattice.ring_grids`, nodes
-    in Earth axes): half the Biot-Savart evaluations of ring by ring, node vectors shared by four
-    segments. The image has strength -g_seg (and image_only returns its velocity, with that sign)."""
-    v = np.zeros((len(points), 3))
+def _segment_set(a, b, g, ground):
+    """Segments (a, b, gamma) without the unloaded ones, and with the ground their images (strength -gamma)."""
+    keep = g != 0.0
+    a, b, g = a[keep], b[keep], g[keep]
+    if ground:
+        a = np.concatenate([a, reflect_points(a, GROUND_PLANE)])
+        b = np.concatenate([b, reflect_points(b, GROUND_PLANE)])
+        g = np.concatenate([g, -g])
+    return a, b, g
+
+
+def _lattice_grids(grids, g_seg):
+    """Per surface (nodes, span_g, chord_g, port, star) of the lattice as vortex grids
+    (`Lattice.ring_grids`, here with the nodes in Earth axes) carrying the net segment strengths g_seg."""
     for nodes, span, chord in grids:
         ns = nodes.shape[1] - 1
-        sg, cg = g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1)
-        port, star = np.arange(ns), np.arange(1, ns + 1)
+        yield nodes, g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1), np.arange(ns), np.arange(1, ns + 1)
+
+
+def _lattice_velocity(points, grids, g_seg, rc, core, ground=False, image_only=False):
+    """Velocity at points of the lattice (and with the ground its image; or the image alone) as grids of
+    its unique segments, each carrying the net strength g_seg of its rings (`_lattice_grids`): half the
+    Biot-Savart evaluations of ring by ring, node vectors shared by four segments. The image has
+    strength -g_seg (and image_only returns its velocity, with that sign)."""
+    v = np.zeros((len(points), 3))
+    for nodes, sg, cg, port, star in _lattice_grids(grids, g_seg):
         if not image_only:
             v += grid_velocity(points, nodes, sg, cg, port, star, rc, core)
         if ground or image_only:
@@ -712,10 +722,9 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
             a = a_self.copy(order="F")
             if settings.ground:
                 a -= ring_normalwash_matrix(colloc, normals, img, EMPTY_RINGS, cols, n, rc)
-            clock.lap("assembly")
             solver.update(a)
             lu_key = key
-            clock.lap("factorisation")
+            clock.lap("assembly")
         # kinematic air velocity at the collocation points (Earth axes)
         om_e = r @ omega_b
         v_pt = ve + np.cross(om_e, colloc - pos)
@@ -777,11 +786,8 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                     continue
                 pts = wk.nodes.reshape(-1, 3)
                 if use_fmm:
-                    g_l = segment_strengths(lattice, gamma)
-                    seg_e = [to_earth(x, r, pos) for x in (lattice.seg_a, lattice.seg_b)]
-                    lat_segs = [(*seg_e, g_l)]
-                    if settings.ground:
-                        lat_segs.append((*(reflect_points(x, GROUND_PLANE) for x in seg_e), -g_l))
+                    lat_segs = [_segment_set(*grid_segments(*grid), settings.ground)
+                                for grid in _lattice_grids(grids_e, g_seg)]
                     u = _fmm_velocity(pts, lat_segs + [wk.segments(settings.ground)], rc_w, settings, c)
                 else:
                     u = (_lattice_velocity(pts, grids_e, g_seg, rc_w, s_core, settings.ground)
@@ -806,8 +812,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         if progress:
             progress(step, n_steps, rec)
     out = UnsteadyResult(series, np.array(history[1:]), wake.nodes, wake.strength, wake_hist, step_seconds,
-                         wake_panels, dt, step_profile=clock.seconds)
-    out.refactorisations = solver.refactorisations
+                         wake_panels, dt, step_profile=clock.seconds, refactorisations=solver.refactorisations)
     if len(wakes) > 1:
         out.sheet_nodes, out.sheet_strength = wakes[1].nodes, wakes[1].strength
         out.sheet_rings = wakes[1].rings
