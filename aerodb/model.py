@@ -57,7 +57,7 @@ import numpy as np
 from numba import njit, prange
 
 from .errors import ContactError, EnvelopeError
-from .schema import ATTITUDE_FAMILIES, INTEGRATIONS, K_NAMES, SINK, WAKE_NAMES
+from .schema import ATTITUDE_FAMILIES, INTEGRATIONS, K_NAMES, SINK, TENSORS, WAKE_NAMES
 from .tables import HeightSpline, SplineAxis, mirror_signs
 
 #: level-row families in stacked order (Hh is derived: dH/dh of the spline)
@@ -554,11 +554,21 @@ class Model:
                 dest.append(np.arange(slices[f].start, slices[f].stop))
                 att_slices[f] = slice(start, start + n)
                 start += n
-            self._adest = np.concatenate(dest).astype(np.int64)
-            # ATTITUDE_FAMILIES is ordered (tensors, sink-rate tensors, K_F, K_Q of each integration):
-            # two ranges each
-            self._acols = {i: np.array([0, att_slices[SINK[-1]].stop, att_slices[f"K_F_{i}"].start,
-                                        att_slices[f"K_Q_{i}"].stop], dtype=np.int64) for i in INTEGRATIONS}
+            # the kernels read only what the loads use, and no column that is zero at every node (a
+            # planar wing has many): the tensors the loads use, then each integration's K, then Ma
+            # (the apparent mass's); each selection two contiguous ranges
+            live = _live_columns(self._acoef, self._atail)
+            groups = [[f for f in TENSORS + SINK if f != "Ma"]] + [[f"K_F_{i}", f"K_Q_{i}"] for i in INTEGRATIONS] \
+                + [["Ma"]]
+            order = [[c for f in g for c in range(att_slices[f].start, att_slices[f].stop) if live[c]] for g in groups]
+            bounds = np.cumsum([0] + [len(o) for o in order])
+            keep = np.array(sum(order, []), dtype=np.int64)
+            self._acoef = np.ascontiguousarray(self._acoef[..., keep])
+            self._atail = np.ascontiguousarray(self._atail[..., keep])
+            self._adest = np.concatenate(dest).astype(np.int64)[keep]
+            self._acols = {i: np.array([0, bounds[1], bounds[1 + m], bounds[2 + m]], dtype=np.int64)
+                           for m, i in enumerate(INTEGRATIONS)}
+            self._acols_inertia = np.array([0, bounds[1], bounds[-2], bounds[-1]], dtype=np.int64)
         else:
             self._acoef, self._atail = np.zeros((1, 1, 1, 1, 4, 1)), np.zeros((1, 1, 1, 3, 1))
             self._theta_nodes = self._phi_nodes = np.zeros(1)
@@ -566,6 +576,7 @@ class Model:
             self._wt = self._wp = SplineAxis.build([0.0]).table()
             self._adest = np.zeros(1, dtype=np.int64)
             self._acols = {i: np.zeros(4, dtype=np.int64) for i in INTEGRATIONS}
+            self._acols_inertia = np.zeros(4, dtype=np.int64)
         self._ax = np.log(hs_att)  # the breaks of _node_splines (HeightSpline.x)
         # free-stream-wake correction of K on (alpha_w, beta_w) nodes at lambda0, beta mirrored
         self.has_wake = "dK_F_pressure_jump" in ds
@@ -593,10 +604,18 @@ class Model:
             self._wcoef, self._wtail = _node_splines(hs_att, data, wfree, solved[:, :, None, None], axes)
             self._wtn, self._wan, self._wbn = (axis.breaks for axis in axes)
             self._wtt, self._wat, self._wbt = (axis.table() for axis in axes)
-            self._wdest = np.concatenate([np.arange(slices[k[1:]].start, slices[k[1:]].stop)
-                                          for k in WAKE_NAMES]).astype(np.int64)
-            w = data.shape[4] // len(WAKE_NAMES)
-            self._wcols = {i: np.array([2 * w * m, 2 * w * (m + 1), 0, 0], dtype=np.int64)
+            wdest = np.concatenate([np.arange(slices[k[1:]].start, slices[k[1:]].stop)
+                                    for k in WAKE_NAMES]).astype(np.int64)
+            # WAKE_NAMES is ordered (dK_F, dK_Q) per integration: one range each, of its live columns
+            live = _live_columns(self._wcoef, self._wtail)
+            w = 2 * (data.shape[4] // len(WAKE_NAMES))
+            order = [np.flatnonzero(live[w * m:w * (m + 1)]) + w * m for m in range(len(INTEGRATIONS))]
+            bounds = np.cumsum([0] + [o.size for o in order])
+            keep = np.concatenate(order)
+            self._wcoef = np.ascontiguousarray(self._wcoef[..., keep])
+            self._wtail = np.ascontiguousarray(self._wtail[..., keep])
+            self._wdest = wdest[keep]
+            self._wcols = {i: np.array([bounds[m], bounds[m + 1], 0, 0], dtype=np.int64)
                            for m, i in enumerate(INTEGRATIONS)}
         else:
             self._wcoef, self._wtail = np.zeros((1, 1, 1, 1, 4, 1)), np.zeros((1, 1, 1, 3, 1))
@@ -609,6 +628,9 @@ class Model:
         self.point_surface = ds["lattice_point_surface"].values.astype(int)
         self.surface_names = json.loads(at["surface_names"])
         self._pts_rel = np.ascontiguousarray(self.points - self.height_point)
+        # only the hull can be lowest: the kernels scan it, not every lattice point
+        self._support = _support_points(self.points)
+        self._support_rel = np.ascontiguousarray(self._pts_rel[self._support])
         # the least clearance of the envelope [m]: the database holds no attitude node nearer the ground
         self.clearance_margin = float(at.get("clearance_margin_over_c", 0.0)) * self.c
         self._r_hp_rel = self.height_point - self.origin
@@ -620,7 +642,7 @@ class Model:
         self.attitude_model = str(at.get("attitude_model", ""))
         self._fb, self._fm = _pack([self._lx, self._lcoef, self._ltail, self._acoef, self._atail, self._wt, self._wp,
                                     self._tn, self._pn, self._wcoef, self._wtail, self._wat, self._wbt, self._wan,
-                                    self._wbn, self._pts_rel, self._r_hp_rel, self._env, self._wtt, self._wtn,
+                                    self._wbn, self._support_rel, self._r_hp_rel, self._env, self._wtt, self._wtn,
                                     self._ax],
                                    np.float64)
         self._ib, self._im = _pack([self._off, self._adest, self._wdest], np.int64)
@@ -689,7 +711,7 @@ class Model:
 
     def _raise(self, code, info, out, h):
         if code == 6:
-            k = int(info[0])
+            k = int(self._support[int(info[0])])
             raise ContactError(k, self.points[k], self.surface_names[self.point_surface[k]], float(out[19]))
         if code == 7:
             raise ValueError("the aerodynamic model needs a non-zero airspeed")
@@ -700,7 +722,7 @@ class Model:
         if code == 10:
             raise ValueError(f"h must be > 0 m (inf: free air) and the sink rate finite, got h = {h!r}")
         if code == 11:
-            k = int(info[0])
+            k = int(self._support[int(info[0])])
             raise EnvelopeError(f"clearance of lattice point {k} ({self.surface_names[self.point_surface[k]]}) over c",
                                 float(info[1]) / self.c, self.clearance_margin / self.c, math.inf)
         name, unit = _STATUS[code]
@@ -768,8 +790,8 @@ class Model:
     def clearance(self, h, lambda_b) -> dict:
         """Lowest lattice point at height h [m] of the height point and ground normal lambda_b:
         {"clearance": [m], "index", "point": body axes [m], "surface"}."""
-        z = float(h) - self._pts_rel @ np.asarray(lambda_b, float)
-        k = int(np.argmin(z))
+        z = float(h) - self._support_rel @ np.asarray(lambda_b, float)
+        k = int(self._support[int(np.argmin(z))])
         return {"clearance": float(z[k]), "index": k, "point": self.points[k].tolist(),
                 "surface": self.surface_names[self.point_surface[k]]}
 
@@ -787,7 +809,7 @@ class Model:
             th, ph = math.asin(-lam[0]), math.atan2(lam[1], lam[2])
             f1, w1 = _weights(self._wt, self._tn, th)
             f2, w2 = _weights(self._wp, self._pn, ph)
-            _node_row(self._ax, self._acoef, self._atail, f1, w1, f2, w2, 0, np.ones(1), self._acols["pressure_jump"],
+            _node_row(self._ax, self._acoef, self._atail, f1, w1, f2, w2, 0, np.ones(1), self._acols_inertia,
                       self._adest, hc, row, True)  # node data: increments over level
         a = np.concatenate([row[self._slices["M"]].reshape(6, 3), row[self._slices["Ma"]].reshape(6, 3)], axis=1)
         pt = self.moment_point if about is None else np.asarray(about, float)
@@ -830,6 +852,28 @@ class Model:
 
 
 _UPPER = np.triu_indices(6)
+
+
+def _live_columns(coef, tail) -> np.ndarray:
+    """(ncol,) bool: the columns of node tables (..., ncol) not zero at every node and height."""
+    return (np.any(coef.reshape(-1, coef.shape[-1]) != 0.0, axis=0)
+            | np.any(tail.reshape(-1, tail.shape[-1]) != 0.0, axis=0))
+
+
+def _support_points(points) -> np.ndarray:
+    """Ascending indices of the lattice points that can be the lowest for some ground normal: the
+    convex hull's vertices and the points on its faces (qhull's "Qc"), so that a tie between
+    points on a face resolves to the same point as a scan of them all. All points when the set
+    is flat (a planar wing), which has no 3-D hull."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    points = np.asarray(points, float)
+    try:
+        hull = ConvexHull(points, qhull_options="Qc")
+    except (QhullError, ValueError):
+        return np.arange(points.shape[0])
+    on_hull = np.union1d(hull.vertices, hull.coplanar[:, 0] if hull.coplanar.size else [])
+    return on_hull.astype(np.int64)
 
 
 def _node_splines(hs, data, free, solved=None, axes=()):
