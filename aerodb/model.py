@@ -69,15 +69,15 @@ _SLACK = 1e-9
 #: the kernels' integer argument: sel (okf, okq, acols (4), wcols (4)), flags (6), then the packed
 #: float-table rows, the packed int-table rows and the int tables (`Model._config`)
 _INT_HEAD = 16
-_N_FLOAT_TABLES = 21
+_N_FLOAT_TABLES = 22
 _N_INT_TABLES = 3
 #: fewest states worth starting the threads for
 PARALLEL_FROM = 64
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _cross(a, b):
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+def _cross(a0, a1, a2, b0, b1, b2):
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -97,18 +97,24 @@ def _locate(nodes, x):
 
 @njit(cache=True, fastmath=False)
 def _level_row(lx, lcoef, ltail, hc, row, d_lo, d_hi, drow):
-    """Level families at h/c (inf: free air) into row; d/d(h/c) of columns [d_lo, d_hi) into drow."""
+    """Level families at h/c (inf: free air) into row (ncol,); d/d(h/c) of columns [d_lo, d_hi)
+    into drow. lcoef (n-1, 4, ncol) and ltail (3, ncol) flattened (the kernels take flat tables:
+    a reshape per call costs more than the arithmetic of a small table)."""
     n = lx.shape[0]
+    ncol = row.shape[0]
     if hc > math.exp(lx[n - 1]):
         t, dt = (0.0, 0.0) if math.isinf(hc) else _tau(hc)
-        for col in range(row.shape[0]):
-            row[col] = ltail[0, col] + t * (ltail[1, col] + t * ltail[2, col])
+        t0, t1, t2 = ltail[:ncol], ltail[ncol:2 * ncol], ltail[2 * ncol:3 * ncol]
+        for col in range(ncol):
+            row[col] = t0[col] + t * (t1[col] + t * t2[col])
         for col in range(d_lo, d_hi):
-            drow[col - d_lo] = (ltail[1, col] + 2.0 * t * ltail[2, col]) * dt
+            drow[col - d_lo] = (t1[col] + 2.0 * t * t2[col]) * dt
         return
     k, d = _locate(lx, math.log(hc))
-    c0, c1, c2, c3 = lcoef[k, 0], lcoef[k, 1], lcoef[k, 2], lcoef[k, 3]
-    for col in range(row.shape[0]):
+    o = 4 * k * ncol
+    c0, c1, c2, c3 = (lcoef[o:o + ncol], lcoef[o + ncol:o + 2 * ncol], lcoef[o + 2 * ncol:o + 3 * ncol],
+                      lcoef[o + 3 * ncol:o + 4 * ncol])
+    for col in range(ncol):
         row[col] = c0[col] + d * (c1[col] + d * (c2[col] + d * c3[col]))
     e1, e2, e3 = c1[d_lo:d_hi], c2[d_lo:d_hi], c3[d_lo:d_hi]
     for col in range(e1.shape[0]):
@@ -116,57 +122,67 @@ def _level_row(lx, lcoef, ltail, hc, row, d_lo, d_hi, drow):
 
 
 @njit(cache=True, fastmath=False)
-def _weights(tab, breaks, x):
-    """(first, w): the B-splines non-zero at x on one axis (`aerodb.tables.SplineAxis.table`)."""
+def _weights(tab, m, breaks, x, w):
+    """(first, w[:m]): the m B-splines non-zero at x on one axis, written into the buffer w; tab:
+    `aerodb.tables.SplineAxis.table` (spans, 5, m) flattened."""
     k, d = _locate(breaks, x)
-    m = tab.shape[2]
-    w = np.empty(m)
+    o = 5 * m * k
     for q in range(m):
-        w[q] = tab[k, 0, q] + d * (tab[k, 1, q] + d * (tab[k, 2, q] + d * tab[k, 3, q]))
-    return int(tab[k, 4, 0]), w
+        w[q] = tab[o + q] + d * (tab[o + m + q] + d * (tab[o + 2 * m + q] + d * tab[o + 3 * m + q]))
+    return int(tab[o + 4 * m]), w[:m]
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _add_polynomial(src, o, stride, n, d, w, dst, cubic):
+    """dst[:n] += w p(d), p the cubic (quadratic) whose ascending coefficients start at src[o],
+    src[o + stride], ...; each slice indexed from 0 (no wrap-around test), so the loop vectorises."""
+    s0, s1, s2 = src[o:o + n], src[o + stride:o + stride + n], src[o + 2 * stride:o + 2 * stride + n]
+    if cubic:
+        s3 = src[o + 3 * stride:o + 3 * stride + n]
+        for m in range(n):
+            dst[m] += w * (s0[m] + d * (s1[m] + d * (s2[m] + d * s3[m])))
+    else:
+        for m in range(n):
+            dst[m] += w * (s0[m] + d * (s1[m] + d * s2[m]))
 
 
 @njit(cache=True, fastmath=False)
-def _node_row(ax, coef, tail, f1, w1, f2, w2, f3, w3, cols, dest, hc, row, add):
-    """Overwrite (add=True: add to) columns of row by their interpolation over nodes: the height
-    spline of every B-spline coefficient (coef (n-1, A, B, C, 4, ncol), tail (A, B, C, 3, ncol))
-    weighted by the B-spline values w1, w2, w3 of coefficients f1.., f2.., f3.. on the three axes.
-    cols = (lo1, hi1, lo2, hi2): the two column ranges evaluated; dest: their places in row."""
+def _node_row(ax, coef, tail, shape, f1, w1, f2, w2, f3, w3, cols, dest, hc, row, acc):
+    """Add to columns of row their interpolation over nodes: the height spline of every B-spline
+    coefficient (coef (n-1, A, B, C, 4, ncol), tail (A, B, C, 3, ncol), both flattened; shape =
+    (A, B, C, ncol)) weighted by the B-spline values w1, w2, w3 of coefficients f1.., f2.., f3..
+    on the three axes. cols = (lo1, hi1, lo2, hi2): the two column ranges evaluated; dest: their
+    places in row; acc: scratch (>= both)."""
     n = ax.shape[0]
-    if hc > math.exp(ax[n - 1]):
-        d = 0.0 if math.isinf(hc) else _tau(hc)[0]
-        src = tail
-        cubic = False
-    else:
+    stride = shape[3]
+    cubic = not hc > math.exp(ax[n - 1])
+    s_c = (4 if cubic else 3) * stride
+    s_b = shape[2] * s_c
+    s_a = shape[1] * s_b
+    if cubic:
         k, d = _locate(ax, math.log(hc))
-        src = coef[k]
-        cubic = True
+        flat = coef[k * shape[0] * s_a:(k + 1) * shape[0] * s_a]
+    else:
+        d = 0.0 if math.isinf(hc) else _tau(hc)[0]
+        flat = tail
     lo1, hi1, lo2, hi2 = cols[0], cols[1], cols[2], cols[3]
-    n1 = hi1 - lo1
-    acc = np.zeros(n1 + hi2 - lo2)
+    n1, n2 = hi1 - lo1, hi2 - lo2
+    acc1, acc2 = acc[:n1], acc[n1:n1 + n2]
+    acc1[:] = 0.0
+    acc2[:] = 0.0
     for a in range(w1.shape[0]):
         for b in range(w2.shape[0]):
             for c in range(w3.shape[0]):
                 w = w1[a] * w2[b] * w3[c]
                 if w == 0.0:
                     continue
-                s = src[f1 + a, f2 + b, f3 + c]
-                # one pass per node, the height polynomial in Horner form; slices indexed from 0
-                # (no wrap-around test), so the loops vectorise
-                for lo, hi, at in ((lo1, hi1, 0), (lo2, hi2, n1)):
-                    s0, s1, s2 = s[0, lo:hi], s[1, lo:hi], s[2, lo:hi]
-                    dst = acc[at:at + hi - lo]
-                    if cubic:
-                        s3 = s[3, lo:hi]
-                        for m in range(dst.shape[0]):
-                            dst[m] += w * (s0[m] + d * (s1[m] + d * (s2[m] + d * s3[m])))
-                    else:
-                        for m in range(dst.shape[0]):
-                            dst[m] += w * (s0[m] + d * (s1[m] + d * s2[m]))
+                o = (f1 + a) * s_a + (f2 + b) * s_b + (f3 + c) * s_c
+                _add_polynomial(flat, o + lo1, stride, n1, d, w, acc1, cubic)
+                _add_polynomial(flat, o + lo2, stride, n2, d, w, acc2, cubic)
     for m in range(n1):
-        row[dest[lo1 + m]] = acc[m] + (row[dest[lo1 + m]] if add else 0.0)
-    for m in range(hi2 - lo2):
-        row[dest[lo2 + m]] = acc[n1 + m] + (row[dest[lo2 + m]] if add else 0.0)
+        row[dest[lo1 + m]] += acc1[m]
+    for m in range(n2):
+        row[dest[lo2 + m]] += acc2[m]
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -181,18 +197,16 @@ def _att(row, o, i, j, d):  # (6, 3, 3) family contracted with a lambda vector d
 
 
 @njit(cache=True, fastmath=False)
-def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
-    """Force and moment about the tensor origin [N, N m] of the models from one row (hh: dH/dh)."""
+def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper, fq):
+    """Force fq[0:3] and moment fq[3:6] about the tensor origin [N, N m] of the models from one
+    row (hh: dH/dh); fq[6:9] is scratch (the impulse P)."""
     o_m, o_mw, o_nw, o_mh, o_mah = off[0], off[1], off[2], off[4], off[7]
     o_h, o_hw, o_hnw, o_ha = off[8], off[9], off[10], off[11]
     if not paper:  # the full model's sink-rate tensors carry the lag of the shed wake
         o_mh, o_mah = off[12], off[13]
     u = nu[0]
-    v = nu[:3]
-    om = nu[3:]
-    p_imp = np.zeros(3)
-    f = np.zeros(3)
-    q = np.zeros(3)
+    fq[:] = 0.0
+    f, q, p_imp = fq[0:3], fq[3:6], fq[6:9]
     for i in range(6):
         for j in range(3):
             m_ij = _mat(row, o_m, i, j) + _att(row, o_h, i, j, dlam)
@@ -204,9 +218,13 @@ def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
                 mh_ij += _att(hh, 0, i, j, dlam)
             f[j] -= (u * mw_ij + hdot * mh_ij + _att(row, o_h, i, j, lam_dot)) * nu[i]
             q[j] -= (u * nw_ij + hdot * _mat(row, o_mah, i, j) + _att(row, o_ha, i, j, lam_dot)) * nu[i]
-    q -= _cross(v, p_imp)
+    x = _cross(nu[0], nu[1], nu[2], p_imp[0], p_imp[1], p_imp[2])
+    for j in range(3):
+        q[j] -= x[j]
     if paper:
-        f -= _cross(om, p_imp)
+        x = _cross(nu[3], nu[4], nu[5], p_imp[0], p_imp[1], p_imp[2])
+        for j in range(3):
+            f[j] -= x[j]
     else:
         b = 0
         for i in range(6):  # K packed over i <= i2 (it is symmetric)
@@ -216,239 +234,255 @@ def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper):
                     f[j] += w * row[okf + b + j]
                     q[j] += w * row[okq + b + j]
                 b += 3
-    return f, q
-
-
-@njit(cache=True, fastmath=False)
-def _state(n, v_a, omega, lam, h, hdot, about_rel, lx, lcoef, ltail, off, okf, okq, ax, acoef, atail, wt, wp,
-           tn, pn, acols, adest, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, wcols, wdest, pts_rel, r_hp_rel, geo,
-           flags, env, out, status, info):
-    """Loads of state n. geo = (c, b, S, rho_ratio, rho); flags = (paper, attitude_effect,
-    quasi_steady, has_att, has_hdot, free-stream wake correction); env = (h/c low, theta low, high,
-    phi low, high, alpha low, high, beta low, high) [rad], least clearance [m]. status 0 ok, 1-5
-    envelope (_STATUS), 6 contact (info: point), 7 V = 0, 8 a non-finite velocity, rate or normal,
-    9 a ground normal not of unit length, 10 h not > 0 (inf: free air) or a non-finite sink rate,
-    11 a lattice point nearer the ground than env[9] (info: point, clearance).
-    out columns: F (3) [N], Q about the point (3) [N m], the coefficients of _KEYS, gamma, beta, V,
-    alpha, clearance [m]."""
-    c, b, S, rho_ratio, rho = geo[0], geo[1], geo[2], geo[3], geo[4]
-    paper, att_on, qs_flag, has_att, has_hdot, wake_on = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
-    ncol = lcoef.shape[2]
-    o_h = off[8]
-    if True:
-        status[n] = 0
-        va = v_a[n]
-        om = omega[n]
-        ln = lam[n]
-        for j in range(3):
-            if not (math.isfinite(va[j]) and math.isfinite(om[j]) and math.isfinite(ln[j])):
-                status[n] = 8
-                return
-        if math.isnan(h[n]) or not h[n] > 0.0 or not math.isfinite(hdot[n]):
-            status[n] = 10
-            return
-        norm = math.sqrt(ln[0] * ln[0] + ln[1] * ln[1] + ln[2] * ln[2])
-        if abs(norm - 1.0) > 1e-9:
-            status[n] = 9
-            info[n, 1] = norm
-            return
-        speed = math.sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2])
-        if not speed > 0.0:
-            status[n] = 7
-            return
-        alpha = math.atan2(va[2], va[0])
-        beta = math.asin(max(-1.0, min(1.0, va[1] / speed)))
-        theta = math.asin(max(-1.0, min(1.0, -ln[0])))
-        phi = math.atan2(ln[1], ln[2])
-        hc = h[n] / c
-        # lowest lattice point first: a state in contact is a touchdown, whatever else is wrong
-        clear = math.inf
-        kmin = -1
-        if not math.isinf(hc):
-            for p in range(pts_rel.shape[0]):
-                z = h[n] - (ln[0] * pts_rel[p, 0] + ln[1] * pts_rel[p, 1] + ln[2] * pts_rel[p, 2])
-                if z < clear:
-                    clear = z
-                    kmin = p
-        out[n, 19] = clear
-        if clear <= 0.0:
-            status[n] = 6
-            info[n, 0] = kmin
-            return
-        if clear < env[9] * (1.0 - _SLACK):  # nearer the ground than any solved attitude node
-            status[n] = 11
-            info[n, 0] = kmin
-            info[n, 1] = clear
-            return
-        vals = (hc, theta, phi, alpha, beta)
-        for s in (0, 3, 4, 1, 2):  # h/c, alpha, beta, then the attitude
-            if s == 0:
-                bad = hc < env[0] * (1.0 - _SLACK)
-            elif (s == 1 or s == 2) and not att_on:
-                bad = False
-            else:
-                bad = vals[s] < env[2 * s - 1] - _SLACK or vals[s] > env[2 * s] + _SLACK
-            if bad:
-                status[n] = s + 1
-                info[n, 1] = vals[s]
-                break
-        if status[n] != 0:
-            return
-        # generalised velocity at the tensor origin
-        nu = np.empty(6)
-        wv = _cross(om, about_rel)
-        for j in range(3):
-            nu[j] = va[j] - wv[j]
-            nu[3 + j] = om[j]
-        row = np.empty(ncol)
-        hh = np.zeros(54)
-        _level_row(lx, lcoef, ltail, hc, row, o_h, o_h + 54, hh)
-        for j in range(54):
-            hh[j] /= c
-        dlam = np.array([ln[0], ln[1], ln[2] - 1.0])
-        lam_dot = _cross(ln, om)
-        if has_hdot:
-            hd = hdot[n]
-        else:
-            vh = nu[:3] + _cross(om, r_hp_rel)
-            hd = -(vh[0] * ln[0] + vh[1] * ln[1] + vh[2] * ln[2])
-        if not att_on:
-            dlam[:] = 0.0
-            lam_dot[:] = 0.0
-        elif (not paper) and has_att:
-            f1, w1 = _weights(wt, tn, theta)
-            f2, w2 = _weights(wp, pn, phi)
-            _node_row(ax, acoef, atail, f1, w1, f2, w2, 0, np.ones(1), acols, adest, hc, row, True)
-            dlam[:] = 0.0  # the tensors are interpolated at this lambda
-        if wake_on and not paper:
-            # the rigid wake along the free stream of the tensor origin's velocity
-            spo = math.sqrt(nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2])
-            a_o = math.atan2(nu[2], nu[0])
-            b_o = math.asin(max(-1.0, min(1.0, nu[1] / spo)))
-            f1, w1 = _weights(wtt, wtn, theta)
-            f2, w2 = _weights(wat, wan, a_o)
-            f3, w3 = _weights(wbt, wbn, b_o)
-            _node_row(ax, wcoef, wtail, f1, w1, f2, w2, f3, w3, wcols, wdest, hc, row, True)
-        if qs_flag:
-            hd = 0.0
-            lam_dot[:] = 0.0
-        f, q0 = _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hd, paper)
-        f *= rho_ratio
-        q = q0 * rho_ratio - _cross(about_rel, f)
-        qs = 0.5 * rho * speed * speed * S
-        ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
-        for j in range(3):
-            out[n, j] = f[j]
-            out[n, 3 + j] = q[j]
-        out[n, 6] = -(-sa * f[0] + ca * f[2]) / qs
-        out[n, 7] = -(ca * cb * f[0] + sb * f[1] + sa * cb * f[2]) / qs
-        out[n, 8] = (-ca * sb * f[0] + cb * f[1] - sa * sb * f[2]) / qs
-        out[n, 9] = f[0] / qs
-        out[n, 10] = f[1] / qs
-        out[n, 11] = f[2] / qs
-        out[n, 12] = q[0] / (qs * b)
-        out[n, 13] = q[1] / (qs * c)
-        out[n, 14] = q[2] / (qs * b)
-        out[n, 15] = math.asin(max(-1.0, min(1.0, -(va[0] * ln[0] + va[1] * ln[1] + va[2] * ln[2]) / speed)))
-        out[n, 17] = speed
-        out[n, 18] = alpha
-        out[n, 16] = beta
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _v(blob, meta, k):
-    o = meta[k, 0]
-    return blob[o:o + meta[k, 2] * meta[k, 3] * meta[k, 4] * meta[k, 5] * meta[k, 6] * meta[k, 7]]
+def _work_size(ncol, ncol_att, ncol_wake):
+    """Scratch of one state: row, dH/dh (54), node accumulator, 4 weight buffers, nu, dlam,
+    dlam/dt, loads."""
+    return ncol + 54 + max(ncol_att, ncol_wake) + 16 + 6 + 3 + 3 + 9
+
+
+@njit(cache=True, fastmath=False)
+def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, sel, flags, geo, work, out):
+    """Loads of one state: velocity (u, v, w) [m/s] of the moment point, rates (p, q, r) [rad/s],
+    ground normal (l0, l1, l2), height h [m] of the height point and its rate hdot [m/s] (used
+    when flags[4]), the moment point (ax_, ay_, az_) [m] from the tensor origin. tables: `_tables`;
+    sel = (okf, okq, acols (4), wcols (4)) of the integration; flags = (paper, attitude_effect,
+    quasi_steady, has_att, has_hdot, free-stream wake correction); geo = (c, b, S, rho_ratio, rho);
+    env (a table) = (h/c low, theta low, high, phi low, high, alpha low, high, beta low, high)
+    [rad], least clearance [m]; work: scratch (`_work_size`). Returns (status, info 0, info 1):
+    status 0 ok, 1-5 envelope (_STATUS; info 1 the value), 6 contact (info 0: point), 7 V = 0, 8 a
+    non-finite velocity, rate or normal, 9 a ground normal not of unit length (info 1: its norm),
+    10 h not > 0 (inf: free air) or a non-finite sink rate, 11 a lattice point nearer the ground
+    than env[9] (info: point, clearance). out (20,): F (3) [N], Q about the point (3) [N m], the
+    coefficients of _KEYS, gamma, beta, V, alpha, clearance [m]."""
+    (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
+     env, off, adest, wdest, ax, _) = tables[0]
+    shapes = tables[1]
+    okf, okq, acols, wcols = sel[0], sel[1], sel[2:6], sel[6:10]
+    c, b, S, rho_ratio, rho = geo[0], geo[1], geo[2], geo[3], geo[4]
+    paper, att_on, qs_flag, has_att, has_hdot, wake_on = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
+    for x in (u, v, w, p, q, r, l0, l1, l2):
+        if not math.isfinite(x):
+            return 8, 0.0, 0.0
+    if math.isnan(h) or not h > 0.0 or not math.isfinite(hdot):
+        return 10, 0.0, 0.0
+    norm = math.sqrt(l0 * l0 + l1 * l1 + l2 * l2)
+    if abs(norm - 1.0) > 1e-9:
+        return 9, 0.0, norm
+    speed = math.sqrt(u * u + v * v + w * w)
+    if not speed > 0.0:
+        return 7, 0.0, 0.0
+    alpha = math.atan2(w, u)
+    beta = math.asin(max(-1.0, min(1.0, v / speed)))
+    theta = math.asin(max(-1.0, min(1.0, -l0)))
+    phi = math.atan2(l1, l2)
+    hc = h / c
+    # lowest lattice point first: a state in contact is a touchdown, whatever else is wrong
+    clear = math.inf
+    kmin = -1
+    if not math.isinf(hc):
+        for k in range(pts_rel.shape[0] // 3):
+            z = h - (l0 * pts_rel[3 * k] + l1 * pts_rel[3 * k + 1] + l2 * pts_rel[3 * k + 2])
+            if z < clear:
+                clear = z
+                kmin = k
+    out[19] = clear
+    if clear <= 0.0:
+        return 6, float(kmin), 0.0
+    if clear < env[9] * (1.0 - _SLACK):  # nearer the ground than any solved attitude node
+        return 11, float(kmin), clear
+    vals = (hc, theta, phi, alpha, beta)
+    for s in (0, 3, 4, 1, 2):  # h/c, alpha, beta, then the attitude
+        if s == 0:
+            bad = hc < env[0] * (1.0 - _SLACK)
+        elif (s == 1 or s == 2) and not att_on:
+            bad = False
+        else:
+            bad = vals[s] < env[2 * s - 1] - _SLACK or vals[s] > env[2 * s] + _SLACK
+        if bad:
+            return s + 1, 0.0, vals[s]
+    ncol = shapes[13]
+    o = ncol + 54
+    nacc = max(shapes[3], shapes[7])
+    row, hh, acc = work[:ncol], work[ncol:o], work[o:o + nacc]
+    o += nacc
+    wb = work[o:o + 16]
+    o += 16
+    nu, dlam, lam_dot, fq = work[o:o + 6], work[o + 6:o + 9], work[o + 9:o + 12], work[o + 12:o + 21]
+    # generalised velocity at the tensor origin
+    x = _cross(p, q, r, ax_, ay_, az_)
+    nu[0], nu[1], nu[2], nu[3], nu[4], nu[5] = u - x[0], v - x[1], w - x[2], p, q, r
+    o_h = off[8]
+    _level_row(lx, lcoef, ltail, hc, row, o_h, o_h + 54, hh)
+    for j in range(54):
+        hh[j] /= c
+    dlam[0], dlam[1], dlam[2] = l0, l1, l2 - 1.0
+    lam_dot[0], lam_dot[1], lam_dot[2] = _cross(l0, l1, l2, p, q, r)
+    if has_hdot:
+        hd = hdot
+    else:
+        x = _cross(p, q, r, r_hp_rel[0], r_hp_rel[1], r_hp_rel[2])
+        hd = -((nu[0] + x[0]) * l0 + (nu[1] + x[1]) * l1 + (nu[2] + x[2]) * l2)
+    one = wb[12:13]
+    one[0] = 1.0
+    if not att_on:
+        dlam[:] = 0.0
+        lam_dot[:] = 0.0
+    elif (not paper) and has_att:
+        f1, w1 = _weights(wt, shapes[8], tn, theta, wb[0:4])
+        f2, w2 = _weights(wp, shapes[9], pn, phi, wb[4:8])
+        _node_row(ax, acoef, atail, shapes[0:4], f1, w1, f2, w2, 0, one, acols, adest, hc, row, acc)
+        dlam[:] = 0.0  # the tensors are interpolated at this lambda
+    if wake_on and not paper:
+        # the rigid wake along the free stream of the tensor origin's velocity
+        spo = math.sqrt(nu[0] * nu[0] + nu[1] * nu[1] + nu[2] * nu[2])
+        a_o = math.atan2(nu[2], nu[0])
+        b_o = math.asin(max(-1.0, min(1.0, nu[1] / spo)))
+        f1, w1 = _weights(wtt, shapes[10], wtn, theta, wb[0:4])
+        f2, w2 = _weights(wat, shapes[11], wan, a_o, wb[4:8])
+        f3, w3 = _weights(wbt, shapes[12], wbn, b_o, wb[8:12])
+        _node_row(ax, wcoef, wtail, shapes[4:8], f1, w1, f2, w2, f3, w3, wcols, wdest, hc, row, acc)
+    if qs_flag:
+        hd = 0.0
+        lam_dot[:] = 0.0
+    _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hd, paper, fq)
+    f0, f1_, f2_ = fq[0] * rho_ratio, fq[1] * rho_ratio, fq[2] * rho_ratio
+    x = _cross(ax_, ay_, az_, f0, f1_, f2_)
+    q0, q1, q2 = fq[3] * rho_ratio - x[0], fq[4] * rho_ratio - x[1], fq[5] * rho_ratio - x[2]
+    qs = 0.5 * rho * speed * speed * S
+    ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+    out[0], out[1], out[2], out[3], out[4], out[5] = f0, f1_, f2_, q0, q1, q2
+    out[6] = -(-sa * f0 + ca * f2_) / qs
+    out[7] = -(ca * cb * f0 + sb * f1_ + sa * cb * f2_) / qs
+    out[8] = (-ca * sb * f0 + cb * f1_ - sa * sb * f2_) / qs
+    out[9] = f0 / qs
+    out[10] = f1_ / qs
+    out[11] = f2_ / qs
+    out[12] = q0 / (qs * b)
+    out[13] = q1 / (qs * c)
+    out[14] = q2 / (qs * b)
+    out[15] = math.asin(max(-1.0, min(1.0, -(u * l0 + v * l1 + w * l2) / speed)))
+    out[16] = beta
+    out[17] = speed
+    out[18] = alpha
+    return 0, 0.0, 0.0
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _flat(blob, ints, base, k):
+    """Table k of a packed blob, flat: its row of the meta table (`_pack`) starts at ints[base + 8 k]."""
+    m = base + 8 * k
+    return blob[ints[m]:ints[m] + ints[m + 2] * ints[m + 3] * ints[m + 4] * ints[m + 5] * ints[m + 6] * ints[m + 7]]
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _dim(ints, k, j):
+    """Size of axis j of float table k (`_pack`)."""
+    return ints[_INT_HEAD + 8 * k + 2 + j]
 
 
 @njit(cache=True, fastmath=False)
 def _tables(fb, ints):
-    """Views of the packed model tables (`_pack`; the layout of ints in `Model._config`)."""
-    fm = ints[_INT_HEAD:_INT_HEAD + 8 * _N_FLOAT_TABLES].reshape((_N_FLOAT_TABLES, 8))
-    o = _INT_HEAD + 8 * _N_FLOAT_TABLES
-    im = ints[o:o + 8 * _N_INT_TABLES].reshape((_N_INT_TABLES, 8))
-    ib = ints[o + 8 * _N_INT_TABLES:]
-    lx = _v(fb, fm, 0)
-    lcoef = _v(fb, fm, 1).reshape((fm[1, 2], fm[1, 3], fm[1, 4]))
-    ltail = _v(fb, fm, 2).reshape((fm[2, 2], fm[2, 3]))
-    acoef = _v(fb, fm, 3).reshape((fm[3, 2], fm[3, 3], fm[3, 4], fm[3, 5], fm[3, 6], fm[3, 7]))
-    atail = _v(fb, fm, 4).reshape((fm[4, 2], fm[4, 3], fm[4, 4], fm[4, 5], fm[4, 6]))
-    wt = _v(fb, fm, 5).reshape((fm[5, 2], fm[5, 3], fm[5, 4]))
-    wp = _v(fb, fm, 6).reshape((fm[6, 2], fm[6, 3], fm[6, 4]))
-    tn = _v(fb, fm, 7)
-    pn = _v(fb, fm, 8)
-    wcoef = _v(fb, fm, 9).reshape((fm[9, 2], fm[9, 3], fm[9, 4], fm[9, 5], fm[9, 6], fm[9, 7]))
-    wtt = _v(fb, fm, 18).reshape((fm[18, 2], fm[18, 3], fm[18, 4]))
-    wtn = _v(fb, fm, 19)
-    wtail = _v(fb, fm, 10).reshape((fm[10, 2], fm[10, 3], fm[10, 4], fm[10, 5], fm[10, 6]))
-    wat = _v(fb, fm, 11).reshape((fm[11, 2], fm[11, 3], fm[11, 4]))
-    wbt = _v(fb, fm, 12).reshape((fm[12, 2], fm[12, 3], fm[12, 4]))
-    wan = _v(fb, fm, 13)
-    wbn = _v(fb, fm, 14)
-    pts_rel = _v(fb, fm, 15).reshape((fm[15, 2], fm[15, 3]))
-    r_hp_rel = _v(fb, fm, 16)
-    env = _v(fb, fm, 17)
-    off = _v(ib, im, 0)
-    adest = _v(ib, im, 1)
-    wdest = _v(ib, im, 2)
-    ax = _v(fb, fm, 20)
-    return (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel,
-            r_hp_rel, env, off, adest, wdest, ax)
+    """The packed model tables as flat views (`_pack`; the layout of ints in `Model._config`), and
+    the shapes the kernels index them by: (A, B, C, ncol) of the attitude and the wake nodes, the
+    B-spline count of each node axis (theta, phi, theta_w, alpha_w, beta_w)."""
+    ib0 = _INT_HEAD + 8 * (_N_FLOAT_TABLES + _N_INT_TABLES)
+    ib = ints[ib0:]
+    imeta = _INT_HEAD + 8 * _N_FLOAT_TABLES
+    f = (_flat(fb, ints, _INT_HEAD, 0), _flat(fb, ints, _INT_HEAD, 1), _flat(fb, ints, _INT_HEAD, 2),
+         _flat(fb, ints, _INT_HEAD, 3), _flat(fb, ints, _INT_HEAD, 4), _flat(fb, ints, _INT_HEAD, 5),
+         _flat(fb, ints, _INT_HEAD, 6), _flat(fb, ints, _INT_HEAD, 7), _flat(fb, ints, _INT_HEAD, 8),
+         _flat(fb, ints, _INT_HEAD, 9), _flat(fb, ints, _INT_HEAD, 10), _flat(fb, ints, _INT_HEAD, 18),
+         _flat(fb, ints, _INT_HEAD, 19), _flat(fb, ints, _INT_HEAD, 11), _flat(fb, ints, _INT_HEAD, 12),
+         _flat(fb, ints, _INT_HEAD, 13), _flat(fb, ints, _INT_HEAD, 14), _flat(fb, ints, _INT_HEAD, 15),
+         _flat(fb, ints, _INT_HEAD, 16), _flat(fb, ints, _INT_HEAD, 17), _flat(ib, ints, imeta, 0),
+         _flat(ib, ints, imeta, 1), _flat(ib, ints, imeta, 2), _flat(fb, ints, _INT_HEAD, 20),
+         _flat(fb, ints, _INT_HEAD, 21))
+    shapes = (_dim(ints, 3, 1), _dim(ints, 3, 2), _dim(ints, 3, 3), _dim(ints, 3, 5), _dim(ints, 9, 1),
+              _dim(ints, 9, 2), _dim(ints, 9, 3), _dim(ints, 9, 5), _dim(ints, 5, 2), _dim(ints, 6, 2),
+              _dim(ints, 18, 2), _dim(ints, 11, 2), _dim(ints, 12, 2), _dim(ints, 1, 2))
+    return f, shapes
+
+
+@njit(cache=True, fastmath=False)
+def _scratch(tables):
+    shapes = tables[1]
+    return np.empty(_work_size(shapes[13], shapes[3], shapes[7]))
+
+
+@njit(cache=True, fastmath=False)
+def _evaluate_range(states, lo, hi, about_rel, fb, ints, geo, out, status, info):
+    """States lo..hi-1 of states (n, 11): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot
+    [m/s], into their rows out (n, 20), status (n,) and info (n, 2) (`_state`)."""
+    tables = _tables(fb, ints)
+    sel, flags = ints[:10], ints[10:16] != 0
+    work = _scratch(tables)
+    for n in range(lo, hi):
+        s = states[n]
+        status[n], info[n, 0], info[n, 1] = _state(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8], s[9],
+                                                   s[10], about_rel[0], about_rel[1], about_rel[2], tables, sel,
+                                                   flags, geo, work, out[n])
 
 
 @njit(cache=True, fastmath=False)
 def _evaluate(states, about_rel, fb, ints, geo):
-    """Loads of every state, one after the other (no thread start-up: the scalar path).
-    states (n, 11): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot [m/s];
-    sel = (okf, okq, acols (4), wcols (4)) of the integration."""
-    (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
-     env, off, adest, wdest, ax) = _tables(fb, ints)
-    sel, flags = ints[:10], ints[10:16] != 0
-    out, status, info = _outputs(states.shape[0])
-    bad = -1
-    for n in range(states.shape[0]):
-        _state(n, states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9], states[:, 10], about_rel, lx, lcoef,
-               ltail, off, sel[0], sel[1], ax, acoef, atail, wt, wp, tn, pn, sel[2:6], adest, wcoef, wtail, wtt, wtn,
-               wat, wbt, wan, wbn, sel[6:10], wdest, pts_rel, r_hp_rel, geo, flags, env, out, status, info)
-        if bad < 0 and status[n] != 0:
-            bad = n
-    return out, status, info, bad
+    """Loads of every state, one after the other (no thread start-up): the rows (n, 20) of
+    `_state`, the status (n,) and info (n, 2) of each, and the first state refused (-1: none)."""
+    n = states.shape[0]
+    out, status, info = np.zeros((n, 20)), np.zeros(n, dtype=np.int64), np.zeros((n, 2))
+    _evaluate_range(states, 0, n, about_rel, fb, ints, geo, out, status, info)
+    for k in range(n):
+        if status[k] != 0:
+            return out, status, info, k
+    return out, status, info, -1
 
 
-@njit(cache=True, fastmath=False)
-def _evaluate_one(u, v, w, p, q, r, lx, ly, lz, h, hdot, rx, ry, rz, fb, ints, geo):
-    """`_evaluate` of one state given as numbers, returned as numbers: the scalar path (the
-    dispatcher types and boxes floats faster than arrays). Returns (status, info 0, info 1) and
-    the 20 columns of `_state`'s row."""
-    states = np.empty((1, 11))
-    for j, x in enumerate((u, v, w, p, q, r, lx, ly, lz, h, hdot)):
-        states[0, j] = x
-    out, status, info, _ = _evaluate(states, np.array([rx, ry, rz]), fb, ints, geo)
-    o = out[0]
-    return (status[0], info[0, 0], info[0, 1], o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8], o[9], o[10],
-            o[11], o[12], o[13], o[14], o[15], o[16], o[17], o[18], o[19])
-
-
-@njit(cache=True, fastmath=False, inline="always")
-def _outputs(n):
-    return np.zeros((n, 20)), np.zeros(n, dtype=np.int64), np.zeros((n, 2))
+#: states per task of the parallel evaluation
+_CHUNK = 16
 
 
 @njit(cache=True, fastmath=False, parallel=True)
 def _evaluate_parallel(states, about_rel, fb, ints, geo):
-    """Loads of every state, states shared among the threads."""
-    (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
-     env, off, adest, wdest, ax) = _tables(fb, ints)
-    sel, flags = ints[:10], ints[10:16] != 0
-    out, status, info = _outputs(states.shape[0])
-    for n in prange(states.shape[0]):
-        _state(n, states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9], states[:, 10], about_rel, lx, lcoef,
-               ltail, off, sel[0], sel[1], ax, acoef, atail, wt, wp, tn, pn, sel[2:6], adest, wcoef, wtail, wtt, wtn,
-               wat, wbt, wan, wbn, sel[6:10], wdest, pts_rel, r_hp_rel, geo, flags, env, out, status, info)
-    for n in range(states.shape[0]):
-        if status[n] != 0:
-            return out, status, info, n
+    """`_evaluate` with the states shared among the threads, in chunks (each sets up its tables)."""
+    n = states.shape[0]
+    out, status, info = np.zeros((n, 20)), np.zeros(n, dtype=np.int64), np.zeros((n, 2))
+    for c in prange((n + _CHUNK - 1) // _CHUNK):
+        _evaluate_range(states, c * _CHUNK, min(n, (c + 1) * _CHUNK), about_rel, fb, ints, geo, out, status, info)
+    for k in range(n):
+        if status[k] != 0:
+            return out, status, info, k
     return out, status, info, -1
+
+
+@njit(cache=True, fastmath=False)
+def _loads_one(v_b, omega_b, lambda_b, h, hdot, about, fb, ints, geo, out):
+    """`_state` of one state, arrays (3,) in, its row written into out (20,): the scalar path of
+    `Model.loads` (about: the moment point [m] in body axes). Returns (status, info 0, info 1);
+    status 12: a non-finite moment point."""
+    tables = _tables(fb, ints)
+    origin = tables[0][24]
+    rx, ry, rz = about[0] - origin[0], about[1] - origin[1], about[2] - origin[2]
+    if not (math.isfinite(rx) and math.isfinite(ry) and math.isfinite(rz)):
+        return 12, 0.0, 0.0
+    return _state(v_b[0], v_b[1], v_b[2], omega_b[0], omega_b[1], omega_b[2], lambda_b[0], lambda_b[1], lambda_b[2], h,
+                  hdot, rx, ry, rz, tables, ints[:10], ints[10:16] != 0, geo, _scratch(tables), out)
+
+
+@njit(cache=True, fastmath=False)
+def _coefficients_one(hc, alpha, beta, theta, phi, p_hat, q_hat, r_hat, fb, ints, geo):
+    """`Model.coefficients` of one state (V = 1, moments about the tensor origin): (status, info 0,
+    info 1, clearance [m]) and CL, CD, CY, Cx, Cy, Cz, Cl, Cm, Cn, gamma."""
+    tables = _tables(fb, ints)
+    c, b = geo[0], geo[1]
+    ca, sa, cb, sb, ct = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta), math.cos(theta)
+    o = np.zeros(20)
+    # frames.body_velocity, dimensional_rates, ground_normal
+    st, i0, i1 = _state(ca * cb, sb, sa * cb, p_hat / b, q_hat / c, r_hat / b, -math.sin(theta), math.sin(phi) * ct,
+                        math.cos(phi) * ct, hc * c, 0.0, 0.0, 0.0, 0.0, tables, ints[:10], ints[10:16] != 0, geo,
+                        _scratch(tables), o)
+    return st, i0, i1, o[19], o[6], o[7], o[8], o[9], o[10], o[11], o[12], o[13], o[14], o[15]
 
 
 def _pack(arrays, dtype):
@@ -643,12 +677,12 @@ class Model:
         self._fb, self._fm = _pack([self._lx, self._lcoef, self._ltail, self._acoef, self._atail, self._wt, self._wp,
                                     self._tn, self._pn, self._wcoef, self._wtail, self._wat, self._wbt, self._wan,
                                     self._wbn, self._support_rel, self._r_hp_rel, self._env, self._wtt, self._wtn,
-                                    self._ax],
+                                    self._ax, self.origin],
                                    np.float64)
         self._ib, self._im = _pack([self._off, self._adest, self._wdest], np.int64)
         assert self._fm.shape[0] == _N_FLOAT_TABLES and self._im.shape[0] == _N_INT_TABLES
         self._configs = {}
-        self._origin_floats = tuple(self.origin.tolist())
+        self._coefficient_configs = {}
         self._sel = {i: np.concatenate([np.array(self._k[i], dtype=np.int64), self._acols[i], self._wcols[i]])
                      for i in INTEGRATIONS}
         return self
@@ -681,18 +715,6 @@ class Model:
             self._configs[key] = cfg
         return cfg
 
-    def _one(self, u, v, w, p, q, r, lx, ly, lz, h, hdot, rx, ry, rz, cfg):
-        """The 20 kernel columns of one state given as Python floats, a tuple of floats."""
-        geo, ints = cfg
-        ox, oy, oz = self._origin_floats
-        rx, ry, rz = rx - ox, ry - oy, rz - oz
-        if not (math.isfinite(rx) and math.isfinite(ry) and math.isfinite(rz)):
-            raise ValueError(f"the moment point must be 3 finite coordinates [m], got {(rx + ox, ry + oy, rz + oz)}")
-        vals = _evaluate_one(u, v, w, p, q, r, lx, ly, lz, h, hdot, rx, ry, rz, self._fb, ints, geo)
-        if vals[0]:
-            self._raise(int(vals[0]), vals[1:3], vals[3:], h)
-        return vals[3:]
-
     def _many(self, v_a, omega, lam, h, hdot, about, cfg):
         """Kernel rows (n, 20) of n states."""
         geo, ints = cfg
@@ -706,13 +728,14 @@ class Model:
         kernel = _evaluate_parallel if n >= PARALLEL_FROM else _evaluate
         out, status, info, k = kernel(states, rel, self._fb, ints, geo)
         if k >= 0:
-            self._raise(int(status[k]), info[k], out[k], h[k])
+            self._raise(int(status[k]), info[k], out[k, 19], h[k])
         return out
 
-    def _raise(self, code, info, out, h):
+    def _raise(self, code, info, clearance, h):
+        """The error of a kernel's status code (`_state`); clearance [m] of the lowest point."""
         if code == 6:
             k = int(self._support[int(info[0])])
-            raise ContactError(k, self.points[k], self.surface_names[self.point_surface[k]], float(out[19]))
+            raise ContactError(k, self.points[k], self.surface_names[self.point_surface[k]], float(clearance))
         if code == 7:
             raise ValueError("the aerodynamic model needs a non-zero airspeed")
         if code == 8:
@@ -721,6 +744,8 @@ class Model:
             raise ValueError(f"the ground normal must be a unit vector, got |lambda| = {info[1]:.12g}")
         if code == 10:
             raise ValueError(f"h must be > 0 m (inf: free air) and the sink rate finite, got h = {h!r}")
+        if code == 12:
+            raise ValueError("the moment point must be 3 finite coordinates [m]")
         if code == 11:
             k = int(self._support[int(info[0])])
             raise EnvelopeError(f"clearance of lattice point {k} ({self.surface_names[self.point_surface[k]]}) over c",
@@ -749,13 +774,21 @@ class Model:
         pt = self.moment_point if about is None else np.asarray(about, float)
         cfg = self._config(model, integration, attitude_effect, quasi_steady, wake, rho, hdot is not None)
         v_b = np.asarray(v_b, float)
-        if v_b.ndim == 1 and (type(h) is float or np.ndim(h) == 0):  # one state: Python floats, no broadcasting
-            row = (*v_b.tolist(), *np.asarray(omega_b, float).tolist(), *np.asarray(lambda_b, float).tolist())
-            if len(row) != 9:
-                raise ValueError("a state needs 3 velocity, 3 rate and 3 ground-normal components")
-            vals = self._one(*row, float(h), 0.0 if hdot is None else float(hdot), *pt.tolist(), cfg)
-            fq = np.array(vals[0:6])
-            return AeroLoads(fq[0:3], fq[3:6], pt, vals[15], vals[19], dict(zip(_KEYS, vals[6:15])))
+        if v_b.ndim == 1 and (isinstance(h, (float, int)) or np.ndim(h) == 0):  # one state, no broadcasting
+            om, lam = np.asarray(omega_b, float), np.asarray(lambda_b, float)
+            if v_b.shape != (3,) or om.shape != (3,) or lam.shape != (3,) or pt.shape != (3,):
+                raise ValueError("a state needs 3 velocity, 3 rate and 3 ground-normal components, and the moment "
+                                 "point 3 coordinates")
+            out = np.empty(20)
+            h = float(h)
+            st, i0, i1 = _loads_one(v_b, om, lam, h, 0.0 if hdot is None else float(hdot), pt, self._fb, cfg[1],
+                                    cfg[0], out)
+            if st:
+                self._raise(st, (i0, i1), out[19], h)
+            o = out.tolist()
+            return AeroLoads(out[0:3], out[3:6], pt, o[15], o[19],
+                             {"CL": o[6], "CD": o[7], "CY": o[8], "Cx": o[9], "Cy": o[10], "Cz": o[11], "Cl": o[12],
+                              "Cm": o[13], "Cn": o[14]})
         v_a = np.atleast_2d(v_b)
         n = v_a.shape[0]
         om = np.broadcast_to(np.atleast_2d(np.asarray(omega_b, float)), (n, 3))
@@ -773,26 +806,29 @@ class Model:
         and the flight-path angle gamma [rad], at h/c of the height point (inf: free air). theta
         defaults to level flight (theta = alpha at zero roll). Rates p-hat = p b/V, q-hat = q c/V,
         r-hat = r b/V. quasi_steady=True drops the sink-rate and attitude-rate terms; wake as in `loads`."""
-        th = alpha if theta is None else theta
-        if not h_over_c > 0:
+        cfg = self._coefficient_configs.get((model, integration, attitude_effect, quasi_steady, wake))
+        if cfg is None:
+            cfg = self._coefficient_configs[(model, integration, attitude_effect, quasi_steady, wake)] = \
+                self._config(model, integration, attitude_effect, quasi_steady, wake, None, False)
+        hc = float(h_over_c)
+        if not hc > 0:
             raise ValueError(f"h/c must be > 0 (or inf for free air), got {h_over_c!r}")
-        ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
-        ct = math.cos(th)
-        st = (ca * cb, sb, sa * cb, p_hat / self.b, q_hat / self.c, r_hat / self.b, -math.sin(th),
-              math.sin(phi) * ct, math.cos(phi) * ct)  # frames.body_velocity, dimensional_rates, ground_normal
-        cfg = self._config(model, integration, attitude_effect, quasi_steady, wake, None, False)
-        vals = self._one(*st, h_over_c * self.c, 0.0, *self._origin_floats, cfg)
-        res = dict(zip(_KEYS, vals[6:15]))
-        res["gamma"] = vals[15]
-        return res
+        a = float(alpha)
+        v = _coefficients_one(hc, a, float(beta), a if theta is None else float(theta), float(phi), float(p_hat),
+                              float(q_hat), float(r_hat), self._fb, cfg[1], cfg[0])
+        if v[0]:
+            self._raise(int(v[0]), v[1:3], v[3], hc * self.c)
+        return {"CL": v[4], "CD": v[5], "CY": v[6], "Cx": v[7], "Cy": v[8], "Cz": v[9], "Cl": v[10], "Cm": v[11],
+                "Cn": v[12], "gamma": v[13]}
 
     # ------------------------------------------------------------------ geometry
     def clearance(self, h, lambda_b) -> dict:
         """Lowest lattice point at height h [m] of the height point and ground normal lambda_b:
         {"clearance": [m], "index", "point": body axes [m], "surface"}."""
         z = float(h) - self._support_rel @ np.asarray(lambda_b, float)
-        k = int(self._support[int(np.argmin(z))])
-        return {"clearance": float(z[k]), "index": k, "point": self.points[k].tolist(),
+        lowest = int(np.argmin(z))
+        k = int(self._support[lowest])
+        return {"clearance": float(z[lowest]), "index": k, "point": self.points[k].tolist(),
                 "surface": self.surface_names[self.point_surface[k]]}
 
     def apparent_mass(self, h, lambda_b=None, about=None) -> np.ndarray:
@@ -804,13 +840,14 @@ class Model:
         lam = np.array([0.0, 0.0, 1.0]) if lambda_b is None else np.asarray(lambda_b, float)
         hc = float(h) / self.c
         row = np.empty(self._lcoef.shape[2])
-        _level_row(self._lx, self._lcoef, self._ltail, hc, row, 0, 0, np.zeros(0))
+        _level_row(self._lx, self._lcoef.reshape(-1), self._ltail.reshape(-1), hc, row, 0, 0, np.zeros(0))
         if self.has_attitude and lambda_b is not None:
             th, ph = math.asin(-lam[0]), math.atan2(lam[1], lam[2])
-            f1, w1 = _weights(self._wt, self._tn, th)
-            f2, w2 = _weights(self._wp, self._pn, ph)
-            _node_row(self._ax, self._acoef, self._atail, f1, w1, f2, w2, 0, np.ones(1), self._acols_inertia,
-                      self._adest, hc, row, True)  # node data: increments over level
+            f1, w1 = _weights(self._wt.reshape(-1), self._wt.shape[2], self._tn, th, np.empty(4))
+            f2, w2 = _weights(self._wp.reshape(-1), self._wp.shape[2], self._pn, ph, np.empty(4))
+            shape = tuple(int(x) for x in self._acoef.shape[1:4] + self._acoef.shape[-1:])
+            _node_row(self._ax, self._acoef.reshape(-1), self._atail.reshape(-1), shape, f1, w1, f2, w2, 0, np.ones(1),
+                      self._acols_inertia, self._adest, hc, row, np.empty(self._acoef.shape[-1]))  # increments over level
         a = np.concatenate([row[self._slices["M"]].reshape(6, 3), row[self._slices["Ma"]].reshape(6, 3)], axis=1)
         pt = self.moment_point if about is None else np.asarray(about, float)
         d = self.origin - pt
@@ -862,18 +899,17 @@ def _live_columns(coef, tail) -> np.ndarray:
 
 def _support_points(points) -> np.ndarray:
     """Ascending indices of the lattice points that can be the lowest for some ground normal: the
-    convex hull's vertices and the points on its faces (qhull's "Qc"), so that a tie between
-    points on a face resolves to the same point as a scan of them all. All points when the set
-    is flat (a planar wing), which has no 3-D hull."""
+    convex hull's vertices (a linear function takes its minimum over the hull at a vertex; where
+    points of a face tie with it, the vertex is the one named). All points when the set is flat (a
+    planar wing), which has no 3-D hull."""
     from scipy.spatial import ConvexHull, QhullError
 
     points = np.asarray(points, float)
     try:
-        hull = ConvexHull(points, qhull_options="Qc")
+        hull = ConvexHull(points)
     except (QhullError, ValueError):
         return np.arange(points.shape[0])
-    on_hull = np.union1d(hull.vertices, hull.coplanar[:, 0] if hull.coplanar.size else [])
-    return on_hull.astype(np.int64)
+    return np.sort(hull.vertices).astype(np.int64)
 
 
 def _node_splines(hs, data, free, solved=None, axes=()):
