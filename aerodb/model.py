@@ -66,9 +66,12 @@ _KEYS = ("CL", "CD", "CY", "Cx", "Cy", "Cz", "Cl", "Cm", "Cn")
 #: status codes of the kernel and the variable each names
 _STATUS = {1: ("h/c", ""), 2: ("theta", "deg"), 3: ("phi", "deg"), 4: ("alpha", "deg"), 5: ("beta", "deg")}
 _SLACK = 1e-9
-#: the kernels' integer argument: sel (okf, okq, acols (4), wcols (4)), flags (6), then the packed
-#: float-table rows, the packed int-table rows and the int tables (`Model._config`)
-_INT_HEAD = 16
+#: the kernels' integer argument: sel (okf, okq, acols (4), wcols (4), the level row's column ranges
+#: the model reads (3 x lo, hi)), flags (6), the coefficient counts of the mirrored node axes (phi,
+#: beta_w; 0: not mirrored), then the packed float-table rows, the packed int-table rows and the int
+#: tables (`Model._config`)
+_N_SEL = 16
+_INT_HEAD = _N_SEL + 8
 _N_FLOAT_TABLES = 22
 _N_INT_TABLES = 3
 #: fewest states worth starting the threads for
@@ -96,26 +99,33 @@ def _locate(nodes, x):
 
 
 @njit(cache=True, fastmath=False)
-def _level_row(lx, lcoef, ltail, hc, row, d_lo, d_hi, drow):
-    """Level families at h/c (inf: free air) into row (ncol,); d/d(h/c) of columns [d_lo, d_hi)
-    into drow. lcoef (n-1, 4, ncol) and ltail (3, ncol) flattened (the kernels take flat tables:
-    a reshape per call costs more than the arithmetic of a small table)."""
+def _level_row(lx, lcoef, ltail, hc, row, ranges, d_lo, d_hi, drow):
+    """Level families at h/c (inf: free air) into the columns of row (ncol,) in ranges (lo, hi,
+    lo, hi, ...; the rest is left as it is); d/d(h/c) of columns [d_lo, d_hi) into drow. lcoef
+    (n-1, 4, ncol) and ltail (3, ncol) flattened (the kernels take flat tables: a reshape per call
+    costs more than the arithmetic of a small table)."""
     n = lx.shape[0]
     ncol = row.shape[0]
     if hc > math.exp(lx[n - 1]):
         t, dt = (0.0, 0.0) if math.isinf(hc) else _tau(hc)
         t0, t1, t2 = ltail[:ncol], ltail[ncol:2 * ncol], ltail[2 * ncol:3 * ncol]
-        for col in range(ncol):
-            row[col] = t0[col] + t * (t1[col] + t * t2[col])
+        for r in range(0, ranges.shape[0], 2):
+            for col in range(ranges[r], ranges[r + 1]):
+                row[col] = t0[col] + t * (t1[col] + t * t2[col])
         for col in range(d_lo, d_hi):
             drow[col - d_lo] = (t1[col] + 2.0 * t * t2[col]) * dt
         return
     k, d = _locate(lx, math.log(hc))
+    for r in range(0, ranges.shape[0], 2):
+        lo, m = ranges[r], ranges[r + 1] - ranges[r]
+        o = 4 * k * ncol + lo
+        c0, c1, c2 = lcoef[o:o + m], lcoef[o + ncol:o + ncol + m], lcoef[o + 2 * ncol:o + 2 * ncol + m]
+        c3 = lcoef[o + 3 * ncol:o + 3 * ncol + m]
+        dst = row[lo:lo + m]
+        for col in range(m):
+            dst[col] = c0[col] + d * (c1[col] + d * (c2[col] + d * c3[col]))
     o = 4 * k * ncol
-    c0, c1, c2, c3 = (lcoef[o:o + ncol], lcoef[o + ncol:o + 2 * ncol], lcoef[o + 2 * ncol:o + 3 * ncol],
-                      lcoef[o + 3 * ncol:o + 4 * ncol])
-    for col in range(ncol):
-        row[col] = c0[col] + d * (c1[col] + d * (c2[col] + d * c3[col]))
+    c1, c2, c3 = lcoef[o + ncol:o + 2 * ncol], lcoef[o + 2 * ncol:o + 3 * ncol], lcoef[o + 3 * ncol:o + 4 * ncol]
     e1, e2, e3 = c1[d_lo:d_hi], c2[d_lo:d_hi], c3[d_lo:d_hi]
     for col in range(e1.shape[0]):
         drow[col] = (e1[col] + d * (2.0 * e2[col] + 3.0 * d * e3[col])) / hc
@@ -132,27 +142,62 @@ def _weights(tab, m, breaks, x, w):
     return int(tab[o + 4 * m]), w[:m]
 
 
+@njit(cache=True, fastmath=False)
+def _fold(first, w, n_full, we, wo):
+    """The B-spline weights w of coefficients first.. on a mirrored node axis of n_full coefficients
+    (0: not mirrored), on the half the tables keep (`_kernel_columns`): coefficient j is kept one
+    j - n_full // 2 for j >= n_full // 2, else the mirror of kept one n_full - 1 - j - n_full // 2,
+    whose odd columns change sign. Returns (first kept, weights of the even columns, of the odd)."""
+    if n_full == 0:
+        return first, w, w
+    half = n_full // 2
+    lo, hi = n_full, -1
+    for q in range(w.shape[0]):
+        j = first + q
+        k = j - half if j >= half else n_full - 1 - j - half
+        lo, hi = min(lo, k), max(hi, k)
+    m = hi - lo + 1
+    we[:m] = 0.0
+    wo[:m] = 0.0
+    for q in range(w.shape[0]):
+        j = first + q
+        if j >= half:
+            we[j - half - lo] += w[q]
+            wo[j - half - lo] += w[q]
+        else:
+            we[n_full - 1 - j - half - lo] += w[q]
+            wo[n_full - 1 - j - half - lo] -= w[q]
+    return lo, we[:m], wo[:m]
+
+
 @njit(cache=True, fastmath=False, inline="always")
-def _add_polynomial(src, o, stride, n, d, w, dst, cubic):
-    """dst[:n] += w p(d), p the cubic (quadratic) whose ascending coefficients start at src[o],
-    src[o + stride], ...; each slice indexed from 0 (no wrap-around test), so the loop vectorises."""
-    s0, s1, s2 = src[o:o + n], src[o + stride:o + stride + n], src[o + 2 * stride:o + 2 * stride + n]
-    if cubic:
-        s3 = src[o + 3 * stride:o + 3 * stride + n]
-        for m in range(n):
-            dst[m] += w * (s0[m] + d * (s1[m] + d * (s2[m] + d * s3[m])))
-    else:
-        for m in range(n):
-            dst[m] += w * (s0[m] + d * (s1[m] + d * s2[m]))
+def _add_polynomial(src, o, stride, n, n_even, d, w, v, dst, cubic):
+    """dst[m] += (w for m < n_even, else v) p_m(d) for m < n, p_m the cubic (quadratic) whose
+    ascending coefficients are src[o + m], src[o + m + stride], ...; each slice indexed from 0 (no
+    wrap-around test), so the loops vectorise."""
+    for lo, hi, x in ((0, n_even, w), (n_even, n, v)):
+        if x == 0.0:
+            continue
+        k = o + lo
+        s0, s1, s2 = src[k:o + hi], src[k + stride:o + stride + hi], src[k + 2 * stride:o + 2 * stride + hi]
+        out = dst[lo:hi]
+        if cubic:
+            s3 = src[k + 3 * stride:o + 3 * stride + hi]
+            for m in range(hi - lo):
+                out[m] += x * (s0[m] + d * (s1[m] + d * (s2[m] + d * s3[m])))
+        else:
+            for m in range(hi - lo):
+                out[m] += x * (s0[m] + d * (s1[m] + d * s2[m]))
 
 
 @njit(cache=True, fastmath=False)
-def _node_row(ax, coef, tail, shape, f1, w1, f2, w2, f3, w3, cols, dest, hc, row, acc):
+def _node_row(ax, coef, tail, shape, f1, w1, v1, f2, w2, v2, f3, w3, v3, cols, dest, hc, row, acc):
     """Add to columns of row their interpolation over nodes: the height spline of every B-spline
     coefficient (coef (n-1, A, B, C, 4, ncol), tail (A, B, C, 3, ncol), both flattened; shape =
-    (A, B, C, ncol)) weighted by the B-spline values w1, w2, w3 of coefficients f1.., f2.., f3..
-    on the three axes. cols = (lo1, hi1, lo2, hi2): the two column ranges evaluated; dest: their
-    places in row; acc: scratch (>= both)."""
+    (A, B, C, ncol)) weighted by the B-spline values of coefficients f1.., f2.., f3.. on the
+    three axes: w1, w2, w3 for the columns lo1..hi1, v1, v2, v3 for lo2..hi2 (cols, with hi1 =
+    lo2; the even and odd columns of a mirrored axis, `_fold`). dest: the columns' places in row;
+    acc: scratch."""
     n = ax.shape[0]
     stride = shape[3]
     cubic = not hc > math.exp(ax[n - 1])
@@ -165,24 +210,19 @@ def _node_row(ax, coef, tail, shape, f1, w1, f2, w2, f3, w3, cols, dest, hc, row
     else:
         d = 0.0 if math.isinf(hc) else _tau(hc)[0]
         flat = tail
-    lo1, hi1, lo2, hi2 = cols[0], cols[1], cols[2], cols[3]
-    n1, n2 = hi1 - lo1, hi2 - lo2
-    acc1, acc2 = acc[:n1], acc[n1:n1 + n2]
-    acc1[:] = 0.0
-    acc2[:] = 0.0
+    lo, n_even, n = cols[0], cols[1] - cols[0], cols[3] - cols[0]
+    dst = acc[:n]
+    dst[:] = 0.0
     for a in range(w1.shape[0]):
         for b in range(w2.shape[0]):
             for c in range(w3.shape[0]):
                 w = w1[a] * w2[b] * w3[c]
-                if w == 0.0:
-                    continue
-                o = (f1 + a) * s_a + (f2 + b) * s_b + (f3 + c) * s_c
-                _add_polynomial(flat, o + lo1, stride, n1, d, w, acc1, cubic)
-                _add_polynomial(flat, o + lo2, stride, n2, d, w, acc2, cubic)
-    for m in range(n1):
-        row[dest[lo1 + m]] += acc1[m]
-    for m in range(n2):
-        row[dest[lo2 + m]] += acc2[m]
+                v = v1[a] * v2[b] * v3[c]
+                if w != 0.0 or v != 0.0:
+                    o = (f1 + a) * s_a + (f2 + b) * s_b + (f3 + c) * s_c
+                    _add_polynomial(flat, o + lo, stride, n, n_even, d, w, v, dst, cubic)
+    for m in range(n):
+        row[dest[lo + m]] += dst[m]
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -207,15 +247,20 @@ def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper, fq):
     u = nu[0]
     fq[:] = 0.0
     f, q, p_imp = fq[0:3], fq[3:6], fq[6:9]
+    first_order = dlam[0] != 0.0 or dlam[1] != 0.0 or dlam[2] != 0.0  # else the H terms in dlam are 0
     for i in range(6):
         for j in range(3):
-            m_ij = _mat(row, o_m, i, j) + _att(row, o_h, i, j, dlam)
-            p_imp[j] += m_ij * nu[i]
-            mw_ij = _mat(row, o_mw, i, j) + _att(row, o_hw, i, j, dlam)
-            nw_ij = _mat(row, o_nw, i, j) + _att(row, o_hnw, i, j, dlam)
+            m_ij = _mat(row, o_m, i, j)
+            mw_ij = _mat(row, o_mw, i, j)
+            nw_ij = _mat(row, o_nw, i, j)
             mh_ij = _mat(row, o_mh, i, j)
-            if paper:
-                mh_ij += _att(hh, 0, i, j, dlam)
+            if first_order:
+                m_ij += _att(row, o_h, i, j, dlam)
+                mw_ij += _att(row, o_hw, i, j, dlam)
+                nw_ij += _att(row, o_hnw, i, j, dlam)
+                if paper:
+                    mh_ij += _att(hh, 0, i, j, dlam)
+            p_imp[j] += m_ij * nu[i]
             f[j] -= (u * mw_ij + hdot * mh_ij + _att(row, o_h, i, j, lam_dot)) * nu[i]
             q[j] -= (u * nw_ij + hdot * _mat(row, o_mah, i, j) + _att(row, o_ha, i, j, lam_dot)) * nu[i]
     x = _cross(nu[0], nu[1], nu[2], p_imp[0], p_imp[1], p_imp[2])
@@ -240,7 +285,7 @@ def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper, fq):
 def _work_size(ncol, ncol_att, ncol_wake):
     """Scratch of one state: row, dH/dh (54), node accumulator, 4 weight buffers, nu, dlam,
     dlam/dt, loads."""
-    return ncol + 54 + max(ncol_att, ncol_wake) + 16 + 6 + 3 + 3 + 9
+    return ncol + 54 + max(ncol_att, ncol_wake) + 32 + 6 + 3 + 3 + 9
 
 
 @njit(cache=True, fastmath=False)
@@ -260,7 +305,7 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, sel, fl
     (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
      env, off, adest, wdest, ax, _) = tables[0]
     shapes = tables[1]
-    okf, okq, acols, wcols = sel[0], sel[1], sel[2:6], sel[6:10]
+    okf, okq, acols, wcols, lranges = sel[0], sel[1], sel[2:6], sel[6:10], sel[10:16]
     c, b, S, rho_ratio, rho = geo[0], geo[1], geo[2], geo[3], geo[4]
     paper, att_on, qs_flag, has_att, has_hdot, wake_on = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
     for x in (u, v, w, p, q, r, l0, l1, l2):
@@ -308,14 +353,15 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, sel, fl
     nacc = max(shapes[3], shapes[7])
     row, hh, acc = work[:ncol], work[ncol:o], work[o:o + nacc]
     o += nacc
-    wb = work[o:o + 16]
-    o += 16
+    wb = work[o:o + 32]
+    o += 32
     nu, dlam, lam_dot, fq = work[o:o + 6], work[o + 6:o + 9], work[o + 9:o + 12], work[o + 12:o + 21]
     # generalised velocity at the tensor origin
     x = _cross(p, q, r, ax_, ay_, az_)
     nu[0], nu[1], nu[2], nu[3], nu[4], nu[5] = u - x[0], v - x[1], w - x[2], p, q, r
     o_h = off[8]
-    _level_row(lx, lcoef, ltail, hc, row, o_h, o_h + 54, hh)
+    # dH/dh: the paper's sink-rate term
+    _level_row(lx, lcoef, ltail, hc, row, lranges, o_h, o_h + (54 if paper else 0), hh)
     for j in range(54):
         hh[j] /= c
     dlam[0], dlam[1], dlam[2] = l0, l1, l2 - 1.0
@@ -325,7 +371,7 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, sel, fl
     else:
         x = _cross(p, q, r, r_hp_rel[0], r_hp_rel[1], r_hp_rel[2])
         hd = -((nu[0] + x[0]) * l0 + (nu[1] + x[1]) * l1 + (nu[2] + x[2]) * l2)
-    one = wb[12:13]
+    one = wb[31:32]
     one[0] = 1.0
     if not att_on:
         dlam[:] = 0.0
@@ -333,7 +379,8 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, sel, fl
     elif (not paper) and has_att:
         f1, w1 = _weights(wt, shapes[8], tn, theta, wb[0:4])
         f2, w2 = _weights(wp, shapes[9], pn, phi, wb[4:8])
-        _node_row(ax, acoef, atail, shapes[0:4], f1, w1, f2, w2, 0, one, acols, adest, hc, row, acc)
+        f2, w2, v2 = _fold(f2, w2, shapes[14], wb[8:12], wb[12:16])
+        _node_row(ax, acoef, atail, shapes[0:4], f1, w1, w1, f2, w2, v2, 0, one, one, acols, adest, hc, row, acc)
         dlam[:] = 0.0  # the tensors are interpolated at this lambda
     if wake_on and not paper:
         # the rigid wake along the free stream of the tensor origin's velocity
@@ -343,7 +390,8 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, sel, fl
         f1, w1 = _weights(wtt, shapes[10], wtn, theta, wb[0:4])
         f2, w2 = _weights(wat, shapes[11], wan, a_o, wb[4:8])
         f3, w3 = _weights(wbt, shapes[12], wbn, b_o, wb[8:12])
-        _node_row(ax, wcoef, wtail, shapes[4:8], f1, w1, f2, w2, f3, w3, wcols, wdest, hc, row, acc)
+        f3, w3, v3 = _fold(f3, w3, shapes[15], wb[12:16], wb[16:20])
+        _node_row(ax, wcoef, wtail, shapes[4:8], f1, w1, w1, f2, w2, w2, f3, w3, v3, wcols, wdest, hc, row, acc)
     if qs_flag:
         hd = 0.0
         lam_dot[:] = 0.0
@@ -387,7 +435,8 @@ def _dim(ints, k, j):
 def _tables(fb, ints):
     """The packed model tables as flat views (`_pack`; the layout of ints in `Model._config`), and
     the shapes the kernels index them by: (A, B, C, ncol) of the attitude and the wake nodes, the
-    B-spline count of each node axis (theta, phi, theta_w, alpha_w, beta_w)."""
+    B-spline count of each node axis (theta, phi, theta_w, alpha_w, beta_w), the level row's
+    columns, the coefficient counts of the mirrored axes (phi, beta_w)."""
     ib0 = _INT_HEAD + 8 * (_N_FLOAT_TABLES + _N_INT_TABLES)
     ib = ints[ib0:]
     imeta = _INT_HEAD + 8 * _N_FLOAT_TABLES
@@ -402,7 +451,8 @@ def _tables(fb, ints):
          _flat(fb, ints, _INT_HEAD, 21))
     shapes = (_dim(ints, 3, 1), _dim(ints, 3, 2), _dim(ints, 3, 3), _dim(ints, 3, 5), _dim(ints, 9, 1),
               _dim(ints, 9, 2), _dim(ints, 9, 3), _dim(ints, 9, 5), _dim(ints, 5, 2), _dim(ints, 6, 2),
-              _dim(ints, 18, 2), _dim(ints, 11, 2), _dim(ints, 12, 2), _dim(ints, 1, 2))
+              _dim(ints, 18, 2), _dim(ints, 11, 2), _dim(ints, 12, 2), _dim(ints, 1, 2), ints[_N_SEL + 6],
+              ints[_N_SEL + 7])
     return f, shapes
 
 
@@ -417,7 +467,7 @@ def _evaluate_range(states, lo, hi, about_rel, fb, ints, geo, out, status, info)
     """States lo..hi-1 of states (n, 11): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot
     [m/s], into their rows out (n, 20), status (n,) and info (n, 2) (`_state`)."""
     tables = _tables(fb, ints)
-    sel, flags = ints[:10], ints[10:16] != 0
+    sel, flags = ints[:_N_SEL], ints[_N_SEL:_N_SEL + 6] != 0
     work = _scratch(tables)
     for n in range(lo, hi):
         s = states[n]
@@ -467,7 +517,7 @@ def _loads_one(v_b, omega_b, lambda_b, h, hdot, about, fb, ints, geo, out):
     if not (math.isfinite(rx) and math.isfinite(ry) and math.isfinite(rz)):
         return 12, 0.0, 0.0
     return _state(v_b[0], v_b[1], v_b[2], omega_b[0], omega_b[1], omega_b[2], lambda_b[0], lambda_b[1], lambda_b[2], h,
-                  hdot, rx, ry, rz, tables, ints[:10], ints[10:16] != 0, geo, _scratch(tables), out)
+                  hdot, rx, ry, rz, tables, ints[:_N_SEL], ints[_N_SEL:_N_SEL + 6] != 0, geo, _scratch(tables), out)
 
 
 @njit(cache=True, fastmath=False)
@@ -480,7 +530,7 @@ def _coefficients_one(hc, alpha, beta, theta, phi, p_hat, q_hat, r_hat, fb, ints
     o = np.zeros(20)
     # frames.body_velocity, dimensional_rates, ground_normal
     st, i0, i1 = _state(ca * cb, sb, sa * cb, p_hat / b, q_hat / c, r_hat / b, -math.sin(theta), math.sin(phi) * ct,
-                        math.cos(phi) * ct, hc * c, 0.0, 0.0, 0.0, 0.0, tables, ints[:10], ints[10:16] != 0, geo,
+                        math.cos(phi) * ct, hc * c, 0.0, 0.0, 0.0, 0.0, tables, ints[:_N_SEL], ints[_N_SEL:_N_SEL + 6] != 0, geo,
                         _scratch(tables), o)
     return st, i0, i1, o[19], o[6], o[7], o[8], o[9], o[10], o[11], o[12], o[13], o[14], o[15]
 
@@ -568,7 +618,8 @@ class Model:
             data = np.concatenate(parts, axis=3) - level[:, None, None, :]
             solved = (ds["attitude_sampled"].values != 0 if "attitude_sampled" in ds
                       else np.ones(data.shape[:3], bool))
-            if int(at["roll_symmetric"]) and ph[0] >= 0.0 and ph.size > 1:
+            mirrored = bool(int(at["roll_symmetric"]) and ph[0] >= 0.0 and ph.size > 1)
+            if mirrored:
                 k0 = 1 if ph[0] == 0.0 else 0
                 data = np.concatenate([data[:, :, k0:][:, :, ::-1] * signs, data], axis=2)
                 solved = np.concatenate([solved[:, :, k0:][:, :, ::-1], solved], axis=2)
@@ -588,21 +639,16 @@ class Model:
                 dest.append(np.arange(slices[f].start, slices[f].stop))
                 att_slices[f] = slice(start, start + n)
                 start += n
-            # the kernels read only what the loads use, and no column that is zero at every node (a
-            # planar wing has many): the tensors the loads use, then each integration's K, then Ma
-            # (the apparent mass's); each selection two contiguous ranges
-            live = _live_columns(self._acoef, self._atail)
-            groups = [[f for f in TENSORS + SINK if f != "Ma"]] + [[f"K_F_{i}", f"K_Q_{i}"] for i in INTEGRATIONS] \
-                + [["Ma"]]
-            order = [[c for f in g for c in range(att_slices[f].start, att_slices[f].stop) if live[c]] for g in groups]
-            bounds = np.cumsum([0] + [len(o) for o in order])
-            keep = np.array(sum(order, []), dtype=np.int64)
-            self._acoef = np.ascontiguousarray(self._acoef[..., keep])
-            self._atail = np.ascontiguousarray(self._atail[..., keep])
-            self._adest = np.concatenate(dest).astype(np.int64)[keep]
-            self._acols = {i: np.array([0, bounds[1], bounds[1 + m], bounds[2 + m]], dtype=np.int64)
-                           for m, i in enumerate(INTEGRATIONS)}
-            self._acols_inertia = np.array([0, bounds[1], bounds[-2], bounds[-1]], dtype=np.int64)
+            # the loads of each integration read the tensors they use and its K; the apparent mass M, Ma
+            used = [f for f in TENSORS + SINK if f != "Ma"]
+            groups = {i: used + [f"K_F_{i}", f"K_Q_{i}"] for i in INTEGRATIONS}
+            groups["inertia"] = ["M", "Ma"]
+            groups = {k: np.concatenate([np.arange(att_slices[f].start, att_slices[f].stop) for f in fams])
+                      for k, fams in groups.items()}
+            self._acoef, self._atail, self._adest, cols, self._phi_fold = _kernel_columns(
+                self._acoef, self._atail, np.concatenate(dest).astype(np.int64), groups, signs, 1 if mirrored else None)
+            self._acols_inertia = cols.pop("inertia")
+            self._acols = cols
         else:
             self._acoef, self._atail = np.zeros((1, 1, 1, 1, 4, 1)), np.zeros((1, 1, 1, 3, 1))
             self._theta_nodes = self._phi_nodes = np.zeros(1)
@@ -611,6 +657,7 @@ class Model:
             self._adest = np.zeros(1, dtype=np.int64)
             self._acols = {i: np.zeros(4, dtype=np.int64) for i in INTEGRATIONS}
             self._acols_inertia = np.zeros(4, dtype=np.int64)
+            self._phi_fold = 0
         self._ax = np.log(hs_att)  # the breaks of _node_splines (HeightSpline.x)
         # free-stream-wake correction of K on (alpha_w, beta_w) nodes at lambda0, beta mirrored
         self.has_wake = "dK_F_pressure_jump" in ds
@@ -640,23 +687,18 @@ class Model:
             self._wtt, self._wat, self._wbt = (axis.table() for axis in axes)
             wdest = np.concatenate([np.arange(slices[k[1:]].start, slices[k[1:]].stop)
                                     for k in WAKE_NAMES]).astype(np.int64)
-            # WAKE_NAMES is ordered (dK_F, dK_Q) per integration: one range each, of its live columns
-            live = _live_columns(self._wcoef, self._wtail)
+            # WAKE_NAMES is ordered (dK_F, dK_Q) per integration
             w = 2 * (data.shape[4] // len(WAKE_NAMES))
-            order = [np.flatnonzero(live[w * m:w * (m + 1)]) + w * m for m in range(len(INTEGRATIONS))]
-            bounds = np.cumsum([0] + [o.size for o in order])
-            keep = np.concatenate(order)
-            self._wcoef = np.ascontiguousarray(self._wcoef[..., keep])
-            self._wtail = np.ascontiguousarray(self._wtail[..., keep])
-            self._wdest = wdest[keep]
-            self._wcols = {i: np.array([bounds[m], bounds[m + 1], 0, 0], dtype=np.int64)
-                           for m, i in enumerate(INTEGRATIONS)}
+            groups = {i: np.arange(w * m, w * (m + 1)) for m, i in enumerate(INTEGRATIONS)}
+            self._wcoef, self._wtail, self._wdest, self._wcols, self._beta_fold = _kernel_columns(
+                self._wcoef, self._wtail, wdest, groups, signs, 2 if bn.size > 1 else None)
         else:
             self._wcoef, self._wtail = np.zeros((1, 1, 1, 1, 4, 1)), np.zeros((1, 1, 1, 3, 1))
             self._wtn = self._wan = self._wbn = np.zeros(1)
             self._wtt = self._wat = self._wbt = SplineAxis.build([0.0]).table()
             self._wdest = np.zeros(1, dtype=np.int64)
             self._wcols = {i: np.zeros(4, dtype=np.int64) for i in INTEGRATIONS}
+            self._beta_fold = 0
         self.wake_model = str(at.get("wake_model", ""))
         self.points = ds["lattice_points"].values.astype(float)
         self.point_surface = ds["lattice_point_surface"].values.astype(int)
@@ -708,7 +750,14 @@ class Model:
             raise ValueError(f"rho must be finite and > 0 kg/m^3, got {rho!r}")
         wake_on = self.has_wake and wake != "body_x" and model == "full"
         flags = np.array([model == "paper", key[2], key[3], self.has_attitude, has_hdot, wake_on], dtype=np.bool_)
-        ints = np.concatenate([self._sel[integration], flags.astype(np.int64), self._fm.reshape(-1),
+        # the level families a model reads (`_loads`): M, Mw, Nw; paper Mh..Ha; full H..Mas (H, Hw, HNw:
+        # the first-order attitude effect when there are no nodes) and the integration's K
+        sl = self._slices
+        ranges = ([0, sl["Nw"].stop, sl["Mh"].start, sl["Ha"].stop, 0, 0] if model == "paper" else
+                  [0, sl["Nw"].stop, sl["H"].start, sl["Mas"].stop, sl[f"K_F_{integration}"].start,
+                   sl[f"K_Q_{integration}"].stop])
+        ints = np.concatenate([self._sel[integration], np.array(ranges, dtype=np.int64), flags.astype(np.int64),
+                               np.array([self._phi_fold, self._beta_fold], dtype=np.int64), self._fm.reshape(-1),
                                self._im.reshape(-1), self._ib])
         cfg = (np.array([self.c, self.b, self.S, r / self.rho, r]), ints)
         if len(self._configs) < 256:  # a handful of combinations in practice; rho may vary
@@ -840,14 +889,17 @@ class Model:
         lam = np.array([0.0, 0.0, 1.0]) if lambda_b is None else np.asarray(lambda_b, float)
         hc = float(h) / self.c
         row = np.empty(self._lcoef.shape[2])
-        _level_row(self._lx, self._lcoef.reshape(-1), self._ltail.reshape(-1), hc, row, 0, 0, np.zeros(0))
+        _level_row(self._lx, self._lcoef.reshape(-1), self._ltail.reshape(-1), hc, row,
+                   np.array([0, row.size], dtype=np.int64), 0, 0, np.zeros(0))
         if self.has_attitude and lambda_b is not None:
             th, ph = math.asin(-lam[0]), math.atan2(lam[1], lam[2])
             f1, w1 = _weights(self._wt.reshape(-1), self._wt.shape[2], self._tn, th, np.empty(4))
             f2, w2 = _weights(self._wp.reshape(-1), self._wp.shape[2], self._pn, ph, np.empty(4))
+            f2, w2, v2 = _fold(f2, w2, self._phi_fold, np.empty(4), np.empty(4))
             shape = tuple(int(x) for x in self._acoef.shape[1:4] + self._acoef.shape[-1:])
-            _node_row(self._ax, self._acoef.reshape(-1), self._atail.reshape(-1), shape, f1, w1, f2, w2, 0, np.ones(1),
-                      self._acols_inertia, self._adest, hc, row, np.empty(self._acoef.shape[-1]))  # increments over level
+            one = np.ones(1)
+            _node_row(self._ax, self._acoef.reshape(-1), self._atail.reshape(-1), shape, f1, w1, w1, f2, w2, v2, 0, one,
+                      one, self._acols_inertia, self._adest, hc, row, np.empty(self._acoef.shape[-1]))  # increments
         a = np.concatenate([row[self._slices["M"]].reshape(6, 3), row[self._slices["Ma"]].reshape(6, 3)], axis=1)
         pt = self.moment_point if about is None else np.asarray(about, float)
         d = self.origin - pt
@@ -870,20 +922,25 @@ class Model:
         evaluate, for an exporter that writes them out exactly."""
         if integration not in INTEGRATIONS:
             raise ValueError(f"integration must be one of {INTEGRATIONS}, got {integration!r}")
-        lo1, hi1, lo2, hi2 = self._acols[integration]
-        acols = np.r_[lo1:hi1, lo2:hi2]
+        def selection(cols):  # the columns of a selection, and which change sign under the mirror
+            lo1, hi1, lo2, hi2 = cols
+            return np.r_[lo1:hi1, lo2:hi2], np.r_[np.zeros(hi1 - lo1, bool), np.ones(hi2 - lo2, bool)]
+
+        acols, odd = selection(self._acols[integration])
         level = HeightPieces(self._lx, self._lcoef, self._ltail)
-        att = HeightPieces(self._ax, self._acoef[:, :, :, 0][..., acols], self._atail[:, :, 0][..., acols]) \
+        att = HeightPieces(self._ax, _unfold(self._acoef[:, :, :, 0][..., acols], 2, self._phi_fold, odd),
+                           _unfold(self._atail[:, :, 0][..., acols], 1, self._phi_fold, odd)) \
             if self.has_attitude else None
         axes = (AxisPieces(self._tn, self._wt), AxisPieces(self._pn, self._wp))
         wake = wake_axes = None
         wdest = np.zeros(0, dtype=np.int64)
         if self.has_wake:
-            lo, hi = self._wcols[integration][:2]
-            wake = HeightPieces(self._ax, self._wcoef[..., lo:hi], self._wtail[..., lo:hi])
+            wcols, odd = selection(self._wcols[integration])
+            wake = HeightPieces(self._ax, _unfold(self._wcoef[..., wcols], 3, self._beta_fold, odd),
+                                _unfold(self._wtail[..., wcols], 2, self._beta_fold, odd))
             wake_axes = tuple(AxisPieces(b, t) for b, t in ((self._wtn, self._wtt), (self._wan, self._wat),
                                                             (self._wbn, self._wbt)))
-            wdest = self._wdest[lo:hi]
+            wdest = self._wdest[wcols]
         return ModelTerms(level, att, self._adest[acols] if self.has_attitude else np.zeros(0, dtype=np.int64), axes,
                           wake, wdest, wake_axes)
 
@@ -891,25 +948,71 @@ class Model:
 _UPPER = np.triu_indices(6)
 
 
-def _live_columns(coef, tail) -> np.ndarray:
-    """(ncol,) bool: the columns of node tables (..., ncol) not zero at every node and height."""
-    return (np.any(coef.reshape(-1, coef.shape[-1]) != 0.0, axis=0)
+def _kernel_columns(coef, tail, dest, groups, parity, fold_axis):
+    """Node tables (coef (n-1, A, B, C, 4, ncol), tail (A, B, C, 3, ncol); dest (ncol,) their
+    places in the row) as the kernels read them:
+
+    - each selection of groups (name -> column indices) holds only its columns that are not zero at
+      every node and height (a planar wing has many), the ones even under the mirror first, then the
+      odd ones (parity: +-1 per column); a column may sit in several selections;
+    - along the mirrored node axis fold_axis (0, 1, 2: A, B, C; None: no mirror) only the second
+      half of the B-spline coefficients is kept: the kernels take the first half as its mirror, the
+      odd columns with their sign changed (`_fold`): a kernel reads a third (wake, 3 coefficients) to
+      a quarter (roll, near zero) less.
+
+    Returns coef, tail, dest, {name: (lo_even, hi_even, lo_odd, hi_odd)} and the mirrored axis's
+    coefficient count (0: none)."""
+    live = (np.any(coef.reshape(-1, coef.shape[-1]) != 0.0, axis=0)
             | np.any(tail.reshape(-1, tail.shape[-1]) != 0.0, axis=0))
+    order, cols = [], {}
+    for name, columns in groups.items():
+        c = [int(k) for k in columns if live[k]]
+        even = [k for k in c if fold_axis is None or parity[k] > 0]
+        odd = [k for k in c if fold_axis is not None and parity[k] < 0]
+        lo = len(order)
+        order += even
+        mid = len(order)
+        order += odd
+        cols[name] = np.array([lo, mid, mid, len(order)], dtype=np.int64)  # adjacent: `_node_row` reads them as one
+    keep = np.array(order, dtype=np.int64)
+    coef, tail = coef[..., keep], tail[..., keep]
+    n_full = 0
+    if fold_axis is not None:
+        n_full = coef.shape[fold_axis + 1]
+        kept = np.arange(n_full // 2, n_full)
+        coef, tail = np.take(coef, kept, axis=fold_axis + 1), np.take(tail, kept, axis=fold_axis)
+    return np.ascontiguousarray(coef), np.ascontiguousarray(tail), dest[keep], cols, n_full
+
+
+def _unfold(coef, axis, n_full, odd):
+    """The full B-spline coefficients along a mirrored axis from the half kept (`_kernel_columns`):
+    odd (ncol,) bool marks the columns that change sign."""
+    if n_full == 0:
+        return coef
+    mirror = np.flip(np.take(coef, np.arange(n_full % 2, coef.shape[axis]), axis=axis), axis=axis)
+    return np.concatenate([np.where(odd, -mirror, mirror), coef], axis=axis)
 
 
 def _support_points(points) -> np.ndarray:
     """Ascending indices of the lattice points that can be the lowest for some ground normal: the
-    convex hull's vertices (a linear function takes its minimum over the hull at a vertex; where
-    points of a face tie with it, the vertex is the one named). All points when the set is flat (a
-    planar wing), which has no 3-D hull."""
+    vertices of their convex hull (a linear function takes its minimum over the hull at a vertex;
+    where points of a face tie with it, the vertex is the one named). A flat lattice (a planar
+    wing) has a hull in its plane; a straight one, two ends."""
     from scipy.spatial import ConvexHull, QhullError
 
     points = np.asarray(points, float)
+    centred = points - points.mean(axis=0)
+    _, sv, vt = np.linalg.svd(centred, full_matrices=False)
+    dims = int(np.sum(sv > 1e-12 * max(sv[0], 1e-300)))
     try:
-        hull = ConvexHull(points)
-    except (QhullError, ValueError):
+        if dims == 3:
+            return np.sort(ConvexHull(points).vertices).astype(np.int64)
+        if dims == 2:
+            return np.sort(ConvexHull(centred @ vt[:2].T).vertices).astype(np.int64)
+    except QhullError:
         return np.arange(points.shape[0])
-    return np.sort(hull.vertices).astype(np.int64)
+    along = centred @ vt[0]
+    return np.unique([int(np.argmin(along)), int(np.argmax(along))]).astype(np.int64)
 
 
 def _node_splines(hs, data, free, solved=None, axes=()):

@@ -1,6 +1,6 @@
-"""The lowest lattice point: the model scans the lattice's convex hull, and finds what a scan of every
-point finds (the shipped reference vehicle: wing with anhedral, fin, T-tail; and the planar delta,
-which has no 3-D hull)."""
+"""The lowest lattice point: the model scans the vertices of the lattice's convex hull, and finds what
+a scan of every point finds (the shipped reference vehicle: wing with anhedral, fin, T-tail; and the
+planar delta, whose hull lies in its plane)."""
 
 import math
 from pathlib import Path
@@ -26,9 +26,10 @@ def _brute(model, h, lam):
     return z.min(), z
 
 
-def test_hull_clearance_is_the_lowest_of_all_points(vehicle_model):
-    m = vehicle_model
-    assert 4 <= m._support.size < m.points.shape[0] // 10  # the hull is a small part of the lattice
+@pytest.mark.parametrize("which", ["vehicle", "planar delta"])
+def test_hull_clearance_is_the_lowest_of_all_points(which, vehicle_model, delta_db):
+    m = vehicle_model if which == "vehicle" else delta_db[3]
+    assert 3 <= m._support.size < m.points.shape[0] // 10  # the hull is a small part of the lattice
     rng = np.random.default_rng(3)
     for _ in range(300):
         theta, phi = rng.uniform(-0.6, 0.6), rng.uniform(-1.2, 1.2)
@@ -55,8 +56,3 @@ def test_kernel_clearance_and_contact_agree_with_the_scan(vehicle_model):
             m.loads(v, np.zeros(3), lam, -low - 0.01)
         assert z[exc.value.index] == pytest.approx(low, abs=1e-12)
         assert exc.value.index == m.clearance(-low - 0.01, lam)["index"]
-
-
-def test_planar_lattice_scans_every_point(delta_db):
-    _, _, _, m = delta_db
-    assert np.ptp(m.points[:, 2]) == 0.0 and m._support.size == m.points.shape[0]
