@@ -54,7 +54,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, types
 
 from .errors import ContactError, EnvelopeError
 from .schema import ATTITUDE_FAMILIES, INTEGRATIONS, K_NAMES, SINK, TENSORS, WAKE_NAMES
@@ -520,7 +520,9 @@ def _loads_one(v_b, omega_b, lambda_b, h, hdot, about, fb, ints, geo, out):
                   hdot, rx, ry, rz, tables, ints[:_N_SEL], ints[_N_SEL:_N_SEL + 6] != 0, geo, _scratch(tables), out)
 
 
-@njit(cache=True, fastmath=False)
+# typed: the dispatcher converts a Python int to float itself, faster than float() of each argument
+@njit((types.float64,) * 8 + (types.float64[::1], types.int64[::1], types.float64[::1]), cache=True,
+      fastmath=False)
 def _coefficients_one(hc, alpha, beta, theta, phi, p_hat, q_hat, r_hat, fb, ints, geo):
     """`Model.coefficients` of one state (V = 1, moments about the tensor origin): (status, info 0,
     info 1, clearance [m]) and CL, CD, CY, Cx, Cy, Cz, Cl, Cm, Cn, gamma."""
@@ -859,14 +861,16 @@ class Model:
         if cfg is None:
             cfg = self._coefficient_configs[(model, integration, attitude_effect, quasi_steady, wake)] = \
                 self._config(model, integration, attitude_effect, quasi_steady, wake, None, False)
-        hc = float(h_over_c)
-        if not hc > 0:
-            raise ValueError(f"h/c must be > 0 (or inf for free air), got {h_over_c!r}")
-        a = float(alpha)
-        v = _coefficients_one(hc, a, float(beta), a if theta is None else float(theta), float(phi), float(p_hat),
-                              float(q_hat), float(r_hat), self._fb, cfg[1], cfg[0])
+        try:
+            v = _coefficients_one(h_over_c, alpha, beta, alpha if theta is None else theta, phi, p_hat, q_hat, r_hat,
+                                  self._fb, cfg[1], cfg[0])
+        except TypeError:
+            raise TypeError("h/c, alpha, beta, theta, phi and the rates must be numbers, got "
+                            f"{(h_over_c, alpha, beta, theta, phi, p_hat, q_hat, r_hat)!r}") from None
         if v[0]:
-            self._raise(int(v[0]), v[1:3], v[3], hc * self.c)
+            if not h_over_c > 0:
+                raise ValueError(f"h/c must be > 0 (or inf for free air), got {h_over_c!r}")
+            self._raise(int(v[0]), v[1:3], v[3], h_over_c * self.c)
         return {"CL": v[4], "CD": v[5], "CY": v[6], "Cx": v[7], "Cy": v[8], "Cz": v[9], "Cl": v[10], "Cm": v[11],
                 "Cn": v[12], "gamma": v[13]}
 
