@@ -293,7 +293,7 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, sel, fl
     """Loads of one state: velocity (u, v, w) [m/s] of the moment point, rates (p, q, r) [rad/s],
     ground normal (l0, l1, l2), height h [m] of the height point and its rate hdot [m/s] (used
     when flags[4]), the moment point (ax_, ay_, az_) [m] from the tensor origin. tables: `_tables`;
-    sel = (okf, okq, acols (4), wcols (4)) of the integration; flags = (paper, attitude_effect,
+    sel = (okf, okq, acols (4), wcols (4), level ranges (6)) of the model; flags = (paper, attitude_effect,
     quasi_steady, has_att, has_hdot, free-stream wake correction); geo = (c, b, S, rho_ratio, rho);
     env (a table) = (h/c low, theta low, high, phi low, high, alpha low, high, beta low, high)
     [rad], least clearance [m]; work: scratch (`_work_size`). Returns (status, info 0, info 1):

@@ -354,6 +354,14 @@ def grid_velocity(points, nodes, span_g, chord_g, port, star, rc, core="cutoff")
     return out.T.copy()
 
 
+def lattice_grids(grids, g_seg):
+    """Per surface (nodes, span_g, chord_g, port, star) of a lattice as vortex grids (`Lattice.ring_grids`,
+    nodes in any axes) carrying the net segment strengths g_seg (`vlm.forces.segment_strengths`)."""
+    for nodes, span, chord in grids:
+        ns = nodes.shape[1] - 1
+        yield nodes, g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1), np.arange(ns), np.arange(1, ns + 1)
+
+
 def grid_segments(nodes, span_g, chord_g, port, star):
     """The segments (a, b, gamma) of a vortex grid (`_grid_velocity`'s layout), spanwise then chordwise."""
     a = np.concatenate([nodes[:, port].reshape(-1, 3), nodes[:-1].reshape(-1, 3)])

@@ -31,10 +31,10 @@ import numpy as np
 import scipy.linalg as sla
 
 from .errors import InputError
-from .forces import (Loads, checked_le_model, coefficients, integrate_rings, segment_midpoints, trefftz_drag,
-                     with_le_separation)
+from .forces import (Loads, checked_le_model, coefficients, integrate_rings, segment_midpoints, segment_strengths,
+                     trefftz_drag, with_le_separation)
 from .ground import Ground, check_clearance
-from .kernels import ring_normalwash_matrix, ring_velocity
+from .kernels import grid_velocity, lattice_grids, ring_normalwash_matrix, ring_velocity
 
 EMPTY_RINGS = np.zeros((0, 4, 3))
 #: the share of the machine's memory a solve may take by default (the command line's --max-memory)
@@ -249,9 +249,19 @@ class SteadySystem:
         return corners, images, g
 
     def velocity(self, points, gamma) -> np.ndarray:
-        """Velocity (M, 3) induced at points by lattice, wake and images [m/s]."""
-        corners, images, g = self.all_rings(np.asarray(gamma, float))
-        return ring_velocity(np.ascontiguousarray(points, dtype=float), corners, g, images, self.rc)
+        """Velocity (M, 3) induced at points by lattice, wake and images [m/s]. The lattice (and its
+        image) as grids of its unique segments, each with the net strength of its rings: half the
+        Biot-Savart evaluations of ring by ring; the wake ring by ring."""
+        gamma = np.asarray(gamma, float)
+        points = np.ascontiguousarray(points, dtype=float)
+        lat = self.lattice
+        v = ring_velocity(points, self.wake.corners, gamma[lat.te_ring],
+                          self.wake_image if self.ground is not None else EMPTY_RINGS, self.rc)
+        for nodes, sg, cg, port, star in lattice_grids(lat.ring_grids(), segment_strengths(lat, gamma)):
+            v += grid_velocity(points, nodes, sg, cg, port, star, self.rc)
+            if self.ground is not None:  # the image: reflected, with the opposite sense
+                v -= grid_velocity(points, self.ground.images(nodes), sg, cg, port, star, self.rc)
+        return v
 
 
 def influence_matrix(lattice, wake: Wake, ground: Ground | None, rc: float):

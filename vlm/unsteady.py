@@ -55,7 +55,7 @@ from .forces import (checked_le_model, coefficients, integrate_rings, segment_mi
                      with_le_separation)
 from .fmm import fmm3d, segment_velocity_fmm
 from .ground import Ground
-from .kernels import (CORES, grid_segments, grid_velocity, reflect_points, ring_normalwash_matrix,
+from .kernels import (CORES, grid_segments, grid_velocity, lattice_grids, reflect_points, ring_normalwash_matrix,
                       segment_velocity)
 from .steady import FlightCondition, SteadySettings, solve_steady
 
@@ -525,21 +525,13 @@ def _segment_set(a, b, g, ground):
     return a, b, g
 
 
-def _lattice_grids(grids, g_seg):
-    """Per surface (nodes, span_g, chord_g, port, star) of the lattice as vortex grids
-    (`Lattice.ring_grids`, here with the nodes in Earth axes) carrying the net segment strengths g_seg."""
-    for nodes, span, chord in grids:
-        ns = nodes.shape[1] - 1
-        yield nodes, g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1), np.arange(ns), np.arange(1, ns + 1)
-
-
 def _lattice_velocity(points, grids, g_seg, rc, core, ground=False, image_only=False):
     """Velocity at points of the lattice (and with the ground its image; or the image alone) as grids of
-    its unique segments, each carrying the net strength g_seg of its rings (`_lattice_grids`): half the
+    its unique segments, each carrying the net strength g_seg of its rings (`vlm.kernels.lattice_grids`): half the
     Biot-Savart evaluations of ring by ring, node vectors shared by four segments. The image has
     strength -g_seg (and image_only returns its velocity, with that sign)."""
     v = np.zeros((len(points), 3))
-    for nodes, sg, cg, port, star in _lattice_grids(grids, g_seg):
+    for nodes, sg, cg, port, star in lattice_grids(grids, g_seg):
         if not image_only:
             v += grid_velocity(points, nodes, sg, cg, port, star, rc, core)
         if ground or image_only:
@@ -787,7 +779,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                 pts = wk.nodes.reshape(-1, 3)
                 if use_fmm:
                     lat_segs = [_segment_set(*grid_segments(*grid), settings.ground)
-                                for grid in _lattice_grids(grids_e, g_seg)]
+                                for grid in lattice_grids(grids_e, g_seg)]
                     u = _fmm_velocity(pts, lat_segs + [wk.segments(settings.ground)], rc_w, settings, c)
                 else:
                     u = (_lattice_velocity(pts, grids_e, g_seg, rc_w, s_core, settings.ground)

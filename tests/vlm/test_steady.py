@@ -136,3 +136,29 @@ def test_bilinear_integration_is_the_loop_of_single_integrations(delta8):
             for got, want in ((bil["pj_force"][a, k], pj.force), (bil["pj_moment"][a, k], pj.moment),
                               (bil["kj_force"][a, k], kj.force), (bil["kj_moment"][a, k], kj.moment)):
                 assert np.allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+
+
+def test_induced_velocity_by_grids_equals_ring_by_ring():
+    """The steady system's induced velocity (the lattice and its image as grids of unique segments with
+    the net strengths of their rings, the wake ring by ring) equals the ring-by-ring sum of every ring
+    and image, at the segment midpoints (the force integration's points) and off them, in and out of
+    ground effect, on the reference vehicle's lattice (wing with anhedral, fin, T-tail)."""
+    from pathlib import Path
+
+    from vlm.forces import segment_midpoints
+    from vlm.geometry import load_geometry
+    from vlm.kernels import ring_velocity
+
+    lat = load_geometry(Path(__file__).parents[2] / "data" / "reference_vehicle.toml", n_chord=4, n_span=8)
+    rng = np.random.default_rng(4)
+    gamma = rng.normal(size=lat.n_rings)
+    mids = segment_midpoints(lat)
+    off = mids + rng.uniform(-0.05, 0.05, size=mids.shape)
+    direction = np.array([math.cos(0.08), 0.02, math.sin(0.08)])
+    for ground in (None, ground_from_attitude(lat, 0.8, 0.05, 0.1, "cg")):
+        system = assemble(lat, ground, direction / np.linalg.norm(direction))
+        corners, images, g = system.all_rings(gamma)
+        for pts in (mids, off):
+            rings = ring_velocity(pts, corners, g, images, system.rc)
+            got = system.velocity(pts, gamma)
+            assert np.max(np.abs(got - rings)) < 1e-12 * np.max(np.abs(rings))
