@@ -48,7 +48,7 @@ def test_flight_data_are_the_papers(vehicle):
 
 def test_free_air_derivatives_are_table_2(vehicle):
     """The file was chosen for these: CL_alpha 3.47, Cm_alpha -0.70 and Cm_q -4.20 per q c/(2V)
-    (-2.10 per q c/V, see the file's header); within 10% (measured 3.584, -0.700, -2.013)."""
+    (-2.10 per q c/V, see the file's header); within 10% (measured 3.550, -0.688, -1.992)."""
     d = longitudinal_derivatives(vehicle.lattice, None)
     print(f"free air: CL_alpha {d['CL_alpha']:.3f}, Cm_alpha {d['Cm_alpha']:.3f}, Cm_q {d['Cm_q']:.3f} per q c/V")
     t = PAPER_TABLE2["inf"]
@@ -62,12 +62,12 @@ IRODOV_HEIGHTS = (0.4, 1.0, 5.0, 50.0)
 
 
 def test_in_ground_effect_table_2_is_the_comparison_and_irodov_holds(vehicle):
-    """At h/c 1 (not fitted) CL_alpha, Cm_alpha and Cm_q are the paper's within 10% (measured 3.87,
-    -0.740, -4.06 per q c/(2V) against 3.70, -0.73, -4.03); CL_h is 0.41 of the paper's (-0.0172
+    """At h/c 1 (not fitted) CL_alpha, Cm_alpha and Cm_q are the paper's within 10% (measured 3.83,
+    -0.727, -4.02 per q c/(2V) against 3.70, -0.73, -4.03); CL_h is 0.40 of the paper's (-0.0170
     against -0.042: the file's nose-down root incidence, chosen for Irodov's criterion far from the
     ground, lowers the lift and with it the ground effect's gain). Ground effect grows toward the
-    ground: CL_alpha and |CL_h| larger at 0.4. Irodov's X_h - X_alpha > 0 (+0.12 at 0.4, +0.082 at
-    1, +0.0095 at 5, +0.016 at 50)."""
+    ground: CL_alpha and |CL_h| larger at 0.4. Irodov's X_h - X_alpha > 0 (+0.12 at 0.4, +0.081 at
+    1, +0.0090 at 5, +0.015 at 50)."""
     d = {h: longitudinal_derivatives(vehicle.lattice, h) for h in IRODOV_HEIGHTS}
     for h in (1.0, 0.4):
         t = PAPER_TABLE2[str(h)]
