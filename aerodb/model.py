@@ -283,17 +283,17 @@ def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper, fq):
 
 @njit(cache=True, fastmath=False, inline="always")
 def _work_size(ncol, ncol_att, ncol_wake):
-    """Scratch of one state: row, dH/dh (54), node accumulator, 4 weight buffers, nu, dlam,
-    dlam/dt, loads."""
+    """Scratch of one state: row, dH/dh (54), node accumulator, the node axes' weights (32), nu,
+    dlam, dlam/dt, loads."""
     return ncol + 54 + max(ncol_att, ncol_wake) + 32 + 6 + 3 + 3 + 9
 
 
 @njit(cache=True, fastmath=False)
-def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, sel, flags, geo, work, out):
+def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, geo, work, out):
     """Loads of one state: velocity (u, v, w) [m/s] of the moment point, rates (p, q, r) [rad/s],
     ground normal (l0, l1, l2), height h [m] of the height point and its rate hdot [m/s] (used
-    when flags[4]), the moment point (ax_, ay_, az_) [m] from the tensor origin. tables: `_tables`;
-    sel = (okf, okq, acols (4), wcols (4), level ranges (6)) of the model; flags = (paper, attitude_effect,
+    when flags[4]), the moment point (ax_, ay_, az_) [m] from the tensor origin. tables: `_tables`,
+    with sel = (okf, okq, acols (4), wcols (4), level ranges (6)) of the model; flags = (paper, attitude_effect,
     quasi_steady, has_att, has_hdot, free-stream wake correction); geo = (c, b, S, rho_ratio, rho);
     env (a table) = (h/c low, theta low, high, phi low, high, alpha low, high, beta low, high)
     [rad], least clearance [m]; work: scratch (`_work_size`). Returns (status, info 0, info 1):
@@ -304,7 +304,7 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, sel, fl
     coefficients of _KEYS, gamma, beta, V, alpha, clearance [m]."""
     (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
      env, off, adest, wdest, ax, _) = tables[0]
-    shapes = tables[1]
+    shapes, sel, flags = tables[1], tables[2], tables[3]
     okf, okq, acols, wcols, lranges = sel[0], sel[1], sel[2:6], sel[6:10], sel[10:16]
     c, b, S, rho_ratio, rho = geo[0], geo[1], geo[2], geo[3], geo[4]
     paper, att_on, qs_flag, has_att, has_hdot, wake_on = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
@@ -436,7 +436,8 @@ def _tables(fb, ints):
     """The packed model tables as flat views (`_pack`; the layout of ints in `Model._config`), and
     the shapes the kernels index them by: (A, B, C, ncol) of the attitude and the wake nodes, the
     B-spline count of each node axis (theta, phi, theta_w, alpha_w, beta_w), the level row's
-    columns, the coefficient counts of the mirrored axes (phi, beta_w)."""
+    columns, the coefficient counts of the mirrored axes (phi, beta_w); then sel and flags of the
+    model (`_state`)."""
     ib0 = _INT_HEAD + 8 * (_N_FLOAT_TABLES + _N_INT_TABLES)
     ib = ints[ib0:]
     imeta = _INT_HEAD + 8 * _N_FLOAT_TABLES
@@ -453,7 +454,7 @@ def _tables(fb, ints):
               _dim(ints, 9, 2), _dim(ints, 9, 3), _dim(ints, 9, 5), _dim(ints, 5, 2), _dim(ints, 6, 2),
               _dim(ints, 18, 2), _dim(ints, 11, 2), _dim(ints, 12, 2), _dim(ints, 1, 2), ints[_N_SEL + 6],
               ints[_N_SEL + 7])
-    return f, shapes
+    return f, shapes, ints[:_N_SEL], ints[_N_SEL:_N_SEL + 6] != 0
 
 
 @njit(cache=True, fastmath=False)
@@ -467,13 +468,12 @@ def _evaluate_range(states, lo, hi, about_rel, fb, ints, geo, out, status, info)
     """States lo..hi-1 of states (n, 11): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot
     [m/s], into their rows out (n, 20), status (n,) and info (n, 2) (`_state`)."""
     tables = _tables(fb, ints)
-    sel, flags = ints[:_N_SEL], ints[_N_SEL:_N_SEL + 6] != 0
     work = _scratch(tables)
     for n in range(lo, hi):
         s = states[n]
         status[n], info[n, 0], info[n, 1] = _state(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8], s[9],
-                                                   s[10], about_rel[0], about_rel[1], about_rel[2], tables, sel,
-                                                   flags, geo, work, out[n])
+                                                   s[10], about_rel[0], about_rel[1], about_rel[2], tables, geo,
+                                                   work, out[n])
 
 
 @njit(cache=True, fastmath=False)
@@ -517,7 +517,7 @@ def _loads_one(v_b, omega_b, lambda_b, h, hdot, about, fb, ints, geo, out):
     if not (math.isfinite(rx) and math.isfinite(ry) and math.isfinite(rz)):
         return 12, 0.0, 0.0
     return _state(v_b[0], v_b[1], v_b[2], omega_b[0], omega_b[1], omega_b[2], lambda_b[0], lambda_b[1], lambda_b[2], h,
-                  hdot, rx, ry, rz, tables, ints[:_N_SEL], ints[_N_SEL:_N_SEL + 6] != 0, geo, _scratch(tables), out)
+                  hdot, rx, ry, rz, tables, geo, _scratch(tables), out)
 
 
 # typed: the dispatcher converts a Python int to float itself, faster than float() of each argument
@@ -532,7 +532,7 @@ def _coefficients_one(hc, alpha, beta, theta, phi, p_hat, q_hat, r_hat, fb, ints
     o = np.zeros(20)
     # frames.body_velocity, dimensional_rates, ground_normal
     st, i0, i1 = _state(ca * cb, sb, sa * cb, p_hat / b, q_hat / c, r_hat / b, -math.sin(theta), math.sin(phi) * ct,
-                        math.cos(phi) * ct, hc * c, 0.0, 0.0, 0.0, 0.0, tables, ints[:_N_SEL], ints[_N_SEL:_N_SEL + 6] != 0, geo,
+                        math.cos(phi) * ct, hc * c, 0.0, 0.0, 0.0, 0.0, tables, geo,
                         _scratch(tables), o)
     return st, i0, i1, o[19], o[6], o[7], o[8], o[9], o[10], o[11], o[12], o[13], o[14], o[15]
 
@@ -857,6 +857,7 @@ class Model:
         and the flight-path angle gamma [rad], at h/c of the height point (inf: free air). theta
         defaults to level flight (theta = alpha at zero roll). Rates p-hat = p b/V, q-hat = q c/V,
         r-hat = r b/V. quasi_steady=True drops the sink-rate and attitude-rate terms; wake as in `loads`."""
+        # its own cache: a 5-key lookup, where `_config`'s 7 keys are a tenth of this call
         cfg = self._coefficient_configs.get((model, integration, attitude_effect, quasi_steady, wake))
         if cfg is None:
             cfg = self._coefficient_configs[(model, integration, attitude_effect, quasi_steady, wake)] = \

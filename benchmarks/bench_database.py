@@ -144,8 +144,11 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         wt = Path(tmp) / "baseline"
         if a.baseline:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(wt), a.baseline], check=True,
-                           capture_output=True)
+            p = subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(wt), a.baseline],
+                               capture_output=True, text=True)
+            if p.returncode != 0:
+                ap.error(f"--baseline {a.baseline}: not a revision of this repository "
+                         f"({p.stderr.strip().splitlines()[-1] if p.stderr.strip() else 'git failed'})")
         try:
             trees = [("this tree", ROOT)] + ([(a.baseline, wt)] if a.baseline else [])
             for k in range(a.rounds):

@@ -362,6 +362,20 @@ def lattice_grids(grids, g_seg):
         yield nodes, g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1), np.arange(ns), np.arange(1, ns + 1)
 
 
+def lattice_velocity(points, grids, g_seg, rc, core="cutoff", plane=None, image_only=False):
+    """Velocity (M, 3) [m/s] at points of a lattice as grids of its unique segments, each carrying the
+    net strength g_seg of its rings (`lattice_grids`): half the Biot-Savart evaluations of ring by
+    ring, node vectors shared by four segments. With a plane (`reflect_points`) its image too,
+    reflected with the opposite sense; image_only: the image's velocity alone."""
+    v = np.zeros((len(points), 3))
+    for nodes, sg, cg, port, star in lattice_grids(grids, g_seg):
+        if not image_only:
+            v += grid_velocity(points, nodes, sg, cg, port, star, rc, core)
+        if plane is not None:
+            v -= grid_velocity(points, reflect_points(nodes, plane), sg, cg, port, star, rc, core)
+    return v
+
+
 def grid_segments(nodes, span_g, chord_g, port, star):
     """The segments (a, b, gamma) of a vortex grid (`_grid_velocity`'s layout), spanwise then chordwise."""
     a = np.concatenate([nodes[:, port].reshape(-1, 3), nodes[:-1].reshape(-1, 3)])

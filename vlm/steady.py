@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
@@ -34,7 +35,7 @@ from .errors import InputError
 from .forces import (Loads, checked_le_model, coefficients, integrate_rings, segment_midpoints, segment_strengths,
                      trefftz_drag, with_le_separation)
 from .ground import Ground, check_clearance
-from .kernels import grid_velocity, lattice_grids, ring_normalwash_matrix, ring_velocity
+from .kernels import lattice_velocity, ring_normalwash_matrix, ring_velocity
 
 EMPTY_RINGS = np.zeros((0, 4, 3))
 #: the share of the machine's memory a solve may take by default (the command line's --max-memory)
@@ -255,13 +256,15 @@ class SteadySystem:
         gamma = np.asarray(gamma, float)
         points = np.ascontiguousarray(points, dtype=float)
         lat = self.lattice
-        v = ring_velocity(points, self.wake.corners, gamma[lat.te_ring],
-                          self.wake_image if self.ground is not None else EMPTY_RINGS, self.rc)
-        for nodes, sg, cg, port, star in lattice_grids(lat.ring_grids(), segment_strengths(lat, gamma)):
-            v += grid_velocity(points, nodes, sg, cg, port, star, self.rc)
-            if self.ground is not None:  # the image: reflected, with the opposite sense
-                v -= grid_velocity(points, self.ground.images(nodes), sg, cg, port, star, self.rc)
-        return v
+        wake = ring_velocity(points, self.wake.corners, gamma[lat.te_ring],
+                             self.wake_image if self.ground is not None else EMPTY_RINGS, self.rc)
+        return wake + lattice_velocity(points, self.grids, segment_strengths(lat, gamma), self.rc,
+                                       plane=None if self.ground is None else self.ground.plane)
+
+    @cached_property
+    def grids(self):
+        """The lattice as vortex grids (`Lattice.ring_grids`), built once per system."""
+        return self.lattice.ring_grids()
 
 
 def influence_matrix(lattice, wake: Wake, ground: Ground | None, rc: float):

@@ -55,7 +55,7 @@ from .forces import (checked_le_model, coefficients, integrate_rings, segment_mi
                      with_le_separation)
 from .fmm import fmm3d, segment_velocity_fmm
 from .ground import Ground
-from .kernels import (CORES, grid_segments, grid_velocity, lattice_grids, reflect_points, ring_normalwash_matrix,
+from .kernels import (CORES, grid_segments, grid_velocity, lattice_grids, lattice_velocity, reflect_points, ring_normalwash_matrix,
                       segment_velocity)
 from .steady import FlightCondition, SteadySettings, solve_steady
 
@@ -526,17 +526,8 @@ def _segment_set(a, b, g, ground):
 
 
 def _lattice_velocity(points, grids, g_seg, rc, core, ground=False, image_only=False):
-    """Velocity at points of the lattice (and with the ground its image; or the image alone) as grids of
-    its unique segments, each carrying the net strength g_seg of its rings (`vlm.kernels.lattice_grids`): half the
-    Biot-Savart evaluations of ring by ring, node vectors shared by four segments. The image has
-    strength -g_seg (and image_only returns its velocity, with that sign)."""
-    v = np.zeros((len(points), 3))
-    for nodes, sg, cg, port, star in lattice_grids(grids, g_seg):
-        if not image_only:
-            v += grid_velocity(points, nodes, sg, cg, port, star, rc, core)
-        if ground or image_only:
-            v -= grid_velocity(points, reflect_points(nodes, GROUND_PLANE), sg, cg, port, star, rc, core)
-    return v
+    """`vlm.kernels.lattice_velocity` in Earth axes: the image in the ground plane z = 0."""
+    return lattice_velocity(points, grids, g_seg, rc, core, GROUND_PLANE if (ground or image_only) else None, image_only)
 
 
 def _fmm_velocity(points, segment_sets, rc, settings, c_ref):
