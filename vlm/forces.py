@@ -74,8 +74,12 @@ def segment_midpoints(lattice) -> np.ndarray:
 
 def segment_strengths(lattice, gamma) -> np.ndarray:
     """Net circulation (S,) [m^2/s] of each unique segment a -> b: the sum of the strengths of the
-    rings that share it, each with the sign of its direction along the segment."""
-    g = np.asarray(gamma, float)[:, None] * lattice.ring_segment_sign
+    rings that share it, each with the sign of its direction along the segment; gamma (N, K), K
+    strength sets: (S, K)."""
+    gamma = np.asarray(gamma, float)
+    if gamma.ndim == 2:
+        return np.stack([segment_strengths(lattice, g) for g in gamma.T], axis=1)
+    g = gamma[:, None] * lattice.ring_segment_sign
     return np.bincount(lattice.ring_segments.reshape(-1), weights=g.reshape(-1), minlength=len(lattice.seg_a))
 
 

@@ -259,8 +259,53 @@ def _ring_velocity(p, t, gamma, ti, has_image, rc):
     return out
 
 
+@njit(inline="always", cache=True)
+def _add_sets(g, tu, tv, tw, su, sv, sw):
+    """su[k] += g[k] tu (likewise v, w) for every strength set k with g[k] != 0."""
+    for k in range(g.shape[0]):
+        gk = g[k]
+        if gk == 0.0:
+            continue
+        a = su[k]
+        b = sv[k]
+        c = sw[k]
+        for i in range(tu.shape[0]):
+            a[i] += gk * tu[i]
+            b[i] += gk * tv[i]
+            c[i] += gk * tw[i]
+
+
+@njit(**_JIT)
+def _ring_velocity_sets(p, t, gamma, ti, has_image, rc):
+    """(K, 3, M): `_ring_velocity` of K strength sets gamma (K, R), each ring's velocity evaluated once."""
+    m = p.shape[1]
+    nk = gamma.shape[0]
+    out = np.zeros((nk, 3, m))
+    nblk = (m + BLOCK - 1) // BLOCK
+    core = _core_constants(rc)
+    for blk in prange(nblk):
+        i0, nb, px, py, pz, tu, tv, tw = _block(p, blk)
+        su = np.zeros((nk, nb))
+        sv = np.zeros((nk, nb))
+        sw = np.zeros((nk, nb))
+        g = np.empty(nk)
+        for r in range(t.shape[1]):
+            for side in range(2 if has_image else 1):
+                q = _ring_constants(t if side == 0 else ti, r)
+                for i in range(nb):
+                    tu[i], tv[i], tw[i] = _ring(px[i], py[i], pz[i], q, core)
+                for k in range(nk):
+                    g[k] = (FOUR_PI_INV if side == 0 else -FOUR_PI_INV) * gamma[k, r]
+                _add_sets(g, tu, tv, tw, su, sv, sw)
+        out[:, 0, i0:i0 + nb] = su
+        out[:, 1, i0:i0 + nb] = sv
+        out[:, 2, i0:i0 + nb] = sw
+    return out
+
+
 def ring_velocity(points, corners, gamma, image_corners, rc, core="cutoff"):
-    """Velocity (M, 3) [m/s] at points of rings (R, 4, 3) of strength gamma (R,) and their images.
+    """Velocity (M, 3) [m/s] at points of rings (R, 4, 3) of strength gamma (R,) and their images;
+    gamma (R, K), K strength sets of the same rings: (K, M, 3), each ring evaluated once for all.
 
     `image_corners` is (R, 4, 3) (images of strength -gamma) or (0, 4, 3) for free air.
     Vectorised over the targets; each target sums the rings in order, so the
@@ -270,7 +315,11 @@ def ring_velocity(points, corners, gamma, image_corners, rc, core="cutoff"):
     t = _ring_table(corners)
     has_image = len(image_corners) == len(corners) and len(corners) > 0
     ti = _ring_table(image_corners) if has_image else t
-    out = _ring_velocity(_soa_points(points), t, np.ascontiguousarray(gamma, dtype=np.float64), ti, has_image, rc)
+    gamma = np.asarray(gamma, dtype=np.float64)
+    if gamma.ndim == 2:
+        out = _ring_velocity_sets(_soa_points(points), t, np.ascontiguousarray(gamma.T), ti, has_image, rc)
+        return np.ascontiguousarray(out.transpose(0, 2, 1))
+    out = _ring_velocity(_soa_points(points), t, np.ascontiguousarray(gamma), ti, has_image, rc)
     return out.T.copy()
 
 
@@ -285,6 +334,81 @@ def _add_segment(g, a, b, ax, ay, az, an, bx, by, bz, bn, core, su, sv, sw):
         su[i] += g * u
         sv[i] += g * v
         sw[i] += g * w
+
+
+@njit(inline="always", cache=True)
+def _edge_vectors(nodes, e, px, py, pz, cx, cy, cz, cn):
+    """Vectors P - node and their norms (J, nb) from a block of targets to the nodes of row edge e."""
+    for j in range(nodes.shape[1]):
+        nx, ny, nz = nodes[e, j, 0], nodes[e, j, 1], nodes[e, j, 2]
+        rx = cx[j]
+        ry = cy[j]
+        rz = cz[j]
+        rn = cn[j]
+        for i in range(px.shape[0]):
+            rx[i], ry[i], rz[i], rn[i] = _node(px[i], py[i], pz[i], nx, ny, nz)
+
+
+@njit(inline="always", fastmath=False, cache=True)
+def _segment_block(a, b, ax, ay, az, an, bx, by, bz, bn, core, tu, tv, tw):
+    """tu, tv, tw = velocity per unit circulation of the segment from node a to node b at a block of
+    targets (their node vectors)."""
+    r0x, r0y, r0z = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    l2 = r0x * r0x + r0y * r0y + r0z * r0z
+    for i in range(tu.shape[0]):
+        tu[i], tv[i], tw[i] = _seg(ax[i], ay[i], az[i], an[i], bx[i], by[i], bz[i], bn[i], r0x, r0y, r0z, l2, core)
+
+
+@njit(**_JIT)
+def _grid_velocity_sets(p, nodes, span_g, chord_g, port, star, rc):
+    """(K, 3, M): `_grid_velocity` of K strength sets span_g (K, E, T), chord_g (K, E-1, J), each
+    segment's velocity evaluated once for all sets."""
+    m = p.shape[1]
+    ne, nj = nodes.shape[0], nodes.shape[1]
+    nt = port.shape[0]
+    nk = span_g.shape[0]
+    out = np.zeros((nk, 3, m))
+    nblk = (m + BLOCK - 1) // BLOCK
+    core = _core_constants(rc)
+    for blk in prange(nblk):
+        i0, nb, px, py, pz, tu, tv, tw = _block(p, blk)
+        su = np.zeros((nk, nb))
+        sv = np.zeros((nk, nb))
+        sw = np.zeros((nk, nb))
+        g = np.empty(nk)
+        cx = np.empty((nj, nb))
+        cy = np.empty((nj, nb))
+        cz = np.empty((nj, nb))
+        cn = np.empty((nj, nb))
+        qx = np.empty((nj, nb))
+        qy = np.empty((nj, nb))
+        qz = np.empty((nj, nb))
+        qn = np.empty((nj, nb))
+        for e in range(ne):
+            _edge_vectors(nodes, e, px, py, pz, cx, cy, cz, cn)
+            for t in range(nt):
+                for k in range(nk):
+                    g[k] = FOUR_PI_INV * span_g[k, e, t]
+                a = port[t]
+                b = star[t]
+                _segment_block(nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b], cn[b],
+                               core, tu, tv, tw)
+                _add_sets(g, tu, tv, tw, su, sv, sw)
+            if e > 0:
+                for j in range(nj):
+                    for k in range(nk):
+                        g[k] = FOUR_PI_INV * chord_g[k, e - 1, j]
+                    _segment_block(nodes[e - 1, j], nodes[e, j], qx[j], qy[j], qz[j], qn[j], cx[j], cy[j], cz[j],
+                                   cn[j], core, tu, tv, tw)
+                    _add_sets(g, tu, tv, tw, su, sv, sw)
+            cx, qx = qx, cx
+            cy, qy = qy, cy
+            cz, qz = qz, cz
+            cn, qn = qn, cn
+        out[:, 0, i0:i0 + nb] = su
+        out[:, 1, i0:i0 + nb] = sv
+        out[:, 2, i0:i0 + nb] = sw
+    return out
 
 
 @njit(**_JIT)
@@ -314,14 +438,7 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
         qz = np.empty((nj, nb))
         qn = np.empty((nj, nb))
         for e in range(ne):
-            for j in range(nj):
-                nx, ny, nz = nodes[e, j, 0], nodes[e, j, 1], nodes[e, j, 2]
-                rx = cx[j]
-                ry = cy[j]
-                rz = cz[j]
-                rn = cn[j]
-                for i in range(nb):
-                    rx[i], ry[i], rz[i], rn[i] = _node(px[i], py[i], pz[i], nx, ny, nz)
+            _edge_vectors(nodes, e, px, py, pz, cx, cy, cz, cn)
             for t in range(nt):
                 g = span_g[e, t]
                 if g == 0.0:
@@ -346,34 +463,168 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
 
 
 def grid_velocity(points, nodes, span_g, chord_g, port, star, rc, core="cutoff"):
-    """Velocity (M, 3) [m/s] at points of a vortex grid (a wake): see `_grid_velocity`."""
-    out = _grid_velocity(_soa_points(points), np.ascontiguousarray(nodes, dtype=np.float64),
-                         np.ascontiguousarray(span_g, dtype=np.float64), np.ascontiguousarray(chord_g, dtype=np.float64),
-                         np.ascontiguousarray(port, dtype=np.int64), np.ascontiguousarray(star, dtype=np.int64),
-                         _core_radius(rc, core))
-    return out.T.copy()
+    """Velocity (M, 3) [m/s] at points of a vortex grid (a wake): see `_grid_velocity`. With
+    strengths span_g (K, E, T), chord_g (K, E-1, J), K strength sets on the same grid: (K, M, 3),
+    each segment evaluated once for all."""
+    span_g = np.ascontiguousarray(span_g, dtype=np.float64)
+    args = (_soa_points(points), np.ascontiguousarray(nodes, dtype=np.float64), span_g,
+            np.ascontiguousarray(chord_g, dtype=np.float64), np.ascontiguousarray(port, dtype=np.int64),
+            np.ascontiguousarray(star, dtype=np.int64), _core_radius(rc, core))
+    if span_g.ndim == 3:
+        return np.ascontiguousarray(_grid_velocity_sets(*args).transpose(0, 2, 1))
+    return _grid_velocity(*args).T.copy()
 
 
 def lattice_grids(grids, g_seg):
     """Per surface (nodes, span_g, chord_g, port, star) of a lattice as vortex grids (`Lattice.ring_grids`,
-    nodes in any axes) carrying the net segment strengths g_seg (`vlm.forces.segment_strengths`)."""
+    nodes in any axes) carrying the net segment strengths g_seg (`vlm.forces.segment_strengths`):
+    (S,), or (S, K) for K strength sets (span_g (K, E, T), chord_g (K, E-1, J))."""
+    g_seg = np.asarray(g_seg)
     for nodes, span, chord in grids:
         ns = nodes.shape[1] - 1
-        yield nodes, g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1), np.arange(ns), np.arange(1, ns + 1)
+        if g_seg.ndim == 2:
+            sg, cg = g_seg[span].T.reshape(len(g_seg.T), -1, ns), g_seg[chord].T.reshape(len(g_seg.T), -1, ns + 1)
+        else:
+            sg, cg = g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1)
+        yield nodes, sg, cg, np.arange(ns), np.arange(1, ns + 1)
 
 
 def lattice_velocity(points, grids, g_seg, rc, core="cutoff", plane=None, image_only=False):
     """Velocity (M, 3) [m/s] at points of a lattice as grids of its unique segments, each carrying the
     net strength g_seg of its rings (`lattice_grids`): half the Biot-Savart evaluations of ring by
-    ring, node vectors shared by four segments. With a plane (`reflect_points`) its image too,
-    reflected with the opposite sense; image_only: the image's velocity alone."""
-    v = np.zeros((len(points), 3))
+    ring, node vectors shared by four segments; g_seg (S, K), K strength sets: (K, M, 3). With a
+    plane (`reflect_points`) its image too, reflected with the opposite sense; image_only: the
+    image's velocity alone."""
+    g_seg = np.asarray(g_seg, dtype=np.float64)
+    v = np.zeros(g_seg.shape[1:] + (len(points), 3))
     for nodes, sg, cg, port, star in lattice_grids(grids, g_seg):
         if not image_only:
             v += grid_velocity(points, nodes, sg, cg, port, star, rc, core)
         if plane is not None:
             v -= grid_velocity(points, reflect_points(nodes, plane), sg, cg, port, star, rc, core)
     return v
+
+
+@njit(inline="always", fastmath=False, cache=True)
+def _segment_normalwash(a, b, ax, ay, az, an, bx, by, bz, bn, nx, ny, nz, core, w):
+    """w = n . v / (4 pi): normal velocity per unit circulation of the segment from node a to node b at
+    a block of targets (their node vectors and normals)."""
+    r0x, r0y, r0z = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    l2 = r0x * r0x + r0y * r0y + r0z * r0z
+    for i in range(w.shape[0]):
+        u, v, ww = _seg(ax[i], ay[i], az[i], an[i], bx[i], by[i], bz[i], bn[i], r0x, r0y, r0z, l2, core)
+        w[i] = FOUR_PI_INV * (u * nx[i] + v * ny[i] + ww * nz[i])
+
+
+@njit(inline="always", cache=True)
+def _scatter(s, w, wi, has_image, ptr, col, coef, out, i0):
+    """out[col[k], block] += coef[k] (w - wi) (wi the image's; w alone without one) for segment s's entries k."""
+    if has_image:
+        for i in range(w.shape[0]):
+            w[i] -= wi[i]
+    for k in range(ptr[s], ptr[s + 1]):
+        c = coef[k]
+        o = out[col[k]]
+        for i in range(w.shape[0]):
+            o[i0 + i] += c * w[i]
+
+
+@njit(**_JIT)
+def _grid_normalwash(p, nrm, nodes, image, has_image, port, star, ptr, col, coef, rc, out):
+    """out (C, M) += the normal velocity along nrm (3, M) at targets p (3, M) of each segment of a vortex
+    grid (`_grid_velocity`'s layout; segments numbered spanwise (E, T) then chordwise (E-1, J), row-major)
+    of unit strength, minus that of its image (nodes `image`) when has_image, times coef[k] into
+    row col[k], k in ptr[s]..ptr[s+1] (CSR by segment).
+
+    Each segment (and its image) is evaluated once per target for every row it adds to (a
+    lattice's interior segments belong to two rings), the node vectors shared by its neighbours."""
+    m = p.shape[1]
+    ne, nj = nodes.shape[0], nodes.shape[1]
+    nt = port.shape[0]
+    nside = 2 if has_image else 1
+    nblk = (m + BLOCK - 1) // BLOCK
+    core = _core_constants(rc)
+    for blk in prange(nblk):
+        i0, nb, px, py, pz, w, wi, _ = _block(p, blk)
+        nx = nrm[0, i0:i0 + nb].copy()
+        ny = nrm[1, i0:i0 + nb].copy()
+        nz = nrm[2, i0:i0 + nb].copy()
+        # node vectors (side: grid, image) of the current and previous row edge
+        cx = np.empty((2, nj, nb))
+        cy = np.empty((2, nj, nb))
+        cz = np.empty((2, nj, nb))
+        cn = np.empty((2, nj, nb))
+        qx = np.empty((2, nj, nb))
+        qy = np.empty((2, nj, nb))
+        qz = np.empty((2, nj, nb))
+        qn = np.empty((2, nj, nb))
+        for e in range(ne):
+            _edge_vectors(nodes, e, px, py, pz, cx[0], cy[0], cz[0], cn[0])
+            if has_image:
+                _edge_vectors(image, e, px, py, pz, cx[1], cy[1], cz[1], cn[1])
+            for t in range(nt):
+                s = e * nt + t
+                if ptr[s] == ptr[s + 1]:
+                    continue
+                a = port[t]
+                b = star[t]
+                for k in range(nside):
+                    g = nodes if k == 0 else image
+                    _segment_normalwash(g[e, a], g[e, b], cx[k, a], cy[k, a], cz[k, a], cn[k, a], cx[k, b], cy[k, b],
+                                        cz[k, b], cn[k, b], nx, ny, nz, core, w if k == 0 else wi)
+                _scatter(s, w, wi, has_image, ptr, col, coef, out, i0)
+            if e > 0:
+                for j in range(nj):
+                    s = ne * nt + (e - 1) * nj + j
+                    if ptr[s] == ptr[s + 1]:
+                        continue
+                    for k in range(nside):
+                        g = nodes if k == 0 else image
+                        _segment_normalwash(g[e - 1, j], g[e, j], qx[k, j], qy[k, j], qz[k, j], qn[k, j], cx[k, j],
+                                            cy[k, j], cz[k, j], cn[k, j], nx, ny, nz, core, w if k == 0 else wi)
+                    _scatter(s, w, wi, has_image, ptr, col, coef, out, i0)
+            cx, qx = qx, cx
+            cy, qy = qy, cy
+            cz, qz = qz, cz
+            cn, qn = qn, cn
+
+
+def grid_normalwash(points, normals, nodes, port, star, seg, col, coef, out, rc, plane=None):
+    """Add to out (C, M) [m/s per unit strength] the normal velocity at points (M, 3) along normals
+    (M, 3) of a vortex grid's segments (`grid_velocity`'s layout, numbered spanwise then chordwise),
+    with their images in `plane` (`reflect_points`) of opposite strength: segment seg[k] of
+    strength coef[k] adds to row col[k] (a ring's column of an influence matrix, or a strength
+    set). `out` must be C-contiguous float64; it is changed in place and returned."""
+    nodes = np.ascontiguousarray(nodes, dtype=np.float64)
+    n_seg = nodes.shape[0] * len(port) + (nodes.shape[0] - 1) * nodes.shape[1]
+    seg = np.asarray(seg, dtype=np.int64)
+    order = np.argsort(seg, kind="stable")
+    ptr = np.searchsorted(seg[order], np.arange(n_seg + 1)).astype(np.int64)
+    if not (out.flags.c_contiguous and out.dtype == np.float64):
+        raise ValueError("out must be a C-contiguous float64 array")
+    image = nodes if plane is None else reflect_points(nodes, plane)
+    _grid_normalwash(_soa_points(points), _soa_points(normals), nodes, image, plane is not None,
+                     np.ascontiguousarray(port, dtype=np.int64), np.ascontiguousarray(star, dtype=np.int64), ptr,
+                     np.ascontiguousarray(np.asarray(col)[order], dtype=np.int64),
+                     np.ascontiguousarray(np.asarray(coef, dtype=np.float64)[order]), _core_radius(rc, "cutoff"), out)
+    return out
+
+
+def lattice_normalwash_matrix(points, normals, lattice, grids, rc, plane=None) -> np.ndarray:
+    """(N, M): the normal velocity at points (M, 3) along normals (M, 3) of each unit ring of a lattice
+    (with its image in `plane` of strength -1), row r for ring r: the transpose of its influence
+    matrix, as `ring_normalwash_matrix` with every shared segment evaluated once (its two rings take
+    it with their signs), node vectors shared: about 2x faster on a lattice."""
+    out = np.zeros((lattice.n_rings, len(points)))
+    ring = np.repeat(np.arange(lattice.n_rings), 4)
+    seg = lattice.ring_segments.reshape(-1)
+    sign = lattice.ring_segment_sign.reshape(-1).astype(np.float64)
+    for nodes, span, chord in grids:
+        ns = nodes.shape[1] - 1
+        mine = (seg >= span.start) & (seg < chord.stop)
+        grid_normalwash(points, normals, nodes, np.arange(ns), np.arange(1, ns + 1), seg[mine] - span.start,
+                        ring[mine], sign[mine], out, rc, plane)
+    return out
 
 
 def grid_segments(nodes, span_g, chord_g, port, star):

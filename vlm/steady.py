@@ -35,7 +35,7 @@ from .errors import InputError
 from .forces import (Loads, checked_le_model, coefficients, integrate_rings, segment_midpoints, segment_strengths,
                      trefftz_drag, with_le_separation)
 from .ground import Ground, check_clearance
-from .kernels import lattice_velocity, ring_normalwash_matrix, ring_velocity
+from .kernels import lattice_normalwash_matrix, lattice_velocity, ring_normalwash_matrix, ring_velocity
 
 EMPTY_RINGS = np.zeros((0, 4, 3))
 #: the share of the machine's memory a solve may take by default (the command line's --max-memory)
@@ -219,9 +219,36 @@ class SteadySystem:
     lu: tuple
     image_corners: np.ndarray
     wake_image: np.ndarray
+    #: a rank-k change of the factorised matrix (`with_wake`): (base system, Y, LU of I + Y[te])
+    update: tuple | None = None
 
     def solve(self, rhs) -> np.ndarray:
+        if self.update is not None:
+            base, y, cap = self.update
+            x = base.solve(rhs)
+            return x - y @ sla.lu_solve(cap, x[self.lattice.te_ring])
         return sla.lu_solve(self.lu, rhs)
+
+    def with_wake(self, direction) -> "SteadySystem":
+        """This configuration with its rigid wake along another unit direction (same length, truncated
+        at the ground), without a new factorisation.
+
+        The wake rings add only to the trailing-edge rings' columns, so the new matrix is
+        A + U E^T with U (N, k) the change of the k wake rings' normalwash and E the k trailing-edge
+        columns. Woodbury: x = x0 - Y (I + Y[te])^-1 x0[te], x0 = A^-1 rhs and Y = A^-1 U (k
+        solves with this LU, about a tenth of a factorisation on the reference vehicle); exact to
+        round-off (equal to a new assembly to 1e-12 on a vehicle)."""
+        lat = self.lattice
+        te = lat.te_ring
+        if len(np.unique(te)) != len(te):
+            raise ValueError("with_wake needs one wake ring per trailing-edge ring")
+        wake = build_wake(lat, direction, self.wake.length, self.ground)
+        wimg = self.ground.images(wake.corners) if self.ground is not None else EMPTY_RINGS
+        u = wake_normalwash(lat, wake.corners, wimg, self.rc) - wake_normalwash(lat, self.wake.corners,
+                                                                                 self.wake_image, self.rc)
+        y = self.solve(u)
+        cap = sla.lu_factor(np.eye(len(te)) + y[te], check_finite=True)
+        return SteadySystem(lat, self.ground, wake, self.rc, self.lu, self.image_corners, wimg, (self, y, cap))
 
     def rhs_flight(self, flight: FlightCondition) -> np.ndarray:
         """Right-hand side of a flight condition: -V_kin . n at the collocation points."""
@@ -250,9 +277,11 @@ class SteadySystem:
         return corners, images, g
 
     def velocity(self, points, gamma) -> np.ndarray:
-        """Velocity (M, 3) induced at points by lattice, wake and images [m/s]. The lattice (and its
-        image) as grids of its unique segments, each with the net strength of its rings: half the
-        Biot-Savart evaluations of ring by ring; the wake ring by ring."""
+        """Velocity (M, 3) induced at points by lattice, wake and images [m/s] of ring strengths gamma
+        (N,); gamma (N, K), K strength sets (the unit problems): (K, M, 3), every segment evaluated
+        once for all of them. The lattice (and its image) as grids of its unique segments, each with
+        the net strength of its rings: half the Biot-Savart evaluations of ring by ring; the wake
+        ring by ring."""
         gamma = np.asarray(gamma, float)
         points = np.ascontiguousarray(points, dtype=float)
         lat = self.lattice
@@ -272,19 +301,27 @@ def influence_matrix(lattice, wake: Wake, ground: Ground | None, rc: float):
 
     Returns (matrix, lattice image corners, wake image corners).
     """
-    n = lattice.n_rings
-    corners = np.ascontiguousarray(np.concatenate([lattice.corners, wake.corners]))
-    column = np.concatenate([np.arange(n), lattice.te_ring]).astype(np.int64)
     if ground is not None:
         img = ground.images(lattice.corners)
         wimg = ground.images(wake.corners)
-        images = np.ascontiguousarray(np.concatenate([img, wimg]))
     else:
         img = wimg = EMPTY_RINGS
-        images = EMPTY_RINGS
-    a = ring_normalwash_matrix(np.ascontiguousarray(lattice.collocation), np.ascontiguousarray(lattice.normal),
-                               corners, images, column, n, rc)
-    return a, img, wimg
+    # rows are the matrix's columns: the transpose in C order is the matrix in LAPACK's Fortran order
+    at = lattice_normalwash_matrix(lattice.collocation, lattice.normal, lattice, lattice.ring_grids(), rc,
+                                   None if ground is None else ground.plane)
+    wash = wake_normalwash(lattice, wake.corners, wimg, rc).T
+    if len(np.unique(lattice.te_ring)) == len(lattice.te_ring):
+        at[lattice.te_ring] += wash  # one wake ring per trailing-edge ring: a plain indexed add
+    else:
+        np.add.at(at, lattice.te_ring, wash)
+    return at.T, img, wimg
+
+
+def wake_normalwash(lattice, corners, image_corners, rc: float) -> np.ndarray:
+    """(N, T): normal velocity at the collocation points of each unit wake ring (T, 4, 3) and its image."""
+    t = len(corners)
+    return ring_normalwash_matrix(np.ascontiguousarray(lattice.collocation), np.ascontiguousarray(lattice.normal),
+                                  np.ascontiguousarray(corners), np.ascontiguousarray(image_corners), np.arange(t), t, rc)
 
 
 def assemble(lattice, ground: Ground | None, direction, settings: SteadySettings = SteadySettings(),

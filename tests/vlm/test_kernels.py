@@ -131,6 +131,28 @@ def test_smooth_core_kernels_match_numpy(case):
         K.segment_velocity(pts, a, b, g, rc, core="rankine")
 
 
+@pytest.mark.parametrize("core", ["cutoff", "smooth"])
+def test_strength_sets_equal_one_set_at_a_time(case, core):
+    """The ring and grid kernels given K strength sets at once (each segment evaluated once for all)
+    return, set by set, what one set at a time does, images included; a set of zeros gives zeros."""
+    rng, rings, images, _, pts, _ = case
+    rc = 0.05 if core == "smooth" else RC
+    g = rng.normal(size=(len(rings), 4))
+    g[:, 2] = 0.0
+    got = K.ring_velocity(pts, rings, g, images, rc, core)
+    assert got.shape == (4, len(pts), 3)
+    for k in (0, 1, 3):
+        assert _rel_err(got[k], K.ring_velocity(pts, rings, g[:, k], images, rc, core)) < 1e-14
+    assert np.all(got[2] == 0.0)
+    nodes = rng.uniform(-1, 1, size=(6, 5, 3))
+    port, star = np.arange(4), np.arange(1, 5)
+    sg, cg = rng.normal(size=(3, 6, 4)), rng.normal(size=(3, 5, 5))
+    got = K.grid_velocity(pts, nodes, sg, cg, port, star, rc, core)
+    assert got.shape == (3, len(pts), 3)
+    for k in range(3):
+        assert _rel_err(got[k], K.grid_velocity(pts, nodes, sg[k], cg[k], port, star, rc, core)) < 1e-14
+
+
 def test_smooth_core_line_profile():
     """A long segment with the smooth core induces Gamma h / (2 pi (h^2 + rc^2)): zero on the line,
     largest, Gamma / (4 pi rc), at h = rc, and within (rc / h)^2 of the cutoff kernel far away."""

@@ -162,3 +162,40 @@ def test_induced_velocity_by_grids_equals_ring_by_ring():
             rings = ring_velocity(pts, corners, g, images, system.rc)
             got = system.velocity(pts, gamma)
             assert np.max(np.abs(got - rings)) < 1e-12 * np.max(np.abs(rings))
+        # the six unit problems' strengths in one pass, as the tensors take them: each as alone
+        sets = np.stack([gamma, -2.0 * gamma, rng.normal(size=lat.n_rings)], axis=1)
+        together = system.velocity(mids, sets)
+        for k in range(3):
+            alone = system.velocity(mids, sets[:, k])
+            assert np.max(np.abs(together[k] - alone)) < 1e-14 * np.max(np.abs(alone))
+
+
+def test_wake_change_by_woodbury_equals_a_new_assembly():
+    """A system's wake turned to another direction by the rank-k update of its trailing-edge columns
+    (`SteadySystem.with_wake`, the factorisation kept) solves as a new assembly with that wake does,
+    in free air and near the ground with the wake truncated there; its induced velocity too. The
+    update of an updated system (two turns) also holds."""
+    from pathlib import Path
+
+    from vlm.forces import segment_midpoints
+    from vlm.geometry import load_geometry
+
+    lat = load_geometry(Path(__file__).parents[2] / "data" / "reference_vehicle.toml", n_chord=4, n_span=8)
+    body_x = np.array([-1.0, 0.0, 0.0])
+    turns = [np.array([-math.cos(0.2), 0.03, -math.sin(0.2)]), np.array([-math.cos(0.1), -0.05, 0.1])]
+    mids = segment_midpoints(lat)
+    for ground in (None, ground_from_attitude(lat, 0.4 * lat.reference.c_ref, 0.05, 0.0, "cg")):
+        system = assemble(lat, ground, body_x)
+        for e in turns:
+            e = e / np.linalg.norm(e)
+            new = assemble(lat, ground, e)
+            system = system.with_wake(e)
+            assert np.allclose(system.wake.corners, new.wake.corners, rtol=0, atol=1e-14)
+            rhs = system.rhs_unit((1.0, 0.0, 0.2))
+            want = new.solve(rhs)
+            got = system.solve(rhs)
+            assert np.max(np.abs(got - want)) < 1e-11 * np.max(np.abs(want))
+            v_want = new.velocity(mids, want)
+            assert np.max(np.abs(system.velocity(mids, got) - v_want)) < 1e-11 * np.max(np.abs(v_want))
+        if ground is not None:
+            assert new.wake.truncated  # the 0.2 rad downward wake meets the ground at h/c 0.4
