@@ -47,8 +47,8 @@ from . import fit as taufit
 from . import schema
 from .schema import ATTITUDE_FAMILIES, FAMILIES, INTEGRATIONS, K_NAMES, LABELS_I, LABELS_J, TENSORS, WAKE_NAMES
 from .tables import mirror_signs
-from .tensors import (Configuration, apparent_mass, remainder, sink_rate_tensors, solver_form, tensor_families,
-                      unit_at, unit_solution, wake_correction)
+from .tensors import (DERIVATIVES, Configuration, apparent_mass, ground_at, remainder, sink_rate_tensors, solver_form,
+                      strength_derivative, tensor_families, unit_solution, wake_correction)
 
 FIT_BAND = (0.25, 50.0)
 FIT_TOLERANCE = 5e-3
@@ -180,15 +180,16 @@ def _package_version() -> str:
         return "unknown"
 
 
-def _wake_nodes(cfg, form, plan, label) -> dict:
-    """dK at every (alpha_w, beta_w) node of one configuration, {"wake/dK_...": (A, B, 6, 6, 3)};
-    (0, 0) is the body-x wake: zero."""
+def _wake_nodes(unit, form, plan) -> dict:
+    """dK at every (alpha_w, beta_w) node of one configuration (its body-x unit solution and
+    `solver_form`; its factorisation serves every wake), {"wake/dK_...": (A, B, 6, 6, 3)}; (0, 0) is
+    the body-x wake: zero."""
     out = {f"wake/{k}": np.zeros((len(plan.alphas_w), len(plan.betas_w), 6, 6, 3)) for k in WAKE_NAMES}
     for a, al in enumerate(plan.alphas_w):
         for b, be in enumerate(plan.betas_w):
             if al == 0.0 and be == 0.0:
                 continue
-            d = wake_correction(cfg, al, be, form)
+            d = wake_correction(unit.config, al, be, form, unit)
             for integ in INTEGRATIONS:
                 for kk in ("K_F", "K_Q"):
                     out[f"wake/d{kk}_{integ}"][a, b] = d[integ]["d" + kk]
@@ -282,7 +283,6 @@ def _level_families(cfg, unit):
 def run_task(lattice, plan: DatabasePlan, task) -> dict:
     """One piece of a database (a task of `plan.tasks()`): a flat dict of arrays, the same
     whichever process computes it."""
-    c = lattice.reference.c_ref
     origin, rho, hp = plan.origin, plan.rho, plan.height_point
     if task[0] == "free":
         cfg = Configuration(lattice, None, origin, rho)
@@ -295,7 +295,7 @@ def run_task(lattice, plan: DatabasePlan, task) -> dict:
                 free[f"{kk}_{integ}"] = rem[integ][kk]
         out = {f"free/{k}": np.asarray(v) for k, v in free.items() if k in TENSORS + K_NAMES}
         if plan.has_wake:
-            out.update(_wake_nodes(cfg, form, plan, "free air"))
+            out.update(_wake_nodes(unit, form, plan))
         return out
     n = task[1]
     h = float(plan.hs[n])
@@ -308,35 +308,36 @@ def run_task(lattice, plan: DatabasePlan, task) -> dict:
             ci, co = _check_cases(lattice, {h: unit}, origin, rho)
             out["check/inputs"], out["check/expected"] = ci, co
         if plan.has_wake and 0.0 in plan.thetas_w and n in plan.att_index:
-            out.update(_wake_nodes(cfg, form, plan, plan.describe(task)))
+            out.update(_wake_nodes(unit, form, plan))
         return out
     if task[0] == "slope":
         th, ph = SLOPE_ATTITUDES[task[2]]
         t, _, _ = _attitude_families(lattice, plan, h, th, ph)
         return {f"slope/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES}
     th, ph = float(plan.thetas[task[2]]), float(plan.phis[task[3]])
-    t, ncfg, nform = _attitude_families(lattice, plan, h, th, ph)
+    t, gu, nform = _attitude_families(lattice, plan, h, th, ph)
     out = {f"att/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES}
     if plan.has_wake and ph == 0.0 and th != 0.0 and th in plan.thetas_w:
-        out.update(_wake_nodes(ncfg, nform, plan, plan.describe(task)))
+        out.update(_wake_nodes(gu, nform, plan))
     return out
 
 
 def _attitude_families(lattice, plan, h, th, ph):
-    """ATTITUDE_FAMILIES at h/c h, pitch th and roll ph [rad] to the ground; the configuration and
+    """ATTITUDE_FAMILIES at h/c h, pitch th and roll ph [rad] to the ground; the unit solution and
     its solver form (for the wake nodes)."""
     c = lattice.reference.c_ref
     ncfg = Configuration(lattice, ground_at_h_over_c(lattice, h, th, ph, plan.height_point), plan.origin, plan.rho)
     gu = unit_solution(ncfg)
     t = dict(apparent_mass(gu))
     dh = H_STEP * h * c
-    t.update(sink_rate_tensors(gu, unit_at(ncfg, h=h * c + dh), unit_at(ncfg, h=h * c - dh), dh))
+    gh = strength_derivative(gu, ground_at(ncfg, h=h * c + dh), ground_at(ncfg, h=h * c - dh), dh)
+    t.update(sink_rate_tensors(gu, gh))
     nform = solver_form(gu)
     r = remainder(form=nform, tensors=t)
     for integ in INTEGRATIONS:
         for kk in ("K_F", "K_Q"):
             t[f"{kk}_{integ}"] = r[integ][kk]
-    return t, ncfg, nform
+    return t, gu, nform
 
 
 def _slopes(results, att_index, sampled, family, mirrored):
@@ -674,7 +675,8 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
                               else [min(CHECK_ALPHAS_DEG), max(CHECK_ALPHAS_DEG)]),
                 "beta_deg": [-BETA_LIMIT_DEG, BETA_LIMIT_DEG]}
     solver = dataclasses.asdict(settings)
-    solver.update({"n_rings": int(lattice.n_rings), "h_step": H_STEP, "lambda_step": LAMBDA_STEP})
+    solver.update({"n_rings": int(lattice.n_rings), "h_step": H_STEP, "lambda_step": LAMBDA_STEP,
+                   "derivatives": DERIVATIVES})
     attrs = {
         "schema_version": schema.SCHEMA_VERSION,
         "package_version": _package_version(),

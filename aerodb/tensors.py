@@ -29,13 +29,14 @@ Contents
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 import frames
-from vlm.ground import Ground
-from vlm.steady import SteadySettings, SteadySystem, assemble
+from vlm.ground import Ground, check_clearance
+from vlm.steady import SteadySettings, SteadySystem, assemble, build_wake, influence_matrix
 
 BODY_X_WAKE = np.array([-1.0, 0.0, 0.0])
 LABELS_I = ("u", "v", "w", "p", "q", "r")
@@ -113,20 +114,49 @@ def tensor_force(tensors: dict, nu) -> tuple[np.ndarray, np.ndarray]:
     return f, q
 
 
+#: how the height and attitude derivatives are taken (`strength_derivative`), in the database's solver attributes
+DERIVATIVES = "linearised: A dGamma/dq = -(dA/dq) Gamma, dA/dq by central differences of the influence matrix"
 FAMILIES = ("M", "Mw", "Nw", "Ma")
 ATTITUDE = {"M": "H", "Mw": "Hw", "Nw": "HNw", "Ma": "Ha"}
 
 
+def ground_at(config: Configuration, lam=None, h=None) -> Ground:
+    """The configuration's ground with its normal lambda or its height h [m] replaced."""
+    g = config.ground
+    return Ground(tuple(lam) if lam is not None else g.lam, float(h) if h is not None else g.h, g.height_point,
+                  g.height_point_name)
+
+
 def unit_at(config: Configuration, lam=None, h=None) -> UnitSolution:
     """The unit solution of the configuration with its ground normal or height replaced."""
-    g = config.ground
-    g2 = Ground(tuple(lam) if lam is not None else g.lam, float(h) if h is not None else g.h, g.height_point,
-                g.height_point_name)
-    return unit_solution(Configuration(config.lattice, g2, config.origin, config.rho, config.settings))
+    return unit_solution(Configuration(config.lattice, ground_at(config, lam, h), config.origin, config.rho,
+                                       config.settings))
 
 
-def _at(config: Configuration, lam=None, h=None) -> dict:
-    return apparent_mass(unit_at(config, lam, h))
+def strength_derivative(unit: UnitSolution, plus: Ground, minus: Ground, step: float) -> np.ndarray:
+    """dGamma/dq (N, 6) of the six unit problems for a ground that moves with a parameter q (the
+    height, a component of lambda): the grounds `plus` and `minus` at q +- step.
+
+    Linearised: A dGamma/dq = -(dA/dq) Gamma with dA/dq = (A(q + step) - A(q - step)) / (2 step), the
+    central difference of the influence matrix (the wake moving with the body, cut at the
+    ground): two assemblies and one solve with this configuration's factors, where the central
+    difference of the solutions at q +- step takes two factorisations. Both are second order in
+    the step; they differ by the square of the matrix's relative change, about 1e-4 of the
+    derivative at 1% steps."""
+    s = unit.system
+    lat = s.lattice
+    change = []
+    for g in (plus, minus):
+        check_clearance(lat, g, 0.0)
+        a, _, _ = influence_matrix(lat, build_wake(lat, s.wake.direction, s.wake.length, g), g, s.rc)
+        change.append(a @ unit.gamma)
+    return s.solve(-(change[0] - change[1]) / (2.0 * step))
+
+
+def derivative_of(unit: UnitSolution, dgamma) -> dict:
+    """The families of `apparent_mass` (linear in the strengths, the wake's direction fixed) for the
+    strength derivative dgamma (N, 6): their derivatives."""
+    return apparent_mass(dataclasses.replace(unit, gamma=dgamma))
 
 
 #: first row of the shed-wake ramp [c_ref] and the growth of the rows after it
@@ -135,9 +165,10 @@ RAMP_GROWTH = 1.1
 
 
 def ramp_wake(lattice, ground: Ground, e_w, length: float):
-    """A fixed wake along e_w from the trailing edge's wake start, rows from c/128 growing by 1.1
-    to `length` [m] (truncated at the ground as `vlm.steady.build_wake`): corners (R T, 4, 3),
-    images, the distance s of each row's middle from the wake start (R T,), its strip (R T,).
+    """A fixed wake along e_w from the trailing edge's wake start as a vortex grid: row edges at
+    distances s (E,) from 0, the first row c/128 long and each next 1.1 times longer, to `length`
+    [m]; each node stops where it meets the ground (as `vlm.steady.build_wake`). Returns nodes
+    (E, J, 3) [m], the node indices port, star (T,) of each trailing-edge strip, and s [m].
     The ramp's normalwash comes from within about 0.1 c of the edge (c/128 and c/256 first rows
     agree to 0.3%)."""
     c = lattice.reference.c_ref
@@ -148,34 +179,22 @@ def ramp_wake(lattice, ground: Ground, e_w, length: float):
         ds *= RAMP_GROWTH
     edges = np.array(edges)
     e = np.asarray(e_w, float) / np.linalg.norm(e_w)
-    port, star = lattice.te_port, lattice.te_starboard
-    t = len(port)
-    lp = np.full(t, np.inf)
-    ls = np.full(t, np.inf)
+    t = len(lattice.te_port)
+    start, index = np.unique(np.concatenate([lattice.te_port, lattice.te_starboard]), axis=0, return_inverse=True)
+    reach = np.full(len(start), np.inf)
     if ground is not None:
         lam = np.asarray(ground.lam, float)
         descent = lam @ e / np.linalg.norm(lam)
         if descent > 0.0:
-            lp, ls = ground.heights(port) / descent, ground.heights(star) / descent
-    rings, s_mid, strip = [], [], []
-    for a, b in zip(edges[:-1], edges[1:]):
-        pa, pb, sa, sb = np.minimum(a, lp), np.minimum(b, lp), np.minimum(a, ls), np.minimum(b, ls)
-        rings.append(np.stack([port + pa[:, None] * e, star + sa[:, None] * e, star + sb[:, None] * e,
-                               port + pb[:, None] * e], axis=1))
-        s_mid.append(np.full(t, 0.5 * (a + b)))
-        strip.append(np.arange(t))
-    corners = np.concatenate(rings)
-    s_mid, strip = np.concatenate(s_mid), np.concatenate(strip)
-    keep = (np.linalg.norm(corners[:, 2] - corners[:, 1], axis=1)
-            + np.linalg.norm(corners[:, 3] - corners[:, 0], axis=1)) > 1e-12
-    corners = np.ascontiguousarray(corners[keep])
-    images = np.ascontiguousarray(ground.images(corners)) if ground is not None else np.zeros((0, 4, 3))
-    return corners, images, s_mid[keep], strip[keep]
+            reach = ground.heights(start) / descent
+    nodes = start[None] + np.minimum(edges[:, None], reach[None])[..., None] * e
+    return np.ascontiguousarray(nodes), index[:t], index[t:], edges
 
 
-def sink_rate_tensors(unit: UnitSolution, up: UnitSolution, down: UnitSolution, dh: float) -> dict:
+def sink_rate_tensors(unit: UnitSolution, gh) -> dict:
     """Sink-rate tensors Ms, Mas (6, 3) of a configuration: d/dh of the body impulse and angular
-    impulse with the lag of the shed wake, from the unit solutions at h and h +- dh [m].
+    impulse with the lag of the shed wake, from its unit solution and the height derivative gh
+    (N, 6) [per m] of its strengths (`strength_derivative`).
 
     In a steady descent the ring strengths are Gamma_qs(h) + dGamma, first order in hdot:
     - the rate of the quasi-steady strengths gives -hdot Mh^T nu (Mh = dM/dh with the wake moving
@@ -194,23 +213,33 @@ def sink_rate_tensors(unit: UnitSolution, up: UnitSolution, down: UnitSolution, 
     (under 2% of the effect on the Fig. 2b descent), the v and r loading of dGamma.
     """
     from vlm.forces import integrate_rings, segment_midpoints
-    from vlm.kernels import ring_normalwash_matrix
+    from vlm.kernels import grid_normalwash
 
     lat = unit.system.lattice
     rho = unit.config.rho
     o = np.asarray(unit.config.origin, float)
-    gh = (up.gamma - down.gamma) / (2.0 * dh)
-    t_up, t_down = apparent_mass(up), apparent_mass(down)
-    mh = (t_up["M"] - t_down["M"]) / (2.0 * dh)
-    mah = (t_up["Ma"] - t_down["Ma"]) / (2.0 * dh)
+    d = derivative_of(unit, gh)
+    mh, mah = d["M"], d["Ma"]
     ground = unit.config.ground
     length = unit.config.settings.wake_length_over_c * lat.reference.c_ref
-    corners, images, s_mid, strip = ramp_wake(lat, ground, unit.system.wake.direction, length)
+    nodes, port, star, s = ramp_wake(lat, ground, unit.system.wake.direction, length)
     ring = lat.corners[lat.te_ring]
     shift = 0.25 * np.linalg.norm(0.5 * (ring[:, 2] + ring[:, 3]) - 0.5 * (ring[:, 0] + ring[:, 1]), axis=1)
-    b = ring_normalwash_matrix(np.ascontiguousarray(lat.collocation), np.ascontiguousarray(lat.normal),
-                               corners, images, np.arange(len(corners)), len(corners), unit.system.rc)
-    r = unit.system.solve(-(b @ ((s_mid + shift[strip])[:, None] * gh[lat.te_ring][strip])))
+    # the ramp's rings (row, strip) of strength (s_mid + shift) dGamma_TE/dh for the six unit problems;
+    # as grid segments: a row edge carries the difference of the rings before and behind it, a
+    # chordwise line the sum of its strips' sides (rows cut short at the ground have sides of zero
+    # length and coincident row edges, whose strengths add up to the last whole ring's)
+    g = (0.5 * (s[:-1] + s[1:])[None, :, None] + shift[None, None, :]) * gh[lat.te_ring].T[:, None, :]
+    span_g = np.diff(np.pad(g, ((0, 0), (1, 1), (0, 0))), axis=1)
+    sides = np.zeros((len(port), nodes.shape[1]))
+    np.add.at(sides, (np.arange(len(port)), star), 1.0)
+    np.add.at(sides, (np.arange(len(port)), port), -1.0)
+    strengths = np.concatenate([span_g.reshape(6, -1), (g @ sides).reshape(6, -1)], axis=1)  # (6, segments)
+    seg = np.tile(np.arange(strengths.shape[1]), 6)
+    wash = grid_normalwash(lat.collocation, lat.normal, nodes, port, star, seg, np.repeat(np.arange(6), len(seg) // 6),
+                           strengths.reshape(-1), np.zeros((6, lat.n_rings)), unit.system.rc,
+                           None if ground is None else ground.plane)
+    r = unit.system.solve(-wash.T)
     vx = np.broadcast_to(np.array([-1.0, 0.0, 0.0]), segment_midpoints(lat).shape)
     mhw, mahw = np.zeros((6, 3)), np.zeros((6, 3))
     for k in range(6):
@@ -221,7 +250,8 @@ def sink_rate_tensors(unit: UnitSolution, up: UnitSolution, down: UnitSolution, 
 
 def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float = 1e-2,
                     unit: UnitSolution | None = None) -> dict:
-    """M, Mw, Nw at a configuration and their derivatives by central differences.
+    """M, Mw, Nw at a configuration and their derivatives, those of the strengths linearised
+    (`strength_derivative`: the matrix at +- the step, one solve).
 
     Height derivatives `Mh`, `Mwh`, `Nwh` = d/dh [per m] at constant lambda (the
     wake moves with the body), and the sink-rate tensors `Ms`, `Mas` (`sink_rate_tensors`); attitude derivatives `H`, `Hw`, `HNw` (6, 3, 3) =
@@ -230,26 +260,27 @@ def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float
     (so d/dlambda_z = -h d/dh exactly). Steps are relative: h_step * h and
     lam_step. Free air (ground None) has no derivatives.
     """
-    base = apparent_mass(unit if unit is not None else unit_solution(config))
-    out = dict(base)
+    unit = unit if unit is not None else unit_solution(config)
+    out = dict(apparent_mass(unit))
     if config.ground is None:
         return out
     g = config.ground
     lam = np.asarray(g.lam, float)
     dh = h_step * g.h
-    u_up, u_down = unit_at(config, h=g.h + dh), unit_at(config, h=g.h - dh)
-    up, down = apparent_mass(u_up), apparent_mass(u_down)
+    gh = strength_derivative(unit, ground_at(config, h=g.h + dh), ground_at(config, h=g.h - dh), dh)
+    d = derivative_of(unit, gh)
     for f in FAMILIES:
-        out[f + "h"] = (up[f] - down[f]) / (2 * dh)
-    out.update(sink_rate_tensors(unit if unit is not None else unit_solution(config), u_up, u_down, dh))
+        out[f + "h"] = d[f]
+    out.update(sink_rate_tensors(unit, gh))
     for hname in ATTITUDE.values():
         out[hname] = np.zeros((6, 3, 3))
     for k in range(3):
         e = np.zeros(3)
         e[k] = lam_step
-        p, m = _at(config, lam=lam + e), _at(config, lam=lam - e)
+        d = derivative_of(unit, strength_derivative(unit, ground_at(config, lam=lam + e),
+                                                    ground_at(config, lam=lam - e), lam_step))
         for f, hname in ATTITUDE.items():
-            out[hname][:, :, k] = (p[f] - m[f]) / (2 * lam_step)
+            out[hname][:, :, k] = d[f]
     return out
 
 
@@ -266,11 +297,10 @@ def solver_form(unit: UnitSolution) -> dict:
     origin = np.asarray(unit.config.origin, float)
     mids = segment_midpoints(lat)
     rel = mids - origin
-    v_unit = []
+    v_unit = unit.system.velocity(mids, unit.gamma)  # (6, S, 3): the six unit problems in one pass
     for i in range(6):
-        vk = np.broadcast_to(-np.eye(3)[i], mids.shape) if i < 3 else -np.cross(np.eye(3)[i - 3], rel)
-        v_unit.append(vk + unit.system.velocity(mids, unit.gamma[:, i]))
-    bil = integrate_rings_bilinear(lat, unit.gamma, np.stack(v_unit), unit.config.rho, origin)
+        v_unit[i] += -np.eye(3)[i] if i < 3 else -np.cross(np.eye(3)[i - 3], rel)
+    bil = integrate_rings_bilinear(lat, unit.gamma, v_unit, unit.config.rho, origin)
     out = {}
     for name, key in (("pressure_jump", "pj"), ("kutta_joukowski", "kj")):
         bf, bq = bil[key + "_force"], bil[key + "_moment"]
@@ -311,15 +341,23 @@ def remainder(unit: UnitSolution | None = None, form: dict | None = None, tensor
     return {name: {"K_F": b["B_F"] - tf, "K_Q": b["B_Q"] - tq} for name, b in form.items()}
 
 
-def wake_correction(config: Configuration, alpha: float, beta: float, body_x: dict | None = None) -> dict:
+def wake_correction(config: Configuration, alpha: float, beta: float, body_x: dict | None = None,
+                    base: UnitSolution | None = None) -> dict:
     """dK (6, 6, 3) per integration: the solver's quadratic forms with the rigid wake along the
     free stream of (alpha, beta) [rad], e_w = -(cos a cos b, sin b, sin a cos b), minus those with
     the body-x wake (`body_x`: `solver_form` of the body-x unit solution, computed if None).
-    Added to K it makes the model the free-stream-wake solver at this configuration."""
-    if body_x is None:
-        body_x = solver_form(unit_solution(config))
+    Added to K it makes the model the free-stream-wake solver at this configuration. With `base`
+    (the configuration's body-x unit solution) its factorisation serves the new wake
+    (`SteadySystem.with_wake`) instead of a new one."""
     e_w = -frames.body_velocity(1.0, alpha, beta)
-    fs = solver_form(unit_solution(config, e_w))
+    if base is not None:
+        # the free-stream wake changes the trailing-edge columns only: no new factorisation
+        system = base.system.with_wake(e_w)
+        fs = solver_form(UnitSolution(config, system, system.solve(system.rhs_unit(config.origin))))
+    else:
+        fs = solver_form(unit_solution(config, e_w))
+    if body_x is None:
+        body_x = solver_form(base if base is not None else unit_solution(config))
     return {name: {"dK_F": fs[name]["B_F"] - body_x[name]["B_F"], "dK_Q": fs[name]["B_Q"] - body_x[name]["B_Q"]}
             for name in fs}
 

@@ -38,7 +38,7 @@ from aerodb.files import replacing
 from aerodb.tensors import Configuration
 
 #: version of the tasks' result format (a change of what a task computes must change it)
-TASK_FORMAT = "2"  # 2: floats rounded to KEY_DIGITS
+TASK_FORMAT = "3"  # 2: floats rounded to KEY_DIGITS; 3: linearised strength derivatives (aerodb.tensors.DERIVATIVES)
 
 
 @dataclass
