@@ -71,7 +71,6 @@ def polhamus_delta(aspect_ratios=(0.5, 1.0, 2.0), n_chord=16, n_span=32, alpha_s
     a_s = math.radians(alpha_small_deg)
     out = {"reference": "Polhamus, NASA TN D-3767 (1966), Fig. 12, experiments (digitized)",
            "lattice": {"n_chord": n_chord, "n_span": n_span, "spacing": "cosine"}, "wings": []}
-    curves = {}
     for ar in aspect_ratios:
         lat = delta_wing(aspect_ratio=ar, n_chord=n_chord, n_span=n_span)
         sweep = math.atan(4.0 / ar)
