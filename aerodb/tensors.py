@@ -141,8 +141,10 @@ def strength_derivative(unit: UnitSolution, plus: Ground, minus: Ground, step: f
     central difference of the influence matrix (the wake moving with the body, cut at the
     ground): two assemblies and one solve with this configuration's factors, where the central
     difference of the solutions at q +- step takes two factorisations. Both are second order in
-    the step; they differ by the square of the matrix's relative change, about 1e-4 of the
-    derivative at 1% steps."""
+    the step and converge to the same derivative (to 2e-6 at steps of 1e-4); at the database's
+    1% steps the linearised one is 2-8x nearer it: on the reference vehicle at h/c 0.16 the
+    height derivatives within 5e-5 (4e-4 by differences of solutions), the attitude ones within
+    6e-3 (3e-2)."""
     s = unit.system
     lat = s.lattice
     change = []
