@@ -359,6 +359,24 @@ def _segment_block(a, b, ax, ay, az, an, bx, by, bz, bn, core, tu, tv, tw):
         tu[i], tv[i], tw[i] = _seg(ax[i], ay[i], az[i], an[i], bx[i], by[i], bz[i], bn[i], r0x, r0y, r0z, l2, core)
 
 
+@njit(inline="always", fastmath=False, cache=True)
+def _add_segment_pair(g, a, b, ax, ay, az, an, bx, by, bz, bn, h, c, d, cx, cy, cz, cn, dx, dy, dz, dn, core, su, sv,
+                      sw):
+    """`_add_segment` of two segments (a -> b of strength g, c -> d of strength h) in one loop."""
+    r0x, r0y, r0z = b[0] - a[0], b[1] - a[1], b[2] - a[2]
+    l2 = r0x * r0x + r0y * r0y + r0z * r0z
+    s0x, s0y, s0z = d[0] - c[0], d[1] - c[1], d[2] - c[2]
+    m2 = s0x * s0x + s0y * s0y + s0z * s0z
+    g = g * FOUR_PI_INV
+    h = h * FOUR_PI_INV
+    for i in range(su.shape[0]):
+        u, v, w = _seg(ax[i], ay[i], az[i], an[i], bx[i], by[i], bz[i], bn[i], r0x, r0y, r0z, l2, core)
+        u2, v2, w2 = _seg(cx[i], cy[i], cz[i], cn[i], dx[i], dy[i], dz[i], dn[i], s0x, s0y, s0z, m2, core)
+        su[i] += g * u + h * u2
+        sv[i] += g * v + h * v2
+        sw[i] += g * w + h * w2
+
+
 @njit(**_JIT)
 def _grid_velocity_sets(p, nodes, span_g, chord_g, port, star, rc):
     """(K, 3, M): `_grid_velocity` of K strength sets span_g (K, E, T), chord_g (K, E-1, J), each
@@ -439,16 +457,25 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
         qn = np.empty((nj, nb))
         for e in range(ne):
             _edge_vectors(nodes, e, px, py, pz, cx, cy, cz, cn)
+            # spanwise segment t and chordwise segment j = t in one pass over the targets: one
+            # update of the sums for two segments
             for t in range(nt):
                 g = span_g[e, t]
-                if g == 0.0:
-                    continue
+                h = chord_g[e - 1, t] if e > 0 and t < nj else 0.0
                 a = port[t]
                 b = star[t]
-                _add_segment(g, nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b], cn[b],
-                             core, su, sv, sw)
+                if g != 0.0 and h != 0.0:
+                    _add_segment_pair(g, nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b],
+                                      cn[b], h, nodes[e - 1, t], nodes[e, t], qx[t], qy[t], qz[t], qn[t], cx[t], cy[t],
+                                      cz[t], cn[t], core, su, sv, sw)
+                elif g != 0.0:
+                    _add_segment(g, nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b], cn[b],
+                                 core, su, sv, sw)
+                elif h != 0.0:
+                    _add_segment(h, nodes[e - 1, t], nodes[e, t], qx[t], qy[t], qz[t], qn[t], cx[t], cy[t], cz[t],
+                                 cn[t], core, su, sv, sw)
             if e > 0:
-                for j in range(nj):
+                for j in range(nt, nj):
                     g = chord_g[e - 1, j]
                     if g == 0.0:
                         continue

@@ -246,6 +246,12 @@ class UnsteadySettings:
     fmm_near_factor : (target, segment) pairs closer than this many segment lengths
         are summed exactly (`vlm.fmm`); 3 keeps the 4-point quadrature's error
         below 1e-8 of a pair's velocity.
+    mirror_symmetry : with a lattice symmetric about y = 0 (its collocation points,
+        normals and segment midpoints mirrored to 1e-9 b), the height point on that
+        plane and zero roll, the flow is mirror symmetric: the wakes' velocities at
+        the lattice and the free wake's at its nodes are summed at the points with
+        y >= 0 and mirrored to the rest (`_Mirror`), half the work of the march's
+        largest sums.
     """
 
     steps_per_chord: float = 16.0
@@ -265,6 +271,7 @@ class UnsteadySettings:
     fmm_above_wake_panels: int | None = None
     fmm_tolerance: float = 1e-8
     fmm_near_factor: float = 3.0
+    mirror_symmetry: bool = True
 
     def __post_init__(self):
         for k in ("steps_per_chord", "min_clearance_over_c", "core_radius_over_c", "wake_core_radius_over_c",
@@ -492,6 +499,54 @@ class _Wake:
         return v
 
 
+class _Mirror:
+    """The mirror pairs of a point set symmetric about the plane y = 0 (body axes; Earth axes too at
+    zero roll): `half` the points with y >= 0 (within tol), the others `rest`, `image[k]` a point of
+    `half` at the mirror image of rest[k].
+
+    In symmetric flight of a symmetric lattice every velocity field is mirror symmetric, so it is
+    evaluated at `half` alone and `fill` gives the rest: (x, -y, z) of the image's, and zero y on
+    the plane. That halves the targets of the wake's sums, and a free wake's asymmetry stays that
+    of the lattice's nodes (round-off) instead of growing."""
+
+    def __init__(self, n, half, rest, image, centre):
+        self.n, self.half, self.rest, self.image, self.centre = n, half, rest, image, centre
+
+    @classmethod
+    def of(cls, points, tol: float):
+        """The pairs of points (..., 3), or None when some point has no image within tol [m]
+        (coincident points are fine: any of them serves)."""
+        p = np.asarray(points, float).reshape(-1, 3)
+        if len(p) == 0:
+            return None
+        from scipy.spatial import cKDTree
+
+        dist, image = cKDTree(p).query(p * np.array([1.0, -1.0, 1.0]))
+        if not np.all(dist <= tol):
+            return None
+        half = np.flatnonzero(p[:, 1] >= -tol)
+        rest = np.flatnonzero(p[:, 1] < -tol)
+        where = np.full(len(p), -1)
+        where[half] = np.arange(len(half))
+        return cls(len(p), half, rest, where[image[rest]], np.flatnonzero(np.abs(p[half, 1]) <= tol))
+
+    def fill(self, values_half, axis: int = 0) -> np.ndarray:
+        """The field (..., P, 3) at every point from its values (..., H, 3) at `half` (points on `axis`)."""
+        v = np.moveaxis(np.array(values_half, dtype=float), axis, 0)
+        v[self.centre, ..., 1] = 0.0
+        out = np.empty((self.n,) + v.shape[1:])
+        out[self.half] = v
+        out[self.rest] = v[self.image] * np.array([1.0, -1.0, 1.0])
+        return np.moveaxis(out, 0, axis)
+
+
+def _symmetric_velocity(mirror, points, velocity, axis: int = 0):
+    """velocity(points) (..., P, 3) with points on `axis`, evaluated at mirror.half alone when a mirror is given."""
+    pts = points if mirror is None else np.take(points, mirror.half, axis=axis)
+    v = velocity(pts.reshape(-1, 3)).reshape(pts.shape)
+    return v if mirror is None else mirror.fill(v, axis)
+
+
 def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_core=None, sheet_core="cutoff"):
     """Velocity of the trailing wake (cutoff core rc; far rows merged behind exact_rows) and
     leading-edge sheets (core rc_sheet of kind sheet_core).
@@ -647,6 +702,18 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     def to_earth(x_b, r, pos):
         return (np.asarray(x_b) - hp) @ r.T + pos
 
+    # mirror pairs of the wakes' targets on the lattice and of every wake's nodes (None: no symmetry)
+    target_mirror = None
+    if settings.mirror_symmetry and kin.roll == 0.0 and abs(hp[1]) <= 1e-9 * ref.b:
+        tol = 1e-9 * ref.b
+        target_mirror = _Mirror.of(np.concatenate([lattice.collocation, mids_b]), tol)
+        m = _Mirror.of(lattice.collocation, tol)
+        if m is None or not np.allclose(m.fill(lattice.normal[m.half]), lattice.normal, rtol=0.0, atol=1e-9):
+            target_mirror = None
+    node_mirrors = [None if target_mirror is None else _Mirror.of(wk.body_nodes, 1e-9 * ref.b) for wk in wakes]
+    if any(m is None for m in node_mirrors):
+        target_mirror, node_mirrors = None, [None] * len(wakes)
+
     # start: steady solution at the start pose, its wake laid along the path
     r0, pos0, theta0, h0 = kin.pose(0.0)
     if settings.impulsive_start:
@@ -716,11 +783,13 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         mids = to_earth(mids_b, r, pos)
         use_fmm = settings.fmm_above_wake_panels is not None and wake.strength.size > settings.fmm_above_wake_panels
         if use_fmm:
-            v_w = _fmm_velocity(np.concatenate([colloc, mids]), [wake.segments(settings.ground, exact_rows)], rc,
-                                settings, c)
+            def wakes_at(pts):
+                return _fmm_velocity(pts, [wake.segments(settings.ground, exact_rows)], rc, settings, c)
         else:
-            v_w = _wakes_velocity(wakes, np.concatenate([colloc, mids]), rc, rc_w, settings.ground, exact_rows,
-                                  edge_core=rc, sheet_core=s_core)
+            def wakes_at(pts):
+                return _wakes_velocity(wakes, pts, rc, rc_w, settings.ground, exact_rows, edge_core=rc,
+                                       sheet_core=s_core)
+        v_w = _symmetric_velocity(target_mirror, np.concatenate([colloc, mids]), wakes_at)
         v_w, v_w_mids = v_w[:n], v_w[n:]
         clock.lap("wake_influence")
         rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
@@ -771,10 +840,14 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                 if use_fmm:
                     lat_segs = [_segment_set(*grid_segments(*grid), settings.ground)
                                 for grid in lattice_grids(grids_e, g_seg)]
-                    u = _fmm_velocity(pts, lat_segs + [wk.segments(settings.ground)], rc_w, settings, c)
+
+                    def convection(p, wk=wk, lat_segs=lat_segs):
+                        return _fmm_velocity(p, lat_segs + [wk.segments(settings.ground)], rc_w, settings, c)
                 else:
-                    u = (_lattice_velocity(pts, grids_e, g_seg, rc_w, s_core, settings.ground)
-                         + _wakes_velocity(wakes, pts, rc_w, rc_w, settings.ground, sheet_core=s_core))
+                    def convection(p):
+                        return (_lattice_velocity(p, grids_e, g_seg, rc_w, s_core, settings.ground)
+                                + _wakes_velocity(wakes, p, rc_w, rc_w, settings.ground, sheet_core=s_core))
+                u = _symmetric_velocity(node_mirrors[k], wk.nodes, convection, axis=1).reshape(-1, 3)
                 new = pts + u * dt
                 if settings.ground:
                     floor = settings.wake_floor_over_c * c

@@ -359,3 +359,30 @@ def test_lattice_by_its_grids_equals_ring_by_ring():
         rc = 1e-6 if image_only else 0.02
         got = _lattice_velocity(pts, grids, g, rc, core, ground=True, image_only=image_only)
         assert np.max(np.abs(got - rings)) < 1e-12 * np.max(np.abs(rings)), core
+
+
+@pytest.mark.parametrize("sheets", [False, True])
+def test_mirror_symmetry_halves_the_sums_and_changes_nothing(coarse, sheets):
+    """In symmetric flight of the symmetric delta the march sums the wakes' velocities at the points
+    with y >= 0 and mirrors them: its coefficients equal the full sums' to 1e-10 (free wake, ground,
+    descent; with the leading-edge sheets too), the lateral ones vanish to round-off, and the free
+    wake stays mirror symmetric to round-off. A rolled flight does not use the symmetry."""
+    from vlm.unsteady import _Mirror
+
+    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.0, h_end=0.6)
+    extra = dict(le_separation="free_sheets", ground=False) if sheets else {}
+    half = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, **extra))
+    full = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, mirror_symmetry=False, **extra))
+    worst = max(abs(a[k] - b[k]) / abs(b["CL"]) for a, b in zip(half.series, full.series) for k in ("CL", "CD", "Cm"))
+    lateral = max(abs(a[k]) for a in half.series for k in ("CY", "Cl", "Cn"))
+    print("largest change / CL:", worst, " largest lateral coefficient:", lateral)
+    assert worst < 1e-10 and lateral < 1e-12
+    m = _Mirror.of(half.wake_nodes[0], 1e-9)
+    assert m is not None and len(m.half) < half.wake_nodes.shape[1]
+    for nodes in (full.wake_nodes, half.wake_nodes):
+        asym = np.max(np.abs(nodes[:, m.rest] * np.array([1.0, -1.0, 1.0]) - nodes[:, m.half[m.image]]))
+        print("free wake's asymmetry [c]:", asym)
+    assert asym < 1e-13
+    rolled = march(coarse, Kinematics(10.0, 0.0, A10, h_start=1.0, distance=0.5, roll=0.05),
+                   UnsteadySettings(steps_per_chord=8, free_wake=True))
+    assert max(abs(a["Cl"]) for a in rolled.series) > 1e-4
