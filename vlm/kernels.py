@@ -33,7 +33,10 @@ second, 1.1-1.2x a plain numba ring kernel timed in the same run
 have: each ring's corners, segment vectors r0 and |r0|^2 read into registers
 before the target loop, one corner norm shared by its two segments, one
 division per segment, and one formula for both cores (a branch on the core
-cost a third of the speed).
+cost a third of the speed). A lattice's own matrix is assembled by its unique
+segments instead (`lattice_normalwash_matrix`: a segment shared by two rings is
+evaluated once, node vectors shared, the image in the same pass): 67 ms against
+the ring kernel's 92 ms for the reference vehicle's 2352 rings with their image.
 
 The ground plane is {r : lambda . r = d} in body axes (lambda pointing into
 the ground, any length: the homogeneous extension used by the attitude
@@ -48,6 +51,11 @@ Contents
 - `ring_normalwash_matrix(points, normals, corners, image_corners, column, n_cols, rc)`
 - `grid_velocity(points, nodes, span_g, chord_g, port, star, rc)`: a wake grid;
   `grid_segments(...)`: its segments as a list
+- `grid_normalwash(...)`, `lattice_normalwash_matrix(...)`: normal velocities of a grid's
+  segments into rows (an influence matrix by unique segments, or strength sets)
+- `lattice_grids`, `lattice_velocity`: a lattice as grids of its unique segments
+- ring, grid and lattice velocities take K strength sets at once (gamma (R, K)):
+  each segment is evaluated once for all of them
 - `reflect_points(points, plane)`
 - `_quadrature_near_correction`: the near field of the FMM (`vlm.fmm`).
 - numpy twins of each, suffixed `_numpy`.
