@@ -174,11 +174,13 @@ class CachedRunner:
             n = max(1, len(client.scheduler_info().get("workers", {})))
         else:
             n = int(self.workers)
-            threads = max(1, cores // n)
-            env = {"NUMBA_NUM_THREADS": str(threads), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
-                   "MKL_NUM_THREADS": "1"}
-            # the nannies of a local cluster live in this process: their environment must not leak
-            # into it (numba refuses a changed NUMBA_NUM_THREADS once its threads run)
+            # numba's threads are limited per task (`_worker_init`: numba.set_num_threads), not by
+            # NUMBA_NUM_THREADS: a worker that compiles a kernel (a cold cache) rereads numba's
+            # configuration and refused to run when that variable differed from its launched
+            # threads ("Cannot set NUMBA_NUM_THREADS to a different value once the threads have
+            # been launched"); the nannies of a local cluster live in this process: their
+            # environment must not leak into it
+            env = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
             saved = dict(os.environ)
             try:
                 cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
