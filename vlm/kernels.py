@@ -268,6 +268,27 @@ def _ring_velocity(p, t, gamma, ti, has_image, rc):
 
 
 @njit(inline="always", cache=True)
+def _set_sums(nk, nb):
+    """Zeroed sums (K, nb) of x, y, z velocity for K strength sets, and a (K,) scratch of strengths."""
+    return np.zeros((nk, nb)), np.zeros((nk, nb)), np.zeros((nk, nb)), np.empty(nk)
+
+
+@njit(inline="always", cache=True)
+def _put_sets(out, i0, su, sv, sw):
+    nb = su.shape[1]
+    out[:, 0, i0:i0 + nb] = su
+    out[:, 1, i0:i0 + nb] = sv
+    out[:, 2, i0:i0 + nb] = sw
+
+
+@njit(inline="always", cache=True)
+def _edge_buffers(shape):
+    """Node vectors (x, y, z, norm) of the current and of the previous row edge of a grid."""
+    return (np.empty(shape), np.empty(shape), np.empty(shape), np.empty(shape), np.empty(shape), np.empty(shape),
+            np.empty(shape), np.empty(shape))
+
+
+@njit(inline="always", cache=True)
 def _add_sets(g, tu, tv, tw, su, sv, sw):
     """su[k] += g[k] tu (likewise v, w) for every strength set k with g[k] != 0."""
     for k in range(g.shape[0]):
@@ -293,10 +314,7 @@ def _ring_velocity_sets(p, t, gamma, ti, has_image, rc):
     core = _core_constants(rc)
     for blk in prange(nblk):
         i0, nb, px, py, pz, tu, tv, tw = _block(p, blk)
-        su = np.zeros((nk, nb))
-        sv = np.zeros((nk, nb))
-        sw = np.zeros((nk, nb))
-        g = np.empty(nk)
+        su, sv, sw, g = _set_sums(nk, nb)
         for r in range(t.shape[1]):
             for side in range(2 if has_image else 1):
                 q = _ring_constants(t if side == 0 else ti, r)
@@ -305,9 +323,7 @@ def _ring_velocity_sets(p, t, gamma, ti, has_image, rc):
                 for k in range(nk):
                     g[k] = (FOUR_PI_INV if side == 0 else -FOUR_PI_INV) * gamma[k, r]
                 _add_sets(g, tu, tv, tw, su, sv, sw)
-        out[:, 0, i0:i0 + nb] = su
-        out[:, 1, i0:i0 + nb] = sv
-        out[:, 2, i0:i0 + nb] = sw
+        _put_sets(out, i0, su, sv, sw)
     return out
 
 
@@ -398,18 +414,8 @@ def _grid_velocity_sets(p, nodes, span_g, chord_g, port, star, rc):
     core = _core_constants(rc)
     for blk in prange(nblk):
         i0, nb, px, py, pz, tu, tv, tw = _block(p, blk)
-        su = np.zeros((nk, nb))
-        sv = np.zeros((nk, nb))
-        sw = np.zeros((nk, nb))
-        g = np.empty(nk)
-        cx = np.empty((nj, nb))
-        cy = np.empty((nj, nb))
-        cz = np.empty((nj, nb))
-        cn = np.empty((nj, nb))
-        qx = np.empty((nj, nb))
-        qy = np.empty((nj, nb))
-        qz = np.empty((nj, nb))
-        qn = np.empty((nj, nb))
+        su, sv, sw, g = _set_sums(nk, nb)
+        cx, cy, cz, cn, qx, qy, qz, qn = _edge_buffers((nj, nb))
         for e in range(ne):
             _edge_vectors(nodes, e, px, py, pz, cx, cy, cz, cn)
             for t in range(nt):
@@ -427,13 +433,8 @@ def _grid_velocity_sets(p, nodes, span_g, chord_g, port, star, rc):
                     _segment_block(nodes[e - 1, j], nodes[e, j], qx[j], qy[j], qz[j], qn[j], cx[j], cy[j], cz[j],
                                    cn[j], core, tu, tv, tw)
                     _add_sets(g, tu, tv, tw, su, sv, sw)
-            cx, qx = qx, cx
-            cy, qy = qy, cy
-            cz, qz = qz, cz
-            cn, qn = qn, cn
-        out[:, 0, i0:i0 + nb] = su
-        out[:, 1, i0:i0 + nb] = sv
-        out[:, 2, i0:i0 + nb] = sw
+            cx, cy, cz, cn, qx, qy, qz, qn = qx, qy, qz, qn, cx, cy, cz, cn  # this edge is the next's previous
+        _put_sets(out, i0, su, sv, sw)
     return out
 
 
@@ -455,14 +456,7 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
     for blk in prange(nblk):
         i0, nb, px, py, pz, su, sv, sw = _block(p, blk)
         # node vectors of the current and previous row edge, one array per quantity
-        cx = np.empty((nj, nb))
-        cy = np.empty((nj, nb))
-        cz = np.empty((nj, nb))
-        cn = np.empty((nj, nb))
-        qx = np.empty((nj, nb))
-        qy = np.empty((nj, nb))
-        qz = np.empty((nj, nb))
-        qn = np.empty((nj, nb))
+        cx, cy, cz, cn, qx, qy, qz, qn = _edge_buffers((nj, nb))
         for e in range(ne):
             _edge_vectors(nodes, e, px, py, pz, cx, cy, cz, cn)
             # spanwise segment t and chordwise segment j = t in one pass over the targets: one
@@ -489,10 +483,7 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
                         continue
                     _add_segment(g, nodes[e - 1, j], nodes[e, j], qx[j], qy[j], qz[j], qn[j], cx[j], cy[j], cz[j],
                                  cn[j], core, su, sv, sw)
-            cx, qx = qx, cx
-            cy, qy = qy, cy
-            cz, qz = qz, cz
-            cn, qn = qn, cn
+            cx, cy, cz, cn, qx, qy, qz, qn = qx, qy, qz, qn, cx, cy, cz, cn  # this edge is the next's previous
         _put(out, i0, su, sv, sw)
     return out
 
@@ -585,14 +576,7 @@ def _grid_normalwash(p, nrm, nodes, image, has_image, port, star, ptr, col, coef
         ny = nrm[1, i0:i0 + nb].copy()
         nz = nrm[2, i0:i0 + nb].copy()
         # node vectors (side: grid, image) of the current and previous row edge
-        cx = np.empty((2, nj, nb))
-        cy = np.empty((2, nj, nb))
-        cz = np.empty((2, nj, nb))
-        cn = np.empty((2, nj, nb))
-        qx = np.empty((2, nj, nb))
-        qy = np.empty((2, nj, nb))
-        qz = np.empty((2, nj, nb))
-        qn = np.empty((2, nj, nb))
+        cx, cy, cz, cn, qx, qy, qz, qn = _edge_buffers((2, nj, nb))
         for e in range(ne):
             _edge_vectors(nodes, e, px, py, pz, cx[0], cy[0], cz[0], cn[0])
             if has_image:
@@ -618,10 +602,7 @@ def _grid_normalwash(p, nrm, nodes, image, has_image, port, star, ptr, col, coef
                         _segment_normalwash(g[e - 1, j], g[e, j], qx[k, j], qy[k, j], qz[k, j], qn[k, j], cx[k, j],
                                             cy[k, j], cz[k, j], cn[k, j], nx, ny, nz, core, w if k == 0 else wi)
                     _scatter(s, w, wi, has_image, ptr, col, coef, out, i0)
-            cx, qx = qx, cx
-            cy, qy = qy, cy
-            cz, qz = qz, cz
-            cn, qn = qn, cn
+            cx, cy, cz, cn, qx, qy, qz, qn = qx, qy, qz, qn, cx, cy, cz, cn  # this edge is the next's previous
 
 
 def grid_normalwash(points, normals, nodes, port, star, seg, col, coef, out, rc, plane=None):
