@@ -5,7 +5,9 @@ Prints:
    panels: numba kernel vs the numpy reference (the reference is timed on a
    subset of rows and scaled by rows where the full matrix would not fit in
    memory; said so in the table), and the Biot-Savart segment evaluations per
-   second reached (rows x rings x 4 segments x 2 for the image); then the
+   second reached (rows x rings x 4 segments x 2 for the image), and the steady
+   solver's own assembly (the lattice by its unique segments) with its ratio to
+   the ring kernel; then the
    production ring kernel against a plain numba ring kernel
    (`reference_kernel.py`) on the same matrix, interleaved best-of timings,
    and their ratio;
@@ -31,7 +33,7 @@ import scipy.linalg as sla
 
 from vlm import FlightCondition, delta_wing, ground_from_attitude, solve_steady
 from vlm.kernels import _normalwash_rows, _ring_table, _soa_points, ring_normalwash_matrix, ring_normalwash_matrix_numpy
-from vlm.steady import SteadySettings, build_wake, wake_direction
+from vlm.steady import SteadySettings, build_wake, influence_matrix, wake_direction
 
 ALPHA = math.radians(10.0)
 H_OVER_C = 0.5
@@ -71,7 +73,7 @@ def bench_reference_kernel(repeat):
     rc = 1e-6
     ratios = []
     for nc, ns in ((16, 32), (32, 64)):
-        lat, corners, images, column = assembly_inputs(nc, ns)
+        lat, corners, images, column, _, _ = assembly_inputs(nc, ns)
         p, nrm = _soa_points(lat.collocation), _soa_points(lat.normal)
         t, ti = _ring_table(corners), _ring_table(images)
         c, ci = ref.corner_rows(corners), ref.corner_rows(images)
@@ -102,16 +104,16 @@ def assembly_inputs(n_chord, n_span):
     corners = np.ascontiguousarray(np.concatenate([lat.corners, wake.corners]))
     images = np.ascontiguousarray(g.images(corners))
     column = np.concatenate([np.arange(lat.n_rings), lat.te_ring]).astype(np.int64)
-    return lat, corners, images, column
+    return lat, corners, images, column, wake, g
 
 
 def bench_assembly(repeat):
     print("1. influence matrix with ground image (AR-1.456 delta, cosine)")
     print(f"   {'panels':>7} {'rings+wake':>10} {'numba [s]':>10} {'numpy [s]':>10} {'ratio':>7} "
-          f"{'segments/s':>11}  note")
+          f"{'segments/s':>11} {'by segments [s]':>15} {'ratio':>6}  note")
     rc = 1e-6
     for nc, ns in ((16, 32), (32, 64), (64, 128)):
-        lat, corners, images, column = assembly_inputs(nc, ns)
+        lat, corners, images, column, wake, g = assembly_inputs(nc, ns)
         pts, nrm = np.ascontiguousarray(lat.collocation), np.ascontiguousarray(lat.normal)
         n = lat.n_rings
         t_nb, a = best_of(lambda: ring_normalwash_matrix(pts, nrm, corners, images, column, n, rc), repeat)
@@ -121,9 +123,13 @@ def bench_assembly(repeat):
         err = np.max(np.abs(a[:rows] - a_np)) / np.max(np.abs(a_np))
         t_np *= n / rows
         evals = n * len(corners) * 4 * 2
+        # the steady solver's own assembly: the lattice by its unique segments, the wake ring by ring
+        t_seg, a_seg = best_of(lambda: influence_matrix(lat, wake, g, rc)[0], repeat)
+        err_seg = np.max(np.abs(a_seg - a)) / np.max(np.abs(a))
+        del a_seg
         note = "numpy timed on all rows" if rows == n else f"numpy timed on {rows} rows, scaled x{n / rows:.0f}"
         print(f"   {n:7d} {len(corners):10d} {t_nb:10.4f} {t_np:10.3f} {t_np / t_nb:7.0f} {evals / t_nb:11.3e}"
-              f"  {note}; max rel diff {err:.1e}")
+              f" {t_seg:15.4f} {t_nb / t_seg:6.2f}  {note}; max rel diff {err:.1e} (by segments {err_seg:.1e})")
         if n > 6000:
             t_lu, _ = best_of(lambda: sla.lu_factor(a), 1)
             print(f"\n2. LU factorisation of the {n}-panel matrix: {t_lu:.3f} s "
@@ -169,7 +175,7 @@ def main(argv=None):
 
     t0 = time.perf_counter()
     assembly_inputs(4, 8)  # compile (or load the cache) before timing
-    lat, corners, images, column = assembly_inputs(4, 8)
+    lat, corners, images, column, _, _ = assembly_inputs(4, 8)
     ring_normalwash_matrix(lat.collocation, lat.normal, corners, images, column, lat.n_rings, 1e-6)
     solve_steady(lat, FlightCondition(10.0, ALPHA), ground_from_attitude(lat, 0.5, ALPHA))
     print(f"numba {numba.__version__}, {numba.get_num_threads()} threads; compile/cache load "
