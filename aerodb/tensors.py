@@ -350,9 +350,11 @@ def wake_correction(config: Configuration, alpha: float, beta: float, body_x: di
     the body-x wake (`body_x`: `solver_form` of the body-x unit solution, computed if None).
     Added to K it makes the model the free-stream-wake solver at this configuration. With `base`
     (the configuration's body-x unit solution) its factorisation serves the new wake
-    (`SteadySystem.with_wake`) instead of a new one."""
+    (`SteadySystem.with_wake`) instead of a new one, when each trailing-edge ring sheds its own
+    wake ring (else a new assembly)."""
     e_w = -frames.body_velocity(1.0, alpha, beta)
-    if base is not None:
+    lat = config.lattice
+    if base is not None and len(np.unique(lat.te_ring)) == len(lat.te_ring):
         # the free-stream wake changes the trailing-edge columns only: no new factorisation
         system = base.system.with_wake(e_w)
         fs = solver_form(UnitSolution(config, system, system.solve(system.rhs_unit(config.origin))))

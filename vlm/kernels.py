@@ -635,11 +635,15 @@ def lattice_normalwash_matrix(points, normals, lattice, grids, rc, plane=None) -
     ring = np.repeat(np.arange(lattice.n_rings), 4)
     seg = lattice.ring_segments.reshape(-1)
     sign = lattice.ring_segment_sign.reshape(-1).astype(np.float64)
+    covered = 0
     for nodes, span, chord in grids:
         ns = nodes.shape[1] - 1
         mine = (seg >= span.start) & (seg < chord.stop)
+        covered += int(mine.sum())
         grid_normalwash(points, normals, nodes, np.arange(ns), np.arange(1, ns + 1), seg[mine] - span.start,
                         ring[mine], sign[mine], out, rc, plane)
+    if covered != len(seg):
+        raise ValueError(f"lattice_normalwash_matrix: {len(seg) - covered} ring segments lie in none of the grids")
     return out
 
 
