@@ -127,12 +127,6 @@ def ground_at(config: Configuration, lam=None, h=None) -> Ground:
                   g.height_point_name)
 
 
-def unit_at(config: Configuration, lam=None, h=None) -> UnitSolution:
-    """The unit solution of the configuration with its ground normal or height replaced."""
-    return unit_solution(Configuration(config.lattice, ground_at(config, lam, h), config.origin, config.rho,
-                                       config.settings))
-
-
 def strength_derivative(unit: UnitSolution, plus: Ground, minus: Ground, step: float) -> np.ndarray:
     """dGamma/dq (N, 6) of the six unit problems for a ground that moves with a parameter q (the
     height, a component of lambda): the grounds `plus` and `minus` at q +- step.

@@ -509,7 +509,8 @@ def lattice_grids(grids, g_seg):
     for nodes, span, chord in grids:
         ns = nodes.shape[1] - 1
         if g_seg.ndim == 2:
-            sg, cg = g_seg[span].T.reshape(len(g_seg.T), -1, ns), g_seg[chord].T.reshape(len(g_seg.T), -1, ns + 1)
+            k = g_seg.shape[1]
+            sg, cg = g_seg[span].T.reshape(k, -1, ns), g_seg[chord].T.reshape(k, -1, ns + 1)
         else:
             sg, cg = g_seg[span].reshape(-1, ns), g_seg[chord].reshape(-1, ns + 1)
         yield nodes, sg, cg, np.arange(ns), np.arange(1, ns + 1)

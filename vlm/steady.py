@@ -244,9 +244,7 @@ class SteadySystem:
             raise ValueError("with_wake needs one wake ring per trailing-edge ring")
         wake = build_wake(lat, direction, self.wake.length, self.ground)
         wimg = self.ground.images(wake.corners) if self.ground is not None else EMPTY_RINGS
-        u = wake_normalwash(lat, wake.corners, wimg, self.rc) - wake_normalwash(lat, self.wake.corners,
-                                                                                 self.wake_image, self.rc)
-        y = self.solve(u)
+        y = self.solve(wake_normalwash(lat, wake.corners, wimg, self.rc) - self.wake_wash)
         cap = sla.lu_factor(np.eye(len(te)) + y[te], check_finite=True)
         return SteadySystem(lat, self.ground, wake, self.rc, self.lu, self.image_corners, wimg, (self, y, cap))
 
@@ -289,6 +287,12 @@ class SteadySystem:
                              self.wake_image if self.ground is not None else EMPTY_RINGS, self.rc)
         return wake + lattice_velocity(points, self.grids, segment_strengths(lat, gamma), self.rc,
                                        plane=None if self.ground is None else self.ground.plane)
+
+    @cached_property
+    def wake_wash(self) -> np.ndarray:
+        """(N, T): this system's wake rings' normalwash at the collocation points (`wake_normalwash`),
+        once for every wake turned from it (`with_wake`)."""
+        return wake_normalwash(self.lattice, self.wake.corners, self.wake_image, self.rc)
 
     @cached_property
     def grids(self):

@@ -704,13 +704,13 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
 
     # mirror pairs of the wakes' targets on the lattice and of every wake's nodes (None: no symmetry)
     target_mirror = None
-    if settings.mirror_symmetry and kin.roll == 0.0 and abs(hp[1]) <= 1e-9 * ref.b:
-        tol = 1e-9 * ref.b
+    tol = 1e-9 * ref.b
+    if settings.mirror_symmetry and kin.roll == 0.0 and abs(hp[1]) <= tol:
         target_mirror = _Mirror.of(np.concatenate([lattice.collocation, mids_b]), tol)
         m = _Mirror.of(lattice.collocation, tol)
         if m is None or not np.allclose(m.fill(lattice.normal[m.half]), lattice.normal, rtol=0.0, atol=1e-9):
             target_mirror = None
-    node_mirrors = [None if target_mirror is None else _Mirror.of(wk.body_nodes, 1e-9 * ref.b) for wk in wakes]
+    node_mirrors = [None if target_mirror is None else _Mirror.of(wk.body_nodes, tol) for wk in wakes]
     if any(m is None for m in node_mirrors):
         target_mirror, node_mirrors = None, [None] * len(wakes)
 
