@@ -176,12 +176,17 @@ BLOCK = 128  # targets per task of the velocity kernels (vectorised over targets
 
 
 @njit(inline="always", cache=True)
-def _block(p, blk):
-    """Block blk of the (3, M) targets: first index, size, copies of x, y, z, and zeroed sums."""
-    i0 = blk * BLOCK
-    nb = min(p.shape[1], i0 + BLOCK) - i0
+def _block_at(p, i0, nb):
+    """Targets i0..i0+nb-1 of the (3, M) targets: first index, size, copies of x, y, z, and zeroed sums."""
     return (i0, nb, p[0, i0:i0 + nb].copy(), p[1, i0:i0 + nb].copy(), p[2, i0:i0 + nb].copy(),
             np.zeros(nb), np.zeros(nb), np.zeros(nb))
+
+
+@njit(inline="always", cache=True)
+def _block(p, blk):
+    """Block blk of BLOCK targets: `_block_at`."""
+    i0 = blk * BLOCK
+    return _block_at(p, i0, min(p.shape[1], i0 + BLOCK) - i0)
 
 
 @njit(inline="always", cache=True)
@@ -438,6 +443,43 @@ def _grid_velocity_sets(p, nodes, span_g, chord_g, port, star, rc):
     return out
 
 
+@njit(inline="always", fastmath=False, cache=True)
+def _grid_sums(nodes, span_g, chord_g, e0, e1, port, star, sign, core, px, py, pz, su, sv, sw):
+    """Add sign times the velocity of the grid on row edges e0..e1-1 of nodes (chord_g row e between
+    edges e and e + 1) to the sums of a block of targets (see `_grid_velocity`)."""
+    nj = nodes.shape[1]
+    nt = port.shape[0]
+    # node vectors of the current and previous row edge, one array per quantity
+    cx, cy, cz, cn, qx, qy, qz, qn = _edge_buffers((nj, px.shape[0]))
+    for e in range(e0, e1):
+        _edge_vectors(nodes, e, px, py, pz, cx, cy, cz, cn)
+        # spanwise segment t and chordwise segment j = t in one pass over the targets: one
+        # update of the sums for two segments
+        for t in range(nt):
+            g = sign * span_g[e, t]
+            h = sign * chord_g[e - 1, t] if e > e0 and t < nj else 0.0
+            a = port[t]
+            b = star[t]
+            if g != 0.0 and h != 0.0:
+                _add_segment_pair(g, nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b],
+                                  cn[b], h, nodes[e - 1, t], nodes[e, t], qx[t], qy[t], qz[t], qn[t], cx[t], cy[t],
+                                  cz[t], cn[t], core, su, sv, sw)
+            elif g != 0.0:
+                _add_segment(g, nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b], cn[b],
+                             core, su, sv, sw)
+            elif h != 0.0:
+                _add_segment(h, nodes[e - 1, t], nodes[e, t], qx[t], qy[t], qz[t], qn[t], cx[t], cy[t], cz[t],
+                             cn[t], core, su, sv, sw)
+        if e > e0:
+            for j in range(nt, nj):
+                g = sign * chord_g[e - 1, j]
+                if g == 0.0:
+                    continue
+                _add_segment(g, nodes[e - 1, j], nodes[e, j], qx[j], qy[j], qz[j], qn[j], cx[j], cy[j], cz[j],
+                             cn[j], core, su, sv, sw)
+        cx, cy, cz, cn, qx, qy, qz, qn = qx, qy, qz, qn, cx, cy, cz, cn  # this edge is the next's previous
+
+
 @njit(**_JIT)
 def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
     """Velocity (3, M) of a vortex grid: nodes (E, J, 3) in rows (row edges e = 0..E-1),
@@ -448,42 +490,30 @@ def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
     by the (up to four) segments meeting there.
     """
     m = p.shape[1]
-    ne, nj = nodes.shape[0], nodes.shape[1]
-    nt = port.shape[0]
     out = np.zeros((3, m))
     nblk = (m + BLOCK - 1) // BLOCK
     core = _core_constants(rc)
     for blk in prange(nblk):
         i0, nb, px, py, pz, su, sv, sw = _block(p, blk)
-        # node vectors of the current and previous row edge, one array per quantity
-        cx, cy, cz, cn, qx, qy, qz, qn = _edge_buffers((nj, nb))
-        for e in range(ne):
-            _edge_vectors(nodes, e, px, py, pz, cx, cy, cz, cn)
-            # spanwise segment t and chordwise segment j = t in one pass over the targets: one
-            # update of the sums for two segments
-            for t in range(nt):
-                g = span_g[e, t]
-                h = chord_g[e - 1, t] if e > 0 and t < nj else 0.0
-                a = port[t]
-                b = star[t]
-                if g != 0.0 and h != 0.0:
-                    _add_segment_pair(g, nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b],
-                                      cn[b], h, nodes[e - 1, t], nodes[e, t], qx[t], qy[t], qz[t], qn[t], cx[t], cy[t],
-                                      cz[t], cn[t], core, su, sv, sw)
-                elif g != 0.0:
-                    _add_segment(g, nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b], cn[b],
-                                 core, su, sv, sw)
-                elif h != 0.0:
-                    _add_segment(h, nodes[e - 1, t], nodes[e, t], qx[t], qy[t], qz[t], qn[t], cx[t], cy[t], cz[t],
-                                 cn[t], core, su, sv, sw)
-            if e > 0:
-                for j in range(nt, nj):
-                    g = chord_g[e - 1, j]
-                    if g == 0.0:
-                        continue
-                    _add_segment(g, nodes[e - 1, j], nodes[e, j], qx[j], qy[j], qz[j], qn[j], cx[j], cy[j], cz[j],
-                                 cn[j], core, su, sv, sw)
-            cx, cy, cz, cn, qx, qy, qz, qn = qx, qy, qz, qn, cx, cy, cz, cn  # this edge is the next's previous
+        _grid_sums(nodes, span_g, chord_g, 0, nodes.shape[0], port, star, 1.0, core, px, py, pz, su, sv, sw)
+        _put(out, i0, su, sv, sw)
+    return out
+
+
+@njit(**_JIT)
+def _grid_velocity_bands(p, nodes, image, has_image, span_g, chord_g, edge_ptr, task_band, task_i0, task_n, port,
+                         star, rc):
+    """Velocity (3, M): the targets of task k (task_n[k] from task_i0[k]) see grid task_band[k],
+    row edges edge_ptr[band] to edge_ptr[band + 1] of the stacked grids (and its image, strength
+    -1, when has_image)."""
+    out = np.zeros((3, p.shape[1]))
+    core = _core_constants(rc)
+    for k in prange(task_band.shape[0]):
+        i0, nb, px, py, pz, su, sv, sw = _block_at(p, task_i0[k], task_n[k])
+        e0, e1 = edge_ptr[task_band[k]], edge_ptr[task_band[k] + 1]
+        _grid_sums(nodes, span_g, chord_g, e0, e1, port, star, 1.0, core, px, py, pz, su, sv, sw)
+        if has_image:
+            _grid_sums(image, span_g, chord_g, e0, e1, port, star, -1.0, core, px, py, pz, su, sv, sw)
         _put(out, i0, su, sv, sw)
     return out
 
@@ -499,6 +529,31 @@ def grid_velocity(points, nodes, span_g, chord_g, port, star, rc, core="cutoff")
     if span_g.ndim == 3:
         return np.ascontiguousarray(_grid_velocity_sets(*args).transpose(0, 2, 1))
     return _grid_velocity(*args).T.copy()
+
+
+def grid_velocity_bands(points, nodes, span_g, chord_g, edge_ptr, target_ptr, port, star, rc, core="cutoff",
+                        plane=None):
+    """Velocity (M, 3) [m/s] at points of a different grid for each band of targets: points
+    target_ptr[k] to target_ptr[k + 1] see the grid on row edges edge_ptr[k] to edge_ptr[k + 1] of
+    the stacked nodes (E, J, 3), span_g (E, T) and chord_g (E, J) (each grid's last chord_g row
+    unused), laid out as in `grid_velocity`; with a plane (`reflect_points`) each grid's image too,
+    of opposite strength. One parallel pass over every band, BLOCK targets a task."""
+    target_ptr = np.asarray(target_ptr, dtype=np.int64)
+    n = np.diff(target_ptr)
+    per = (n + BLOCK - 1) // BLOCK
+    task_band = np.repeat(np.arange(len(n)), per)
+    first = np.repeat(np.cumsum(per) - per, per)
+    task_i0 = target_ptr[task_band] + (np.arange(len(task_band)) - first) * BLOCK
+    task_n = np.minimum(BLOCK, target_ptr[task_band + 1] - task_i0)
+    nodes = np.ascontiguousarray(nodes, dtype=np.float64)
+    image = nodes if plane is None else reflect_points(nodes, plane)
+    out = _grid_velocity_bands(_soa_points(points), nodes, image, plane is not None,
+                               np.ascontiguousarray(span_g, dtype=np.float64),
+                               np.ascontiguousarray(chord_g, dtype=np.float64), np.asarray(edge_ptr, dtype=np.int64),
+                               task_band, task_i0.astype(np.int64), task_n.astype(np.int64),
+                               np.ascontiguousarray(port, dtype=np.int64), np.ascontiguousarray(star, dtype=np.int64),
+                               _core_radius(rc, core))
+    return out.T.copy()
 
 
 def lattice_grids(grids, g_seg):

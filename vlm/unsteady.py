@@ -55,7 +55,7 @@ from .forces import (checked_le_model, coefficients, integrate_rings, segment_mi
                      with_le_separation)
 from .fmm import fmm3d, segment_velocity_fmm
 from .ground import Ground
-from .kernels import (CORES, grid_segments, grid_velocity, lattice_grids, lattice_velocity, reflect_points, ring_normalwash_matrix,
+from .kernels import (BLOCK, CORES, grid_segments, grid_velocity, grid_velocity_bands, lattice_grids, lattice_velocity, reflect_points, ring_normalwash_matrix,
                       segment_velocity)
 from .steady import FlightCondition, SteadySettings, solve_steady
 
@@ -169,7 +169,23 @@ class UnsteadySettings:
     merge_after_chords : a prescribed wake's rows farther behind than this many
         chords travelled are merged for the induced velocities, in blocks of 4, 4,
         8, 8, 16, ... rows (None: every row exact). On the Fig. 2b descent this
-        changes CL by < 1e-6 and halves the march's cost.
+        changes CL by < 1e-6 and halves the march's cost. With a free wake it is
+        the near distance of `free_wake_far_field`.
+    free_wake_far_field : a free wake's far field approximated where it is smooth
+        (None `merge_after_chords` or False: every sum direct):
+        - the lattice sees the rows farther than merge_after_chords behind the trailing
+          edge (and every node of theirs at least that far from the lattice's box) through a Chebyshev interpolant over the box (`_FarField`,
+          12 x 16 nodes on a flat lattice): the rows are summed at those nodes, not at every
+          collocation point and segment midpoint; on the Fig. 2b descent it reproduces
+          the direct sum to 3e-11 V;
+        - the wake's velocity at its own nodes (the convection) takes, for each band of
+          128 nodes, the rows farther than merge_after_chords from the band merged as a
+          prescribed wake's are (`_RowMerge`): at the end of the Fig. 2b descent a median
+          error of 5e-5, at most 3e-4, of the largest node velocity, 3 x fewer segments.
+        On the Fig. 2b descent (16 x 32, 16 steps per chord) CL, CD and Cm stay within
+        7e-6 of the direct sums at every step, as close as round-off alone takes them
+        (summing without `mirror_symmetry` moves them by 6e-6: the rolled-up free wake
+        amplifies any difference), at 0.65 of the direct march's time.
     le_separation : flow at the sharp leading edges. None: attached.
         "suction_analogy": separated, with Polhamus' vortex lift, the suction of
         the instantaneous solution rotated onto the normal at each step
@@ -272,6 +288,7 @@ class UnsteadySettings:
     fmm_tolerance: float = 1e-8
     fmm_near_factor: float = 3.0
     mirror_symmetry: bool = True
+    free_wake_far_field: bool = True
 
     def __post_init__(self):
         for k in ("steps_per_chord", "min_clearance_over_c", "core_radius_over_c", "wake_core_radius_over_c",
@@ -455,48 +472,202 @@ class _Wake:
         chordwise strengths (E-1, J) downstream along each node line) of the wake grid.
 
         With `exact_rows`, the shed rows behind the first exact_rows are merged in blocks of
-        `block` rows, doubling every two blocks (a prescribed wake lies on straight lines, so
-        the merged rings keep its geometry); a merged ring has the length-weighted mean strength of its rows, which
-        keeps the streamwise vorticity and moves the spanwise one to the block edges."""
-        w, g = self.nodes, self.strength
-        k = g.shape[0] - self.n_start
-        if exact_rows is not None and k - exact_rows >= 2 * block:
-            # blocks of 4, 4, 8, 8, 16, 16, ... rows: the farther, the coarser
-            edges = list(range(exact_rows + 1))
-            pos, size, n_blk = exact_rows, block, 0
-            while pos + size < k:
-                pos += size
-                edges.append(pos)
-                n_blk += 1
-                if n_blk % 2 == 0:
-                    size *= 2
-            edges += list(range(k, g.shape[0] + 1))
-            lengths = np.linalg.norm(w[1:] - w[:-1], axis=2).mean(axis=1)
-            ng = np.empty((len(edges) - 1, g.shape[1]))
-            for n, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
-                ln = lengths[a:b]
-                ng[n] = (ln[:, None] * g[a:b]).sum(axis=0) / ln.sum()
-            w, g = w[edges], ng
-        t = g.shape[1]
-        span_g = np.concatenate([g, np.zeros((1, t))]) - np.concatenate([np.zeros((1, t)), g])
-        chord_g = np.zeros((g.shape[0], self.n_nodes))
-        np.add.at(chord_g, (slice(None), self.star), g)
-        np.add.at(chord_g, (slice(None), self.port), -g)
-        return w, span_g, chord_g
+        `block` rows, doubling every two blocks (`_RowMerge`): the view of the wake from the
+        lattice, ahead of its first row."""
+        if exact_rows is None:
+            return self._exact_grid()
+        rm = _RowMerge(self)
+        return rm.grid(rm.edges(0, 0, exact_rows, block))
+
+    def _exact_grid(self):
+        return _RowMerge.grid_of(self.nodes, self.strength, self.port, self.star, self.n_nodes)
 
     def segments(self, ground: bool, exact_rows: int | None = None):
         """(a, b, gamma) of the wake grid's segments, and with the ground their images (strength -gamma)."""
         return _segment_set(*grid_segments(*self.grid(exact_rows), self.port, self.star), ground)
 
-    def velocity(self, points, rc, ground: bool, exact_rows: int | None = None, core: str = "cutoff"):
-        """Velocity (M, 3) of the wake and, with the ground, its image (strength -Gamma)."""
-        if self.n_rows == 0:
+    def velocity(self, points, rc, ground: bool, exact_rows: int | None = None, core: str = "cutoff", rows=None):
+        """Velocity (M, 3) of the wake and, with the ground, its image (strength -Gamma); with
+        rows = (r0, r1), of its ring rows r0 to r1 - 1 alone."""
+        if self.n_rows == 0 or (rows is not None and rows[0] >= rows[1]):
             return np.zeros((len(points), 3))
-        w, sg, cg = self.grid(exact_rows)
+        if rows is None:
+            w, sg, cg = self.grid(exact_rows)
+        else:
+            r0, r1 = rows
+            w, sg, cg = _RowMerge.grid_of(self.nodes[r0:r1 + 1], self.strength[r0:r1], self.port, self.star,
+                                          self.n_nodes)
         v = grid_velocity(points, w, sg, cg, self.port, self.star, rc, core)
         if ground:
             v -= grid_velocity(points, reflect_points(w, GROUND_PLANE), sg, cg, self.port, self.star, rc, core)
         return v
+
+
+class _RowMerge:
+    """A wake's rows merged away from a band of target rows: a one-dimensional tree on the row index.
+
+    Rows far from the targets, in index (i.e. in distance travelled along the path), are merged in
+    blocks of `block`, `block`, 2 `block`, 2 `block`, ... rows, the farther the coarser. A merged
+    ring joins the block's end nodes by straight lines and carries the length-weighted mean strength
+    of its rows: that keeps the streamwise vorticity and the block's doublet moment (the far field
+    of a ring sheet), and moves the spanwise vorticity to the block's edges. The rows of the steady
+    starting wake past its fine part (one long row) are never merged.
+    """
+
+    def __init__(self, wake):
+        self.wake = wake
+        w, g = wake.nodes, wake.strength
+        rows = g.shape[0]
+        # mergeable rows: all but the steady start's long last row
+        self.k = rows - (1 if wake.n_start else 0)
+        lengths = np.linalg.norm(w[1:] - w[:-1], axis=2).mean(axis=1)
+        self.cum_l = np.concatenate([[0.0], np.cumsum(lengths)])
+        self.cum_lg = np.concatenate([np.zeros((1, g.shape[1])), np.cumsum(lengths[:, None] * g, axis=0)])
+
+    @staticmethod
+    def _side(start, end, block):
+        """Edges after `start` up to `end` (included): exact when fewer than 2 blocks, else merged blocks."""
+        if end - start < 2 * block:
+            return list(range(start + 1, end + 1))
+        out, pos, size, n_blk = [], start, block, 0
+        while pos + size < end:
+            pos += size
+            out.append(pos)
+            n_blk += 1
+            if n_blk % 2 == 0:
+                size *= 2
+        out.append(end)
+        return out
+
+    def edges(self, lo: int, hi: int, near: int, block: int = 4) -> list[int]:
+        """Row edges of the grid seen from targets between row edges lo and hi: the rings' rows
+        within `near` rows of them exact, the rest merged, the start's long row exact."""
+        k = self.k
+        a = min(max(lo - near, 0), k)
+        b = max(min(hi + near, k), a)
+        front = [a - e for e in self._side(0, a, block)][::-1]
+        return front + list(range(a, b + 1)) + self._side(b, k, block) \
+            + list(range(k + 1, self.wake.n_rows + 1))
+
+    def _strengths(self, a, b):
+        """Strengths of the merged rings between row edges a and b (arrays)."""
+        g = self.wake.strength[a]  # a single row keeps its own strength, not one through the sums
+        many = np.flatnonzero(b - a > 1)
+        a, b = a[many], b[many]
+        g[many] = (self.cum_lg[b] - self.cum_lg[a]) / (self.cum_l[b] - self.cum_l[a])[:, None]
+        return g
+
+    def grid(self, edges):
+        """(nodes, span_g, chord_g) of the wake with its rows merged between `edges`."""
+        e = np.asarray(edges)
+        wk = self.wake
+        return self.grid_of(wk.nodes[e], self._strengths(e[:-1], e[1:]), wk.port, wk.star, wk.n_nodes)
+
+    def stacked_grids(self, edge_lists):
+        """The grids of several edge lists stacked for `vlm.kernels.grid_velocity_bands`: nodes (E, J, 3),
+        span_g (E, T), chord_g (E, J) and the pointer (len + 1) to each grid's first row edge."""
+        wk = self.wake
+        e = np.concatenate(edge_lists)
+        ptr = np.concatenate([[0], np.cumsum([len(x) for x in edge_lists])])
+        last = np.zeros(len(e), dtype=bool)
+        last[ptr[1:] - 1] = True
+        g = np.zeros((len(e), wk.strength.shape[1]))  # ring row after each edge, zero after a grid's last
+        inner = np.flatnonzero(~last)
+        g[inner] = self._strengths(e[inner], e[inner + 1])
+        before = np.zeros_like(g)
+        before[1:] = g[:-1]
+        before[ptr[:-1]] = 0.0
+        return wk.nodes[e], g - before, g @ self.incidence(), ptr
+
+    def incidence(self):
+        """(T, J): a strip ring's strength onto its starboard (+1) and port (-1) node lines."""
+        wk = self.wake
+        s = np.zeros((len(wk.port), wk.n_nodes))
+        s[np.arange(len(wk.port)), wk.star] += 1.0
+        s[np.arange(len(wk.port)), wk.port] -= 1.0
+        return s
+
+    @staticmethod
+    def grid_of(w, g, port, star, n_nodes):
+        t = g.shape[1]
+        span_g = np.concatenate([g, np.zeros((1, t))]) - np.concatenate([np.zeros((1, t)), g])
+        chord_g = np.zeros((g.shape[0], n_nodes))
+        np.add.at(chord_g, (slice(None), star), g)
+        np.add.at(chord_g, (slice(None), port), -g)
+        return w, span_g, chord_g
+
+
+def _wake_on_own_nodes(wake, points, rc, ground, near):
+    """Velocity (R+1, H, 3) of a wake (and its image) at points (R+1, H, 3) lying on its node rows
+    (R rows of rings; H points a row, e.g. one half of a mirrored wake): each band of BLOCK targets
+    sees the wake with the rows farther than `near` rows from its own merged (`_RowMerge`), a free
+    wake's convection at a cost about linear in the rows instead of quadratic."""
+    rm = _RowMerge(wake)
+    h = points.shape[1]
+    m = points.shape[0] * h
+    target_ptr = np.append(np.arange(0, m, BLOCK), m)
+    edges = [rm.edges(i0 // h, (i1 - 1) // h, near) for i0, i1 in zip(target_ptr[:-1], target_ptr[1:])]
+    w, sg, cg, edge_ptr = rm.stacked_grids(edges)
+    v = grid_velocity_bands(points.reshape(-1, 3), w, sg, cg, edge_ptr, target_ptr, wake.port, wake.star, rc,
+                            plane=GROUND_PLANE if ground else None)
+    return v.reshape(points.shape)
+
+
+class _FarField:
+    """Chebyshev interpolation over the lattice's box of the velocity of distant vortices.
+
+    The velocity of vortices well outside a box is harmonic inside it, so its tensor Chebyshev
+    interpolant converges geometrically with the order, at a rate set by the sources' distance
+    relative to the box's size. The free wake's rows far behind the trailing edge are summed at
+    the `nodes` (body axes; a few hundred) instead of at every collocation point and segment
+    midpoint, and `matrix` (fixed in body axes, M x nodes) carries their velocity to the targets.
+    An axis along which the targets do not extend (a flat lattice's z) takes one node.
+    """
+
+    def __init__(self, targets_b, order=(12, 16, 4), tol: float = 1e-9):
+        t = np.asarray(targets_b, float)
+        lo, hi = t.min(axis=0), t.max(axis=0)
+        size = float(np.max(hi - lo))
+        axes, basis = [], []
+        for d in range(3):
+            n = order[d] if hi[d] - lo[d] > tol * size else 1
+            k = np.arange(n)
+            x = 0.5 * (lo[d] + hi[d]) - 0.5 * (hi[d] - lo[d]) * np.cos((2 * k + 1) * np.pi / (2 * n))
+            axes.append(x)
+            basis.append(self._lagrange(t[:, d], x, (-1.0) ** k * np.sin((2 * k + 1) * np.pi / (2 * n))))
+        self.lo, self.hi = lo, hi
+        g = np.meshgrid(*axes, indexing="ij")
+        self.nodes = np.stack([a.reshape(-1) for a in g], axis=1)
+        self.matrix = np.einsum("mi,mj,mk->mijk", *basis).reshape(len(t), -1)
+
+    @staticmethod
+    def _lagrange(x, nodes, w):
+        """(M, n): the barycentric Lagrange basis of the nodes (weights w) at x (exact at a node)."""
+        if len(nodes) == 1:
+            return np.ones((len(x), 1))
+        d = x[:, None] - nodes[None, :]
+        hit = d == 0.0
+        d[hit] = 1.0
+        q = w / d
+        q /= q.sum(axis=1, keepdims=True)
+        rows = hit.any(axis=1)
+        q[rows] = hit[rows].astype(float)
+        return q
+
+    def distance(self, points_b):
+        """Distance [m] of body-axes points (..., 3) from the box."""
+        d = np.maximum(np.maximum(self.lo - points_b, points_b - self.hi), 0.0)
+        return np.linalg.norm(d, axis=-1)
+
+
+def _far_rows_start(far, wake, near_rows, separation, r, pos, hp):
+    """The first ring row of the wake seen through the far-field interpolant: at least `near_rows`
+    behind the trailing edge, and with every node of the rows behind it at least `separation` [m]
+    from the lattice's box. Their images are farther still: the lattice and the wake lie on the
+    same side of the ground."""
+    d = far.distance((wake.nodes - pos) @ r + hp).min(axis=1)
+    close = np.flatnonzero(d < separation)
+    return max(near_rows, int(close[-1]) + 1 if len(close) else 0)
 
 
 class _Mirror:
@@ -547,15 +718,16 @@ def _symmetric_velocity(mirror, points, velocity, axis: int = 0):
     return v if mirror is None else mirror.fill(v, axis)
 
 
-def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_core=None, sheet_core="cutoff"):
+def _wakes_velocity(wakes, points, rc, rc_sheet, ground, exact_rows=None, edge_core=None, sheet_core="cutoff",
+                    rows=None):
     """Velocity of the trailing wake (cutoff core rc; far rows merged behind exact_rows) and
     leading-edge sheets (core rc_sheet of kind sheet_core).
 
     With `edge_core`, each sheet's edge row (its newest spanwise segments, which lie on the
     rings' front segments) is seen with that core instead: it must cancel the front segments
     exactly where the lattice is seen, else within rc_sheet of the edge they act as the bound
-    vortices of attached flow."""
-    v = wakes[0].velocity(points, rc, ground, exact_rows)
+    vortices of attached flow. With rows = (r0, r1), the trailing wake's ring rows r0 to r1 - 1 alone."""
+    v = wakes[0].velocity(points, rc, ground, exact_rows, rows=rows)
     for wk in wakes[1:]:
         v += wk.velocity(points, rc_sheet, ground, core=sheet_core)
         if edge_core is not None and wk.n_rows:
@@ -739,8 +911,14 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
         wake.n_start = wake.strength.shape[0]
 
     # a prescribed wake is straight: rows farther than `merge_after_chords` are merged
-    exact_rows = (None if settings.free_wake or settings.merge_after_chords is None
-                  else int(math.ceil(settings.merge_after_chords * settings.steps_per_chord)))
+    near_rows = (None if settings.merge_after_chords is None
+                 else int(math.ceil(settings.merge_after_chords * settings.steps_per_chord)))
+    exact_rows = None if settings.free_wake else near_rows
+    near_rows = near_rows if settings.free_wake and settings.free_wake_far_field else None
+    far = far_mirror = None
+    if near_rows is not None:
+        far = _FarField(np.concatenate([lattice.collocation, mids_b]))
+        far_mirror = None if target_mirror is None else _Mirror.of(far.nodes, tol)
     history = [gamma_prev.copy()]
     series = []
     step_seconds, wake_panels, wake_hist = [], [], []
@@ -786,10 +964,17 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
             def wakes_at(pts):
                 return _fmm_velocity(pts, [wake.segments(settings.ground, exact_rows)], rc, settings, c)
         else:
+            # a free wake's rows far behind the trailing edge are seen through the far-field interpolant
+            r_far = wake.n_rows if far is None else _far_rows_start(far, wake, near_rows, near_rows * dx, r, pos, hp)
+
             def wakes_at(pts):
                 return _wakes_velocity(wakes, pts, rc, rc_w, settings.ground, exact_rows, edge_core=rc,
-                                       sheet_core=s_core)
+                                       sheet_core=s_core, rows=None if far is None else (0, r_far))
         v_w = _symmetric_velocity(target_mirror, np.concatenate([colloc, mids]), wakes_at)
+        if not use_fmm and far is not None and r_far < wake.n_rows:
+            v_w += far.matrix @ _symmetric_velocity(
+                far_mirror, to_earth(far.nodes, r, pos),
+                lambda p: wake.velocity(p, rc, settings.ground, rows=(r_far, wake.n_rows)))
         v_w, v_w_mids = v_w[:n], v_w[n:]
         clock.lap("wake_influence")
         rhs = -np.einsum("ij,ij->i", -v_pt + v_w, normals)
@@ -843,6 +1028,14 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
 
                     def convection(p, wk=wk, lat_segs=lat_segs):
                         return _fmm_velocity(p, lat_segs + [wk.segments(settings.ground)], rc_w, settings, c)
+                elif k == 0 and near_rows is not None:
+                    def convection(p):
+                        v = _lattice_velocity(p, grids_e, g_seg, rc_w, s_core, settings.ground)
+                        v += _wake_on_own_nodes(wake, p.reshape(wake.nodes.shape[0], -1, 3), rc_w, settings.ground,
+                                                near_rows).reshape(-1, 3)
+                        for sheet in wakes[1:]:
+                            v += sheet.velocity(p, rc_w, settings.ground, core=s_core)
+                        return v
                 else:
                     def convection(p):
                         return (_lattice_velocity(p, grids_e, g_seg, rc_w, s_core, settings.ground)

@@ -225,3 +225,27 @@ def test_ground_plane_has_zero_normal_velocity(delta16):
           np.linalg.norm(v, axis=1).max() / flight.speed)
     assert vn.max() < 1e-12 * flight.speed
     assert np.linalg.norm(v, axis=1).max() > 1e-3 * flight.speed  # the test sees a real flow
+
+
+@pytest.mark.parametrize("with_image", [False, True])
+def test_banded_grids_match_one_grid_per_band(case, with_image):
+    """`grid_velocity_bands`: each band of targets (sizes 0, 1, BLOCK + 7, 300: one task, several, and
+    a part one) sees its own stacked grid (3, 5 and 2 row edges) and that grid's image alone, as the
+    numpy twin of one grid at a time has it."""
+    rng, _, _, plane, _, _ = case
+    port, star = np.arange(4), np.arange(1, 5)
+    rows = [3, 5, 2, 4]
+    grids = [(rng.uniform(-1, 1, size=(e, 5, 3)), rng.normal(size=(e, 4)), rng.normal(size=(e, 5))) for e in rows]
+    sizes = [0, 1, K.BLOCK + 7, 300]
+    pts = rng.uniform(-1.5, 1.5, size=(sum(sizes), 3))
+    tptr = np.concatenate([[0], np.cumsum(sizes)])
+    eptr = np.concatenate([[0], np.cumsum(rows)])
+    nodes, sg, cg = (np.concatenate(x) for x in zip(*grids))
+    got = K.grid_velocity_bands(pts, nodes, sg, cg, eptr, tptr, port, star, RC, plane=plane if with_image else None)
+    for k, (w, s, c) in enumerate(grids):
+        p = pts[tptr[k]:tptr[k + 1]]
+        want = K.grid_velocity_numpy(p, w, s, c[:-1], port, star, RC)
+        if with_image:
+            want -= K.grid_velocity_numpy(p, K.reflect_points_numpy(w, plane), s, c[:-1], port, star, RC)
+        if len(p):
+            assert _rel_err(got[tptr[k]:tptr[k + 1]], want) < 1e-12

@@ -364,13 +364,15 @@ def test_lattice_by_its_grids_equals_ring_by_ring():
 @pytest.mark.parametrize("sheets", [False, True])
 def test_mirror_symmetry_halves_the_sums_and_changes_nothing(coarse, sheets):
     """In symmetric flight of the symmetric delta the march sums the wakes' velocities at the points
-    with y >= 0 and mirrors them: its coefficients equal the full sums' to 1e-10 (free wake, ground,
-    descent; with the leading-edge sheets too), the lateral ones vanish to round-off, and the free
+    with y >= 0 and mirrors them: its coefficients equal the full sums' to 1e-10 (free wake summed
+    directly, ground, descent; with the leading-edge sheets too), the lateral ones vanish to round-off, and the free
     wake stays mirror symmetric to round-off. A rolled flight does not use the symmetry."""
     from vlm.unsteady import _Mirror
 
     kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.0, h_end=0.6)
+    # the far field's row merging follows the bands of targets, which the symmetry changes
     extra = dict(le_separation="free_sheets", ground=False) if sheets else {}
+    extra["free_wake_far_field"] = False
     half = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, **extra))
     full = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, mirror_symmetry=False, **extra))
     worst = max(abs(a[k] - b[k]) / abs(b["CL"]) for a, b in zip(half.series, full.series) for k in ("CL", "CD", "Cm"))
@@ -386,3 +388,98 @@ def test_mirror_symmetry_halves_the_sums_and_changes_nothing(coarse, sheets):
     rolled = march(coarse, Kinematics(10.0, 0.0, A10, h_start=1.0, distance=0.5, roll=0.05),
                    UnsteadySettings(steps_per_chord=8, free_wake=True))
     assert max(abs(a["Cl"]) for a in rolled.series) > 1e-4
+
+
+@pytest.fixture(scope="module")
+def free_descent(coarse):
+    """A free-wake descent of the coarse delta, far field approximated and summed directly."""
+    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.2, h_end=0.5)
+    run = {far: march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, free_wake_far_field=far))
+           for far in (True, False)}
+    return kin, run
+
+
+def test_free_wake_far_field_keeps_the_coefficients(free_descent):
+    """With the free wake's far field approximated (interpolated at the lattice, rows merged for the
+    convection) the descent's coefficients stay within 1e-5 of the direct sums at every step, though
+    the wake did move differently (the approximation was used)."""
+    _, run = free_descent
+    approx, direct = run[True], run[False]
+    worst = max(abs(a[k] - b[k]) / abs(b["CL"]) for a, b in zip(approx.series, direct.series) for k in ("CL", "CD", "Cm"))
+    moved = np.abs(approx.wake_nodes - direct.wake_nodes).max()
+    print("largest change / CL:", worst, " largest wake-node difference [m]:", moved)
+    assert worst < 1e-5
+    assert moved > 0.0
+
+
+def test_row_merging_of_a_wake_at_its_own_nodes(coarse, free_descent):
+    """`_wake_on_own_nodes`: with every row near it is the direct sum to round-off; merging the rows
+    beyond half a chord (4 rows) of each band of nodes, the velocities of the rolled-up wake at the
+    end of the descent err by a median of less than 1e-3 of the largest one; the rows near a band
+    are exact and the steady start's long last row is never merged."""
+    from vlm.unsteady import _RowMerge, _Wake, _wake_on_own_nodes
+
+    res = free_descent[1][False]
+    wake = _Wake(coarse.te_port, coarse.te_starboard, coarse.te_ring)
+    wake.nodes, wake.strength, wake.n_start = res.wake_nodes, res.wake_strength, 17
+    pts = wake.nodes
+    direct = wake.velocity(pts.reshape(-1, 3), 0.02, True).reshape(pts.shape)
+    assert _rel(_wake_on_own_nodes(wake, pts, 0.02, True, 10 ** 6), direct) < 1e-13
+    merged = _wake_on_own_nodes(wake, pts, 0.02, True, 4)
+    err = np.linalg.norm(merged - direct, axis=2) / np.abs(direct).max()
+    print("rows:", wake.n_rows, " error / largest velocity: median", np.median(err), "max", err.max())
+    assert 0.0 < np.median(err) < 1e-3
+    rm = _RowMerge(wake)
+    for lo in range(0, wake.n_rows + 1, 5):
+        e = rm.edges(lo, lo + 4, 4)
+        assert e[0] == 0 and e[-2:] == [wake.n_rows - 1, wake.n_rows] and np.all(np.diff(e) > 0)
+        assert set(range(max(lo - 4, 0), min(lo + 9, wake.n_rows))) <= set(e)  # the near rows exact
+        assert len(e) < wake.n_rows + 1  # and some merged
+
+
+def _rel(a, b):
+    return np.max(np.abs(a - b)) / np.max(np.abs(b))
+
+
+def test_far_field_interpolant():
+    """`_FarField`: a polynomial of the interpolant's degree (11, 15, 3) is reproduced to round-off
+    anywhere in the box, a flat target set takes one node across it, and the velocity of a vortex
+    ring one box length beyond the box is carried to the targets within 1e-8 of the direct one."""
+    from vlm.kernels import ring_velocity
+    from vlm.unsteady import _FarField
+
+    rng = np.random.default_rng(5)
+    box = rng.uniform([-1.0, -0.7, -0.1], [0.0, 0.7, 0.1], size=(400, 3))
+    far = _FarField(box)
+    assert far.nodes.shape == (12 * 16 * 4, 3)
+
+    def poly(p):
+        x, y, z = p.T
+        return 1.0 + x ** 11 - 2.0 * x ** 3 * y ** 15 * z ** 3 + y ** 7 * z
+
+    assert _rel(far.matrix @ poly(far.nodes), poly(box)) < 1e-12
+    flat = box * np.array([1.0, 1.0, 0.0])
+    assert _FarField(flat).nodes.shape == (12 * 16, 3)
+    ring = np.array([[[1.2, -0.5, 0.3], [1.2, 0.5, 0.3], [2.0, 0.5, 0.0], [2.0, -0.5, 0.0]]])
+    direct = ring_velocity(flat, ring, np.array([1.0]), np.zeros((0, 4, 3)), 1e-6)
+    interpolated = _FarField(flat).matrix @ ring_velocity(_FarField(flat).nodes, ring, np.array([1.0]),
+                                                          np.zeros((0, 4, 3)), 1e-6)
+    print("ring one box length away, interpolation error / largest velocity:", _rel(interpolated, direct))
+    assert _rel(interpolated, direct) < 1e-8
+
+
+def test_far_rows_start_behind_every_close_node():
+    """The first row seen through the interpolant lies behind every row with a node closer to the
+    lattice's box than the separation, and never ahead of the near rows."""
+    from vlm.unsteady import _FarField, _Wake, _far_rows_start
+
+    far = _FarField(np.array([[0.0, -0.5, -1.0], [-1.0, 0.5, -1.0]]))  # x from -1 to 0, 1 above the ground
+    wake = _Wake(np.array([[0.0, -0.5, 0.0]]), np.array([[0.0, 0.5, 0.0]]), np.array([0]))
+    x = 1.0 + 0.1 * np.arange(40)  # row edge e is 1 + 0.1 e behind the box
+    wake.nodes = np.stack([np.stack([x, np.full(40, y), np.full(40, -1.0)], axis=1) for y in (-0.5, 0.5)], axis=1)
+    wake.strength = np.ones((39, 1))
+    pose = (np.eye(3), np.zeros(3), np.zeros(3))
+    assert _far_rows_start(far, wake, 4, 1.5, *pose) == 5  # edges 0-4 within 1.5
+    assert _far_rows_start(far, wake, 8, 1.5, *pose) == 8
+    wake.nodes[30, 0] = [0.2, 0.0, -1.0]  # a node rolled back beside the box
+    assert _far_rows_start(far, wake, 4, 1.5, *pose) == 31
