@@ -56,6 +56,8 @@ Contents
 - `lattice_grids`, `lattice_velocity`: a lattice as grids of its unique segments
 - ring, grid and lattice velocities take K strength sets at once (gamma (R, K)):
   each segment is evaluated once for all of them
+- `point_vortex_velocity(points, positions, alpha)`: vector point vortices (a far field's
+  equivalent sources)
 - `reflect_points(points, plane)`
 - `_quadrature_near_correction`: the near field of the FMM (`vlm.fmm`).
 - numpy twins of each, suffixed `_numpy`.
@@ -220,6 +222,44 @@ def _segment_velocity(p, sa, sb, gamma, rc):
                 sw[i] += g * w
         _put(out, i0, su, sv, sw)
     return out
+
+
+@njit(**_JIT)
+def _point_vortex_velocity(p, y, alpha):
+    m = p.shape[1]
+    out = np.zeros((3, m))
+    nblk = (m + BLOCK - 1) // BLOCK
+    for blk in prange(nblk):
+        i0, nb, px, py, pz, su, sv, sw = _block(p, blk)
+        for n in range(y.shape[1]):
+            yx, yy, yz = y[0, n], y[1, n], y[2, n]
+            ax, ay, az = FOUR_PI_INV * alpha[0, n], FOUR_PI_INV * alpha[1, n], FOUR_PI_INV * alpha[2, n]
+            for i in range(nb):
+                rx, ry, rz = px[i] - yx, py[i] - yy, pz[i] - yz
+                r2 = rx * rx + ry * ry + rz * rz
+                f = 1.0 / (r2 * math.sqrt(r2)) if r2 > 0.0 else 0.0
+                su[i] += (ay * rz - az * ry) * f
+                sv[i] += (az * rx - ax * rz) * f
+                sw[i] += (ax * ry - ay * rx) * f
+        _put(out, i0, su, sv, sw)
+    return out
+
+
+def point_vortex_velocity(points, positions, alpha):
+    """Velocity (M, 3) [m/s] at points (M, 3) of point vortices at positions (N, 3) with vector
+    strengths alpha (N, 3) [m^3/s]: alpha x r / (4 pi |r|^3), r from the vortex to the point (a
+    segment of circulation Gamma from a to b seen from afar is the point vortex Gamma (b - a)). No
+    core: for targets far from every vortex (a vortex on a target adds nothing)."""
+    return _point_vortex_velocity(_soa_points(points), _soa_points(positions), _soa_points(alpha)).T.copy()
+
+
+def point_vortex_velocity_numpy(points, positions, alpha):
+    """numpy twin of `point_vortex_velocity`."""
+    r = np.asarray(points, float)[:, None, :] - np.asarray(positions, float)[None, :, :]
+    r2 = np.einsum("mnk,mnk->mn", r, r)
+    with np.errstate(divide="ignore"):
+        f = np.where(r2 > 0.0, 1.0 / (r2 * np.sqrt(r2)), 0.0)
+    return FOUR_PI_INV * np.einsum("mnk,mn->mk", np.cross(np.asarray(alpha, float)[None, :, :], r), f)
 
 
 CORES = ("cutoff", "smooth")

@@ -55,8 +55,8 @@ from .forces import (checked_le_model, coefficients, integrate_rings, segment_mi
                      with_le_separation)
 from .fmm import fmm3d, segment_velocity_fmm
 from .ground import Ground
-from .kernels import (BLOCK, CORES, grid_segments, grid_velocity, grid_velocity_bands, lattice_grids, lattice_velocity, reflect_points, ring_normalwash_matrix,
-                      segment_velocity)
+from .kernels import (BLOCK, CORES, grid_segments, grid_velocity, grid_velocity_bands, lattice_grids, lattice_velocity,
+                      point_vortex_velocity, reflect_points, ring_normalwash_matrix, segment_velocity)
 from .steady import FlightCondition, SteadySettings, solve_steady
 
 GROUND_PLANE = np.array([0.0, 0.0, 1.0, 0.0])
@@ -172,20 +172,24 @@ class UnsteadySettings:
         changes CL by < 1e-6 and halves the march's cost. With a free wake it is
         the near distance of `free_wake_far_field`.
     free_wake_far_field : a free wake's far field approximated where it is smooth
-        (None `merge_after_chords` or False: every sum direct):
-        - the lattice sees the rows farther than merge_after_chords behind the trailing
-          edge (and every node of theirs at least that far from the lattice's box) through a Chebyshev interpolant over the box (`_FarField`,
-          12 x 16 nodes on a flat lattice): the rows are summed at those nodes, not at every
-          collocation point and segment midpoint; on the Fig. 2b descent it reproduces
-          the direct sum to 3e-11 V;
-        - the wake's velocity at its own nodes (the convection) takes, for each band of
-          128 nodes, the rows farther than merge_after_chords from the band merged as a
-          prescribed wake's are (`_RowMerge`): at the end of the Fig. 2b descent a median
-          error of 5e-5, at most 3e-4, of the largest node velocity, 3 x fewer segments.
-        On the Fig. 2b descent (16 x 32, 16 steps per chord) CL, CD and Cm stay within
-        7e-6 of the direct sums at every step, as close as round-off alone takes them
-        (summing without `mirror_symmetry` moves them by 6e-6: the rolled-up free wake
-        amplifies any difference), at 0.65 of the direct march's time.
+        (False, or merge_after_chords None: every sum direct); `_FarField`, a Chebyshev
+        grid over the lattice's box (12 x 16 nodes on a flat lattice):
+        - the lattice sees the wake's rows farther than merge_after_chords behind the
+          trailing edge (every node of theirs at least that far from the box) through the
+          interpolant: they are summed at the grid's nodes, not at every collocation point
+          and segment midpoint;
+        - those far wake nodes see the lattice as point vortices at the grid's nodes
+          (equivalent sources; not with the sheets' smooth core, which changes the far field);
+        - the wake's velocity at its own nodes takes, for each band of 128 nodes, the rows
+          farther than merge_after_chords from the band merged as a prescribed wake's are
+          (`_RowMerge`).
+        Accuracy at the end of the Fig. 2b descent (16 x 32, 16 steps per chord): the
+        interpolant 3e-11 V from the direct sum; the merged rows a median of 5e-5, at most
+        3e-4, of the largest node velocity. CL, CD and Cm stay within 9e-6 of the direct sums at
+        every step (5.4e-6 in CL), no more than round-off alone moves them: summing without
+        `mirror_symmetry` moves them by 7e-6, as a node crossing a segment's cutoff core
+        turns a 1e-12 difference into 1e-7 within ten steps. The march takes 0.56 of the
+        direct one's time.
     le_separation : flow at the sharp leading edges. None: attached.
         "suction_analogy": separated, with Polhamus' vortex lift, the suction of
         the instantaneous solution rotated onto the normal at each step
@@ -614,31 +618,61 @@ def _wake_on_own_nodes(wake, points, rc, ground, near):
 
 
 class _FarField:
-    """Chebyshev interpolation over the lattice's box of the velocity of distant vortices.
+    """Chebyshev interpolation over the lattice's box: the far field of a free wake both ways.
 
     The velocity of vortices well outside a box is harmonic inside it, so its tensor Chebyshev
     interpolant converges geometrically with the order, at a rate set by the sources' distance
-    relative to the box's size. The free wake's rows far behind the trailing edge are summed at
-    the `nodes` (body axes; a few hundred) instead of at every collocation point and segment
-    midpoint, and `matrix` (fixed in body axes, M x nodes) carries their velocity to the targets.
-    An axis along which the targets do not extend (a flat lattice's z) takes one node.
+    relative to the box's size; likewise the Biot-Savart kernel seen from far away, as a function of
+    the source point in the box (the one-level form of Fong & Darve's black-box FMM, J. Comput.
+    Phys. 228, 2009):
+
+    - target side: the wake's rows far behind the trailing edge are summed at the `nodes` (body
+      axes; a few hundred), and `interpolation_matrix(targets)` carries their velocity to every
+      collocation point and segment midpoint;
+    - source side: the lattice's segments seen from far wake nodes are the point vortices
+      `equivalent_vortices` at the nodes, the moments of the segments' vorticity against each
+      node's Lagrange polynomial (`source_weights`, Gauss-Legendre on each segment, exact for the
+      polynomials' degree).
+
+    An axis along which the box does not extend (a flat lattice's z) takes one node.
     """
 
-    def __init__(self, targets_b, order=(12, 16, 4), tol: float = 1e-9):
-        t = np.asarray(targets_b, float)
-        lo, hi = t.min(axis=0), t.max(axis=0)
-        size = float(np.max(hi - lo))
-        axes, basis = [], []
+    def __init__(self, box_points, order=(12, 16, 4), tol: float = 1e-9):
+        t = np.asarray(box_points, float).reshape(-1, 3)
+        self.lo, self.hi = t.min(axis=0), t.max(axis=0)
+        size = float(np.max(self.hi - self.lo))
+        self.axes, self.weights = [], []
         for d in range(3):
-            n = order[d] if hi[d] - lo[d] > tol * size else 1
+            n = order[d] if self.hi[d] - self.lo[d] > tol * size else 1
             k = np.arange(n)
-            x = 0.5 * (lo[d] + hi[d]) - 0.5 * (hi[d] - lo[d]) * np.cos((2 * k + 1) * np.pi / (2 * n))
-            axes.append(x)
-            basis.append(self._lagrange(t[:, d], x, (-1.0) ** k * np.sin((2 * k + 1) * np.pi / (2 * n))))
-        self.lo, self.hi = lo, hi
-        g = np.meshgrid(*axes, indexing="ij")
+            mid, half = 0.5 * (self.lo[d] + self.hi[d]), 0.5 * (self.hi[d] - self.lo[d])
+            self.axes.append(mid - half * np.cos((2 * k + 1) * np.pi / (2 * n)))
+            self.weights.append((-1.0) ** k * np.sin((2 * k + 1) * np.pi / (2 * n)))
+        g = np.meshgrid(*self.axes, indexing="ij")
         self.nodes = np.stack([a.reshape(-1) for a in g], axis=1)
-        self.matrix = np.einsum("mi,mj,mk->mijk", *basis).reshape(len(t), -1)
+
+    def interpolation_matrix(self, targets):
+        """(M, nodes): values at the nodes to values at targets (M, 3) inside the box."""
+        t = np.asarray(targets, float)
+        basis = [self._lagrange(t[:, d], self.axes[d], self.weights[d]) for d in range(3)]
+        return np.einsum("mi,mj,mk->mijk", *basis).reshape(len(t), -1)
+
+    def source_weights(self, seg_a, seg_b):
+        """(nodes, S): W such that W @ (Gamma (b - a)) are the segments' equivalent point vortices:
+        the integral along each segment of each node's Lagrange polynomial, per unit length of
+        (b - a)."""
+        degree = sum(len(x) - 1 for x in self.axes)
+        u, w = np.polynomial.legendre.leggauss(degree // 2 + 1)
+        u, w = 0.5 * (u + 1.0), 0.5 * w
+        a, b = np.asarray(seg_a, float), np.asarray(seg_b, float)
+        q = a[:, None, :] + u[None, :, None] * (b - a)[:, None, :]
+        basis = self.interpolation_matrix(q.reshape(-1, 3)).reshape(len(a), len(u), -1)
+        return np.einsum("sqn,q->ns", basis, w)
+
+    def equivalent_vortices(self, weights, seg_a, seg_b, g_seg):
+        """(nodes, 3) [m^3/s]: the point vortices at the nodes of segments a -> b (body axes) of
+        circulation g_seg, from their `source_weights`."""
+        return weights @ (np.asarray(g_seg, float)[:, None] * (np.asarray(seg_b) - np.asarray(seg_a)))
 
     @staticmethod
     def _lagrange(x, nodes, w):
@@ -658,6 +692,16 @@ class _FarField:
         """Distance [m] of body-axes points (..., 3) from the box."""
         d = np.maximum(np.maximum(self.lo - points_b, points_b - self.hi), 0.0)
         return np.linalg.norm(d, axis=-1)
+
+
+def _far_lattice_velocity(points, positions, alpha, ground):
+    """Velocity at points far from the lattice of its equivalent point vortices (positions, alpha in
+    Earth axes; `_FarField`) and, with the ground, of their images (strength -Gamma: alpha reflected
+    and reversed)."""
+    v = point_vortex_velocity(points, positions, alpha)
+    if ground:
+        v += point_vortex_velocity(points, reflect_points(positions, GROUND_PLANE), alpha * np.array([-1.0, -1.0, 1.0]))
+    return v
 
 
 def _far_rows_start(far, wake, near_rows, separation, r, pos, hp):
@@ -917,8 +961,12 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
     near_rows = near_rows if settings.free_wake and settings.free_wake_far_field else None
     far = far_mirror = None
     if near_rows is not None:
-        far = _FarField(np.concatenate([lattice.collocation, mids_b]))
+        targets_b = np.concatenate([lattice.collocation, mids_b])
+        far = _FarField(np.concatenate([targets_b, lattice.corners.reshape(-1, 3)]))
+        far_matrix = far.interpolation_matrix(targets_b)
         far_mirror = None if target_mirror is None else _Mirror.of(far.nodes, tol)
+        # the lattice as point vortices for far wake nodes: a smooth core would change its far field
+        far_weights = far.source_weights(lattice.seg_a, lattice.seg_b) if s_core == "cutoff" else None
     history = [gamma_prev.copy()]
     series = []
     step_seconds, wake_panels, wake_hist = [], [], []
@@ -972,7 +1020,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                                        sheet_core=s_core, rows=None if far is None else (0, r_far))
         v_w = _symmetric_velocity(target_mirror, np.concatenate([colloc, mids]), wakes_at)
         if not use_fmm and far is not None and r_far < wake.n_rows:
-            v_w += far.matrix @ _symmetric_velocity(
+            v_w += far_matrix @ _symmetric_velocity(
                 far_mirror, to_earth(far.nodes, r, pos),
                 lambda p: wake.velocity(p, rc, settings.ground, rows=(r_far, wake.n_rows)))
         v_w, v_w_mids = v_w[:n], v_w[n:]
@@ -1029,10 +1077,20 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
                     def convection(p, wk=wk, lat_segs=lat_segs):
                         return _fmm_velocity(p, lat_segs + [wk.segments(settings.ground)], rc_w, settings, c)
                 elif k == 0 and near_rows is not None:
+                    vortices = None if far_weights is None else (
+                        to_earth(far.nodes, r, pos),
+                        far.equivalent_vortices(far_weights, lattice.seg_a, lattice.seg_b, g_seg) @ r.T)
+
                     def convection(p):
-                        v = _lattice_velocity(p, grids_e, g_seg, rc_w, s_core, settings.ground)
-                        v += _wake_on_own_nodes(wake, p.reshape(wake.nodes.shape[0], -1, 3), rc_w, settings.ground,
-                                                near_rows).reshape(-1, 3)
+                        rows = p.reshape(wake.nodes.shape[0], -1, 3)
+                        v = _wake_on_own_nodes(wake, rows, rc_w, settings.ground, near_rows)
+                        n_near = r_far if vortices is not None else len(rows)
+                        v[:n_near] += _lattice_velocity(rows[:n_near].reshape(-1, 3), grids_e, g_seg, rc_w, s_core,
+                                                        settings.ground).reshape(v[:n_near].shape)
+                        if n_near < len(rows):
+                            v[n_near:] += _far_lattice_velocity(rows[n_near:].reshape(-1, 3), *vortices,
+                                                                settings.ground).reshape(v[n_near:].shape)
+                        v = v.reshape(-1, 3)
                         for sheet in wakes[1:]:
                             v += sheet.velocity(p, rc_w, settings.ground, core=s_core)
                         return v

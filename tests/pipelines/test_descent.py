@@ -1,7 +1,6 @@
 """`wig descent` and the Fig. 2 presets (coarse lattices: the full ones run from the command line)."""
 
 import json
-import math
 import subprocess
 import sys
 

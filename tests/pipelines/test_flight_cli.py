@@ -8,8 +8,6 @@ import sys
 
 import pytest
 
-from conftest import DATA
-
 
 def _wig(*args):
     return subprocess.run([sys.executable, "-m", "pipelines.cli", *args], capture_output=True, text=True)

@@ -249,3 +249,19 @@ def test_banded_grids_match_one_grid_per_band(case, with_image):
             want -= K.grid_velocity_numpy(p, K.reflect_points_numpy(w, plane), s, c[:-1], port, star, RC)
         if len(p):
             assert _rel_err(got[tptr[k]:tptr[k + 1]], want) < 1e-12
+
+
+def test_point_vortices_match_numpy_and_short_segments(case):
+    """`point_vortex_velocity` against its numpy twin, and a segment of circulation Gamma from a to b
+    seen from 100 lengths away is the point vortex Gamma (b - a) at its midpoint (to 1e-4: the
+    difference falls as (length / distance)^2)."""
+    rng, _, _, _, pts, _ = case
+    y = rng.uniform(-1, 1, size=(37, 3))
+    alpha = rng.normal(size=(37, 3))
+    assert _rel_err(K.point_vortex_velocity(pts, y, alpha), K.point_vortex_velocity_numpy(pts, y, alpha)) < 1e-13
+    a, b = np.array([[0.0, 0.0, 0.0]]), np.array([[0.01, 0.02, -0.005]])
+    far = 100 * 0.0229 * rng.normal(size=(50, 3)) / np.sqrt(3)
+    far = far[np.linalg.norm(far, axis=1) > 1.0]
+    seg = K.segment_velocity(far, a, b, np.array([2.0]), 1e-9)
+    pv = K.point_vortex_velocity(far, 0.5 * (a + b), 2.0 * (b - a))
+    assert _rel_err(pv, seg) < 1e-4

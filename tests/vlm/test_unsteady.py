@@ -441,11 +441,12 @@ def _rel(a, b):
     return np.max(np.abs(a - b)) / np.max(np.abs(b))
 
 
-def test_far_field_interpolant():
+def test_far_field_interpolant_both_ways():
     """`_FarField`: a polynomial of the interpolant's degree (11, 15, 3) is reproduced to round-off
-    anywhere in the box, a flat target set takes one node across it, and the velocity of a vortex
-    ring one box length beyond the box is carried to the targets within 1e-8 of the direct one."""
-    from vlm.kernels import ring_velocity
+    anywhere in the box, a flat box takes one node across it; the velocity of a vortex ring one box
+    length beyond the box is carried to targets in it within 1e-8 of the direct one, and segments in
+    the box seen from that far are their equivalent point vortices to 1e-8."""
+    from vlm.kernels import point_vortex_velocity, ring_velocity, segment_velocity
     from vlm.unsteady import _FarField
 
     rng = np.random.default_rng(5)
@@ -457,15 +458,24 @@ def test_far_field_interpolant():
         x, y, z = p.T
         return 1.0 + x ** 11 - 2.0 * x ** 3 * y ** 15 * z ** 3 + y ** 7 * z
 
-    assert _rel(far.matrix @ poly(far.nodes), poly(box)) < 1e-12
+    assert _rel(far.interpolation_matrix(box) @ poly(far.nodes), poly(box)) < 1e-12
     flat = box * np.array([1.0, 1.0, 0.0])
-    assert _FarField(flat).nodes.shape == (12 * 16, 3)
+    far = _FarField(flat)
+    assert far.nodes.shape == (12 * 16, 3)
     ring = np.array([[[1.2, -0.5, 0.3], [1.2, 0.5, 0.3], [2.0, 0.5, 0.0], [2.0, -0.5, 0.0]]])
-    direct = ring_velocity(flat, ring, np.array([1.0]), np.zeros((0, 4, 3)), 1e-6)
-    interpolated = _FarField(flat).matrix @ ring_velocity(_FarField(flat).nodes, ring, np.array([1.0]),
-                                                          np.zeros((0, 4, 3)), 1e-6)
+    no_image = np.zeros((0, 4, 3))
+    direct = ring_velocity(flat, ring, np.array([1.0]), no_image, 1e-6)
+    interpolated = far.interpolation_matrix(flat) @ ring_velocity(far.nodes, ring, np.array([1.0]), no_image, 1e-6)
     print("ring one box length away, interpolation error / largest velocity:", _rel(interpolated, direct))
     assert _rel(interpolated, direct) < 1e-8
+    a, b = flat[:100], flat[100:200]  # segments across the flat box
+    g = rng.normal(size=100)
+    targets = ring.reshape(-1, 3) + rng.uniform(-0.3, 0.3, size=(4, 3)) * np.array([1.0, 1.0, 0.0])
+    direct = segment_velocity(targets, a, b, g, 1e-6)
+    alpha = far.equivalent_vortices(far.source_weights(a, b), a, b, g)
+    equivalent = point_vortex_velocity(targets, far.nodes, alpha)
+    print("segments seen one box length away as point vortices, error / largest velocity:", _rel(equivalent, direct))
+    assert _rel(equivalent, direct) < 1e-8
 
 
 def test_far_rows_start_behind_every_close_node():
