@@ -58,6 +58,7 @@ def main(argv=None):
         print("   profile, ms per step: " + ", ".join(f"{k} {res.step_profile[k] * 1e3 / steps:.2f}"
                                                    for k in STEP_PHASES if res.step_profile[k] > 0)
               + f"; {res.refactorisations} LU factorisations in {steps} steps")
+    print(f"free / prescribed wake: {out['free wake'] / out['prescribed wake']:.2f} (issue 16's target: <= 3)")
     if a.no_peer:
         return
     sys.path.insert(0, str(Path(__file__).parent))

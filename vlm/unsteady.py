@@ -173,7 +173,7 @@ class UnsteadySettings:
         the near distance of `free_wake_far_field`.
     free_wake_far_field : a free wake's far field approximated where it is smooth
         (False, or merge_after_chords None: every sum direct); `_FarField`, a Chebyshev
-        grid over the lattice's box (12 x 16 nodes on a flat lattice):
+        grid over the lattice's box (10 x 12 nodes on a flat lattice):
         - the lattice sees the wake's rows farther than merge_after_chords behind the
           trailing edge (every node of theirs at least that far from the box) through the
           interpolant: they are summed at the grid's nodes, not at every collocation point
@@ -181,14 +181,16 @@ class UnsteadySettings:
         - those far wake nodes see the lattice as point vortices at the grid's nodes
           (equivalent sources; not with the sheets' smooth core, which changes the far field);
         - the wake's velocity at its own nodes takes, for each band of 128 nodes, the rows
-          farther than merge_after_chords from the band merged as a prescribed wake's are
-          (`_RowMerge`).
-        Accuracy at the end of the Fig. 2b descent (16 x 32, 16 steps per chord): the
-        interpolant 3e-11 V from the direct sum; the merged rows a median of 5e-5, at most
-        3e-4, of the largest node velocity. CL, CD and Cm stay within 9e-6 of the direct sums at
-        every step (5.4e-6 in CL), no more than round-off alone moves them: summing without
-        `mirror_symmetry` moves them by 7e-6, as a node crossing a segment's cutoff core
-        turns a 1e-12 difference into 1e-7 within ten steps. The march takes 0.56 of the
+          farther than merge_after_chords from the band (its image's: farther in distance)
+          merged as a prescribed wake's are (`_RowMerge`).
+        Accuracy on the Fig. 2b descent (16 x 32, 16 steps per chord): the interpolant
+        1.4e-9 V from the direct sum; the merged rows a median of 5e-5, at most 3e-4, of the
+        largest node velocity. CL, CD and Cm stay within 6.9e-6, 4.0e-6 and 5.9e-6 of the
+        direct sums (9.6e-6 of CL, 1.2e-5 of Cm) at every step. That is the march's own
+        floor: round-off alone (summing without `mirror_symmetry`) moves them by 4.4e-6,
+        2.5e-6 and 3.6e-6, because the kernels zero a point beyond a segment's end within
+        1e-6 rad of its line (`vlm.kernels.ALIGNED`), a jump of 1e-6 of a neighbour's
+        velocity as a wake node line bends through it. The march takes about half the
         direct one's time.
     le_separation : flow at the sharp leading edges. None: attached.
         "suction_analogy": separated, with Polhamus' vortex lift, the suction of
@@ -318,6 +320,9 @@ class UnsteadySettings:
             if self.le_separation == "free_sheets":
                 raise InputError("unsteady settings: the FMM (fmm_above_wake_panels) does not apply to the "
                                  "leading-edge sheets' smooth core; set it to None")
+        for k in ("free_wake", "impulsive_start", "ground", "mirror_symmetry", "free_wake_far_field"):
+            if not isinstance(getattr(self, k), (bool, np.bool_)):
+                raise InputError(f"unsteady settings: {k} must be True or False, got {getattr(self, k)!r}")
         if not (math.isfinite(self.fmm_tolerance) and 0 < self.fmm_tolerance < 1e-2):
             raise InputError(f"unsteady settings: fmm_tolerance must lie in (0, 1e-2), got {self.fmm_tolerance!r}")
         if not (math.isfinite(self.fmm_near_factor) and self.fmm_near_factor >= 1.5):
@@ -581,39 +586,47 @@ class _RowMerge:
         before = np.zeros_like(g)
         before[1:] = g[:-1]
         before[ptr[:-1]] = 0.0
-        return wk.nodes[e], g - before, g @ self.incidence(), ptr
-
-    def incidence(self):
-        """(T, J): a strip ring's strength onto its starboard (+1) and port (-1) node lines."""
-        wk = self.wake
-        s = np.zeros((len(wk.port), wk.n_nodes))
-        s[np.arange(len(wk.port)), wk.star] += 1.0
-        s[np.arange(len(wk.port)), wk.port] -= 1.0
-        return s
+        return wk.nodes[e], g - before, g @ _incidence(wk.port, wk.star, wk.n_nodes), ptr
 
     @staticmethod
     def grid_of(w, g, port, star, n_nodes):
+        """(nodes, span_g, chord_g) of the rings g (E-1, T) on the row edges w (E, J, 3)."""
         t = g.shape[1]
         span_g = np.concatenate([g, np.zeros((1, t))]) - np.concatenate([np.zeros((1, t)), g])
-        chord_g = np.zeros((g.shape[0], n_nodes))
-        np.add.at(chord_g, (slice(None), star), g)
-        np.add.at(chord_g, (slice(None), port), -g)
-        return w, span_g, chord_g
+        return w, span_g, g @ _incidence(port, star, n_nodes)
 
 
-def _wake_on_own_nodes(wake, points, rc, ground, near):
+def _incidence(port, star, n_nodes):
+    """(T, J): a strip ring's strength onto its starboard (+1) and port (-1) node lines."""
+    s = np.zeros((len(port), n_nodes))
+    np.add.at(s, (np.arange(len(port)), star), 1.0)
+    np.add.at(s, (np.arange(len(port)), port), -1.0)
+    return s
+
+
+def _wake_on_own_nodes(wake, points, rc, ground, near, row_length):
     """Velocity (R+1, H, 3) of a wake (and its image) at points (R+1, H, 3) lying on its node rows
     (R rows of rings; H points a row, e.g. one half of a mirrored wake): each band of BLOCK targets
     sees the wake with the rows farther than `near` rows from its own merged (`_RowMerge`), a free
-    wake's convection at a cost about linear in the rows instead of quadratic."""
+    wake's convection at a cost about linear in the rows instead of quadratic. The image's rows are
+    merged by the same rule on the distance: a band at height h above the ground, with every wake
+    node at least h0 above it, is h + h0 from every image row, so fewer of them stay exact
+    (none once h + h0 reaches `near` rows of `row_length` [m])."""
     rm = _RowMerge(wake)
     h = points.shape[1]
     m = points.shape[0] * h
     target_ptr = np.append(np.arange(0, m, BLOCK), m)
-    edges = [rm.edges(i0 // h, (i1 - 1) // h, near) for i0, i1 in zip(target_ptr[:-1], target_ptr[1:])]
-    w, sg, cg, edge_ptr = rm.stacked_grids(edges)
-    v = grid_velocity_bands(points.reshape(-1, 3), w, sg, cg, edge_ptr, target_ptr, wake.port, wake.star, rc,
-                            plane=GROUND_PLANE if ground else None)
+    bands = [(i0 // h, (i1 - 1) // h) for i0, i1 in zip(target_ptr[:-1], target_ptr[1:])]
+    w, sg, cg, edge_ptr = rm.stacked_grids([rm.edges(lo, hi, near) for lo, hi in bands])
+    v = grid_velocity_bands(points.reshape(-1, 3), w, sg, cg, edge_ptr, target_ptr, wake.port, wake.star, rc)
+    if ground:
+        h0 = max(-float(wake.nodes[..., 2].max()), 0.0)  # heights are -z
+        flat = points.reshape(-1, 3)
+        lift = [(h0 - flat[i0:i1, 2].max()) / row_length for i0, i1 in zip(target_ptr[:-1], target_ptr[1:])]
+        near_image = [int(math.ceil(math.sqrt(max(near * near - d * d, 0.0)))) for d in lift]
+        w, sg, cg, edge_ptr = rm.stacked_grids([rm.edges(lo, hi, n) for (lo, hi), n in zip(bands, near_image)])
+        v -= grid_velocity_bands(flat, reflect_points(w, GROUND_PLANE), sg, cg, edge_ptr, target_ptr, wake.port,
+                                 wake.star, rc)
     return v.reshape(points.shape)
 
 
@@ -637,7 +650,7 @@ class _FarField:
     An axis along which the box does not extend (a flat lattice's z) takes one node.
     """
 
-    def __init__(self, box_points, order=(12, 16, 4), tol: float = 1e-9):
+    def __init__(self, box_points, order=(10, 12, 4), tol: float = 1e-9):
         t = np.asarray(box_points, float).reshape(-1, 3)
         self.lo, self.hi = t.min(axis=0), t.max(axis=0)
         size = float(np.max(self.hi - self.lo))
@@ -1083,7 +1096,7 @@ def _march(lattice, kin, settings, reference, progress, keep_wake_history):
 
                     def convection(p):
                         rows = p.reshape(wake.nodes.shape[0], -1, 3)
-                        v = _wake_on_own_nodes(wake, rows, rc_w, settings.ground, near_rows)
+                        v = _wake_on_own_nodes(wake, rows, rc_w, settings.ground, near_rows, dx)
                         n_near = r_far if vortices is not None else len(rows)
                         v[:n_near] += _lattice_velocity(rows[:n_near].reshape(-1, 3), grids_e, g_seg, rc_w, s_core,
                                                         settings.ground).reshape(v[:n_near].shape)

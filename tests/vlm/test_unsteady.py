@@ -424,8 +424,9 @@ def test_row_merging_of_a_wake_at_its_own_nodes(coarse, free_descent):
     wake.nodes, wake.strength, wake.n_start = res.wake_nodes, res.wake_strength, 17
     pts = wake.nodes
     direct = wake.velocity(pts.reshape(-1, 3), 0.02, True).reshape(pts.shape)
-    assert _rel(_wake_on_own_nodes(wake, pts, 0.02, True, 10 ** 6), direct) < 1e-13
-    merged = _wake_on_own_nodes(wake, pts, 0.02, True, 4)
+    dx = coarse.reference.c_ref / 8
+    assert _rel(_wake_on_own_nodes(wake, pts, 0.02, True, 10 ** 6, dx), direct) < 1e-13
+    merged = _wake_on_own_nodes(wake, pts, 0.02, True, 4, dx)
     err = np.linalg.norm(merged - direct, axis=2) / np.abs(direct).max()
     print("rows:", wake.n_rows, " error / largest velocity: median", np.median(err), "max", err.max())
     assert 0.0 < np.median(err) < 1e-3
@@ -442,32 +443,33 @@ def _rel(a, b):
 
 
 def test_far_field_interpolant_both_ways():
-    """`_FarField`: a polynomial of the interpolant's degree (11, 15, 3) is reproduced to round-off
-    anywhere in the box, a flat box takes one node across it; the velocity of a vortex ring one box
-    length beyond the box is carried to targets in it within 1e-8 of the direct one, and segments in
-    the box seen from that far are their equivalent point vortices to 1e-8."""
+    """`_FarField`: a polynomial of the interpolant's degree (9, 11, 3) is reproduced to round-off
+    anywhere in the box, a flat box takes one node across it; the velocity of a vortex ring about one
+    box length beyond the box is carried to targets in it within 1e-6 of the largest direct one
+    (1.6e-7 here), and segments in the box seen from that far are their equivalent point vortices
+    to 1e-6."""
     from vlm.kernels import point_vortex_velocity, ring_velocity, segment_velocity
     from vlm.unsteady import _FarField
 
     rng = np.random.default_rng(5)
     box = rng.uniform([-1.0, -0.7, -0.1], [0.0, 0.7, 0.1], size=(400, 3))
     far = _FarField(box)
-    assert far.nodes.shape == (12 * 16 * 4, 3)
+    assert far.nodes.shape == (10 * 12 * 4, 3)
 
     def poly(p):
         x, y, z = p.T
-        return 1.0 + x ** 11 - 2.0 * x ** 3 * y ** 15 * z ** 3 + y ** 7 * z
+        return 1.0 + x ** 9 - 2.0 * x ** 3 * y ** 11 * z ** 3 + y ** 7 * z
 
     assert _rel(far.interpolation_matrix(box) @ poly(far.nodes), poly(box)) < 1e-12
     flat = box * np.array([1.0, 1.0, 0.0])
     far = _FarField(flat)
-    assert far.nodes.shape == (12 * 16, 3)
+    assert far.nodes.shape == (10 * 12, 3)
     ring = np.array([[[1.2, -0.5, 0.3], [1.2, 0.5, 0.3], [2.0, 0.5, 0.0], [2.0, -0.5, 0.0]]])
     no_image = np.zeros((0, 4, 3))
     direct = ring_velocity(flat, ring, np.array([1.0]), no_image, 1e-6)
     interpolated = far.interpolation_matrix(flat) @ ring_velocity(far.nodes, ring, np.array([1.0]), no_image, 1e-6)
     print("ring one box length away, interpolation error / largest velocity:", _rel(interpolated, direct))
-    assert _rel(interpolated, direct) < 1e-8
+    assert _rel(interpolated, direct) < 1e-6
     a, b = flat[:100], flat[100:200]  # segments across the flat box
     g = rng.normal(size=100)
     targets = ring.reshape(-1, 3) + rng.uniform(-0.3, 0.3, size=(4, 3)) * np.array([1.0, 1.0, 0.0])
@@ -475,7 +477,7 @@ def test_far_field_interpolant_both_ways():
     alpha = far.equivalent_vortices(far.source_weights(a, b), a, b, g)
     equivalent = point_vortex_velocity(targets, far.nodes, alpha)
     print("segments seen one box length away as point vortices, error / largest velocity:", _rel(equivalent, direct))
-    assert _rel(equivalent, direct) < 1e-8
+    assert _rel(equivalent, direct) < 1e-6
 
 
 def test_far_rows_start_behind_every_close_node():
