@@ -7,11 +7,14 @@ free wake. PteraSoftware runs the same wing and step count as the first
 quarter of a triangle-wave plunge with its ground plane fixed (its unsteady
 solver hard-codes a 3%-chord vortex core: compare timings, not forces).
 
+Each march runs --repeat times (default 2) and the fastest counts: the first
+full-size march of a process pays one-time costs (caches, first touches) that
+would otherwise fall on whichever wake runs first.
 Prints the total time, the per-step cost as the wake grows, the fitted cost
 per wake panel, the profile of a step (ms per step in each phase of
 `vlm.unsteady.STEP_PHASES`, averaged over the march), and the ratio
 PteraSoftware / ours.
-Run: python benchmarks/bench_unsteady.py [--no-peer]
+Run: python benchmarks/bench_unsteady.py [--no-peer] [--repeat N]
 """
 
 from __future__ import annotations
@@ -39,13 +42,14 @@ def run(free_wake: bool):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--no-peer", action="store_true")
+    p.add_argument("--repeat", type=int, default=2, help="marches of each wake; the fastest counts")
     a = p.parse_args(argv)
     lat = delta_wing(aspect_ratio=1.456, n_chord=4, n_span=8, chord_spacing="uniform")
     march(lat, Kinematics(10.0, -0.3, 0.2, h_start=1.0, h_end=0.9), UnsteadySettings(steps_per_chord=4,
                                                                                     free_wake=True))  # compile
     out = {}
     for fw in (False, True):
-        secs, res = run(fw)
+        secs, res = min((run(fw) for _ in range(max(1, a.repeat))), key=lambda x: x[0])
         name = "free wake" if fw else "prescribed wake"
         out[name] = secs
         st = np.array(res.step_seconds)

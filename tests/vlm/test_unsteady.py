@@ -495,3 +495,25 @@ def test_far_rows_start_behind_every_close_node():
     assert _far_rows_start(far, wake, 8, 1.5, *pose) == 8
     wake.nodes[30, 0] = [0.2, 0.0, -1.0]  # a node rolled back beside the box
     assert _far_rows_start(far, wake, 4, 1.5, *pose) == 31
+
+
+@pytest.mark.parametrize("key", ["free_wake", "mirror_symmetry", "free_wake_far_field"])
+def test_switches_must_be_booleans(key):
+    """A switch given as text (a config typo such as "no") is refused, not read as True."""
+    with pytest.raises(InputError, match=f"{key} must be True or False"):
+        UnsteadySettings(**{key: "no"})
+
+
+@pytest.mark.slow
+def test_fig2b_free_descent_far_field_keeps_cl_to_1e5():
+    """The Fig. 2b free-wake descent (16 x 32 uniform, 16 steps per chord, h/c 3 to 0.4 at gamma
+    -20 deg, pitch 10 deg): with the far field approximated, CL stays within 1e-5 of the direct
+    sums at every step (6.9e-6 when written). The floor is the march's own: without the mirror
+    symmetry, round-off alone moves CL by 4.4e-6 (`UnsteadySettings.free_wake_far_field`)."""
+    lat = delta_wing(aspect_ratio=1.456, n_chord=16, n_span=32, chord_spacing="uniform", span_spacing="uniform")
+    kin = Kinematics(10.0, math.radians(-20.0), math.radians(10.0), h_start=3.0, h_end=0.4)
+    run = {far: march(lat, kin, UnsteadySettings(steps_per_chord=16, free_wake=True, free_wake_far_field=far))
+           for far in (True, False)}
+    worst = max(abs(a["CL"] - b["CL"]) for a, b in zip(run[True].series, run[False].series))
+    print("largest CL change over the descent:", worst)
+    assert len(run[True].series) == 123 and worst < 1e-5
