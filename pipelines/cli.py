@@ -320,8 +320,9 @@ def cmd_descent(a):
     if spc is None:  # the largest time step allowed: V dt = the trailing-edge panel chord
         te = max(np.linalg.norm(g[-1] - g[-2], axis=-1).max() for g in lat.grids)
         spc = math.ceil(c / te - 1e-9)
+    direct = dict(merge_after_chords=None, free_wake_far_field=False) if a.direct_sums else {}
     settings = UnsteadySettings(steps_per_chord=spc, free_wake=a.free_wake, impulsive_start=a.impulsive_start,
-                                min_clearance_over_c=a.min_clearance, le_separation=_le_model(a))
+                                min_clearance_over_c=a.min_clearance, le_separation=_le_model(a), **direct)
     n_steps, dt = step_count(kin, settings, c)
     if n_steps > settings.max_steps:
         raise CommandError(f"--steps-per-chord {spc:g} gives {n_steps} time steps over {kin.path_length() / c:.4g} "
@@ -906,6 +907,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="time steps per reference chord travelled [largest allowed step]")
     d.add_argument("--free-wake", action="store_true", help="convect the wake with the local velocity")
     d.add_argument("--impulsive-start", action="store_true", help="start from rest, not from the steady solution")
+    d.add_argument("--direct-sums", action="store_true",
+                   help="sum every wake velocity directly: no far rows merged, no far-field interpolation "
+                        "(slower; the reference the approximations are checked against)")
     d.add_argument("--min-clearance", type=_finite, default=0.01, help="minimum clearance over c_ref [0.01]")
     d.add_argument("--plot", default=None, help="PNG of CL, CD, Cm vs h/c along the descent")
     d.set_defaults(func=cmd_descent)

@@ -50,7 +50,8 @@ Contents
 - `ring_velocity(points, corners, gamma, image_corners, rc)`
 - `ring_normalwash_matrix(points, normals, corners, image_corners, column, n_cols, rc)`
 - `grid_velocity(points, nodes, span_g, chord_g, port, star, rc)`: a wake grid;
-  `grid_segments(...)`: its segments as a list
+  `grid_segments(...)`: its segments as a list; `grid_velocity_bands(...)`: a different
+  grid for each band of targets in one pass (a free wake's rows merged away from each band)
 - `grid_normalwash(...)`, `lattice_normalwash_matrix(...)`: normal velocities of a grid's
   segments into rows (an influence matrix by unique segments, or strength sets)
 - `lattice_grids`, `lattice_velocity`: a lattice as grids of its unique segments

@@ -28,6 +28,21 @@ def test_descent_json(capsys, tmp_path):
     assert out["figure"] == str(png) and png.stat().st_size > 20_000
 
 
+def test_descent_direct_sums_agree_with_the_far_field(capsys):
+    """`--direct-sums` turns the wake's far-field approximations off: the coarse free-wake descent's
+    CL stays within 1e-5 of the default's, and the inputs record the switch."""
+    args = ["descent", "--wing", "delta", "--aspect-ratio", "1.456", "--pitch", "10", "--gamma", "-20", "--n-chord",
+            "8", "--n-span", "16", "--spacing", "uniform", "--h-start-over-c", "1.2", "--h-end-over-c", "0.5",
+            "--free-wake", "--json"]
+    runs = []
+    for extra in ([], ["--direct-sums"]):
+        assert main(args + extra) == 0
+        runs.append(json.loads(capsys.readouterr().out))
+    assert runs[1]["inputs"]["direct_sums"] is True and runs[0]["inputs"]["direct_sums"] is False
+    worst = max(abs(a["CL"] - b["CL"]) for a, b in zip(runs[0]["series"], runs[1]["series"]))
+    assert 0.0 < worst < 1e-5
+
+
 def test_descent_with_leading_edge_separation(capsys):
     """--le-separation (suction analogy): the same descent with vortex lift on top at every step,
     starting at the steady solver's separated solution (`wig steady --le-separation`, same pose and
