@@ -847,9 +847,11 @@ def _clearance_along_path(lattice, kin, times, min_clear, c_ref):
         k = int(np.argmin(heights))
         if heights[k] <= min_clear:
             p = lattice.all_points()[k]
+            where = (f"comes within {heights[k]:.4g} m of the ground" if heights[k] >= 0.0
+                     else f"would be {-heights[k]:.4g} m below the ground")
             raise GroundContactError(
                 f"descent stopped: at t = {t:.4g} s (h/c = {h / c_ref:.4g} at the height point) lattice point "
-                f"({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m comes within {heights[k]:.4g} m of the ground "
+                f"({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m {where} "
                 f"(minimum clearance {min_clear:.4g} m); raise h_end or reduce the attitude")
 
 

@@ -106,6 +106,10 @@ def test_descent_clearance_stops_with_message(coarse):
     kin = Kinematics(10.0, math.radians(-20.0), math.radians(-10.0), h_start=1.0, h_end=0.18)
     with pytest.raises(GroundContactError, match=r"descent stopped: at t = .*h/c = 0.18 .*lattice point \(0, 0, 0\) m comes within"):
         march(coarse, kin, UnsteadySettings(steps_per_chord=8))
+    # a path whose first step already takes the apex through the ground says so, not "within -x m"
+    deep = Kinematics(10.0, math.radians(-20.0), math.radians(-10.0), h_start=0.2, h_end=0.1)
+    with pytest.raises(GroundContactError, match=r"m would be 0\.\d+ m below the ground"):
+        march(coarse, deep, UnsteadySettings(steps_per_chord=8))
 
 
 def test_time_step_too_large_is_refused(coarse):
