@@ -31,10 +31,8 @@ import time
 import numpy as np
 
 from vlm.fmm import segment_velocity_fmm
-from vlm.kernels import grid_segments, reflect_points
 from vlm.unsteady import _Wake, _wake_on_own_nodes
 
-GROUND = np.array([0.0, 0.0, 1.0, 0.0])
 STRIPS = 32
 RC = 0.02  # the free wake's core, 0.02 c (UnsteadySettings.wake_core_radius_over_c)
 
@@ -56,13 +54,6 @@ def wake(panels, seed=0):
     return wk
 
 
-def segments(wk):
-    """(a, b, gamma) of the wake's segments and their images (strength -gamma)."""
-    a, b, g = grid_segments(*wk.grid(), wk.port, wk.star)
-    return (np.concatenate([a, reflect_points(a, GROUND)]), np.concatenate([b, reflect_points(b, GROUND)]),
-            np.concatenate([g, -g]))
-
-
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--max-panels", type=float, default=1e5)
@@ -77,7 +68,7 @@ def main(argv=None):
     nodes = wk.nodes.reshape(-1, 3)
     wk.velocity(nodes, RC, True)
     _wake_on_own_nodes(wk, wk.nodes, RC, True, a.near_rows, 1.0 / 16.0)
-    segment_velocity_fmm(nodes, *segments(wk), RC, tol=a.tol)  # compile / load the caches
+    segment_velocity_fmm(nodes, *wk.segments(ground=True), RC, tol=a.tol)  # compile / load the caches
     print(f"numba {numba.__version__}, {numba.get_num_threads()} threads; core {RC} c; merged beyond "
           f"{a.near_rows} rows; FMM tol {a.tol:g}")
     print(f"{'panels':>8} {'nodes':>8} {'direct [s]':>11} {'merged [s]':>11} {'ratio':>6} {'median diff':>11} "
@@ -97,7 +88,7 @@ def main(argv=None):
         t_fmm = err_fmm = math.nan
         if size <= a.fmm_max * 1.0001:
             t = time.perf_counter()
-            got = segment_velocity_fmm(nodes, *segments(wk), RC, tol=a.tol)
+            got = segment_velocity_fmm(nodes, *wk.segments(ground=True), RC, tol=a.tol)
             t_fmm = time.perf_counter() - t
             err_fmm = np.max(np.abs(got - ref)) / np.max(np.abs(ref))
         panels = wk.strength.size

@@ -457,6 +457,10 @@ class _Wake:
         self.nodes = np.zeros((0, self.n_nodes, 3))
         self.strength = np.zeros((0, t))
         self.n_start = 0  # rows of the steady starting wake, at the far end
+        # (T, J): a strip ring's strength onto its starboard (+1) and port (-1) node lines
+        self.incidence = np.zeros((t, self.n_nodes))
+        np.add.at(self.incidence, (np.arange(t), self.star), 1.0)
+        np.add.at(self.incidence, (np.arange(t), self.port), -1.0)
 
     @property
     def n_rows(self):
@@ -489,7 +493,13 @@ class _Wake:
         return rm.grid(rm.edges(0, 0, exact_rows, block))
 
     def _exact_grid(self):
-        return _RowMerge.grid_of(self.nodes, self.strength, self.port, self.star, self.n_nodes)
+        return self.grid_of(self.nodes, self.strength)
+
+    def grid_of(self, w, g):
+        """(nodes, span_g, chord_g) of rings of strengths g (E-1, T) on the row edges w (E, J, 3)."""
+        t = g.shape[1]
+        span_g = np.concatenate([g, np.zeros((1, t))]) - np.concatenate([np.zeros((1, t)), g])
+        return w, span_g, g @ self.incidence
 
     def segments(self, ground: bool, exact_rows: int | None = None):
         """(a, b, gamma) of the wake grid's segments, and with the ground their images (strength -gamma)."""
@@ -504,8 +514,7 @@ class _Wake:
             w, sg, cg = self.grid(exact_rows)
         else:
             r0, r1 = rows
-            w, sg, cg = _RowMerge.grid_of(self.nodes[r0:r1 + 1], self.strength[r0:r1], self.port, self.star,
-                                          self.n_nodes)
+            w, sg, cg = self.grid_of(self.nodes[r0:r1 + 1], self.strength[r0:r1])
         v = grid_velocity(points, w, sg, cg, self.port, self.star, rc, core)
         if ground:
             v -= grid_velocity(points, reflect_points(w, GROUND_PLANE), sg, cg, self.port, self.star, rc, core)
@@ -570,7 +579,7 @@ class _RowMerge:
         """(nodes, span_g, chord_g) of the wake with its rows merged between `edges`."""
         e = np.asarray(edges)
         wk = self.wake
-        return self.grid_of(wk.nodes[e], self._strengths(e[:-1], e[1:]), wk.port, wk.star, wk.n_nodes)
+        return wk.grid_of(wk.nodes[e], self._strengths(e[:-1], e[1:]))
 
     def stacked_grids(self, edge_lists):
         """The grids of several edge lists stacked for `vlm.kernels.grid_velocity_bands`: nodes (E, J, 3),
@@ -586,22 +595,7 @@ class _RowMerge:
         before = np.zeros_like(g)
         before[1:] = g[:-1]
         before[ptr[:-1]] = 0.0
-        return wk.nodes[e], g - before, g @ _incidence(wk.port, wk.star, wk.n_nodes), ptr
-
-    @staticmethod
-    def grid_of(w, g, port, star, n_nodes):
-        """(nodes, span_g, chord_g) of the rings g (E-1, T) on the row edges w (E, J, 3)."""
-        t = g.shape[1]
-        span_g = np.concatenate([g, np.zeros((1, t))]) - np.concatenate([np.zeros((1, t)), g])
-        return w, span_g, g @ _incidence(port, star, n_nodes)
-
-
-def _incidence(port, star, n_nodes):
-    """(T, J): a strip ring's strength onto its starboard (+1) and port (-1) node lines."""
-    s = np.zeros((len(port), n_nodes))
-    np.add.at(s, (np.arange(len(port)), star), 1.0)
-    np.add.at(s, (np.arange(len(port)), port), -1.0)
-    return s
+        return wk.nodes[e], g - before, g @ wk.incidence, ptr
 
 
 def _wake_on_own_nodes(wake, points, rc, ground, near, row_length):
