@@ -98,7 +98,7 @@ def lowest_height(lattice, height_point, theta_range, phi_range, margin_over_c=C
     return (worst + margin_over_c * lattice.reference.c_ref) / lattice.reference.c_ref
 
 
-def default_grid(lattice=None, height_point="trailing_edge", pitch_nodes=None, roll_nodes=None,
+def default_grid(lattice, height_point, pitch_nodes=None, roll_nodes=None,
                  margin_over_c=CLEARANCE_MARGIN_OVER_C, h_over_c_min=None) -> np.ndarray:
     """h/c samples: from h_over_c_min or the lowest clear height (or 0.1 without a lattice)
     geometric to 1 with ratio about 1.29, 1..25 (13, denser), 25..50 (3)."""
@@ -417,12 +417,13 @@ def _var(name, dims, values) -> xr.Variable:
     return xr.Variable(dims, values, schema.variable_attrs(name))
 
 
-def plan_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
+def plan_database(lattice, h_over_c, height_point, origin=None, rho: float = 1.225,
                   pitch_nodes="default", roll_nodes="default", wake_nodes="default",
                   margin_over_c: float = CLEARANCE_MARGIN_OVER_C, h_over_c_min: float | None = None,
                   attitude_heights="all", precision: str = "float64", wake_pitch_nodes=None) -> DatabasePlan:
-    """What the database of `lattice` samples: `h_over_c` (default: `default_grid`), attitude nodes,
-    free-stream-wake nodes (checked here, before any solve).
+    """What the database of `lattice` samples: `h_over_c` (None: `default_grid`) of the point
+    `height_point` (a lattice point's name or (3,) body coordinates [m]; no point is implied),
+    attitude nodes, free-stream-wake nodes (checked here, before any solve).
 
     pitch_nodes, roll_nodes [rad]: attitude nodes ("default": `PITCH_NODES_DEG`, `ROLL_NODES_DEG`);
     at every height and node the tensors and K are sampled, and the full model interpolates them
@@ -532,7 +533,7 @@ def _attitude_heights(hs, rule) -> np.ndarray:
     return np.array(idx, dtype=np.int64)
 
 
-def build_database(lattice, h_over_c=None, height_point="trailing_edge", origin=None, rho: float = 1.225,
+def build_database(lattice, h_over_c, height_point, origin=None, rho: float = 1.225,
                    degree: int = 3, fit_min: float = 0.25, name: str = "wing", progress=None,
                    pitch_nodes="default", roll_nodes="default", wake_nodes="default",
                    margin_over_c: float = CLEARANCE_MARGIN_OVER_C, **plan_options) -> xr.Dataset:

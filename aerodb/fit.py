@@ -5,7 +5,7 @@ tau = sqrt(1 + 4 (h/c)^2) - 2 h/c: 0 in free air, 1 on the ground. A family f
 squares, the free-air value f_inf fixed (tau = 0). Degree 2 is the paper's
 quadratic; the default, 3, is chosen by the residual study (DESIGN.md).
 
-- `tau(h_over_c)`;
+- `tau(h_over_c)`: `frames.tau`, the one home of the formula;
 - `fit_family(h_over_c, samples, f_inf, degree, fit_min)` -> coefficients (degree+1, ...);
 - `evaluate(coeffs, h_over_c)`;
 - `residual(h_over_c, samples, coeffs, lo, hi, f_inf)`: largest |fit - sample| over [lo, hi]
@@ -20,13 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from frames import tau
+
+#: the definition a database's attributes state
 TAU_DEFINITION = "tau = sqrt(1 + 4 (h/c)^2) - 2 h/c"
-
-
-def tau(h_over_c):
-    """Ground-effect parameter of the paper [-]: 1 at h = 0, -> 0 as h -> inf."""
-    h = np.asarray(h_over_c, float)
-    return np.sqrt(1.0 + 4.0 * h * h) - 2.0 * h
 
 
 def fit_family(h_over_c, samples, f_inf, degree: int = 3, fit_min: float = 0.25) -> np.ndarray:
@@ -50,7 +47,7 @@ def fit_family(h_over_c, samples, f_inf, degree: int = 3, fit_min: float = 0.25)
 
 def evaluate(coeffs, h_over_c):
     """Fitted family at h/c (scalar or (n,)): sum_p coeffs[p] tau^p."""
-    t = np.atleast_1d(tau(h_over_c))
+    t = np.atleast_1d(tau(np.asarray(h_over_c, float)))
     c = np.asarray(coeffs, float)
     powers = np.stack([t ** p for p in range(c.shape[0])], axis=1)
     out = np.tensordot(powers, c, axes=(1, 0))

@@ -56,6 +56,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange, types
 
+import frames
+
 from .errors import ContactError, EnvelopeError
 from .schema import ATTITUDE_FAMILIES, INTEGRATIONS, K_NAMES, SINK, TENSORS, WAKE_NAMES
 from .tables import HeightSpline, SplineAxis, mirror_signs
@@ -83,10 +85,9 @@ def _cross(a0, a1, a2, b0, b1, b2):
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-@njit(cache=True, fastmath=False, inline="always")
-def _tau(hc):
-    s = math.sqrt(1.0 + 4.0 * hc * hc)
-    return s - 2.0 * hc, -2.0 * (s - 2.0 * hc) / s
+#: tau and its slope (`frames.height`, the one home of the formula), compiled for the kernels
+_tau = njit(cache=True, fastmath=False, inline="always")(frames.tau)
+_tau_slope = njit(cache=True, fastmath=False, inline="always")(frames.tau_slope)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -107,7 +108,7 @@ def _level_row(lx, lcoef, ltail, hc, row, ranges, d_lo, d_hi, drow):
     n = lx.shape[0]
     ncol = row.shape[0]
     if hc > math.exp(lx[n - 1]):
-        t, dt = (0.0, 0.0) if math.isinf(hc) else _tau(hc)
+        t, dt = _tau(hc), _tau_slope(hc)
         t0, t1, t2 = ltail[:ncol], ltail[ncol:2 * ncol], ltail[2 * ncol:3 * ncol]
         for r in range(0, ranges.shape[0], 2):
             for col in range(ranges[r], ranges[r + 1]):
@@ -208,7 +209,7 @@ def _node_row(ax, coef, tail, shape, f1, w1, v1, f2, w2, v2, f3, w3, v3, cols, d
         k, d = _locate(ax, math.log(hc))
         flat = coef[k * shape[0] * s_a:(k + 1) * shape[0] * s_a]
     else:
-        d = 0.0 if math.isinf(hc) else _tau(hc)[0]
+        d = _tau(hc)
         flat = tail
     lo, n_even, n = cols[0], cols[1] - cols[0], cols[3] - cols[0]
     dst = acc[:n]

@@ -23,10 +23,9 @@ import numpy as np
 import xarray as xr
 
 import frames
+from frames.files import replacing
 
 from . import schema
-from .files import replacing
-from .tensors import tensor_force
 
 ENGINE = "h5netcdf"
 
@@ -128,6 +127,8 @@ def replay_check_cases(ds: xr.Dataset) -> dict:
     pressure-jump CL, CD, Cm against the stored solver values, differences relative to the
     largest stored coefficient.
     """
+    from .tensors import tensor_force  # here: loading a database needs no solver module
+
     S, b, c, rho = float(ds.attrs["S"]), float(ds.attrs["b"]), float(ds.attrs["c_ref"]), float(ds.attrs["rho"])
     out = []
     worst = 0.0

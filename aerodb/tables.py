@@ -3,7 +3,7 @@
 One scheme for every family, C2 in height and C2 in attitude within the nodes:
 
 - height: a not-a-knot cubic spline of the samples in x = log(h/c); above the
-  highest sample a quadratic in tau (`aerodb.fit.tau`) that takes the top
+  highest sample a quadratic in tau (`frames.tau`) that takes the top
   sample's value and slope and reaches the free-air value at tau = 0
   (h = inf), so the family goes to free air with a continuous derivative;
 - attitude (and the free-stream-wake nodes): tensor-product cubic splines over
@@ -18,7 +18,6 @@ Layouts are chosen for the evaluation kernels in `aerodb.model`: the column
 - `SplineAxis.build(nodes)`: breakpoints, B-spline basis polynomials per span, the map from node
   values to B-spline coefficients; `cardinal_weights(nodes)`: the same spline as weights of the node
   values (n-1, 4, n), for checks;
-- `tau_and_slope(h_over_c)`: tau and d tau / d(h/c).
 """
 
 from __future__ import annotations
@@ -29,14 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import BSpline, CubicSpline, PPoly, make_interp_spline
 
-from .fit import tau
-
-
-def tau_and_slope(h_over_c: float) -> tuple[float, float]:
-    """(tau, d tau / d(h/c)) at h/c: d tau/dh = -2 tau / sqrt(1 + 4 h^2)."""
-    s = math.sqrt(1.0 + 4.0 * h_over_c * h_over_c)
-    t = s - 2.0 * h_over_c
-    return t, -2.0 * t / s
+from frames import tau, tau_slope
 
 
 @dataclass(frozen=True)
@@ -68,7 +60,7 @@ class HeightSpline:
             coef[:, 0] = y[:-1]
             coef[:, 1] = np.diff(y, axis=0) / np.diff(x)[:, None]
             slope_x = coef[-1, 1]
-        t_top, dt_dh = tau_and_slope(float(h[-1]))
+        t_top, dt_dh = float(tau(h[-1])), float(tau_slope(h[-1]))
         slope_t = slope_x / (h[-1] * dt_dh)             # d f / d tau at the top sample
         c2 = (slope_t * t_top - (y[-1] - f_inf)) / t_top ** 2
         c1 = slope_t - 2.0 * c2 * t_top
@@ -107,7 +99,7 @@ class HeightSpline:
             coef[k, 0], coef[k, 1] = y[k], slope[k]
             coef[k, 2] = (3.0 * dy - 2.0 * slope[k] - slope[k + 1]) / d
             coef[k, 3] = (slope[k] + slope[k + 1] - 2.0 * dy) / d ** 2
-        t_top, dt_dh = tau_and_slope(float(h[-1]))
+        t_top, dt_dh = float(tau(h[-1])), float(tau_slope(h[-1]))
         slope_t = slope[-1] / (h[-1] * dt_dh)
         c2 = (slope_t * t_top - (y[-1] - f_inf)) / t_top ** 2
         c1 = slope_t - 2.0 * c2 * t_top
@@ -117,7 +109,7 @@ class HeightSpline:
         """Plain-numpy evaluation at one h/c (the kernels' twin, for tests and set-up)."""
         h = float(h_over_c)
         if h > math.exp(self.x[-1]):
-            t = 0.0 if math.isinf(h) else float(tau(h))
+            t = float(tau(h))
             return self.tail[0] + t * (self.tail[1] + t * self.tail[2])
         xv = math.log(h)
         k = min(max(int(np.searchsorted(self.x, xv)) - 1, 0), self.x.size - 2)

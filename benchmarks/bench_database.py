@@ -39,7 +39,7 @@ SNIPPET = textwrap.dedent('''
     vehicle = sys.argv[2] if len(sys.argv) > 2 else ""
     out = {}
     small = delta_wing(aspect_ratio=1.456, n_chord=4, n_span=8)
-    build_database(small, [0.5, 1.0, 2.0, 4.0, 8.0])     # compile or load the cached kernels first
+    build_database(small, [0.5, 1.0, 2.0, 4.0, 8.0], "trailing_edge")     # compile or load the cached kernels first
     lat = delta_wing(aspect_ratio=1.456, n_chord=16, n_span=32)
     if build:
         t = time.perf_counter()

@@ -24,22 +24,16 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
 
-    from aerodb import store
-    from aerodb.model import Model
-    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
+    from flightsim.dynamics import OMEGA_B, flight_model
     from flightsim.simulate import simulate
     from flightsim.stability import root_locus
     from flightsim.trim import trim_level, trim_turn
-    from flightsim.vehicle import vehicle_from_database
 
-    ds = store.load(args.db)
-    model = Model.from_dataset(ds)
-    vehicle = vehicle_from_database(ds)
-    fm = FlightModel(vehicle, DatabaseAerodynamics(model, vehicle.cg))
-    c = model.c
+    fm = flight_model(args.db)
+    vehicle, c = fm.vehicle, fm.aero.c_ref
     level = trim_level(fm, 40.0, 2.0 * c)
     x0 = level.state.copy()
-    x0[4] += 0.8
+    x0[OMEGA_B] += (0.0, 0.8, 0.0)
     cases = {
         "level trim": lambda: trim_level(fm, 40.0, 2.0 * c),
         "banked turn trim": lambda: trim_turn(fm, 40.0, 2.0 * c, math.radians(5.0)),

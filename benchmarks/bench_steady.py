@@ -99,7 +99,7 @@ def bench_reference_kernel(repeat):
 def assembly_inputs(n_chord, n_span):
     lat = delta_wing(aspect_ratio=1.456, n_chord=n_chord, n_span=n_span)
     flight = FlightCondition(10.0, ALPHA)
-    g = ground_from_attitude(lat, H_OVER_C, ALPHA)
+    g = ground_from_attitude(lat, H_OVER_C, ALPHA, 0.0, "trailing_edge")
     wake = build_wake(lat, wake_direction(flight, "freestream"), 30.0, g)
     corners = np.ascontiguousarray(np.concatenate([lat.corners, wake.corners]))
     images = np.ascontiguousarray(g.images(corners))
@@ -142,7 +142,7 @@ def bench_assembly(repeat):
 def bench_solve(repeat):
     lat = delta_wing(aspect_ratio=1.456, n_chord=32, n_span=64)
     flight = FlightCondition(10.0, ALPHA)
-    g = ground_from_attitude(lat, H_OVER_C, ALPHA)
+    g = ground_from_attitude(lat, H_OVER_C, ALPHA, 0.0, "trailing_edge")
     t, res = best_of(lambda: solve_steady(lat, flight, g, SteadySettings()), repeat)
     c = res.coefficients["pressure_jump"]
     print(f"\n3. steady solve, AR-1.456 delta 32 x 64 = {lat.n_rings} panels, alpha 10 deg, h/c {H_OVER_C} at the "
@@ -177,7 +177,7 @@ def main(argv=None):
     assembly_inputs(4, 8)  # compile (or load the cache) before timing
     lat, corners, images, column, _, _ = assembly_inputs(4, 8)
     ring_normalwash_matrix(lat.collocation, lat.normal, corners, images, column, lat.n_rings, 1e-6)
-    solve_steady(lat, FlightCondition(10.0, ALPHA), ground_from_attitude(lat, 0.5, ALPHA))
+    solve_steady(lat, FlightCondition(10.0, ALPHA), ground_from_attitude(lat, 0.5, ALPHA, 0.0, "trailing_edge"))
     print(f"numba {numba.__version__}, {numba.get_num_threads()} threads; compile/cache load "
           f"{time.perf_counter() - t0:.1f} s (excluded below)\n")
     t_lu2k = bench_assembly(a.repeat)

@@ -33,7 +33,7 @@ from vlm.unsteady import STEP_PHASES, Kinematics, UnsteadySettings, march
 
 def run(free_wake: bool):
     lat = delta_wing(aspect_ratio=1.456, n_chord=16, n_span=32, chord_spacing="uniform", span_spacing="uniform")
-    kin = Kinematics(10.0, math.radians(-20.0), math.radians(10.0), h_start=3.0, h_end=0.4)
+    kin = Kinematics(10.0, math.radians(-20.0), math.radians(10.0), h_start=3.0, h_end=0.4, height_point="trailing_edge")
     t = time.perf_counter()
     res = march(lat, kin, UnsteadySettings(steps_per_chord=16, free_wake=free_wake))
     return time.perf_counter() - t, res
@@ -45,7 +45,7 @@ def main(argv=None):
     p.add_argument("--repeat", type=int, default=2, help="marches of each wake; the fastest counts")
     a = p.parse_args(argv)
     lat = delta_wing(aspect_ratio=1.456, n_chord=4, n_span=8, chord_spacing="uniform")
-    march(lat, Kinematics(10.0, -0.3, 0.2, h_start=1.0, h_end=0.9), UnsteadySettings(steps_per_chord=4,
+    march(lat, Kinematics(10.0, -0.3, 0.2, h_start=1.0, h_end=0.9, height_point="trailing_edge"), UnsteadySettings(steps_per_chord=4,
                                                                                     free_wake=True))  # compile
     out = {}
     for fw in (False, True):

@@ -1,6 +1,12 @@
-"""flightsim: the vehicle's flight data and, to come, the 6-DOF model on the aero database.
+"""flightsim: the 6-DOF flight mechanics of a vehicle on its aero database (no solver: it sees the
+database's `aerodb.model.Model.loads` and its clearance, in SI about the c.g.).
 
-Modules: `vehicle` (a vehicle file's mass, inertia, propulsion, viscous drag and control
-increments, `load_vehicle`). Trim, stability and time histories are the flight-simulation
-issue's, on `aerodb.model.Model.loads`.
+Modules
+-------
+- `vehicle`: a vehicle file's flight data (mass, inertia, propulsion, viscous drag, controls).
+- `dynamics`: the equations of motion, the named state, `flight_model(db)` from a database.
+- `trim`: level flight and the truly banked turn (`trim_level`, `trim_turn`, `TrimError`).
+- `stability`: linearisation, modes named from their eigenvectors, the root locus against height.
+- `simulate`: time histories with touchdown and envelope events.
+- `jsbsim_export`, `jsbsim_run`: the database as a JSBSim aircraft, and flying it there.
 """

@@ -24,6 +24,16 @@ q S (b, c_ref) in body axes. The aerodynamics is any object with the `Aerodynami
 (the database's `DatabaseAerodynamics`, or a textbook model in the tests).
 
 Controls u_c = (delta_e, delta_a, delta_r, delta_T): radians and throttle fraction.
+
+Contents
+--------
+- `FlightModel`: the equations of motion of a vehicle on an aerodynamics (`forces`, `rhs`,
+  `mass_matrix`, `derivatives`).
+- `flight_model(db, ...)`: the one constructor of a FlightModel from a vehicle database (a path
+  or a loaded Dataset): its flight data and `DatabaseAerodynamics`.
+- `Aerodynamics`: the interface; `DatabaseAerodynamics`: `aerodb.model.Model.loads` as one.
+- The state by name: `FlightState`, `pack_state`, `unpack_state`, the slices `V_B`, `OMEGA_B`,
+  `R_E` and the indices `U` ... `PSI`; `STATE_NAMES`, `CONTROL_NAMES`; `level_state`.
 """
 
 from __future__ import annotations
@@ -40,6 +50,54 @@ from .vehicle import G0
 
 STATE_NAMES = ("u", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi")
 CONTROL_NAMES = ("delta_e", "delta_a", "delta_r", "delta_T")
+#: the state vector's parts by name: velocity, rates, position, Euler angles, and single entries
+V_B, OMEGA_B, R_E = slice(0, 3), slice(3, 6), slice(6, 9)
+U, V, W, P, Q, R, X_E, Y_E, Z_E, PHI, THETA, PSI = range(12)
+
+
+@dataclass(frozen=True)
+class FlightState:
+    """The state vector by name (`unpack_state`, `pack_state`; the order of STATE_NAMES).
+
+    v_b : (3,) velocity of the c.g., body axes [m/s]; omega_b : (3,) body rates [rad/s]; r_e : (3,)
+    c.g. position, Earth axes, z down [m]; phi, theta, psi : Euler angles [rad]."""
+
+    v_b: np.ndarray
+    omega_b: np.ndarray
+    r_e: np.ndarray
+    phi: float
+    theta: float
+    psi: float
+
+    @property
+    def h_cg(self) -> float:
+        """Height of the c.g. above the ground [m] (Earth z is down)."""
+        return -float(self.r_e[2])
+
+    @property
+    def lambda_b(self) -> np.ndarray:
+        """The ground normal in body axes (`frames.ground_normal`)."""
+        return frames.ground_normal(self.theta, self.phi)
+
+    @property
+    def wind(self) -> tuple[float, float, float]:
+        """(V [m/s], alpha, beta [rad]) of the velocity (`frames.wind_angles`)."""
+        return frames.wind_angles(self.v_b)
+
+    def pack(self) -> np.ndarray:
+        return pack_state(self.v_b, self.omega_b, self.r_e, self.phi, self.theta, self.psi)
+
+
+def pack_state(v_b, omega_b, r_e, phi: float, theta: float, psi: float) -> np.ndarray:
+    """The state vector (12,) of its parts (see `FlightState`)."""
+    return np.concatenate([np.asarray(v_b, float), np.asarray(omega_b, float), np.asarray(r_e, float),
+                           [float(phi), float(theta), float(psi)]])
+
+
+def unpack_state(x) -> FlightState:
+    """The parts of a state vector (12,) by name."""
+    x = np.asarray(x, float)
+    return FlightState(x[V_B], x[OMEGA_B], x[R_E], float(x[PHI]), float(x[THETA]), float(x[PSI]))
 
 
 class Aerodynamics(Protocol):
@@ -126,33 +184,28 @@ class FlightModel:
         """E (12, 12) of E x_dot = f(x): the rigid body's mass and inertia, plus with
         added_mass_inertia the fluid's apparent mass A^T at the state's height and attitude (the
         M v_dot part of d/dt(dT/dv) moved to the left-hand side); identity for the kinematics."""
-        x = np.asarray(x, float)
         e = np.eye(12)
         e[:6, :6] = self.rigid
         if self.added_mass_inertia:
-            lam = frames.ground_normal(x[10], x[9])
-            e[:6, :6] += self.aero.apparent_mass(-x[8], lam, self.rho).T
+            s = unpack_state(x)
+            e[:6, :6] += self.aero.apparent_mass(s.h_cg, s.lambda_b, self.rho).T
         return e
 
     def rhs(self, x, controls) -> np.ndarray:
         """f(x) (12,) of E x_dot = f: the external force and moment less the rigid body's gyroscopic
         terms, and the kinematics."""
-        x = np.asarray(x, float)
+        s = unpack_state(x)
         force, moment, _ = self.forces(x, controls)
-        v_b, om = x[0:3], x[3:6]
-        phi, theta, psi = x[9], x[10], x[11]
+        v_b, om = s.v_b, s.omega_b
         return np.concatenate([force - self.mass * np.cross(om, v_b), moment - np.cross(om, self.J @ om),
-                               frames.body_to_earth(theta, phi, psi) @ v_b, frames.euler_rates(theta, phi, om)])
+                               frames.body_to_earth(s.theta, s.phi, s.psi) @ v_b, frames.euler_rates(s.theta, s.phi, om)])
 
     def forces(self, x, controls):
         """(F_b, Q_b, extras): total external force [N] and moment about the c.g. [N m], body axes,
         with extras {"aero": (F, Q) of the database model, "thrust" (3,), "weight" (3,) [N], "V",
         "alpha", "beta", "q_dyn"} of state x and controls."""
-        x = np.asarray(x, float)
-        v_b, om = x[0:3], x[3:6]
-        phi, theta = x[9], x[10]
-        lam = frames.ground_normal(theta, phi)
-        h_cg = -x[8]
+        s = unpack_state(x)
+        v_b, om, lam, h_cg = s.v_b, s.omega_b, s.lambda_b, s.h_cg
         speed = float(np.linalg.norm(v_b))
         if not speed > 0:
             raise ValueError("the flight model needs a non-zero airspeed")
@@ -187,5 +240,23 @@ class FlightModel:
 
 def level_state(speed: float, h_cg: float, alpha: float, psi: float = 0.0) -> np.ndarray:
     """The state of straight level flight: body velocity at alpha, theta = alpha, c.g. at h_cg."""
-    v = frames.body_velocity(speed, alpha)
-    return np.array([v[0], v[1], v[2], 0.0, 0.0, 0.0, 0.0, 0.0, -h_cg, 0.0, alpha, psi])
+    return pack_state(frames.body_velocity(speed, alpha), np.zeros(3), (0.0, 0.0, -h_cg), 0.0, alpha, psi)
+
+
+def flight_model(db, model: str = "full", attitude_effect: bool = True, added_mass_inertia: bool = False,
+                 rho: float = 1.225) -> FlightModel:
+    """The FlightModel of a vehicle database (a path, or a Dataset from `aerodb.store.load`): the
+    flight data it carries (`flightsim.vehicle.vehicle_from_database`) on its `aerodb.model.Model`,
+    moments about the c.g.; model "full" or "paper", attitude_effect False: H = 0 (the paper's
+    dashed curves). Refuses (ValueError, `aerodb.store.DatabaseError`) a file that is not a vehicle
+    database."""
+    from aerodb import store
+    from aerodb.model import Model
+
+    from .vehicle import vehicle_from_database
+
+    ds = db if hasattr(db, "attrs") else store.load(db)
+    vehicle = vehicle_from_database(ds)
+    aero = DatabaseAerodynamics(Model.from_dataset(ds), vehicle.cg, model, attitude_effect)
+    return FlightModel(vehicle, aero, rho=rho, added_mass_inertia=added_mass_inertia)
+

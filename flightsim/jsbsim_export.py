@@ -48,12 +48,15 @@ from pathlib import Path
 
 import numpy as np
 
+import frames
+
+from .vehicle import G0
+
 #: unit conversions (exact definitions)
 FT = 0.3048                     # m
 LBF = 4.4482216152605           # N
 SLUG = LBF / FT                 # kg (lbf s^2 / ft)
 RHO_SLUG_FT3 = SLUG / FT ** 3   # kg/m^3 per slug/ft^3
-G0 = 9.80665
 
 PLANET_RADIUS_M = 3.0e8
 
@@ -400,7 +403,7 @@ def contact_points(model, n_theta=13, n_phi=17) -> np.ndarray:
     idx = set()
     for th in np.radians(np.linspace(*env["theta_deg"], n_theta)):
         for ph in np.radians(np.linspace(*env["phi_deg"], n_phi)):
-            lam = np.array([-math.sin(th), math.sin(ph) * math.cos(th), math.cos(ph) * math.cos(th)])
+            lam = frames.ground_normal(th, ph)
             idx.add(int(np.argmin(-model.points @ lam)))
     return np.array(sorted(idx))
 
@@ -575,17 +578,16 @@ def export_jsbsim(db_path, out_dir, name=None, density=None) -> dict:
     flight data included); returns {"aircraft": path, "root": DIR, "name", "tables", "rows",
     "properties", "contacts"}. density None: JSBSim's atmosphere; a number: that constant [kg/m^3]
     (as `flightsim.dynamics.FlightModel`, for a like-for-like check). Each file is written whole
-    (`aerodb.files.replacing`)."""
-    from aerodb.files import file_sha256, replacing
-    from aerodb.model import Model
+    (`frames.files.replacing`)."""
+    from frames.files import file_sha256, replacing
     from aerodb.store import load
 
-    from .vehicle import vehicle_from_database
+    from .dynamics import flight_model
 
     db_path = Path(db_path)
     ds = load(db_path)
-    model = Model.from_dataset(ds)
-    vehicle = vehicle_from_database(ds)
+    fm = flight_model(ds)
+    model, vehicle = fm.aero.model, fm.vehicle
     if density is not None and not (math.isfinite(density) and density > 0):
         raise ValueError(f"density must be finite and > 0 kg/m^3, got {density!r}")
     name = name or model.name

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .dynamics import pack_state, unpack_state
 from .jsbsim_export import FT, LBF
 
 DT = 1.0 / 240.0
@@ -73,26 +74,25 @@ def _place(fdm, h_cg):
 def set_state(fdm, state, controls=None, max_deflection: float = 1.0):
     """Initialise JSBSim at a 12-state (zero time: the models run once, nothing integrates), with
     the commands of controls (None: as they are, a trim's included)."""
-    x = np.asarray(state, float)
+    s = unpack_state(state)
     if controls is not None:
         set_controls(fdm, controls, max_deflection)
-    _place(fdm, -x[8])
+    _place(fdm, s.h_cg)
     # the attitude first: the body velocities are set in the body axes it defines
-    fdm["ic/phi-rad"], fdm["ic/theta-rad"], fdm["ic/psi-true-rad"] = x[9], x[10], x[11] % (2 * math.pi)
-    for k, v in zip("uvw", x[0:3]):
+    fdm["ic/phi-rad"], fdm["ic/theta-rad"], fdm["ic/psi-true-rad"] = s.phi, s.theta, s.psi % (2 * math.pi)
+    for k, v in zip("uvw", s.v_b):
         fdm[f"ic/{k}-fps"] = v / FT
-    for k, v in zip("pqr", x[3:6]):
+    for k, v in zip("pqr", s.omega_b):
         fdm[f"ic/{k}-rad_sec"] = v
     fdm.run_ic()
 
 
 def state(fdm) -> np.ndarray:
     """JSBSim's state as a 12-state (x, y of the c.g. from its distance travelled are not kept: 0)."""
-    return np.array([fdm["velocities/u-fps"] * FT, fdm["velocities/v-fps"] * FT, fdm["velocities/w-fps"] * FT,
-                     fdm["velocities/p-rad_sec"], fdm["velocities/q-rad_sec"], fdm["velocities/r-rad_sec"],
-                     0.0, 0.0, -fdm["position/h-agl-ft"] * FT,
-                     fdm["attitude/phi-rad"], fdm["attitude/theta-rad"],
-                     math.remainder(fdm["attitude/psi-rad"], 2 * math.pi)])
+    return pack_state([fdm[f"velocities/{k}-fps"] * FT for k in "uvw"],
+                      [fdm[f"velocities/{k}-rad_sec"] for k in "pqr"], (0.0, 0.0, -fdm["position/h-agl-ft"] * FT),
+                      fdm["attitude/phi-rad"], fdm["attitude/theta-rad"],
+                      math.remainder(fdm["attitude/psi-rad"], 2 * math.pi))
 
 
 def aero_loads(fdm) -> tuple[np.ndarray, np.ndarray]:

@@ -22,7 +22,7 @@ from scipy.integrate import solve_ivp
 import frames
 from aerodb.errors import ContactError, EnvelopeError
 
-from .dynamics import CONTROL_NAMES, STATE_NAMES
+from .dynamics import CONTROL_NAMES, STATE_NAMES, Z_E, unpack_state
 
 
 class _Left(Exception):
@@ -64,16 +64,18 @@ def simulate(model, state0, controls, t_end: float, rtol: float = 1e-9, atol: fl
                 # a trial step below the lowest height: continue the forces from it (the event
                 # below ends the run at the crossing)
                 xc = x.copy()
-                lam = frames.ground_normal(x[10], x[9])
-                xc[8] -= h_min - aero.height_point(-x[8], lam) + 1e-9 * aero.model.c
+                s = unpack_state(x)
+                xc[Z_E] -= h_min - aero.height_point(s.h_cg, s.lambda_b) + 1e-9 * aero.model.c
                 return model.derivatives(xc, ctrl(t))
             raise _Left(t, exc) from None
 
     def touchdown(t, x):
-        return aero.clearance(-x[8], frames.ground_normal(x[10], x[9]))["clearance"] - margin
+        s = unpack_state(x)
+        return aero.clearance(s.h_cg, s.lambda_b)["clearance"] - margin
 
     def lowest_height(t, x):
-        return aero.height_point(-x[8], frames.ground_normal(x[10], x[9])) - h_min
+        s = unpack_state(x)
+        return aero.height_point(s.h_cg, s.lambda_b) - h_min
 
     touchdown.terminal, touchdown.direction = True, -1
     lowest_height.terminal, lowest_height.direction = True, -1
@@ -92,7 +94,8 @@ def simulate(model, state0, controls, t_end: float, rtol: float = 1e-9, atol: fl
             t, y = np.append(t, te), np.column_stack([y, xe])
         elif has_clearance and sol.t_events[0].size:
             te, xe = float(sol.t_events[0][0]), sol.y_events[0][0]
-            c = aero.clearance(-xe[8], frames.ground_normal(xe[10], xe[9]))
+            se = unpack_state(xe)
+            c = aero.clearance(se.h_cg, se.lambda_b)
             where = f"lattice point {c['index']} of surface {c['surface']!r} at {tuple(round(v, 4) for v in c['point'])} m"
             if margin > 0.0:
                 end = "envelope"
@@ -127,7 +130,8 @@ def _dataset(model, t, y, ctrl, end, reason) -> xr.Dataset:
     extra = {k: np.full(len(t), np.nan) for k in ("V", "alpha", "beta", "CL", "CD", "Cm", "clearance")}
     for k in range(len(t)):
         x = y[:, k]
-        v, a, b = frames.wind_angles(x[0:3])
+        s = unpack_state(x)
+        v, a, b = s.wind
         extra["V"][k], extra["alpha"][k], extra["beta"][k] = v, a, b
         try:
             _, _, ex = model.forces(x, u[k])
@@ -138,11 +142,11 @@ def _dataset(model, t, y, ctrl, end, reason) -> xr.Dataset:
         wc = frames.wind_coefficients(fa, qa, a, b, qs, aero.b, aero.c_ref)
         extra["CL"][k], extra["CD"][k], extra["Cm"][k] = wc["CL"], wc["CD"], wc["Cm"]
         if hasattr(aero, "clearance"):
-            extra["clearance"][k] = aero.clearance(-x[8], frames.ground_normal(x[10], x[9]))["clearance"]
+            extra["clearance"][k] = aero.clearance(s.h_cg, s.lambda_b)["clearance"]
     data = {n: ("time", y[i]) for i, n in enumerate(STATE_NAMES)}
     data.update({n: ("time", u[:, i]) for i, n in enumerate(CONTROL_NAMES)})
     data.update({k: ("time", v) for k, v in extra.items()})
-    data["h_cg"] = ("time", -y[8])
+    data["h_cg"] = ("time", -y[Z_E])
     ds = xr.Dataset(data, coords={"time": ("time", t, {"units": "s"})},
                     attrs={"end": end, "end_reason": reason, "state_order": ",".join(STATE_NAMES)})
     for n in ("u", "v", "w", "V"):

@@ -25,7 +25,7 @@ import frames
 
 from aerodb.errors import ContactError, EnvelopeError
 
-from .dynamics import FlightModel, level_state
+from .dynamics import FlightModel, level_state, pack_state, unpack_state
 from .vehicle import G0
 
 
@@ -47,9 +47,19 @@ class TrimResult:
     h_cg: float
     coefficients: dict = field(default_factory=dict)
 
+    @property
+    def alpha(self) -> float:
+        """The trim's angle of attack [rad] (of its state's velocity)."""
+        return unpack_state(self.state).wind[1]
+
+    @property
+    def theta(self) -> float:
+        """The trim's pitch [rad]."""
+        return unpack_state(self.state).theta
+
     def as_dict(self) -> dict:
         d = {n: float(v) for n, v in zip(self.names, self.x)}
-        d.update({"alpha_deg": math.degrees(self.state[10]), "delta_e_deg": math.degrees(self.controls[0]),
+        d.update({"alpha_deg": math.degrees(self.alpha), "delta_e_deg": math.degrees(self.controls[0]),
                   "throttle": float(self.controls[3]), "speed": self.speed, "h_cg": self.h_cg,
                   "residual": float(np.max(np.abs(self.fun))), "success": self.success, "message": self.message})
         d.update(self.coefficients)
@@ -93,11 +103,9 @@ def trim_level(model: FlightModel, speed: float, h_cg: float, guess=None, tol: f
     alpha, de, dt = sol.x
     state = level_state(speed, h_cg, alpha)
     controls = np.array([de, 0.0, 0.0, dt])
-    f, m, extra = model.forces(state, controls)
-    fa, qa = extra["aero"]
-    ca, sa = math.cos(alpha), math.sin(alpha)
-    coef = {"CL": float(-(-sa * fa[0] + ca * fa[2]) / qs), "CD": float(-(ca * fa[0] + sa * fa[2]) / qs),
-            "Cm": float(qa[1] / (qs * model.aero.c_ref))}
+    _, _, extra = model.forces(state, controls)
+    wc = frames.wind_coefficients(*extra["aero"], alpha, 0.0, qs, model.aero.b, model.aero.c_ref)
+    coef = {k: float(wc[k]) for k in ("CL", "CD", "Cm")}
     res = TrimResult(bool(sol.success and np.max(np.abs(sol.fun)) < tol), int(sol.status), str(sol.message),
                      sol.fun, sol.x, names, state, controls, float(speed), float(h_cg), coef)
     where = f"level trim at {speed:g} m/s, h_cg {h_cg:g} m"
@@ -128,18 +136,17 @@ def turn_state(speed: float, h_cg: float, alpha: float, beta: float, phi: float,
                turn_rate: float) -> np.ndarray:
     """The state of a truly banked turn: body velocity at (alpha, beta), body rates
     (p, q, r) = (-sin theta, cos theta sin phi, cos theta cos phi) zeta (a vertical turn axis)."""
-    v = frames.body_velocity(speed, alpha, beta)
     om = turn_rate * np.array([-math.sin(theta), math.cos(theta) * math.sin(phi), math.cos(theta) * math.cos(phi)])
-    return np.array([v[0], v[1], v[2], om[0], om[1], om[2], 0.0, 0.0, -h_cg, phi, theta, 0.0])
+    return pack_state(frames.body_velocity(speed, alpha, beta), om, (0.0, 0.0, -h_cg), phi, theta, 0.0)
 
 
 def _turn_residual(model: FlightModel, speed, h_cg, zeta, z):
     alpha, beta, phi, theta, de, da, dr, dt = z
     x = turn_state(speed, h_cg, alpha, beta, phi, theta, zeta)
     force, moment, _ = model.forces(x, (de, da, dr, dt))
-    v, om = x[0:3], x[3:6]
+    s = unpack_state(x)
+    v, om, lam = s.v_b, s.omega_b, s.lambda_b
     w = model.mass * G0
-    lam = frames.ground_normal(theta, phi)
     f_bal = (force - model.mass * np.cross(om, v)) / w                    # steady: m (omega x v) = F
     q_bal = (moment - np.cross(om, model.J @ om)) / (w * model.aero.c_ref)  # steady: omega x J omega = Q
     level = float(lam @ v) / speed                                        # a level path
@@ -160,7 +167,7 @@ def trim_turn(model: FlightModel, speed: float, h_cg: float, turn_rate: float, g
     if guess is None:
         lev = trim_level(model, speed, h_cg)
         bank = math.atan(speed * turn_rate / G0)
-        guess = [lev.state[10], 0.0, bank, lev.state[10] * math.cos(bank), lev.controls[0], 0.0, 0.0, lev.controls[3]]
+        guess = [lev.alpha, 0.0, bank, lev.theta * math.cos(bank), lev.controls[0], 0.0, 0.0, lev.controls[3]]
     names = ("alpha", "beta", "phi", "theta", "delta_e", "delta_a", "delta_r", "delta_T")
     try:
         sol = least_squares(lambda z: _turn_residual(model, speed, h_cg, turn_rate, z), np.asarray(guess, float),

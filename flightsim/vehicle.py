@@ -1,8 +1,8 @@
 """The vehicle's flight data beside its geometry: mass and inertia, propulsion, viscous drag,
 control increments and limits (the paper's Table 1, its inertia formula and its eq. 27).
 
-A vehicle file is a geometry file (`vlm.geometry`, format in `data/README.md`) with four more
-tables, each checked key by key like the geometry ("did you mean ...?"):
+A vehicle file is a geometry file (read by `vlm.geometry`, format in `data/README.md`) with four
+more tables, read here and nowhere else, each checked key by key ("did you mean ...?"):
 
     [mass]        weight_N, cg [m], length_m (overall length l), inertia_kg_m2 (Jxx, Jyy, Jzz
                   about the c.g., body axes), products_kg_m2 (Jxy, Jxz, Jyz; 0 in the paper)
@@ -16,6 +16,19 @@ Sign conventions of the controls (those of eq. 27): delta_e > 0 trailing edge do
 nose down: dCz/d delta_e < 0, dCm/d delta_e < 0); delta_a > 0 right aileron down (roll left:
 dCl/d delta_a < 0); delta_r > 0 trailing edge left (side force to starboard, nose left:
 dCy/d delta_r > 0, dCn/d delta_r < 0). Angles in radians inside.
+
+The c.g. of [mass] must be the [reference] moment point of the geometry (moments are taken
+about it): `pipelines.regen`, which reads both parts, checks that.
+
+Contents
+--------
+- `Vehicle`: the flight data (SI); `Controls`: the control increments and limits.
+- `load_vehicle(path)`, `vehicle_from_text(text, source)`: a vehicle file's flight tables.
+- `has_flight_data(doc)`: whether a parsed geometry file carries flight tables.
+- `vehicle_from_database(ds)`, `vehicle_json(vehicle)`: the flight data a database carries.
+- `paper_inertia(mass, span, length)`: the paper's inertia formula.
+- `VehicleError`: a vehicle file's table, key or value refused.
+- `G0`, `VEHICLE_SCHEMA`, `FLIGHT_TABLES`, `CONTROL_COEFFICIENTS`, `CONTROL_TERMS`.
 """
 
 from __future__ import annotations
@@ -23,15 +36,20 @@ from __future__ import annotations
 import json
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from vlm import GeometryError, load_geometry
-from vlm.geometry import check_keys
+from frames.files import check_keys
 
 G0 = 9.80665  # m/s^2, standard gravity
+#: the tables of a vehicle file that hold flight data (the rest is geometry)
+FLIGHT_TABLES = ("mass", "propulsion", "drag", "controls")
+
+
+class VehicleError(ValueError):
+    """A vehicle file's flight data refused: the message names the file, the table and the key."""
 
 VEHICLE_SCHEMA = {
     "mass": {"weight_N": "number", "cg": "3 numbers", "length_m": "number", "inertia_kg_m2": "3 numbers",
@@ -62,10 +80,10 @@ def _is(value, kind: str) -> bool:
 
 
 def _check(path, where, table, schema, required=()):
-    check_keys(path, where, table, VEHICLE_SCHEMA[schema], _is)
+    check_keys(path, where, table, VEHICLE_SCHEMA[schema], _is, VehicleError)
     missing = [k for k in required if k not in table]
     if missing:
-        raise GeometryError(f"{path}: {where}: missing {', '.join(missing)}")
+        raise VehicleError(f"{path}: {where}: missing {', '.join(missing)}")
 
 
 @dataclass(frozen=True)
@@ -84,10 +102,9 @@ class Controls:
 
 @dataclass(frozen=True)
 class Vehicle:
-    """A vehicle: its lattice (geometry, reference, named points) and its flight data (SI)."""
+    """A vehicle's flight data (SI); its geometry is the lattice of the same file (`vlm`)."""
 
     name: str
-    lattice: object
     weight: float            # N
     cg: np.ndarray           # (3,) m, body axes
     length: float            # m, overall
@@ -96,7 +113,6 @@ class Vehicle:
     efficiency: float
     CD_f: float
     controls: Controls
-    source_text: str = field(repr=False, default="")
 
     @property
     def mass(self) -> float:
@@ -120,42 +136,53 @@ def paper_inertia(mass: float, span: float, length: float) -> np.ndarray:
     return np.diag([0.02 * mass * span ** 2, 0.02 * mass * length ** 2, 0.02 * mass * (span ** 2 + length ** 2)])
 
 
+def has_flight_data(doc: dict) -> bool:
+    """Whether a parsed geometry file (a TOML document) carries any flight table."""
+    return any(t in doc for t in FLIGHT_TABLES)
+
+
 def load_vehicle(path) -> Vehicle:
-    """A vehicle file: the geometry (`vlm.load_geometry`) and the checked flight-data tables."""
+    """The flight data of a vehicle file (`vehicle_from_text`)."""
     path = Path(path)
     try:
         text = path.read_text()
+    except OSError as exc:
+        raise VehicleError(f"{path}: cannot read vehicle: {exc}") from exc
+    return vehicle_from_text(text, path)
+
+
+def vehicle_from_text(text: str, source="vehicle") -> Vehicle:
+    """The flight tables of a vehicle file's text, checked key by key (`VehicleError` naming
+    `source`, the table and the key); the name is the file's `name`, else the source's stem."""
+    path = Path(str(source))
+    try:
         doc = tomllib.loads(text)
-    except (OSError, tomllib.TOMLDecodeError) as exc:
-        raise GeometryError(f"{path}: cannot read vehicle: {exc}") from exc
-    for table in ("mass", "propulsion", "drag", "controls"):
+    except tomllib.TOMLDecodeError as exc:
+        raise VehicleError(f"{path}: cannot read vehicle: {exc}") from exc
+    for table in FLIGHT_TABLES:
         if table not in doc:
-            raise GeometryError(f"{path}: a vehicle file needs a [{table}] table (flightsim.vehicle)")
+            raise VehicleError(f"{path}: a vehicle file needs a [{table}] table (flightsim.vehicle)")
     _check(path, "[mass]", doc["mass"], "mass", ("weight_N", "cg", "length_m", "inertia_kg_m2"))
     _check(path, "[propulsion]", doc["propulsion"], "propulsion", ("max_power_W", "efficiency"))
     _check(path, "[drag]", doc["drag"], "drag", ("CD_f",))
     _check(path, "[controls]", doc["controls"], "controls", ("max_deflection_deg", "throttle"))
-    lattice = load_geometry(path)
     m = doc["mass"]
     cg = np.array(m["cg"], float)
-    if not np.allclose(cg, lattice.reference.moment_point, atol=1e-9):
-        raise GeometryError(f"{path}: [mass] cg {cg.tolist()} differs from [reference] moment_point "
-                            f"{list(lattice.reference.moment_point)}: moments are taken about the c.g.")
     for key, lo, hi in (("weight_N", 0, math.inf), ("length_m", 0, math.inf)):
         if not lo < m[key] < hi:
-            raise GeometryError(f"{path}: [mass] {key} must be > 0, got {m[key]!r}")
+            raise VehicleError(f"{path}: [mass] {key} must be > 0, got {m[key]!r}")
     j = np.diag(np.array(m["inertia_kg_m2"], float))
     pxy, pxz, pyz = m.get("products_kg_m2", [0.0, 0.0, 0.0])
     j[0, 1] = j[1, 0] = -pxy
     j[0, 2] = j[2, 0] = -pxz
     j[1, 2] = j[2, 1] = -pyz
     if np.any(np.linalg.eigvalsh(j) <= 0):
-        raise GeometryError(f"{path}: [mass] the inertia tensor must be positive definite, got {j.tolist()}")
+        raise VehicleError(f"{path}: [mass] the inertia tensor must be positive definite, got {j.tolist()}")
     p = doc["propulsion"]
     if not (p["max_power_W"] > 0 and 0 < p["efficiency"] <= 1):
-        raise GeometryError(f"{path}: [propulsion] needs max_power_W > 0 and 0 < efficiency <= 1, got {p}")
+        raise VehicleError(f"{path}: [propulsion] needs max_power_W > 0 and 0 < efficiency <= 1, got {p}")
     if not doc["drag"]["CD_f"] >= 0:
-        raise GeometryError(f"{path}: [drag] CD_f must be >= 0, got {doc['drag']['CD_f']!r}")
+        raise VehicleError(f"{path}: [drag] CD_f must be >= 0, got {doc['drag']['CD_f']!r}")
     c = doc["controls"]
     matrix = np.zeros((6, 6))
     for r, coef in enumerate(CONTROL_COEFFICIENTS):
@@ -165,11 +192,11 @@ def load_vehicle(path) -> Vehicle:
             matrix[r, k] = float(row.get(term, 0.0))
     lo, hi = c["throttle"]
     if not (0 <= lo < hi <= 1) or not 0 < c["max_deflection_deg"] <= 90:
-        raise GeometryError(f"{path}: [controls] needs 0 <= throttle low < high <= 1 and 0 < max_deflection_deg "
-                            f"<= 90, got {c['throttle']!r}, {c['max_deflection_deg']!r}")
+        raise VehicleError(f"{path}: [controls] needs 0 <= throttle low < high <= 1 and 0 < max_deflection_deg "
+                           f"<= 90, got {c['throttle']!r}, {c['max_deflection_deg']!r}")
     controls = Controls(matrix, math.radians(c["max_deflection_deg"]), (float(lo), float(hi)))
-    return Vehicle(str(doc.get("name", path.stem)), lattice, float(m["weight_N"]), cg, float(m["length_m"]), j,
-                   float(p["max_power_W"]), float(p["efficiency"]), float(doc["drag"]["CD_f"]), controls, text)
+    return Vehicle(str(doc.get("name", path.stem)), float(m["weight_N"]), cg, float(m["length_m"]), j,
+                   float(p["max_power_W"]), float(p["efficiency"]), float(doc["drag"]["CD_f"]), controls)
 
 
 def vehicle_json(vehicle: Vehicle) -> str:
@@ -188,11 +215,11 @@ def vehicle_from_database(ds) -> Vehicle:
     if tuple(c["terms"]) != CONTROL_TERMS or tuple(c["coefficients"]) != CONTROL_COEFFICIENTS:
         raise ValueError("the database's control increments are in another layout than this version reads")
     controls = Controls(np.array(c["matrix"], float), math.radians(c["max_deflection_deg"]), tuple(c["throttle"]))
-    return Vehicle(d["name"], None, float(d["weight_N"]), np.array(d["cg"], float), float(d["length_m"]),
+    return Vehicle(d["name"], float(d["weight_N"]), np.array(d["cg"], float), float(d["length_m"]),
                    np.array(d["inertia_kg_m2"], float), float(d["max_power_W"]), float(d["efficiency"]),
                    float(d["CD_f"]), controls)
 
 
-__all__ = ["Vehicle", "Controls", "load_vehicle", "paper_inertia", "vehicle_json", "vehicle_from_database",
-           "VEHICLE_SCHEMA", "G0",
+__all__ = ["Vehicle", "Controls", "VehicleError", "load_vehicle", "vehicle_from_text", "has_flight_data",
+           "paper_inertia", "vehicle_json", "vehicle_from_database", "VEHICLE_SCHEMA", "FLIGHT_TABLES", "G0",
            "CONTROL_COEFFICIENTS", "CONTROL_TERMS"]

@@ -48,7 +48,7 @@ from pathlib import Path
 import numpy as np
 
 import frames
-from aerodb.files import Terminated, check_folder, check_writable, json_default, terminate_as_exception
+from frames.files import Terminated, check_folder, check_writable, json_default, terminate_as_exception
 from vlm import SteadySettings, VLMError, delta_wing, load_geometry, rectangular_wing
 from vlm.steady import MEMORY_FRACTION, FlightCondition, check_memory
 

@@ -28,7 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from aerodb.files import replacing, save_png
+from frames.files import replacing
+from .reports.figures import save_png
 from vlm import FlightCondition, SteadySettings, delta_wing, ground_at_h_over_c, solve_steady
 from vlm.unsteady import Kinematics, UnsteadySettings, march
 

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from aerodb.files import save_png
+from .reports.figures import save_png
 
 COLOURS = ("C0", "C1", "C2", "C3", "C4", "C5", "C6")
 #: the starting h/c of a time history "from free air" (the state needs a finite height)

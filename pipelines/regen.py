@@ -34,7 +34,7 @@ import numpy as np
 
 from aerodb import store
 from aerodb.database import assemble_database, plan_database, run_task
-from aerodb.files import replacing
+from frames.files import replacing
 from aerodb.tensors import Configuration
 
 #: version of the tasks' result format (a change of what a task computes must change it)
@@ -217,7 +217,8 @@ DATABASE_TABLE = {"h_over_c_min": "number", "pitch_nodes_deg": "list of numbers"
 
 def database_table(path, doc: dict) -> dict:
     """`plan_database` options from a geometry file's [database] table (angles in degrees there)."""
-    from vlm.geometry import check_keys
+    from frames.files import check_keys
+    from vlm import GeometryError
 
     table = doc.get("database", {})
 
@@ -226,7 +227,7 @@ def database_table(path, doc: dict) -> dict:
         return {"number": num, "string": isinstance(v, str),
                 "list of numbers": isinstance(v, list) and len(v) > 0 and all(is_kind(x, "number") for x in v)}[kind]
 
-    check_keys(path, "[database]", table, DATABASE_TABLE, is_kind)
+    check_keys(path, "[database]", table, DATABASE_TABLE, is_kind, GeometryError)
     out = {k: v for k, v in table.items() if not k.endswith("_deg")}
     for k in ("pitch", "roll", "wake_pitch"):
         if f"{k}_nodes_deg" in table:
@@ -237,6 +238,29 @@ def database_table(path, doc: dict) -> dict:
         out["wake_nodes"] = tuple([math.radians(x) for x in table.get(f"wake_{k}_nodes_deg", default)]
                                   for k, default in (("alpha", WAKE_ALPHA_NODES_DEG), ("beta", WAKE_BETA_NODES_DEG)))
     return out
+
+
+def read_vehicle_file(path, n_chord: int | None = None, n_span: int | None = None):
+    """(text, TOML document, lattice, Vehicle or None) of a geometry or vehicle file, read once:
+    the geometry tables by `vlm`, the flight tables (when the file has any) by `flightsim`, and
+    the c.g. checked against the reference moment point (moments are taken about it)."""
+    from flightsim.vehicle import VehicleError, has_flight_data, vehicle_from_text
+    from vlm import GeometryError, geometry_from_text
+
+    path = Path(path)
+    try:
+        text = path.read_text()
+        doc = tomllib.loads(text)
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise GeometryError(f"{path}: cannot read geometry: {exc}") from exc
+    lattice = geometry_from_text(text, path, n_chord, n_span)
+    if not has_flight_data(doc):
+        return text, doc, lattice, None
+    vehicle = vehicle_from_text(text, path)
+    if not np.allclose(vehicle.cg, lattice.reference.moment_point, atol=1e-9):
+        raise VehicleError(f"{path}: [mass] cg {vehicle.cg.tolist()} differs from [reference] moment_point "
+                           f"{list(lattice.reference.moment_point)}: moments are taken about the c.g.")
+    return text, doc, lattice, vehicle
 
 
 def regen(geometry, output, cache_dir=None, workers: int | None = None, scheduler: str | None = None,
@@ -250,28 +274,23 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
     trailing edge); n_chord, n_span: every surface's panel counts (`vlm.load_geometry`'s
     overrides, to coarsen or refine a file uniformly); database_options: those of
     `aerodb.database.plan_database` (h_over_c, rho, pitch_nodes, roll_nodes, wake_nodes, margin_over_c)."""
-    from vlm import load_geometry
+    from flightsim.vehicle import vehicle_json
 
     geometry, output = Path(geometry), Path(output)
-    text = geometry.read_text()
-    lattice = load_geometry(geometry, n_chord, n_span)
-    vehicle = None
-    if "[mass]" in text:
-        from flightsim.vehicle import load_vehicle, vehicle_json
-
-        vehicle = load_vehicle(geometry)
-    database_options = {**database_table(geometry, tomllib.loads(text)), **database_options}
+    text, doc, lattice, vehicle = read_vehicle_file(geometry, n_chord, n_span)
+    database_options = {**database_table(geometry, doc), **database_options}
     if height_point is None:
         height_point = "cg" if "cg" in lattice.reference_points else "trailing_edge"
     origin = tuple(lattice.reference.moment_point)
     scheduler = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
     runner = CachedRunner(cache_dir or output.with_name(output.name + ".cache"), workers, scheduler, stop_after)
-    plan = plan_database(lattice, height_point=height_point, origin=origin, **database_options)
+    plan = plan_database(lattice, database_options.pop("h_over_c", None), height_point, origin=origin,
+                         **database_options)
     tasks = plan.tasks()
     settings = _settings_dict(lattice, plan)
     lat_key = lattice_key(lattice)
     keys = [task_key(lat_key, plan, settings, t) for t in tasks]
-    name = vehicle.name if vehicle else str(tomllib.loads(text).get("name", geometry.stem))
+    name = vehicle.name if vehicle else str(doc.get("name", geometry.stem))
     overall = _digest({"tasks": keys, "degree": degree, "name": name, "geometry_text": text,
                        "counts": [n_chord, n_span],
                        "options": {k: str(v) for k, v in database_options.items()}})

@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aerodb.files import file_sha256, json_default, replacing
+from frames.files import file_sha256, json_default, replacing
 
 from .paths import data_dir
 
@@ -91,8 +91,8 @@ def figure(path, caption):
 
 
 def _captioned(path, where):
-    """A figure with the title and caption its PNG carries (`aerodb.files.save_png`), and where."""
-    from aerodb.files import png_caption
+    """A figure with the title and caption its PNG carries (`reports.figures.save_png`), and where."""
+    from .reports.figures import png_caption
 
     title, caption = png_caption(path)
     return figure(path, " ".join(x for x in (f"{title}." if title else "", caption, where) if x))
@@ -212,7 +212,7 @@ def stage_convergence(p, folder, reference_dir=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from aerodb.files import save_png
+    from .reports.figures import save_png
     from vlm import FlightCondition, delta_wing, ground_at_h_over_c, solve_steady
 
     from . import fig2

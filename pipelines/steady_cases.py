@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aerodb.files import save_png
+from .reports.figures import save_png
 from vlm import FlightCondition, GroundContactError, SteadySettings, ground_at_h_over_c, solve_steady
 
 

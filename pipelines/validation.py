@@ -22,7 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from aerodb.files import replacing, save_png
+from frames.files import replacing
+from .reports.figures import save_png
 from vlm import FlightCondition, delta_wing, ground_from_attitude, rectangular_wing, solve_steady
 
 from .paths import data_dir

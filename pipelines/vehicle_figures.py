@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aerodb.files import save_png
+from .reports.figures import save_png
 
 COLOURS = ("C0", "C1", "C2", "C3", "C4")
 

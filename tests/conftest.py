@@ -41,10 +41,18 @@ def delta_db(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def vehicle():
-    """The reference vehicle's flight data and lattice (data/reference_vehicle.toml)."""
+    """The reference vehicle's flight data (data/reference_vehicle.toml)."""
     from flightsim.vehicle import load_vehicle
 
     return load_vehicle(DATA / "reference_vehicle.toml")
+
+
+@pytest.fixture(scope="session")
+def vehicle_lattice():
+    """The reference vehicle's lattice at the file's panel counts (2352 rings)."""
+    from vlm import load_geometry
+
+    return load_geometry(DATA / "reference_vehicle.toml")
 
 
 @pytest.fixture(scope="session")

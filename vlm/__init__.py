@@ -8,13 +8,15 @@ images), `ground` (ground plane and clearance), `steady` (rigid-wake solver),
 """
 
 from .errors import GeometryError, GroundContactError, InputError, VLMError
-from .geometry import Lattice, Reference, Section, Surface, build_lattice, delta_wing, load_geometry, rectangular_wing
+from .geometry import (Lattice, Reference, Section, Surface, build_lattice, delta_wing, geometry_from_text,
+                       load_geometry, rectangular_wing)
 from .ground import Ground, check_clearance, ground_at_h_over_c, ground_from_attitude, ground_normal
 from .steady import FlightCondition, SteadyResult, SteadySettings, SteadySystem, assemble, solve_steady
 
 __all__ = [
     "VLMError", "GeometryError", "GroundContactError", "InputError",
     "Lattice", "Reference", "Section", "Surface", "build_lattice", "delta_wing", "rectangular_wing", "load_geometry",
+    "geometry_from_text",
     "Ground", "ground_normal", "ground_from_attitude", "ground_at_h_over_c", "check_clearance",
     "FlightCondition", "SteadySettings", "SteadySystem", "SteadyResult", "assemble", "solve_steady",
 ]

@@ -24,7 +24,9 @@ Contents
 - `build_lattice(surfaces, reference)`: surfaces -> `Lattice`.
 - `delta_wing(...)`, `rectangular_wing(...)`: generators.
 - `load_geometry(path, ...)`: a multi-surface geometry from a TOML file
-  (format documented in `data/README.md`).
+  (format documented in `data/README.md`); `geometry_from_text(text, source, ...)`: the same
+  from the file's text (a database's stored geometry).
+- `GEOMETRY_SCHEMA`: the keys of every table of a geometry file and the type each takes.
 """
 
 from __future__ import annotations
@@ -37,6 +39,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from frames.files import check_keys
 
 from .errors import GeometryError
 from .junctions import check_surfaces
@@ -645,22 +649,7 @@ def _is(value, kind: str) -> bool:
 
 def _check_table(path, where: str, table: dict, schema: str):
     """Refuse an unknown key (with the closest known one) or a value of the wrong type."""
-    check_keys(path, where, table, GEOMETRY_SCHEMA[schema], _is)
-
-
-def check_keys(path, where: str, table: dict, allowed: dict, is_kind) -> None:
-    """Refuse (GeometryError naming the file, the table and the key) a key not in `allowed`
-    ({key: kind}), with the closest known one, or a value for which is_kind(value, kind) fails.
-    The checker of every table of a geometry or vehicle file."""
-    import difflib
-
-    for key, value in table.items():
-        if key not in allowed:
-            close = difflib.get_close_matches(key, list(allowed), n=1)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
-            raise GeometryError(f"{path}: {where}: unknown key {key!r}{hint} (allowed: {', '.join(allowed)})")
-        if not is_kind(value, allowed[key]):
-            raise GeometryError(f"{path}: {where}: {key} must be {allowed[key]}, found {value!r}")
+    check_keys(path, where, table, GEOMETRY_SCHEMA[schema], _is, GeometryError)
 
 
 def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
@@ -675,14 +664,28 @@ def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
     file's own counts instead (rounded, at least 1: a lattice convergence study).
     """
     path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise GeometryError(f"{path}: cannot read geometry: {exc}") from exc
+    return geometry_from_text(text, path, n_chord, n_span, spacing_override, refine)
+
+
+def geometry_from_text(text: str, source="geometry", n_chord: int | None = None, n_span: int | None = None,
+                       spacing_override: str | None = None, refine: float = 1.0) -> Lattice:
+    """The lattice of a geometry file's text (`load_geometry`; `source` names it in errors and
+    in the lattice's source: a path or a label). The vehicle tables of the text ([mass],
+    [propulsion], [drag], [controls]) and its [database] table are allowed and left to their
+    readers (`flightsim.vehicle`, `pipelines.regen`)."""
+    path = Path(str(source))
     if not (math.isfinite(refine) and refine > 0):
         raise GeometryError(f"refine must be finite and > 0, got {refine!r}")
 
     def scaled(n):
         return max(1, int(round(n * refine)))
     try:
-        doc = tomllib.loads(path.read_text())
-    except (OSError, tomllib.TOMLDecodeError) as exc:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
         raise GeometryError(f"{path}: cannot read geometry: {exc}") from exc
     _check_table(path, "top level", doc, "top")
     if "reference" in doc:

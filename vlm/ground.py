@@ -73,8 +73,7 @@ class Ground:
         return reflect_points(np.ascontiguousarray(points, dtype=float), self.plane)
 
 
-def ground_from_attitude(lattice, h: float, pitch: float = 0.0, roll: float = 0.0,
-                         height_point="trailing_edge") -> Ground:
+def ground_from_attitude(lattice, h: float, pitch: float, roll: float, height_point) -> Ground:
     """Ground at height h [m] of a named lattice point (or coordinates) for pitch and roll [rad]."""
     for name, val in (("h", h), ("pitch", pitch), ("roll", roll)):
         if not math.isfinite(val):
@@ -83,8 +82,7 @@ def ground_from_attitude(lattice, h: float, pitch: float = 0.0, roll: float = 0.
     return Ground(tuple(ground_normal(pitch, roll)), float(h), tuple(p), name)
 
 
-def ground_at_h_over_c(lattice, h_over_c: float, pitch: float = 0.0, roll: float = 0.0,
-                       height_point="trailing_edge") -> Ground:
+def ground_at_h_over_c(lattice, h_over_c: float, pitch: float, roll: float, height_point) -> Ground:
     """Ground at h/c of a lattice point: h = h_over_c x the lattice's reference chord c_ref [m]
     (the one place a height over chord becomes metres)."""
     if not (math.isfinite(h_over_c) and h_over_c > 0):

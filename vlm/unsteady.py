@@ -71,7 +71,8 @@ class Kinematics:
     pitch : theta to the ground [rad] (alpha = theta - gamma at zero roll);
     roll : phi [rad]; h_start, h_end : heights of the height point [m]
     (gamma < 0 descends from h_start to h_end; gamma = 0 flies `distance` at
-    h_start); height_point : lattice point name or (3,) [m]; pitch_rate :
+    h_start); height_point : lattice point name or (3,) [m], where h is measured
+    (a keyword, required: no point is implied); pitch_rate :
     optional constant ramp of theta [rad/s] (a body rate q, about the height
     point); distance : path length for gamma = 0 [m]; rho [kg/m^3].
     """
@@ -81,7 +82,7 @@ class Kinematics:
     pitch: float
     h_start: float
     h_end: float | None = None
-    height_point: object = "trailing_edge"
+    height_point: object = field(kw_only=True)
     roll: float = 0.0
     pitch_rate: float = 0.0
     distance: float | None = None

@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 
 from aerodb import schema, store
-from aerodb.fit import tau
+from frames import tau
 from aerodb.tables import HeightSpline, cardinal_weights
 
 

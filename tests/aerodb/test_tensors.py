@@ -54,7 +54,7 @@ def test_bookkeeping_identity(delta, h, theta, phi, hp):
 def test_rate_rows_reproduce_pitch_and_roll_derivatives(delta):
     """Rotation centre in the wing plane: the q and p rows of M, Mw, Nw give the linearised
     pressure-jump CL_q, Cm_q and Cl_p to 1e-10; Cl_r needs the remainder tensor K (not here)."""
-    g = ground_from_attitude(delta, 0.5, math.radians(8.0), 0.0)
+    g = ground_from_attitude(delta, 0.5, math.radians(8.0), 0.0, "trailing_edge")
     origin = np.array(delta.reference_points["apex"])
     unit = unit_solution(Configuration(delta, g, tuple(origin), RHO))
     t = apparent_mass(unit)
@@ -77,7 +77,7 @@ def test_rate_rows_reproduce_pitch_and_roll_derivatives(delta):
 def test_symmetry_zeros(delta):
     """Reflection y -> -y: components with an odd count of lateral indices (v, p, r rows; y force
     column; x and z moment columns of Nw) vanish for a symmetric wing over a level ground."""
-    g = ground_from_attitude(delta, 0.5, math.radians(6.0), 0.0)
+    g = ground_from_attitude(delta, 0.5, math.radians(6.0), 0.0, "trailing_edge")
     t = apparent_mass(unit_solution(Configuration(delta, g, tuple(delta.reference_points["apex"]), RHO)))
     lateral_i = np.array([0, 1, 0, 1, 0, 1])
     for name in ("M", "Mw", "Nw"):
@@ -103,7 +103,7 @@ def test_remainder_makes_the_model_exact_off_plane(delta):
     K reproduces both integrations of the solver with the local velocity to 1e-10."""
     from aerodb.tensors import model_force, remainder
 
-    g = ground_from_attitude(delta, 0.4, math.radians(5.0), math.radians(3.0))
+    g = ground_from_attitude(delta, 0.4, math.radians(5.0), math.radians(3.0), "trailing_edge")
     origin = np.array(delta.reference_points["quarter_chord"]) + np.array([0.0, 0.0, 0.08])
     unit = unit_solution(Configuration(delta, g, tuple(origin), RHO))
     t, k = apparent_mass(unit), remainder(unit)
@@ -148,7 +148,7 @@ def test_symmetry_zeros_of_derivatives_and_remainders(delta):
     K (i, i2 unit problems; force y or moment x, z lateral)."""
     from aerodb.tensors import remainder, tensor_families
 
-    g = ground_from_attitude(delta, 0.5, 0.0, 0.0)
+    g = ground_from_attitude(delta, 0.5, 0.0, 0.0, "trailing_edge")
     cfg = Configuration(delta, g, tuple(delta.reference_points["apex"]), RHO)
     fam = tensor_families(cfg)
     li = np.array([0, 1, 0, 1, 0, 1])
@@ -184,7 +184,7 @@ def test_dihedral_wing_roll_coupling_is_restoring():
         t = apparent_mass(unit_solution(Configuration(lat, g, tuple(origin), RHO)))
         rolls[phi] = tensor_force(t, nu)[1][0]
     fam = __import__("aerodb.tensors", fromlist=["tensor_families"]).tensor_families(
-        Configuration(lat, ground_from_attitude(lat, 0.3, 0.0, 0.0), tuple(origin), RHO))
+        Configuration(lat, ground_from_attitude(lat, 0.3, 0.0, 0.0, "trailing_edge"), tuple(origin), RHO))
     print("rolling moment at phi = -3, +3 deg:", rolls, " |H[w, x, y]|:", abs(fam["Nw"][2, 0]), abs(fam["H"][2, 2, 1]))
     assert rolls[3.0] < 0 < rolls[-3.0]
     assert abs(rolls[3.0] + rolls[-3.0]) < 1e-9 * abs(rolls[3.0])
@@ -195,7 +195,7 @@ def test_derivative_step_study(delta):
     5e-3), and the homogeneous extension gives d/dlambda_z = -h d/dh."""
     from aerodb.tensors import tensor_families
 
-    g = ground_from_attitude(delta, 0.5, 0.0, 0.0)
+    g = ground_from_attitude(delta, 0.5, 0.0, 0.0, "trailing_edge")
     cfg = Configuration(delta, g, tuple(delta.reference_points["apex"]), RHO)
     a, b = tensor_families(cfg, 1e-2, 1e-2), tensor_families(cfg, 5e-3, 5e-3)
     for k in ("Mh", "Mwh", "Nwh", "Mah", "H", "Hw", "HNw", "Ha"):

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from aerodb.files import file_sha256
+from frames.files import file_sha256
 from flightsim.jsbsim_export import FT, LBF, RHO_SLUG_FT3, export_jsbsim, model_program
 from pipelines import jsbsim_report as jrep
 from pipelines.paths import data_dir

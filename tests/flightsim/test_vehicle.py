@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from flightsim.vehicle import CONTROL_COEFFICIENTS, CONTROL_TERMS, G0, load_vehicle, paper_inertia
+from flightsim.vehicle import CONTROL_COEFFICIENTS, CONTROL_TERMS, G0, VehicleError, load_vehicle, paper_inertia
 from pipelines.derivatives import PAPER_TABLE2, longitudinal_derivatives
-from vlm import GeometryError
+from pipelines.regen import read_vehicle_file
 
 ROOT = Path(__file__).resolve().parents[2]
 FILE = ROOT / "data" / "reference_vehicle.toml"
@@ -20,9 +20,9 @@ def vehicle():
     return load_vehicle(FILE)
 
 
-def test_flight_data_are_the_papers(vehicle):
+def test_flight_data_are_the_papers(vehicle, vehicle_lattice):
     assert vehicle.weight == 9806.0 and vehicle.mass == pytest.approx(9806.0 / G0)
-    ref = vehicle.lattice.reference
+    ref = vehicle_lattice.reference
     assert (ref.S, ref.b, ref.c_ref) == (16.0, 6.8, pytest.approx(16.0 / 6.8, rel=1e-15))
     np.testing.assert_allclose(vehicle.inertia, paper_inertia(vehicle.mass, 6.8, 6.0), rtol=1e-12)
     assert (vehicle.max_power, vehicle.efficiency, vehicle.CD_f) == (200e3, 0.82, 0.047)
@@ -46,10 +46,10 @@ def test_flight_data_are_the_papers(vehicle):
     assert vehicle.as_dict()["mass_kg"] == pytest.approx(999.9337, abs=1e-4)
 
 
-def test_free_air_derivatives_are_table_2(vehicle):
+def test_free_air_derivatives_are_table_2(vehicle_lattice):
     """The file was chosen for these: CL_alpha 3.47, Cm_alpha -0.70 and Cm_q -4.20 per q c/(2V)
     (-2.10 per q c/V, see the file's header); within 10% (measured 3.550, -0.688, -1.992)."""
-    d = longitudinal_derivatives(vehicle.lattice, None)
+    d = longitudinal_derivatives(vehicle_lattice, None, height_point="cg")
     print(f"free air: CL_alpha {d['CL_alpha']:.3f}, Cm_alpha {d['Cm_alpha']:.3f}, Cm_q {d['Cm_q']:.3f} per q c/V")
     t = PAPER_TABLE2["inf"]
     assert d["CL_alpha"] == pytest.approx(t["CL_alpha"], rel=0.10)
@@ -61,14 +61,14 @@ def test_free_air_derivatives_are_table_2(vehicle):
 IRODOV_HEIGHTS = (0.4, 1.0, 5.0, 50.0)
 
 
-def test_in_ground_effect_table_2_is_the_comparison_and_irodov_holds(vehicle):
+def test_in_ground_effect_table_2_is_the_comparison_and_irodov_holds(vehicle_lattice):
     """At h/c 1 (not fitted) CL_alpha, Cm_alpha and Cm_q are the paper's within 10% (measured 3.83,
     -0.727, -4.02 per q c/(2V) against 3.70, -0.73, -4.03); CL_h is 0.40 of the paper's (-0.0170
     against -0.042: the file's nose-down root incidence, chosen for Irodov's criterion far from the
     ground, lowers the lift and with it the ground effect's gain). Ground effect grows toward the
     ground: CL_alpha and |CL_h| larger at 0.4. Irodov's X_h - X_alpha > 0 (+0.12 at 0.4, +0.081 at
     1, +0.0090 at 5, +0.015 at 50)."""
-    d = {h: longitudinal_derivatives(vehicle.lattice, h) for h in IRODOV_HEIGHTS}
+    d = {h: longitudinal_derivatives(vehicle_lattice, h, height_point="cg") for h in IRODOV_HEIGHTS}
     for h in (1.0, 0.4):
         t = PAPER_TABLE2[str(h)]
         print(f"h/c {h}: CL_alpha {d[h]['CL_alpha']:.3f} ({t['CL_alpha']}), CL_h {d[h]['CL_h']:.4f} ({t['CL_h']}), "
@@ -98,8 +98,8 @@ def test_a_bad_vehicle_file_is_refused_by_name(tmp_path, edit, words):
     assert edit[0] in text
     bad = tmp_path / "bad.toml"
     bad.write_text(text.replace(edit[0], edit[1], 1))
-    with pytest.raises(GeometryError) as exc:
-        load_vehicle(bad)
+    with pytest.raises(VehicleError) as exc:  # the vehicle file as the database pipeline reads it
+        read_vehicle_file(bad)
     assert words in str(exc.value)
 
 

@@ -12,7 +12,7 @@ from vlm import (FlightCondition, GeometryError, Ground, GroundContactError, Inp
 def test_height_must_be_positive(delta8):
     for h in (0.0, -0.1, math.nan, math.inf):
         with pytest.raises(InputError, match=r"\bh must be finite"):
-            ground_from_attitude(delta8, h, 0.1)
+            ground_from_attitude(delta8, h, 0.1, 0.0, "trailing_edge")
 
 
 def test_lattice_point_below_ground_is_named(delta8):
@@ -56,6 +56,6 @@ def test_unknown_height_point(delta8):
 
 
 def test_results_are_finite(delta8):
-    r = solve_steady(delta8, FlightCondition(10.0, 0.2), ground_from_attitude(delta8, 0.02, 0.2))
+    r = solve_steady(delta8, FlightCondition(10.0, 0.2), ground_from_attitude(delta8, 0.02, 0.2, 0.0, "trailing_edge"))
     assert np.all(np.isfinite(r.gamma))
     assert all(math.isfinite(v) for v in r.coefficients["pressure_jump"].values())

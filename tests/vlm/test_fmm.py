@@ -66,7 +66,7 @@ def test_free_wake_descent_with_fmm_keeps_the_lift():
     """The Fig. 2b free-wake descent (AR-1.456 delta, gamma -20 deg, pitch 10 deg), coarse: every
     wake velocity by the FMM gives the direct march's CL at every step within 1e-5."""
     lat = delta_wing(aspect_ratio=1.456, n_chord=4, n_span=8, chord_spacing="uniform", span_spacing="uniform")
-    kin = Kinematics(10.0, math.radians(-20.0), math.radians(10.0), h_start=1.0, h_end=0.5)
+    kin = Kinematics(10.0, math.radians(-20.0), math.radians(10.0), h_start=1.0, h_end=0.5, height_point="trailing_edge")
     cl = {}
     for fmm in (None, 0):
         res = march(lat, kin, UnsteadySettings(steps_per_chord=4, free_wake=True, fmm_above_wake_panels=fmm))

@@ -32,13 +32,13 @@ def test_free_air_limit_and_ground_trend(delta16):
     lat = delta16
     flight = FlightCondition(V, ALPHA10)
     free = solve_steady(lat, flight).coefficients["pressure_jump"]
-    far = solve_steady(lat, flight, ground_from_attitude(lat, 100.0, ALPHA10)).coefficients["pressure_jump"]
+    far = solve_steady(lat, flight, ground_from_attitude(lat, 100.0, ALPHA10, 0.0, "trailing_edge")).coefficients["pressure_jump"]
     for k in ("CL", "CD", "Cm"):
         print(k, "free", free[k], "h/c=100", far[k])
         assert far[k] == pytest.approx(free[k], rel=1e-3)
         assert far[k] != free[k]
     hs = [4.0, 2.0, 1.0, 0.7, 0.5, 0.35, 0.25, 0.15, 0.1]
-    cl = [solve_steady(lat, flight, ground_from_attitude(lat, h, ALPHA10)).coefficients["pressure_jump"]["CL"]
+    cl = [solve_steady(lat, flight, ground_from_attitude(lat, h, ALPHA10, 0.0, "trailing_edge")).coefficients["pressure_jump"]["CL"]
           for h in hs]
     print("h/c", hs, "\nCL ", np.round(cl, 5))
     assert np.all(np.diff(cl) > 0)
@@ -70,14 +70,14 @@ def test_symmetry(delta16, key):
     """beta = phi = p = r = 0: no lateral force or moment; flipping beta and phi flips them."""
     lat = delta16
     sym = solve_steady(lat, FlightCondition(V, ALPHA10, 0.0, (0.0, 0.3, 0.0)),
-                       ground_from_attitude(lat, 0.3, ALPHA10, 0.0))
+                       ground_from_attitude(lat, 0.3, ALPHA10, 0.0, "trailing_edge"))
     lat_c, cl = _lateral(sym, key)
     print("symmetric lateral", lat_c, "CL", cl)
     assert np.all(np.abs(lat_c) < 1e-12 * abs(cl))
     res = []
     for s in (1, -1):
         r = solve_steady(lat, FlightCondition(V, ALPHA10, s * math.radians(4.0)),
-                         ground_from_attitude(lat, 0.3, ALPHA10, s * math.radians(3.0)))
+                         ground_from_attitude(lat, 0.3, ALPHA10, s * math.radians(3.0), "trailing_edge"))
         res.append(_lateral(r, key))
     (plus, clp), (minus, clm) = res
     print("beta, phi = +4, +3 deg:", plus, " -4, -3 deg:", minus)
@@ -90,7 +90,7 @@ def test_symmetry(delta16, key):
 
 def test_linearised_force_is_normal_for_a_flat_wing(delta16):
     """Pressure-jump force of a flat wing is normal to it: CD = CL tan(alpha), no suction."""
-    r = solve_steady(delta16, FlightCondition(V, ALPHA10), ground_from_attitude(delta16, 0.5, ALPHA10))
+    r = solve_steady(delta16, FlightCondition(V, ALPHA10), ground_from_attitude(delta16, 0.5, ALPHA10, 0.0, "trailing_edge"))
     c = r.coefficients["pressure_jump"]
     assert c["CD"] == pytest.approx(c["CL"] * math.tan(ALPHA10), rel=1e-12)
     assert abs(c["Cx"]) < 1e-12 * abs(c["Cz"])
@@ -109,7 +109,7 @@ def test_free_air_induced_drag_of_full_kj_matches_trefftz(delta16):
 def test_wake_meets_ground_and_is_truncated(delta16):
     """A body-x wake at positive pitch runs into the ground: it ends on the plane."""
     lat = delta16
-    g = ground_from_attitude(lat, 0.2, ALPHA10)
+    g = ground_from_attitude(lat, 0.2, ALPHA10, 0.0, "trailing_edge")
     r = solve_steady(lat, FlightCondition(V, ALPHA10), g, SteadySettings(wake_direction="body_x"))
     assert r.wake.truncated
     far = r.wake.corners[:, 2:]

@@ -132,7 +132,7 @@ def test_low_sweep_sharp_edge_is_refused():
     with pytest.raises(InputError, match="swept 0.0 deg"):
         solve_steady(rect, FlightCondition(V, math.radians(5.0)), settings=SEPARATED)
     with pytest.raises(InputError, match="swept 45 deg or more"):
-        march(rect, Kinematics(V, 0.0, math.radians(5.0), h_start=1.0, distance=0.5),
+        march(rect, Kinematics(V, 0.0, math.radians(5.0), h_start=1.0, distance=0.5, height_point="trailing_edge"),
               UnsteadySettings(steps_per_chord=8, le_separation="suction_analogy"))
     rounded = replace(rect, sharp_leading_edge=(False,))
     assert solve_steady(rounded, FlightCondition(V, math.radians(5.0)), settings=SEPARATED).gamma.size == 32

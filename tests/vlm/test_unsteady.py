@@ -25,7 +25,7 @@ def test_impulsive_start_settles_to_steady(coarse, with_ground):
     solver (free-stream wake of the same length) within 0.5%, integration by integration, and the
     steady solver's 30-chord wake within 0.5% too."""
     h = 0.5
-    kin = Kinematics(10.0, 0.0, A10, h_start=h, distance=12.0)
+    kin = Kinematics(10.0, 0.0, A10, h_start=h, distance=12.0, height_point="trailing_edge")
     res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, impulsive_start=True, ground=with_ground))
     g = ground_from_attitude(coarse, h, A10, 0.0, "trailing_edge") if with_ground else None
     for wake_len in (12.0, 30.0):
@@ -45,7 +45,7 @@ def test_kelvin_shed_rings_carry_previous_te_strength(coarse):
     change of that strength over the step (Kelvin), to round-off."""
     from vlm.unsteady import _Wake
 
-    kin = Kinematics(10.0, 0.0, A10, h_start=0.5, distance=2.0)
+    kin = Kinematics(10.0, 0.0, A10, h_start=0.5, distance=2.0, height_point="trailing_edge")
     res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, impulsive_start=True))
     te = res.gamma_history[:, coarse.te_ring]
     w = res.wake_strength  # row 0 newest
@@ -62,9 +62,9 @@ def test_kelvin_shed_rings_carry_previous_te_strength(coarse):
 
 def test_steady_start_has_no_transient(coarse):
     """Default start-up: the first record is the converged steady solution at the start height."""
-    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.0, h_end=0.8)
+    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.0, h_end=0.8, height_point="trailing_edge")
     res = march(coarse, kin, UnsteadySettings(steps_per_chord=8))
-    g = ground_from_attitude(coarse, 1.0, kin.pitch, 0.0)
+    g = ground_from_attitude(coarse, 1.0, kin.pitch, 0.0, "trailing_edge")
     v = FlightCondition(10.0, A10)
     st = solve_steady(coarse, v, g, SteadySettings(wake_length_over_c=30.0))
     assert res.series[0]["CL"] == pytest.approx(st.coefficients["pressure_jump"]["CL"], rel=1e-6)
@@ -80,7 +80,7 @@ def test_free_wake_stays_above_ground_and_image_mirrors(coarse):
     from vlm.kernels import grid_velocity, reflect_points
     from vlm.unsteady import GROUND_PLANE, _Wake
 
-    kin = Kinematics(10.0, 0.0, A10, h_start=0.12, distance=3.0)
+    kin = Kinematics(10.0, 0.0, A10, h_start=0.12, distance=3.0, height_point="trailing_edge")
     res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, wake_floor_over_c=1e-12),
                 keep_wake_history=True)
     lowest = min(float(np.min(-nodes[..., 2])) for ((nodes, _),) in res.wake_history)
@@ -103,17 +103,17 @@ def test_free_wake_stays_above_ground_and_image_mirrors(coarse):
 
 def test_descent_clearance_stops_with_message(coarse):
     # nose down 10 deg with h at the trailing edge: the apex is lowest
-    kin = Kinematics(10.0, math.radians(-20.0), math.radians(-10.0), h_start=1.0, h_end=0.18)
+    kin = Kinematics(10.0, math.radians(-20.0), math.radians(-10.0), h_start=1.0, h_end=0.18, height_point="trailing_edge")
     with pytest.raises(GroundContactError, match=r"descent stopped: at t = .*h/c = 0.18 .*lattice point \(0, 0, 0\) m comes within"):
         march(coarse, kin, UnsteadySettings(steps_per_chord=8))
     # a path whose first step already takes the apex through the ground says so, not "within -x m"
-    deep = Kinematics(10.0, math.radians(-20.0), math.radians(-10.0), h_start=0.2, h_end=0.1)
+    deep = Kinematics(10.0, math.radians(-20.0), math.radians(-10.0), h_start=0.2, h_end=0.1, height_point="trailing_edge")
     with pytest.raises(GroundContactError, match=r"m would be 0\.\d+ m below the ground"):
         march(coarse, deep, UnsteadySettings(steps_per_chord=8))
 
 
 def test_time_step_too_large_is_refused(coarse):
-    kin = Kinematics(10.0, 0.0, A10, h_start=0.5, distance=1.0)
+    kin = Kinematics(10.0, 0.0, A10, h_start=0.5, distance=1.0, height_point="trailing_edge")
     with pytest.raises(InputError, match=r"V dt = 0.25 m exceeds the trailing-edge panel chord 0.125 m; "
                                          r"use steps_per_chord >= 8"):
         march(coarse, kin, UnsteadySettings(steps_per_chord=4))
@@ -126,7 +126,7 @@ def test_time_step_too_large_is_refused(coarse):
     (dict(gamma=0.0, h_end=None), "needs a path distance"),
 ])
 def test_bad_kinematics(coarse, kw, words):
-    base = dict(speed=10.0, gamma=math.radians(-20.0), pitch=A10, h_start=1.0, h_end=0.5)
+    base = dict(speed=10.0, gamma=math.radians(-20.0), pitch=A10, h_start=1.0, h_end=0.5, height_point="trailing_edge")
     base.update(kw)
     with pytest.raises(InputError, match=words):
         march(coarse, Kinematics(**base), UnsteadySettings(steps_per_chord=8))
@@ -142,7 +142,7 @@ def test_impulsive_start_follows_wagner():
 
     a = math.radians(5.0)
     lat = rectangular_wing(aspect_ratio=1000.0, chord=1.0, n_chord=8, n_span=20, chord_spacing="uniform")
-    res = march(lat, Kinematics(10.0, 0.0, a, h_start=1.0, distance=8.0),
+    res = march(lat, Kinematics(10.0, 0.0, a, h_start=1.0, distance=8.0, height_point="trailing_edge"),
                 UnsteadySettings(steps_per_chord=16, impulsive_start=True, ground=False))
     final = solve_steady(lat, FlightCondition(10.0, a),
                          settings=SteadySettings(wake_length_over_c=5e4)).coefficients["pressure_jump"]["CL"]
@@ -164,7 +164,7 @@ def test_leading_edge_sheet_mechanics(coarse):
     """The experimental leading-edge sheet: shed rows carry the previous leading-edge ring strengths,
     the sheet leaves the wing upward (above it, z < 0 in body axes near the apex), and it adds lift.
     (Its vortex lift is not validated: see UnsteadySettings.le_separation.)"""
-    kin = Kinematics(10.0, 0.0, A10, h_start=1.0, distance=1.5)
+    kin = Kinematics(10.0, 0.0, A10, h_start=1.0, distance=1.5, height_point="trailing_edge")
     with pytest.raises(InputError, match="need a free wake"):
         UnsteadySettings(le_separation="free_sheets")
     res = march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, le_separation="free_sheets", ground=False))
@@ -200,7 +200,7 @@ def test_leading_edge_sheet_mechanics(coarse):
     attached = res.series[0]["CL"]
     assert res.series[-1]["CL"] > 1.1 * attached
     # the first record is the steady attached start: no sheet row yet, the leading-edge vortex bound
-    att = march(coarse, Kinematics(10.0, 0.0, A10, h_start=1.0, distance=0.3),
+    att = march(coarse, Kinematics(10.0, 0.0, A10, h_start=1.0, distance=0.3, height_point="trailing_edge"),
                 UnsteadySettings(steps_per_chord=8, free_wake=True, ground=False))
     for key in ("CL", "CD", "Cm"):
         assert res.series[0][key] == pytest.approx(att.series[0][key], rel=1e-12, abs=1e-15)
@@ -227,7 +227,7 @@ def test_smooth_sheet_core_calms_the_lift():
 def test_far_wake_merging_changes_nothing_measurable(coarse):
     """Merging the prescribed wake's far rows (blocks of 4, 4, 8, ...) beyond one chord leaves the
     descent's coefficients within 1e-5 of the exact wake."""
-    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=2.0, h_end=0.4)
+    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=2.0, h_end=0.4, height_point="trailing_edge")
     exact = march(coarse, kin, UnsteadySettings(steps_per_chord=8, merge_after_chords=None))
     merged = march(coarse, kin, UnsteadySettings(steps_per_chord=8))
     worst = max(max(abs(a[k] / b[k] - 1) for k in ("CL", "CD", "Cm")) for a, b in zip(merged.series, exact.series))
@@ -373,7 +373,7 @@ def test_mirror_symmetry_halves_the_sums_and_changes_nothing(coarse, sheets):
     wake stays mirror symmetric to round-off. A rolled flight does not use the symmetry."""
     from vlm.unsteady import _Mirror
 
-    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.0, h_end=0.6)
+    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.0, h_end=0.6, height_point="trailing_edge")
     # the far field's row merging follows the bands of targets, which the symmetry changes
     extra = dict(le_separation="free_sheets", ground=False) if sheets else {}
     extra["free_wake_far_field"] = False
@@ -389,7 +389,7 @@ def test_mirror_symmetry_halves_the_sums_and_changes_nothing(coarse, sheets):
         asym = np.max(np.abs(nodes[:, m.rest] * np.array([1.0, -1.0, 1.0]) - nodes[:, m.half[m.image]]))
         print("free wake's asymmetry [c]:", asym)
     assert asym < 1e-13
-    rolled = march(coarse, Kinematics(10.0, 0.0, A10, h_start=1.0, distance=0.5, roll=0.05),
+    rolled = march(coarse, Kinematics(10.0, 0.0, A10, h_start=1.0, distance=0.5, roll=0.05, height_point="trailing_edge"),
                    UnsteadySettings(steps_per_chord=8, free_wake=True))
     assert max(abs(a["Cl"]) for a in rolled.series) > 1e-4
 
@@ -397,7 +397,7 @@ def test_mirror_symmetry_halves_the_sums_and_changes_nothing(coarse, sheets):
 @pytest.fixture(scope="module")
 def free_descent(coarse):
     """A free-wake descent of the coarse delta, far field approximated and summed directly."""
-    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.2, h_end=0.5)
+    kin = Kinematics.from_alpha(10.0, math.radians(-20.0), A10, h_start=1.2, h_end=0.5, height_point="trailing_edge")
     run = {far: march(coarse, kin, UnsteadySettings(steps_per_chord=8, free_wake=True, free_wake_far_field=far))
            for far in (True, False)}
     return kin, run
@@ -515,7 +515,7 @@ def test_fig2b_free_descent_far_field_keeps_cl_to_1e5():
     sums at every step (6.9e-6 when written). The floor is the march's own: without the mirror
     symmetry, round-off alone moves CL by 4.4e-6 (`UnsteadySettings.free_wake_far_field`)."""
     lat = delta_wing(aspect_ratio=1.456, n_chord=16, n_span=32, chord_spacing="uniform", span_spacing="uniform")
-    kin = Kinematics(10.0, math.radians(-20.0), math.radians(10.0), h_start=3.0, h_end=0.4)
+    kin = Kinematics(10.0, math.radians(-20.0), math.radians(10.0), h_start=3.0, h_end=0.4, height_point="trailing_edge")
     run = {far: march(lat, kin, UnsteadySettings(steps_per_chord=16, free_wake=True, free_wake_far_field=far))
            for far in (True, False)}
     worst = max(abs(a["CL"] - b["CL"]) for a, b in zip(run[True].series, run[False].series))

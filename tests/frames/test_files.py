@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from aerodb.files import check_writable, replacing
+from frames.files import check_writable, replacing
 
 
 def test_replacing_keeps_the_old_file_when_writing_fails(tmp_path):

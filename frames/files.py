@@ -1,4 +1,7 @@
-"""Every file the project writes goes through `replacing`: a reader never sees a half-written file.
+"""The file plumbing every package shares: atomic writes, signals, output checks, digests, JSON,
+and the key check of an input file's tables.
+
+Every file the project writes goes through `replacing`: a reader never sees a half-written file.
 
 - The data go to a unique temporary file beside the target, are flushed to disk (fsync) and
   then renamed over the target in one step (`os.replace`, atomic on POSIX file systems).
@@ -9,7 +12,18 @@
   file is left as it was. SIGTERM ends a Python process without unwinding unless it is turned
   into an exception: `terminate_as_exception` installs that (the command line does).
 
-`check_writable` refuses, before any computing, an output path that cannot be written.
+Contents
+--------
+- `replacing(path)`: the atomic write (a context manager yielding the temporary path).
+- `target_of(path)`: the file a write of `path` replaces (a symlink resolved).
+- `check_writable(path, what)`, `check_folder(path, what)`: refuse, before any computing, an
+  output file or folder that cannot be written.
+- `Terminated`, `terminate_as_exception()`: SIGTERM as an exception that unwinds like Ctrl-C.
+- `file_sha256(path)`: a file's digest.
+- `json_default(o)`, `jsonable(obj)`, `dumps(obj)`: strict JSON of the project's results (numpy
+  values, paths, dataclasses; an infinite number, free air, as the string "inf"; NaN refused).
+- `check_keys(path, where, table, allowed, is_kind, error)`: an input table's keys and value kinds,
+  with the closest known key for a typo.
 """
 
 from __future__ import annotations
@@ -107,15 +121,6 @@ def check_folder(path, what: str = "output folder") -> Path:
     return path
 
 
-def save_png(fig, path, dpi: int = 110, title: str | None = None, caption: str | None = None) -> Path:
-    """A matplotlib figure to `path` (PNG) through `replacing`; title and caption go into the PNG's
-    text chunks too (Title, Description: `png_caption` reads them back, a report's captions)."""
-    meta = {k: v for k, v in (("Title", title), ("Description", caption)) if v}
-    with replacing(path) as tmp:
-        fig.savefig(tmp, dpi=dpi, format="png", metadata=meta or None)
-    return Path(path)
-
-
 def file_sha256(path) -> str:
     """SHA-256 of a file's bytes (hex), read in 1-MiB chunks."""
     import hashlib
@@ -140,10 +145,55 @@ def json_default(o):
     raise TypeError(f"not JSON serialisable: {type(o)}")
 
 
-def png_caption(path) -> tuple[str, str]:
-    """(title, caption) a PNG written by `save_png` carries ("" where it has none)."""
-    from PIL import Image
+def jsonable(obj):
+    """obj with numpy values as Python ones, paths as text, dataclasses and objects with `as_dict`
+    as dicts, and an infinite float (free air, no contact) as the string "inf" (or "-inf"): what
+    strict JSON can hold. A NaN is refused (ValueError): no output carries a number that is not one."""
+    import dataclasses
+    import math
 
-    with Image.open(path) as im:
-        info = getattr(im, "text", {}) or {}
-    return info.get("Title", ""), info.get("Description", "")
+    import numpy as np
+
+    if isinstance(obj, bool) or obj is None or isinstance(obj, (str, int)):
+        return obj
+    if isinstance(obj, float):
+        if math.isnan(obj):
+            raise ValueError("a NaN reached an output: a computation failed without saying so")
+        return obj if math.isfinite(obj) else ("inf" if obj > 0 else "-inf")
+    if isinstance(obj, np.generic):
+        return jsonable(obj.item())
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, Path):
+        return str(obj)
+    if hasattr(obj, "as_dict"):
+        return jsonable(obj.as_dict())
+    if dataclasses.is_dataclass(obj):
+        return jsonable(dataclasses.asdict(obj))
+    raise TypeError(f"not JSON serialisable: {type(obj)}")
+
+
+def dumps(obj, indent: int | None = 1) -> str:
+    """Strict JSON text of a result (`jsonable`)."""
+    import json
+
+    return json.dumps(jsonable(obj), allow_nan=False, indent=indent)
+
+
+def check_keys(path, where: str, table: dict, allowed: dict, is_kind, error=ValueError) -> None:
+    """Refuse (`error` naming the file, the table and the key) a key not in `allowed` ({key:
+    kind}), with the closest known one, or a value for which is_kind(value, kind) fails. The
+    checker of every table of a geometry, vehicle or database file."""
+    import difflib
+
+    for key, value in table.items():
+        if key not in allowed:
+            close = difflib.get_close_matches(key, list(allowed), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise error(f"{path}: {where}: unknown key {key!r}{hint} (allowed: {', '.join(allowed)})")
+        if not is_kind(value, allowed[key]):
+            raise error(f"{path}: {where}: {key} must be {allowed[key]}, found {value!r}")

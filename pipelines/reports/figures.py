@@ -1,0 +1,57 @@
+"""Figure finishing: every figure of the project is drawn with matplotlib (Agg, no screen) and
+written through one helper, which also stores its title and caption in the PNG.
+
+Contents
+--------
+- `pyplot()`: matplotlib.pyplot on the Agg backend.
+- `save_png(fig, path, dpi, title, caption)`: a figure to PNG through `frames.files.replacing`,
+  its title and caption in the PNG's text chunks.
+- `png_caption(path)`: (title, caption) of such a PNG.
+- `finish(fig, path, title, caption)`: suptitle, caption line, tight layout, saved and closed.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from frames.files import replacing
+
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (figures are files, never windows)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save_png(fig, path, dpi: int = 110, title: str | None = None, caption: str | None = None) -> Path:
+    """A matplotlib figure to `path` (PNG) through `replacing`; title and caption go into the PNG's
+    text chunks too (Title, Description: `png_caption` reads them back, a report's captions)."""
+    meta = {k: v for k, v in (("Title", title), ("Description", caption)) if v}
+    with replacing(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png", metadata=meta or None)
+    return Path(path)
+
+
+def png_caption(path) -> tuple[str, str]:
+    """(title, caption) a PNG written by `save_png` carries ("" where it has none)."""
+    from PIL import Image
+
+    with Image.open(path) as im:
+        info = getattr(im, "text", {}) or {}
+    return info.get("Title", ""), info.get("Description", "")
+
+
+def finish(fig, path, title: str, caption: str) -> Path:
+    """The figure's title on top, its caption in small type at the bottom left (both also in the
+    PNG), laid out, written and closed."""
+    plt = pyplot()
+    fig.suptitle(title, fontsize=10)
+    fig.text(0.01, 0.005, caption, fontsize=7, ha="left", va="bottom")
+    fig.tight_layout(rect=(0, 0.05, 1, 0.95))
+    save_png(fig, path, title=title, caption=caption)
+    plt.close(fig)
+    return Path(path)
