@@ -26,6 +26,9 @@ the level samples.
 - `plan_database(lattice, ...)` -> `DatabasePlan` (its `tasks()`), `run_task`,
   `assemble_database`: the pieces `pipelines.regen` caches and distributes;
 - `build_database(lattice, h_over_c, ...)` -> xarray.Dataset.
+- `lowest_height(lattice, height_point, theta_range, phi_range, margin)`: the least h/c clear of
+  the ground over an attitude box; `is_mirror_symmetric(lattice)`; `lattice_points(lattice)`: the
+  points the clearance scans.
 """
 
 from __future__ import annotations

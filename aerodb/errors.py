@@ -2,6 +2,11 @@
 
 Both are ValueErrors whose message names the variable (or the lattice point) and
 the range; the attributes let a simulation turn them into events.
+
+Contents
+--------
+- `EnvelopeError(variable, value, low, high, unit)`: a state outside the database's envelope.
+- `ContactError(index, point, surface, clearance)`: a lattice point at or below the ground.
 """
 
 from __future__ import annotations

@@ -45,6 +45,14 @@ dashed curves). Heights: ``heights="spline"`` (default) interpolates the
 samples (cubic spline in log h/c, C2, smooth to free air above the top
 sample); ``heights="tau_fit"`` takes the paper's tau polynomials where their
 fit holds (the paper's option; not C1 where it hands over to the samples).
+
+Contents
+--------
+- `Model`: `from_dataset`, `loads`, `coefficients`, `clearance`, `apparent_mass`; `AeroLoads`:
+  what `loads` returns (F_b, Q_b, gamma, clearance, coefficients).
+- `HeightPieces`, `AxisPieces`, `ModelTerms`: the spline pieces and the model's terms as tables
+  (the JSBSim export writes them).
+- `PARALLEL_FROM`: the fewest states evaluated on several threads.
 """
 
 from __future__ import annotations
@@ -584,6 +592,7 @@ class Model:
         self.origin = np.array(json.loads(at["tensor_origin"]), float)
         self.moment_point = np.array(json.loads(at["moment_point"]), float)
         self.height_point = np.array(json.loads(at["height_point_coordinates"]), float)
+        self.height_point_name = str(at["height_point"])  # where the database's h is measured
         env = json.loads(at["envelope"])
         self.envelope = env
         hs = ds["h_over_c"].values.astype(float)

@@ -4,7 +4,15 @@ Every writer (`aerodb.database`) and reader (`aerodb.store`, `aerodb.model`)
 takes its names from here. Units are per row of the unit-problem index i
 (`units_i`: kg for u, v, w; kg m for p, q, r) times the family's own suffix.
 
-Schema 2.0 (this version) adds to 1.0: attitude nodes with roll symmetry,
+Contents
+--------
+- The names: `SCHEMA_VERSION`, `LABELS_I`, `LABELS_J`, `UNITS_I`, `INTEGRATIONS`, `TENSORS`,
+  `DERIVED`, `SINK`, `FAMILIES`, `K_NAMES`, `ATTITUDE_FAMILIES`, `WAKE_NAMES`, `LONG_NAMES`,
+  `UNIT_SUFFIX`, `REQUIRED_ATTRS`, `RUN_ATTRS`, `DIGEST`.
+- `family_units(name)`, `k_attrs(name)`, `variable_attrs(name)`: a variable's CF attributes;
+  `required_variables(attrs)`: what a file must hold.
+
+Schema 2.0 adds to 1.0: attitude nodes with roll symmetry,
 the lattice points (clearance), the envelope, the moment point, serialised
 solver settings, and a SHA-256 digest of every variable's data, verified on
 load.

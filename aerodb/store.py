@@ -10,6 +10,9 @@
   the data (a flipped byte), all against `aerodb.schema`.
 - `replay_check_cases(ds)`: the stored check cases through the tensor model
   at the stored samples; returns the largest relative difference.
+- `summary(ds)`: contents, envelope, fit residuals and the replayed check cases (`wig db show`).
+- `digest(values)`, `with_digests(ds)`, `check(ds, source)`: the data digests and the checks
+  `load` makes; `DatabaseError`, `ENGINE`.
 """
 
 from __future__ import annotations

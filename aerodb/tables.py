@@ -18,6 +18,7 @@ Layouts are chosen for the evaluation kernels in `aerodb.model`: the column
 - `SplineAxis.build(nodes)`: breakpoints, B-spline basis polynomials per span, the map from node
   values to B-spline coefficients; `cardinal_weights(nodes)`: the same spline as weights of the node
   values (n-1, 4, n), for checks;
+- `mirror_signs(family)`: the signs of a family's components under the mirror y -> -y;
 """
 
 from __future__ import annotations

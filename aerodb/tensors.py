@@ -25,6 +25,16 @@ Contents
 - `UnitSolution` / `unit_solution(config)`: the six unit problems.
 - `apparent_mass(unit)`: dict of M, Mw, Nw as (6, 3) arrays.
 - `tensor_force(tensors, nu)`: the steady tensor model's F and Q(r_o).
+- `ring_angular_impulse(lattice, origin)`: the rings' angular impulse (the Ma family).
+- `ground_at(config, lam, h)`: the configuration's ground moved; `strength_derivative(unit, plus,
+  minus, step)`, `derivative_of(unit, dgamma)`: height and attitude derivatives of the strengths
+  (linearised) and of the tensors.
+- `ramp_wake(lattice, ground, e_w, length)`, `sink_rate_tensors(unit, gh)`: the shed wake's lag
+  and the sink-rate tensors Ms, Mas.
+- `tensor_families(config, ...)`: every family at one configuration (the database's task).
+- `solver_form(unit)`, `tensor_form(tensors)`, `remainder(...)`: the solver's quadratic force and
+  its remainder K against the tensor model; `wake_correction(config, alpha, beta, ...)`: the
+  free-stream-wake correction dK; `model_force(tensors, k, nu)`: the full model's F and Q.
 """
 
 from __future__ import annotations
@@ -39,8 +49,6 @@ from vlm.ground import Ground, check_clearance
 from vlm.steady import SteadySettings, SteadySystem, assemble, build_wake, influence_matrix
 
 BODY_X_WAKE = np.array([-1.0, 0.0, 0.0])
-LABELS_I = ("u", "v", "w", "p", "q", "r")
-LABELS_J = ("x", "y", "z")
 
 
 @dataclass(frozen=True)

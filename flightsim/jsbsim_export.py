@@ -38,6 +38,16 @@ edge (the height, the attitude and wake angles held at their last node) and aero
 says 0. The planet: JSBSim's Earth replaced by a
 non-rotating sphere of 3e8 m radius with the standard gravity at its surface (flat to 1e-6 rad
 over 300 m of flight), as `flightsim.dynamics`.
+
+Contents
+--------
+- `export_jsbsim(db_path, out_dir, name, density)`: the aircraft and engine files.
+- `model_program(model, vehicle, density, integration)`: the model as a `Program` (named
+  properties of expressions: `prop`, `value`, `add`, `mul`, `neg`, `sub`, `fn`, `table`),
+  evaluated in numpy (`Program.evaluate`) or written as JSBSim functions.
+- `aircraft_xml(model, vehicle, program, name, header)`, `contact_points(model)`: the file's text
+  and its ground contacts.
+- Units: `FT`, `LBF`, `SLUG`, `RHO_SLUG_FT3`; `PLANET_RADIUS_M`; `ENGINE_XML`, `THRUSTER_XML`.
 """
 
 from __future__ import annotations

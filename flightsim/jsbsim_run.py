@@ -6,10 +6,18 @@ delta_r [rad] with eq. 27's signs and delta_T), converted to JSBSim's initial-co
 command properties here, so that a caller compares like with like.
 
 JSBSim's integration: Adams-Bashforth 4 for the rates and positions (its default mixes rectangular
-Euler and AB2/AB3) at `DT` (1/240 s: a 10-s history changes by 1e-5 of its excursion against 1/480 s); the planet of the export is a non-rotating sphere of 3e8 m
-radius, gravity 9.80665 m/s^2 at the surface. What still differs from `flightsim.dynamics`: the
+Euler and AB2/AB3) at `DT` (1/240 s: a 10-s history changes by 1e-5 of its excursion against
+1/480 s); the planet of the export is a non-rotating sphere of 3e8 m radius, gravity 9.80665 m/s^2 at the surface. What still differs from `flightsim.dynamics`: the
 Earth's curvature over the flown distance (1e-6 rad per 300 m) and gravity's fall with height
 (7e-9 per m).
+
+Contents
+--------
+- `open_aircraft(root, name)`: an FGFDMExec of an exported aircraft, AB4 at `DT`.
+- `set_state(fdm, state, controls, max_deflection)`, `set_controls(...)`, `state(fdm)`: our state and
+  controls in JSBSim, and back.
+- `aero_loads(fdm)`: JSBSim's aerodynamic force and moment; `trim_level(fdm, speed, h_cg)`: its own
+  trim; `history(fdm, t_end)`: a time history with the commands held.
 """
 
 from __future__ import annotations

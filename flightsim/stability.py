@@ -2,7 +2,8 @@
 
 `linearise(model, state, controls, steps)`: A = d(x_dot)/dx and B = d(x_dot)/du by central
 differences of the nonlinear model (`flightsim.dynamics.FlightModel.derivatives`), each state
-stepped by its own `steps` entry (default `DEFAULT_STEPS`, chosen by the step study of the tests).
+stepped by its own `steps` entry (default `DEFAULT_STEPS`, chosen by the step study of the tests);
+`linearise_generalised(...)`: (A, B, E) of E x_dot = f(x, u) (with the added-mass inertia).
 
 `modes(A, states, E=None)`: the eigenvalues (generalised, A v = lambda E v, when E is given) with
 frequency [rad/s], damping ratio, time to half (stable) or double (unstable) amplitude [s], the

@@ -1,6 +1,7 @@
 """Trim: the controls and attitude at which the forces and moments balance.
 
-`trim_turn(model, speed, h_cg, turn_rate)`: the truly banked turn (eight unknowns, eight balances).
+`trim_turn(model, speed, h_cg, turn_rate)`: the truly banked turn (eight unknowns, eight balances);
+`turn_state(speed, h_cg, alpha, beta, phi, theta, turn_rate)`: its state.
 
 `trim_level(model, speed, h_cg)`: straight level flight at speed V [m/s] with the c.g. at h_cg [m]
 (inf: free air): unknowns alpha, delta_e, delta_T (theta = alpha, no sideslip, roll or rates);

@@ -1,8 +1,9 @@
-"""pipelines: the `wig` command line (`cli`) and the stages and cases it runs.
+"""pipelines: the `wig` command line and what it runs, by role, each importing only those below:
 
-Modules: `cli` (the commands, their options and checks), `steady_cases` (steady solves and
-height sweeps, their figures), `fig2` (the paper's Fig. 2 descents), `validation` (Polhamus,
-rotary damping, Wieselsberger, leading-edge separation), `sink_rate` (the models' sink-rate
-terms against the marched descent), `theory` (lifting line, Wieselsberger), `progress`
-(progress bars and lines), `paths` (the shipped data folder).
+    cli/         the command table, shared options, one module per command group   (top)
+    reports/     text, figures and the HTML page of the studies and validations
+    validation/  each validation with its theory and its tolerances: a case result with checks
+    studies/     cases that compute: steady, descent, Fig. 2, flight, the vehicle, derivatives
+    results, regen, progress, paths: the case result, the cached database regeneration on
+                 Dask, progress reports, the shipped data folder                    (bottom)
 """

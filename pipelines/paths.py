@@ -1,5 +1,5 @@
-"""Where the shipped data lives (`data/` beside the packages, or $WIG_DATA). Outputs are
-written through `frames.files.replacing` (never a half-written file)."""
+"""Where the shipped data lives: `data_dir()`, `data/` beside the packages, or $WIG_DATA. Outputs
+are written through `frames.files.replacing` (never a half-written file)."""
 
 from __future__ import annotations
 

@@ -3,6 +3,11 @@
 On a terminal: one bar redrawn in place, with counts, rate and time left. Otherwise (a log, a
 pipe, CI): plain lines "[k/n] label: info (rate, time left)", at most one a second plus the
 first and the last, so a log stays readable.
+
+Contents
+--------
+- `Progress(label, stream, interval)`: `update(k, n, info)`, `close()`, a context manager.
+- `run_steps(steps, progress)`: the parts of a report one after the other, progress after each.
 """
 
 from __future__ import annotations

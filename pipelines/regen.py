@@ -18,6 +18,14 @@ Where the tasks run: here, one after the other (default); on `workers` processes
 address, as on a cluster; `DASK_SCHEDULER_ADDRESS` too). A worker runs one task at a time with
 numba and BLAS threads limited so that the workers share the cores without oversubscribing
 them. Results come back to this process, which writes the cache and the database.
+
+Contents
+--------
+- `regen(geometry, output, cache_dir, workers, scheduler, height_point, ...)` -> `RegenReport`.
+- `read_vehicle_file(path, n_chord, n_span)`: a geometry or vehicle file read once (lattice and
+  flight data); `database_table(path, doc)`: its [database] table (`DATABASE_TABLE`).
+- `CachedRunner`: the tasks from the cache or computed here or on Dask; `lattice_key`, `task_key`:
+  the content keys (`TASK_FORMAT`, `KEY_DIGITS`).
 """
 
 from __future__ import annotations
@@ -32,6 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
+import frames
 from aerodb import store
 from aerodb.database import assemble_database, plan_database, run_task
 from frames.files import replacing
@@ -44,7 +53,8 @@ TASK_FORMAT = "3"  # 2: floats rounded to KEY_DIGITS; 3: linearised strength der
 @dataclass
 class RegenReport:
     """What a regeneration did: tasks in all, computed now, taken from the cache; whether the
-    database was written (False: it was up to date)."""
+    database was written (False: it was up to date); the key of its inputs; the point its heights
+    are measured at."""
 
     path: Path
     tasks: int
@@ -52,6 +62,7 @@ class RegenReport:
     cached: int
     written: bool
     key: str
+    height_point: str = ""
 
 
 #: significant digits of the floats a key holds: the last bits of a machine's trigonometry (another
@@ -270,8 +281,7 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
 
     cache_dir: the task cache (default `<output>.cache` beside it); workers: processes of a local
     Dask cluster; scheduler: the address of a running Dask scheduler; height_point: where h is
-    measured (default the file's `height_point`, else its c.g. when it names one, else the
-    trailing edge); n_chord, n_span: every surface's panel counts (`vlm.load_geometry`'s
+    measured (default the file's c.g. when it names one, else the trailing edge); n_chord, n_span: every surface's panel counts (`vlm.load_geometry`'s
     overrides, to coarsen or refine a file uniformly); database_options: those of
     `aerodb.database.plan_database` (h_over_c, rho, pitch_nodes, roll_nodes, wake_nodes, margin_over_c)."""
     from flightsim.vehicle import vehicle_json
@@ -297,7 +307,7 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
     if output.exists():
         try:
             if store.load(output).attrs.get("regen_key") == overall:
-                return RegenReport(output, len(keys), 0, len(keys), False, overall)
+                return RegenReport(output, len(keys), 0, len(keys), False, overall, frames.point_name(height_point))
         except store.DatabaseError:
             pass  # an unreadable or foreign file is replaced
     results = runner(lattice, plan, tasks, keys, progress)
@@ -308,4 +318,4 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
     if vehicle is not None:
         ds.attrs["vehicle_data"] = vehicle_json(vehicle)
     store.write(ds, output)
-    return RegenReport(output, len(keys), runner.computed, runner.cached, True, overall)
+    return RegenReport(output, len(keys), runner.computed, runner.cached, True, overall, frames.point_name(height_point))

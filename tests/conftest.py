@@ -1,6 +1,7 @@
 """Shared fixtures: small lattices, the validation data folder, databases (delta, vehicle)."""
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
@@ -9,6 +10,37 @@ from vlm import delta_wing
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 ALPHA10 = math.radians(10.0)
+
+
+@dataclass
+class Run:
+    """A command's exit status and what it printed."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+
+    def json(self):
+        """The one strict JSON object of stdout (NaN and Infinity refused, as a strict reader would)."""
+        import json
+
+        def bad(c):
+            raise ValueError(f"non-strict JSON constant {c}")
+        return json.loads(self.stdout, parse_constant=bad)
+
+
+@pytest.fixture
+def wig(capsys):
+    """The `wig` command line called in-process (the tests of the process itself run it as one):
+    wig("steady", "--json") -> Run(returncode, stdout, stderr)."""
+    from pipelines.cli import main
+
+    def run(*args) -> Run:
+        capsys.readouterr()
+        rc = main([str(a) for a in args])
+        cap = capsys.readouterr()
+        return Run(rc, cap.out, cap.err)
+    return run
 
 
 @pytest.fixture(scope="session")

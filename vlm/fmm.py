@@ -27,20 +27,17 @@ starting-wake segment does not make every point near it a near pair.
 
 The result equals `vlm.kernels.segment_velocity` (cutoff core) to the FMM
 tolerance, because that core is a capsule around each segment: beyond 3
-lengths the direct kernel follows the singular law too (with the cylinder
-around the whole line it once had, the two differed by 3e-3 of the largest
-velocity on a rolled wake).
+lengths the direct kernel follows the singular law too.
 
 Contents
 --------
 - `segment_velocity_fmm(points, seg_a, seg_b, gamma, rc, tol, near_factor, max_length)`
 - `FMM_DEFAULTS`: tolerance and near-field factor (those of `UnsteadySettings`).
+- `split_segments(seg_a, seg_b, gamma, max_length)`: segments cut into pieces of at most max_length.
 
-Speed (`benchmarks/bench_free_wake.py`, 2-core AMD EPYC): with fmm3dpy 2.1.0's
-PyPI wheel (generic x86-64, one thread) the FMM costs 160x the direct numba
-sum at 1e3 wake panels and 9x at 3e4; it grows like N, the direct sum like
-N^2, so they would cross near 2.5e5 panels, but at 1e5 panels the FMM's 1.6M
-charges ran out of 24 GiB. Hence the time march leaves it off by default.
+Speed: `benchmarks/bench_free_wake.py` against the direct sums on the machine it runs on; on
+2 cores the FMM of fmm3dpy's wheel did not pay below 3e4 wake panels, hence the time march leaves
+it off by default (docs/notes/free-wake-far-field.md).
 """
 
 from __future__ import annotations

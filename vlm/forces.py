@@ -24,6 +24,12 @@ Contents
   leading-edge-separated loads: the suction rotated onto the wing's normal.
 - `coefficients(loads, ...)` (wind axes from `frames`).
 - `trefftz_drag(...)`: induced drag from the Trefftz plane, images included.
+- `segment_midpoints(lattice)`, `segment_strengths(lattice, gamma)`: the unique segments'
+  midpoints and net strengths; `add_loads(a, b)`: two loads summed.
+- `EdgeSuction`: a lattice's strip suction (`leading_edge_suction`'s result);
+  `with_le_separation(model, ...)`: the two integrations with the leading-edge model applied;
+  `checked_le_model(value, allowed, where)`: a leading-edge model's name checked;
+  `MIN_ANALOGY_SWEEP_DEG`: the least leading-edge sweep the analogy takes.
 """
 
 from __future__ import annotations

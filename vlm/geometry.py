@@ -27,6 +27,7 @@ Contents
   (format documented in `data/README.md`); `geometry_from_text(text, source, ...)`: the same
   from the file's text (a database's stored geometry).
 - `GEOMETRY_SCHEMA`: the keys of every table of a geometry file and the type each takes.
+- `spacing(n, kind, cluster)`: panel edges in [0, 1] (`SPACINGS`: uniform, cosine).
 """
 
 from __future__ import annotations

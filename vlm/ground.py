@@ -11,7 +11,8 @@ Contents
 --------
 - `ground_normal(pitch, roll)`: lambda from the attitude [rad] (from `frames`).
 - `Ground`: lambda, h and the height point; `plane`, `heights`, `images`.
-- `ground_from_attitude(lattice, h, pitch, roll, height_point)`.
+- `ground_from_attitude(lattice, h, pitch, roll, height_point)`: the ground at h [m] of a point;
+  `ground_at_h_over_c(lattice, h_over_c, pitch, roll, height_point)`: at h/c of it.
 - `check_clearance(lattice, ground, min_clearance)`.
 """
 

@@ -27,16 +27,10 @@ r1.r2)) loses digits beside long segments). Two vortex cores of radius rc:
 Inside the numba kernels a smooth core is passed as a negative radius -rc; the
 public functions take `core="cutoff"` or `"smooth"` and a positive rc.
 
-Speed: on 2 cores the influence-matrix kernel evaluates 5-7e8 segments per
-second, 1.1-1.2x a plain numba ring kernel timed in the same run
-(`benchmarks/bench_steady.py`, section 1b). What the plain kernel does not
-have: each ring's corners, segment vectors r0 and |r0|^2 read into registers
-before the target loop, one corner norm shared by its two segments, one
-division per segment, and one formula for both cores (a branch on the core
-cost a third of the speed). A lattice's own matrix is assembled by its unique
-segments instead (`lattice_normalwash_matrix`: a segment shared by two rings is
-evaluated once, node vectors shared, the image in the same pass): 67 ms against
-the ring kernel's 92 ms for the reference vehicle's 2352 rings with their image.
+Speed: `benchmarks/bench_steady.py` times the influence-matrix kernel against a plain numba
+ring kernel (`benchmarks/reference_kernel.py`) in the same run. A lattice's own matrix is assembled
+by its unique segments (`lattice_normalwash_matrix`: a segment shared by two rings is evaluated
+once, the image in the same pass).
 
 The ground plane is {r : lambda . r = d} in body axes (lambda pointing into
 the ground, any length: the homogeneous extension used by the attitude
@@ -61,7 +55,9 @@ Contents
   equivalent sources)
 - `reflect_points(points, plane)`
 - `_quadrature_near_correction`: the near field of the FMM (`vlm.fmm`).
-- numpy twins of each, suffixed `_numpy`.
+- numpy twins of each, suffixed `_numpy`: `segment_velocity_numpy`, `ring_velocity_numpy`,
+  `ring_normalwash_matrix_numpy`, `grid_velocity_numpy`, `point_vortex_velocity_numpy`,
+  `reflect_points_numpy`.
 """
 
 from __future__ import annotations

@@ -18,7 +18,12 @@ Contents
 - `SteadySystem` / `assemble(lattice, ground, wake_direction, settings)`:
   the factorised influence matrix of one configuration; solves several
   right-hand sides (`rhs_flight`, `rhs_unit`) per factorisation.
-- `SteadyResult` / `solve_steady(lattice, flight, ground, settings)`.
+- `SteadyResult` / `solve_steady(lattice, flight, ground, settings)`;
+  `loads_from_gamma(system, flight, gamma, moment_point)`: both integrations of a solution.
+- `build_wake(lattice, direction, length, ground)`, `wake_direction(flight, kind)`,
+  `influence_matrix(lattice, wake, ground, rc)`, `wake_normalwash(...)`: the pieces of `assemble`.
+- `machine_memory()`, `solve_memory(n_rings)`, `check_memory(n_rings, budget)`: a solve's
+  memory against a budget (default `MEMORY_FRACTION` of the machine's).
 """
 
 from __future__ import annotations

@@ -36,6 +36,8 @@ Contents
 - `UnsteadySettings`: time step, wake model, clearances, cores.
 - `UnsteadyResult`: the time series (t, h/c, coefficients of both integrations).
 - `march(lattice, kinematics, settings, progress)`: the solver.
+- `step_count(kinematics, settings, c_ref)`: the steps and dt of a march;
+  `largest_step(lattice)`, `fewest_steps_per_chord(lattice, c_ref)`: the time-step limit.
 """
 
 from __future__ import annotations
@@ -154,127 +156,55 @@ LE_MODELS = (None, "suction_analogy", "free_sheets")
 
 @dataclass(frozen=True)
 class UnsteadySettings:
-    """Settings of the time march.
+    """Settings of the time march (each refused at construction when out of its range).
 
-    steps_per_chord : time steps per reference chord travelled (V dt = c / n);
-        V dt may not exceed the largest trailing-edge panel chord.
-    free_wake : convect the wake with the local velocity (else prescribed).
-    impulsive_start : start from rest instead of the steady solution.
-    min_clearance_over_c : no lattice point may come closer to the ground.
-    core_radius_over_c : Biot-Savart cutoff of the lattice and prescribed wake.
-    wake_core_radius_over_c : core radius of the free-wake convection velocities and of the
-        leading-edge sheets.
-    wake_floor_over_c : lowest height of a free-wake node.
-    start_wake_chords : length of the steady starting wake [reference chords].
-    ground : False flies in free air (no images; heights are only labels).
-    merge_after_chords : a prescribed wake's rows farther behind than this many
-        chords travelled are merged for the induced velocities, in blocks of 4, 4,
-        8, 8, 16, ... rows (None: every row exact). On the Fig. 2b descent this
-        changes CL by < 1e-6 and halves the march's cost. With a free wake it is
-        the near distance of `free_wake_far_field`.
-    free_wake_far_field : a free wake's far field approximated where it is smooth
-        (False, or merge_after_chords None: every sum direct); `_FarField`, a Chebyshev
-        grid over the lattice's box (10 x 12 nodes on a flat lattice):
-        - the lattice sees the wake's rows farther than merge_after_chords behind the
-          trailing edge (every node of theirs at least that far from the box) through the
-          interpolant: they are summed at the grid's nodes, not at every collocation point
-          and segment midpoint;
-        - those far wake nodes see the lattice as point vortices at the grid's nodes
-          (equivalent sources; not with the sheets' smooth core, which changes the far field);
-        - the wake's velocity at its own nodes takes, for each band of 128 nodes, the rows
-          farther than merge_after_chords from the band (its image's: farther in distance)
-          merged as a prescribed wake's are (`_RowMerge`).
-        Accuracy on the Fig. 2b descent (16 x 32, 16 steps per chord): the interpolant
-        1.4e-9 V from the direct sum; the merged rows a median of 5e-5, at most 3e-4, of the
-        largest node velocity. CL, CD and Cm stay within 6.9e-6, 4.0e-6 and 5.9e-6 of the
-        direct sums (9.6e-6 of CL, 1.2e-5 of Cm) at every step. That is the march's own
-        floor: round-off alone (summing without `mirror_symmetry`) moves them by 4.4e-6,
-        2.5e-6 and 3.6e-6, because the kernels zero a point beyond a segment's end within
-        1e-6 rad of its line (`vlm.kernels.ALIGNED`), a jump of 1e-6 of a neighbour's
-        velocity as a wake node line bends through it. The march takes about half the
-        direct one's time.
-    le_separation : flow at the sharp leading edges. None: attached.
-        "suction_analogy": separated, with Polhamus' vortex lift, the suction of
-        the instantaneous solution rotated onto the normal at each step
-        (`vlm.forces.suction_analogy`; quasi-steady vortex, images included); the
-        ring strengths and the wake are those of attached flow. Validated with
-        `pipelines.validation.le_separation_delta` against Polhamus' measurements:
-        AR 1 (5-20 deg) and AR 2 (6-15 deg) deltas 3.4-7.6% above them.
-        "free_sheets": EXPERIMENTAL, not validated. Also shed free sheets from the
-        sharp leading edges (after Mook's unsteady VLM for delta wings,
-        separation lines assigned: the front segments of the first row of
-        rings outboard of `le_sheet_start`); needs free_wake. The sheet's edge
-        row is seen with the lattice core where the lattice is (boundary
-        condition, loads), so it cancels the front segments it continues
-        exactly; elsewhere the sheets are seen through the smooth core
-        (`sheet_core`), as is the lattice by the wake and sheet nodes, so that
-        nodes rolling up past collocation points change the velocities there
-        continuously (with the cutoff core the lift jumped by 0.9 from step to
-        step on an 8 x 16 AR-1 delta at 15 deg; smooth: 0.03). Measured with
-        `pipelines.validation.le_separation_delta` (16 x 32 uniform, 16 steps
-        per chord, mean CL over the 10th chord after the steady attached start, free
-        air), against Polhamus' experiments (TN D-3767): AR 1 at 5, 10, 15,
-        20 deg: +14%, +10%, +16%, +7% (0.3-7% above his suction analogy);
-        AR 2 at 6, 9, 12, 15 deg: +50%, +45%, +26%, +30%, with the lift
-        varying by up to 0.24 within the chord. Not converged in the
-        modelling parameters either: a sheet core of 0.04 c instead of 0.02 c
-        gives AR 1 at 15 deg CL 0.34 instead of 0.56, and halving the step
-        +5%; the lift still creeps up by about 1% a chord after 6 chords. Hence
-        the command line refuses it. What goes wrong shows in the ring
-        strengths: after 8 chords the rings of a strip carry nearly one value
-        from the leading to the trailing edge (AR 2, 6 deg, y = 0.33 c: 0.42
-        everywhere, attached 0.014-0.054; AR 1, 15 deg, y = 0.21 c: 0.29-0.30,
-        attached 0.013-0.055), growing with the lift (AR 2, 6 deg: mean
-        leading-edge ring strength 0.15, 0.27, 0.33, 0.35 after 1, 2.5, 4.5, 8
-        chords), about twice the vortex circulation a slender-body estimate
-        gives. A suspect: a constant doublet on a strip, its sheet and its wake
-        strip induces almost nothing once the leading-edge bound vortex is
-        cancelled, so nothing holds the doublet level at the leading edge.
-        Pinning it at the apex alone (sheets from every ring, Gamma = 0 on the
-        two apex rings) did not cure it (AR 2, 6 deg: still +37%). Across the
-        span the strengths rise outboard on every row (AR 1, 15 deg, 12 x 24,
-        8 chords, trailing-edge row 0.195 at the centre to 0.240 near the tip;
-        attached 0.109 to 0.029), the signature of a vortex lying on the wing;
-        and along the edge the shed level saturates instead of growing like x
-        as conical flow has it (first shedding strip, x = 0.2 c: 0.142, against
-        0.25 outboard), so the sheet's inner free edge carries a strong vortex
-        down to the wing. Not an input error: a modelling gap (the measured
-        model is "suction_analogy").
-    le_sheet_start : no sheet leaves the leading-edge rings inboard of this
-        fraction of the semispan (their inner front corner closer to the
-        symmetry plane; a corner exactly there sheds), nor the rings touching
-        it. Near the apex a strip lattice cannot resolve the
-        leading-edge vortex: there the first-row rings span much of the local
-        semispan and carry strengths like those outboard, and the two sheets'
-        inner free edges, a few strips apart, form a vortex pair strong enough to
-        drive each other down through the wing (AR-1 delta, 16 x 32, 20 deg, sheets
-        from the second strip: CL jumps by 2.4 in the 5th chord); starting at 0.1
-        of the semispan removes it. The vortex that real wings carry there is
-        small.
-    max_steps : the most time steps a march accepts (a mistyped steps_per_chord is refused
-        before the first step, not run for hours).
-    sheet_core : vortex core of the leading-edge sheets ("smooth" or "cutoff",
-        radius wake_core_radius_over_c), also used for the lattice seen by the
-        free-wake nodes when the sheets are on.
-    fmm_above_wake_panels : once the trailing wake has more panels than this, its
-        velocities (wake on wake nodes, lattice on wake nodes, wake on lattice; images
-        included) are summed by the fast multipole method of `vlm.fmm` (fmm3dpy, the
-        'fmm' extra) instead of directly; None: always directly. Not with the
-        leading-edge sheets (their smooth core has no far-field expansion).
-        Default None: on a 2-core machine fmm3dpy 2.1.0's FMM (one thread) took 160x
-        to 9x the direct kernels' time from 1e3 to 3e4 wake panels (fitted crossover
-        2.5e5) and ran out of 24 GiB at 1e5 (`benchmarks/bench_free_wake.py` prints
-        the crossover of the machine it runs on).
-    fmm_tolerance : the FMM's requested precision (fmm3dpy eps).
-    fmm_near_factor : (target, segment) pairs closer than this many segment lengths
-        are summed exactly (`vlm.fmm`); 3 keeps the 4-point quadrature's error
-        below 1e-8 of a pair's velocity.
-    mirror_symmetry : with a lattice symmetric about y = 0 (its collocation points,
-        normals and segment midpoints mirrored to 1e-9 b), the height point on that
-        plane and zero roll, the flow is mirror symmetric: the wakes' velocities at
-        the lattice and the free wake's at its nodes are summed at the points with
-        y >= 0 and mirrored to the rest (`_Mirror`), half the work of the march's
-        largest sums.
+    steps_per_chord : time steps per reference chord travelled, V dt = c / n [16]; V dt may
+        not exceed the largest trailing-edge panel chord (`largest_step`).
+    free_wake : convect the wake with the local velocity, images included [False: prescribed,
+        convected with the free stream].
+    impulsive_start : start from rest [False: from the steady solution at the start pose].
+    min_clearance_over_c : no lattice point may come closer to the ground [0.01 c].
+    core_radius_over_c : Biot-Savart cutoff of the lattice and a prescribed wake [1e-6 c].
+    wake_core_radius_over_c : core of the free-wake convection and the leading-edge sheets [0.02 c].
+    wake_floor_over_c : lowest height of a free-wake node [1e-3 c].
+    start_wake_chords : length of the steady starting wake [30 chords].
+    ground : False flies in free air (no images; heights are only labels) [True].
+    merge_after_chords : a prescribed wake's rows farther behind than this are merged for the
+        induced velocities, in blocks of 4, 4, 8, 8, 16, ... rows [1 chord; None: every row
+        exact]; with a free wake, the near distance of `free_wake_far_field`. Changes the Fig.
+        2b descent's CL by less than 1e-6 (`tests/vlm/test_unsteady.py`).
+    free_wake_far_field : a free wake's far field approximated where it is smooth [True]: the
+        lattice sees the far wake rows through a Chebyshev interpolant over its box, far wake
+        nodes see the lattice as equivalent point vortices, and each band of wake nodes sees
+        the far rows merged (`_FarField`, `_RowMerge`). CL within 1e-5 of the direct sums on
+        the Fig. 2b free descent (`tests/validation`); the investigation:
+        docs/notes/free-wake-far-field.md.
+    le_separation : flow at the sharp leading edges [None: attached].
+        "suction_analogy": Polhamus' vortex lift, the suction of the instantaneous solution
+        rotated onto the normal at each step (`vlm.forces.suction_analogy`, images included);
+        the ring strengths and the wake stay those of attached flow. Within 12% of Polhamus'
+        AR-1 and AR-2 deltas (`pipelines.validation.le_separation`).
+        "free_sheets": EXPERIMENTAL, not validated: free sheets shed from the sharp leading
+        edges (after Mook's unsteady lattice; needs free_wake); +7% to +50% on the same points
+        and not converged in its parameters, hence refused by the command line
+        (docs/notes/free-leading-edge-sheets.md).
+    le_sheet_start : no sheet leaves the leading-edge rings inboard of this fraction of the
+        semispan, nor the rings touching it [0.1]: near the apex a strip lattice cannot resolve
+        the leading-edge vortex (the note above).
+    sheet_core : core of the leading-edge sheets, "smooth" or "cutoff" (radius
+        wake_core_radius_over_c); also the lattice's seen by the wake nodes with sheets ["smooth"].
+    max_steps : the most time steps a march accepts [20000]: a mistyped steps_per_chord is
+        refused before the first step, not run for hours.
+    fmm_above_wake_panels : above this many trailing-wake panels, the wake's velocities (images
+        included) are summed by the fast multipole method of `vlm.fmm` (fmm3dpy, the 'fmm'
+        extra) [None: always directly; `benchmarks/bench_free_wake.py` measures where it would
+        pay on the machine it runs on]; not with the leading-edge sheets.
+    fmm_tolerance : the FMM's requested precision (fmm3dpy eps) [1e-8].
+    fmm_near_factor : (target, segment) pairs closer than this many segment lengths are summed
+        exactly [3: the 4-point quadrature within 1e-8 of a pair's velocity beyond].
+    mirror_symmetry : with a lattice symmetric about y = 0, the height point on that plane and
+        zero roll, the wakes' velocities are summed at the points with y >= 0 and mirrored
+        (`_Mirror`) [True]; equal to the full sums to 2e-15 in the coefficients.
     """
 
     steps_per_chord: float = 16.0
@@ -822,9 +752,20 @@ def _aero_angles(v_b, speed):
     return math.atan2(v_b[2], v_b[0]), math.asin(np.clip(v_b[1] / speed, -1.0, 1.0))
 
 
+def largest_step(lattice) -> float:
+    """The largest V dt [m] a march of `lattice` takes: its largest trailing-edge panel chord (the
+    first shed wake row may not be longer than the panel it leaves)."""
+    return float(max(np.linalg.norm(g[-1] - g[-2], axis=-1).max() for g in lattice.grids))
+
+
+def fewest_steps_per_chord(lattice, c_ref: float) -> int:
+    """The fewest whole time steps per reference chord travelled that `largest_step` allows."""
+    return math.ceil(c_ref / largest_step(lattice) - 1e-9)
+
+
 def _check_time_step(lattice, dx):
     """V dt may not exceed the largest trailing-edge panel chord."""
-    limit = float(max(np.linalg.norm(g[-1] - g[-2], axis=-1).max() for g in lattice.grids))
+    limit = largest_step(lattice)
     if dx > limit * (1 + 1e-9):
         raise InputError(
             f"time step too large: V dt = {dx:.4g} m exceeds the trailing-edge panel chord {limit:.4g} m; "

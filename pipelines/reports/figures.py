@@ -7,7 +7,7 @@ Contents
 - `save_png(fig, path, dpi, title, caption)`: a figure to PNG through `frames.files.replacing`,
   its title and caption in the PNG's text chunks.
 - `png_caption(path)`: (title, caption) of such a PNG.
-- `finish(fig, path, title, caption)`: suptitle, caption line, tight layout, saved and closed.
+- `finish(fig, path, title, caption, bottom, wrap)`: title, caption line, layout, saved, closed.
 """
 
 from __future__ import annotations
@@ -45,13 +45,14 @@ def png_caption(path) -> tuple[str, str]:
     return info.get("Title", ""), info.get("Description", "")
 
 
-def finish(fig, path, title: str, caption: str) -> Path:
+def finish(fig, path, title: str, caption: str, bottom: float = 0.05, wrap: bool = False) -> Path:
     """The figure's title on top, its caption in small type at the bottom left (both also in the
-    PNG), laid out, written and closed."""
+    PNG; `bottom`: the figure fraction kept for it, `wrap`: wrapped to the figure's width), laid
+    out, written and closed."""
     plt = pyplot()
     fig.suptitle(title, fontsize=10)
-    fig.text(0.01, 0.005, caption, fontsize=7, ha="left", va="bottom")
-    fig.tight_layout(rect=(0, 0.05, 1, 0.95))
+    fig.text(0.01, 0.005, caption, fontsize=7, ha="left", va="bottom", wrap=wrap)
+    fig.tight_layout(rect=(0, bottom, 1, 0.95))
     save_png(fig, path, title=title, caption=caption)
     plt.close(fig)
     return Path(path)

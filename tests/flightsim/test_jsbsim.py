@@ -18,7 +18,7 @@ import pytest
 
 from frames.files import file_sha256
 from flightsim.jsbsim_export import FT, LBF, RHO_SLUG_FT3, export_jsbsim, model_program
-from pipelines import jsbsim_report as jrep
+from pipelines.validation import jsbsim as jrep
 from pipelines.paths import data_dir
 
 DB = data_dir() / "reference_vehicle.h5"
@@ -26,7 +26,9 @@ DB = data_dir() / "reference_vehicle.h5"
 
 @pytest.fixture(scope="module")
 def fm():
-    return jrep.flight_model(DB)[0]
+    from flightsim.dynamics import flight_model
+
+    return flight_model(DB)
 
 
 @pytest.fixture(scope="module")
@@ -173,24 +175,24 @@ def test_jsbsim_loads_equal_ours(fm, fdm):
 @needs_jsbsim
 @pytest.mark.parametrize("h_over_c", [1.0, 4.0])
 def test_jsbsim_trims_as_we_do(fm, fdm, h_over_c):
-    """JSBSim's own full trim, level at 40 m/s: alpha within 0.05 deg, elevator within 0.1 deg,
-    throttle within 1% of ours (measured: 2.2e-4 deg, 1.7e-4 deg, 1.4e-5)."""
-    row = jrep.compare_trim(fm, fdm, h_over_c)[0]
-    d = row["differences"]
-    assert abs(d["alpha_deg"]) < 0.05 and abs(d["delta_e_deg"]) < 0.1 and abs(d["throttle_relative"]) < 0.01
+    """JSBSim's own full trim, level at 40 m/s: alpha, elevator and throttle within the validation's
+    tolerances of ours (0.05 deg, 0.1 deg, 1%; measured: 2.2e-4 deg, 1.7e-4 deg, 1.4e-5)."""
+    checks = jrep.trim_checks(jrep.compare_trim(fm, fdm, h_over_c)[0])
+    assert len(checks) == 3 and all(c.passed for c in checks), [(c.name, c.measured_text) for c in checks]
 
 
 @pytest.mark.slow
 @needs_jsbsim
 @pytest.mark.parametrize("h_over_c", [1.0, 4.0])
 def test_jsbsim_flies_the_pitch_rate_disturbance_as_we_do(fm, fdm, h_over_c):
-    """From each code's trim, 0.8 rad/s pitch rate added, 10 s: height and alpha within 1% of
-    their excursion (measured 0.15% and 0.08% at h/c 1); the run stays in the envelope."""
+    """From each code's trim, 0.8 rad/s pitch rate added, 10 s: height and alpha within the
+    validation's tolerance (1%) of their excursion (measured 0.15% and 0.08% at h/c 1); the run
+    stays in the envelope."""
     r = jrep.compare_history(fm, fdm, h_over_c)
     assert r["end"] == "t_end"
     assert r["differences"]["h_cg"]["excursion"] > 1.0  # a real disturbance: metres of climb
-    for key in ("h_cg", "alpha"):
-        assert r["differences"][key]["relative"] < 0.01, (key, r["differences"][key])
+    (check,) = jrep.history_checks(r)
+    assert check.passed, (check.measured_text, r["differences"])
 
 
 @pytest.mark.slow

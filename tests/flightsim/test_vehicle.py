@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from flightsim.vehicle import CONTROL_COEFFICIENTS, CONTROL_TERMS, G0, VehicleError, load_vehicle, paper_inertia
-from pipelines.derivatives import PAPER_TABLE2, longitudinal_derivatives
+from pipelines.studies.derivatives import PAPER_TABLE2, longitudinal_derivatives
 from pipelines.regen import read_vehicle_file
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -49,7 +49,7 @@ def test_flight_data_are_the_papers(vehicle, vehicle_lattice):
 def test_free_air_derivatives_are_table_2(vehicle_lattice):
     """The file was chosen for these: CL_alpha 3.47, Cm_alpha -0.70 and Cm_q -4.20 per q c/(2V)
     (-2.10 per q c/V, see the file's header); within 10% (measured 3.550, -0.688, -1.992)."""
-    d = longitudinal_derivatives(vehicle_lattice, None, height_point="cg")
+    d = longitudinal_derivatives(vehicle_lattice, math.inf, height_point="cg")
     print(f"free air: CL_alpha {d['CL_alpha']:.3f}, Cm_alpha {d['Cm_alpha']:.3f}, Cm_q {d['Cm_q']:.3f} per q c/V")
     t = PAPER_TABLE2["inf"]
     assert d["CL_alpha"] == pytest.approx(t["CL_alpha"], rel=0.10)

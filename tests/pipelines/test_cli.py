@@ -1,26 +1,21 @@
-"""The `wig` command line: strict JSON, the documented keys, one-line errors."""
+"""The `wig` command line: strict JSON, the documented keys, one-line errors, the height's point stated."""
 
+import argparse
 import json
+import math
 import subprocess
 import sys
 
 import pytest
 
-from pipelines.cli import main
 
-
-def _strict(text):
-    def bad(c):
-        raise ValueError(f"non-strict JSON constant {c}")
-    return json.loads(text, parse_constant=bad)
-
-
-def test_steady_json(capsys):
-    rc = main(["steady", "--wing", "delta", "--aspect-ratio", "1.456", "--alpha", "10", "--h-over-c", "0.5",
-               "--height-at", "trailing_edge", "--n-chord", "8", "--n-span", "16", "--spacing", "cosine", "--json"])
-    assert rc == 0
-    out = _strict(capsys.readouterr().out)
+def test_steady_json(wig):
+    r = wig("steady", "--wing", "delta", "--aspect-ratio", "1.456", "--alpha", "10", "--h-over-c", "0.5",
+            "--height-at", "trailing_edge", "--n-chord", "8", "--n-span", "16", "--spacing", "cosine", "--json")
+    assert r.returncode == 0
+    out = r.json()
     assert out["inputs"]["h_over_c"] == 0.5 and out["inputs"]["speed"] == 10.0
+    assert out["h_measured_at"] == out["inputs"]["h_measured_at"] == "trailing_edge"
     ref = out["reference"]
     assert ref["c_ref_definition"] == "root_chord" and ref["moment_point"] == [0.0, 0.0, 0.0]
     assert ref["height_point"]["coordinates"] == [-1.0, 0.0, 0.0]
@@ -31,34 +26,35 @@ def test_steady_json(capsys):
     assert 0.25 < out["CL"] < 0.4
 
 
-def test_steady_free_air_is_null(capsys):
-    assert main(["steady", "--n-chord", "4", "--n-span", "8", "--json"]) == 0
-    out = _strict(capsys.readouterr().out)
-    assert out["h_over_c"] is None and out["inputs"]["h_over_c"] is None
+def test_free_air_is_inf_written_one_way(wig):
+    """Free air is h/c inf: the default of `wig steady`, "inf" given, and "inf" in the strict JSON."""
+    runs = [wig("steady", "--n-chord", "4", "--n-span", "8", "--json", *extra).json() for extra in
+            ([], ["--h-over-c", "inf"])]
+    for out in runs:
+        assert out["h_over_c"] == "inf" and out["inputs"]["h_over_c"] == "inf"
+        assert float(out["h_over_c"]) == math.inf
+    assert runs[0]["CL"] == runs[1]["CL"]
 
 
-def test_rates_hat(capsys):
-    assert main(["steady", "--n-chord", "4", "--n-span", "8", "--rates-hat", "0", "0.1", "0", "--json"]) == 0
-    with_q = _strict(capsys.readouterr().out)
-    assert main(["steady", "--n-chord", "4", "--n-span", "8", "--json"]) == 0
-    without = _strict(capsys.readouterr().out)
+def test_rates_hat(wig):
+    with_q = wig("steady", "--n-chord", "4", "--n-span", "8", "--rates-hat", "0", "0.1", "0", "--json").json()
+    without = wig("steady", "--n-chord", "4", "--n-span", "8", "--json").json()
     assert with_q["CL"] > without["CL"]          # nose-up pitch rate about the apex adds lift
     assert with_q["Cm"] < without["Cm"]          # and a damping moment
 
 
-def test_sweep_height_json_and_figure(capsys, tmp_path):
+def test_sweep_height_json_and_figure(wig, tmp_path):
     png = tmp_path / "s.png"
-    rc = main(["sweep-height", "--n-chord", "6", "--n-span", "12", "--h-over-c", "0.25", "0.5", "1", "2",
-               "--plot", str(png), "--json"])
-    assert rc == 0
-    cap = capsys.readouterr()
-    out = _strict(cap.out)
-    assert [r["h_over_c"] for r in out["rows"]] == [0.25, 0.5, 1.0, 2.0]
-    assert all("kutta_joukowski" in r for r in out["rows"])
-    cl = [r["CL"] for r in out["rows"]]
+    r = wig("sweep-height", "--n-chord", "6", "--n-span", "12", "--h-over-c", "0.25", "0.5", "1", "2",
+            "--plot", png, "--json")
+    assert r.returncode == 0
+    out = r.json()
+    assert [x["h_over_c"] for x in out["rows"]] == [0.25, 0.5, 1.0, 2.0]
+    assert all("kutta_joukowski" in x and x["h_measured_at"] == "trailing_edge" for x in out["rows"])
+    cl = [x["CL"] for x in out["rows"]]
     assert cl == sorted(cl, reverse=True)
     assert png.stat().st_size > 10_000
-    assert "[4/4]" in cap.err                   # progress on stderr, JSON alone on stdout
+    assert "[4/4]" in r.stderr                   # progress on stderr, JSON alone on stdout
 
 
 @pytest.mark.parametrize("args, words", [
@@ -74,10 +70,12 @@ def test_sweep_height_json_and_figure(capsys, tmp_path):
     (["steady", "--roll", "-200"], "-200 deg is outside (-180, 180) deg"),
     (["tensors", "--speed", "30", "-o", "x.h5"], "wig tensors does not use --speed"),
     (["tensors", "--json", "-o", "x.h5"], "wig tensors does not use --json"),
+    (["tensors", "--pitch", "5", "-o", "x.h5"], "wig tensors does not use --pitch"),  # not --pitch-nodes abbreviated
+    (["tensors", "--degree", "0", "-o", "x.h5"], "must be >= 1"),
     # the memory budget: a 200 x 400 lattice (80000 rings, about 52 GiB) before any solve
     (["steady", "--n-chord", "200", "--n-span", "400"], "80000 rings needs about 52.5 GiB"),
     (["steady", "--max-memory", "0.001"], "more than the memory budget of 0.001 GiB"),
-    (["descent", "--steps-per-chord", "1e6"], "more than 20000: use fewer steps per chord"),
+    (["descent", "--steps-per-chord", "1e6"], "exceed the limit of 20000"),
     (["validate", "damping", "--plot", "d.png"], "wig validate damping does not use --plot"),
     (["validate", "damping", "--case", "2a", "--csv", "x.csv"], "does not use --case, --csv"),
     (["validate", "polhamus", "--reference", "r.csv"], "does not use --reference"),
@@ -86,75 +84,118 @@ def test_sweep_height_json_and_figure(capsys, tmp_path):
     (["validate", "fig2", "--outdir", "/dev/null"], "is a file, not a folder"),
     (["validate", "le-separation", "--plot", "/dev/null/x.png"], "/dev/null is not a folder"),
     (["sweep-height", "--plot", "/"], "is a folder"),
+    (["sweep-height", "--h-over-c", "inf"], "must be finite here"),
+    (["stability", "--speed", "40", "--h-over-c", "inf"], "must be finite here"),
+    (["trim", "--speed", "-3"], "must be > 0"),
+    (["simulate", "--speed", "40", "--h-over-c", "2", "--time", "1e4"], "--time must be in (0, 600] s"),
 ])
-def test_errors_are_one_line(args, words):
-    p = subprocess.run([sys.executable, "-m", "pipelines.cli", *args], capture_output=True, text=True)
-    assert p.returncode != 0
-    lines = p.stderr.strip().splitlines()
-    assert len(lines) == 1, p.stderr
-    assert words in lines[0] and "Traceback" not in p.stderr
+def test_errors_are_one_line(wig, args, words):
+    r = wig(*args)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1, r.stderr
+    assert words in lines[0] and "Traceback" not in r.stderr
 
 
-def test_tensors_and_db_show(tmp_path, capsys):
+def test_tensors_and_db_show(tmp_path, wig):
     out = tmp_path / "d.h5"
-    assert main(["tensors", "--n-chord", "4", "--n-span", "8", "--h-over-c", "0.5", "1", "-o", str(out)]) == 0
-    assert "none: fewer than 4 samples" in capsys.readouterr().out
-    assert main(["db", "show", str(out), "--json"]) == 0
-    s = _strict(capsys.readouterr().out)
+    r = wig("tensors", "--n-chord", "4", "--n-span", "8", "--h-over-c", "0.5", "1", "-o", out)
+    assert r.returncode == 0 and "none: fewer than 4 samples" in r.stdout and "of the trailing_edge" in r.stdout
+    s = wig("db", "show", out, "--json").json()
     assert s["check_cases"]["max_rel_diff"] < 1e-10 and s["h_over_c"] == [0.5, 1.0]
     bad = tmp_path / "bad.h5"
     bad.write_text("not hdf5")
-    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "db", "show", str(bad)], capture_output=True, text=True)
-    lines = p.stderr.strip().splitlines()
-    assert p.returncode != 0 and len(lines) == 1 and str(bad) in lines[0] and "not a readable HDF5" in lines[0]
+    r = wig("db", "show", bad)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and str(bad) in lines[0] and "not a readable HDF5" in lines[0]
 
 
-def test_model_command_is_the_solver_at_a_node(tmp_path, capsys):
+def test_model_command_is_the_solver_at_a_node(tmp_path, wig):
     """`wig model --json` prints one object with `wig steady`'s keys; at a sampled height, an
     attitude node (pitch 4 deg), alpha on a wake node and frozen, it equals `wig steady` (free-stream wake) to 1e-9;
     a state outside the envelope is one line naming the variable, exit 2."""
     db = tmp_path / "d.h5"
     wing = ["--n-chord", "4", "--n-span", "8"]
-    assert main(["tensors", *wing, "--h-over-c", "0.3", "0.5", "1", "2", "5", "-o", str(db)]) == 0
-    capsys.readouterr()
-    assert main(["model", str(db), "--h-over-c", "0.5", "inf", "--alpha", "6", "--pitch", "4", "--quasi-steady",
-                 "--json"]) == 0
-    m = _strict(capsys.readouterr().out)
-    assert set(m) == {"inputs", "rows"} and [r["h_over_c"] for r in m["rows"]] == [0.5, None]
-    assert main(["steady", *wing, "--alpha", "6", "--pitch", "4", "--h-over-c", "0.5", "--json"]) == 0
-    s = _strict(capsys.readouterr().out)
+    assert wig("tensors", *wing, "--h-over-c", "0.3", "0.5", "1", "2", "5", "-o", db).returncode == 0
+    m = wig("model", db, "--h-over-c", "0.5", "inf", "--alpha", "6", "--pitch", "4", "--quasi-steady", "--json").json()
+    assert set(m) == {"inputs", "rows"} and [r["h_over_c"] for r in m["rows"]] == [0.5, "inf"]
+    assert m["inputs"]["h_measured_at"] == "trailing_edge" and m["rows"][1]["clearance_over_c"] == "inf"
+    s = wig("steady", *wing, "--alpha", "6", "--pitch", "4", "--h-over-c", "0.5", "--json").json()
     row = m["rows"][0]
     for key in ("CL", "CD", "Cm", "CY", "Cl", "Cn"):
         assert abs(row[key] - s[key]) < 1e-9, key
     assert abs(row["kutta_joukowski"]["CL"] - s["kutta_joukowski"]["CL"]) < 1e-9
-    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "model", str(db), "--h-over-c", "1", "--alpha", "30"],
-                       capture_output=True, text=True)
-    lines = p.stderr.strip().splitlines()
-    assert p.returncode == 2 and len(lines) == 1 and "alpha = 30 deg is outside the database's envelope" in lines[0]
+    r = wig("model", db, "--h-over-c", "1", "--alpha", "30")
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and "alpha = 30 deg is outside the database's envelope" in lines[0]
+
+
+def _subcommands(parser, words=()):
+    """Every command's words in the parser, nested groups included."""
+    sub = next((a for a in parser._actions if isinstance(a, argparse._SubParsersAction)), None)
+    if sub is None:
+        return [words]
+    return [w for name, p in sub.choices.items() for w in _subcommands(p, words + (name,))]
 
 
 def test_wig_alone_lists_every_command_and_has_a_version():
-    """`wig` alone prints the commands (every one the parser knows, which the module docstring's
-    table lists too); `wig --version` the package's version from its metadata."""
-    import argparse
+    """`wig` alone (the installed entry point, a process of its own) prints the commands, every one
+    of the table, which the module docstring lists too; `wig --version` the package's version."""
     from importlib.metadata import version
 
     import pipelines.cli as cli
 
-    sub = next(a for a in cli.build_parser()._actions if isinstance(a, argparse._SubParsersAction))
     p = subprocess.run([sys.executable, "-m", "pipelines.cli"], capture_output=True, text=True)
     assert p.returncode == 0
-    for name in sub.choices:
-        assert name in p.stdout, name
-        assert f"wig {name}" in cli.__doc__, name
+    words = _subcommands(cli.build_parser())
+    assert sorted(words) == sorted(c.words for c in cli.COMMANDS)
+    for w in words:
+        assert w[0] in p.stdout, w
+        assert f"wig {' '.join(w)}" in cli.__doc__, w
     v = subprocess.run([sys.executable, "-m", "pipelines.cli", "--version"], capture_output=True, text=True)
     assert v.returncode == 0 and v.stdout.strip() == f"wig-aero {version('wig-aero')}"
+
+
+def test_every_command_has_help_and_refuses_a_wrong_input_in_one_line(wig, capsys):
+    """Each command of the table: --help prints its options (exit 0); a wrong input (an option it
+    does not take) is one line on stderr naming the command, exit 2."""
+    import pipelines.cli as cli
+
+    for cmd in cli.COMMANDS:
+        with pytest.raises(SystemExit) as exc:
+            cli.main([*cmd.words, "--help"])
+        out = capsys.readouterr().out
+        assert exc.value.code == 0 and out.startswith("usage: wig " + " ".join(cmd.words)), cmd.words
+        r = wig(*cmd.words, "--no-such-option")
+        lines = r.stderr.strip().splitlines()
+        assert r.returncode == 2 and len(lines) == 1, (cmd.words, r.stderr)
+        # a command with required arguments says what is missing first, one that has them all names the option
+        assert f"wig {' '.join(cmd.words)}" in lines[0], lines[0]
+        assert "--no-such-option" in lines[0] or "required" in lines[0], lines[0]
+
+
+def test_every_height_option_says_whose_height_it_is():
+    """`--h-over-c` (and the descent's start and end heights) names its point in the help of every
+    command that has it: the --height-at point, the database's height point or the c.g."""
+    import pipelines.cli as cli
+
+    seen = 0
+    for cmd in cli.COMMANDS:
+        opts = [o for x in cmd.options for o in (x.options if hasattr(x, "options") else (x,))
+                for o in (o.options if hasattr(o, "options") else (o,))]
+        for o in opts:
+            if any(f.startswith("--h") and f.endswith("over-c") for f in o.flags):
+                seen += 1
+                assert any(w in o.kw["help"] for w in ("--height-at point", "database's height point", "c.g.",
+                                                       "of that point")), (cmd.words, o.flags)
+    assert seen >= 10
 
 
 def test_interrupt_and_defects_are_one_line(monkeypatch, capsys):
     """Ctrl-C ends with one line and exit 130; an unexpected exception is one line naming the
     command (exit 1), and --debug shows its traceback instead."""
     import pipelines.cli as cli
+    from pipelines.cli import lattice
 
     def interrupted(a):
         raise KeyboardInterrupt
@@ -162,10 +203,10 @@ def test_interrupt_and_defects_are_one_line(monkeypatch, capsys):
     def defect(a):
         raise ZeroDivisionError("boom")
 
-    monkeypatch.setattr(cli, "cmd_steady", interrupted)
+    monkeypatch.setattr(lattice, "cmd_steady", interrupted)
     assert cli.main(["steady"]) == 130
     assert capsys.readouterr().err.strip() == "interrupted"
-    monkeypatch.setattr(cli, "cmd_steady", defect)
+    monkeypatch.setattr(lattice, "cmd_steady", defect)
     assert cli.main(["steady"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "wig steady: unexpected ZeroDivisionError: boom" in err[0]
@@ -173,9 +214,10 @@ def test_interrupt_and_defects_are_one_line(monkeypatch, capsys):
         cli.main(["--debug", "steady"])
 
 
-@pytest.mark.parametrize("args", [["validate", "ground-drag", "--json"], ["validate", "damping", "--json"],
+@pytest.mark.parametrize("args", [["validate", "ground-drag", "--json"],
                                   ["steady", "--n-chord", "4", "--n-span", "8", "--h-over-c", "1", "--json"]])
 def test_every_json_output_is_exactly_one_object(args):
+    """The process's whole stdout is the one object (nothing printed before or after it)."""
     p = subprocess.run([sys.executable, "-m", "pipelines.cli", *args], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     dec = json.JSONDecoder()

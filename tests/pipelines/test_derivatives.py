@@ -5,7 +5,7 @@ from dataclasses import replace
 
 import pytest
 
-from pipelines.derivatives import PAPER_TABLE2, irodov, longitudinal_derivatives
+from pipelines.studies.derivatives import PAPER_TABLE2, irodov, longitudinal_derivatives
 from vlm import delta_wing
 
 
@@ -24,10 +24,10 @@ def test_moving_the_moment_point_forward_adds_cl_alpha_times_the_arm(delta):
     """Cm_alpha about a point dx ahead is Cm_alpha - dx/c CN_alpha: the pressure-jump force of a flat
     wing is normal to it, CN = CL / cos a, so CN_alpha = CL_alpha / cos a + CL sin a / cos^2 a (0.1%)."""
     ref = delta.reference
-    d0 = longitudinal_derivatives(delta, None, height_point="apex")
+    d0 = longitudinal_derivatives(delta, math.inf, height_point="apex")
     dx = 0.3 * ref.c_ref
     moved = replace(delta, reference=ref.with_moment_point((ref.moment_point[0] + dx, 0.0, 0.0), "ahead"))
-    d1 = longitudinal_derivatives(moved, None, height_point="apex")
+    d1 = longitudinal_derivatives(moved, math.inf, height_point="apex")
     shift = d1["Cm_alpha"] - d0["Cm_alpha"]
     a = math.radians(d0["alpha_deg"])
     cn_alpha = d0["CL_alpha"] / math.cos(a) + d0["CL"] * math.sin(a) / math.cos(a) ** 2
@@ -39,7 +39,7 @@ def test_moving_the_moment_point_forward_adds_cl_alpha_times_the_arm(delta):
 def test_ground_effect_derivatives_have_their_signs_and_converge_in_step(delta):
     """Nearer the ground the lift rises (CL_h < 0) and CL_alpha with it; halving the height step
     changes CL_h by less than 0.5% (a central difference, second order)."""
-    free = longitudinal_derivatives(delta, None, height_point="trailing_edge")
+    free = longitudinal_derivatives(delta, math.inf, height_point="trailing_edge")
     near = longitudinal_derivatives(delta, 0.5, height_point="trailing_edge")
     fine = longitudinal_derivatives(delta, 0.5, height_point="trailing_edge", d_h_over_c=0.005)
     print(f"CL_alpha {free['CL_alpha']:.4f} free, {near['CL_alpha']:.4f} at h/c 0.5; CL_h {near['CL_h']:.5f} "

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from pipelines import fig2
+from pipelines.studies import fig2
 from pipelines.cli import main
 
 
@@ -94,7 +94,9 @@ def test_descent_errors_are_one_line(args, words):
 def test_fig2_reference_csv_overlay(tmp_path):
     ref = tmp_path / "ref.csv"
     ref.write_text("# source: test\n# case: 2b\nh_over_c,CL,CD,Cm\n0.5,0.31,0.054,-0.19\n1.0,0.305,0.053,-0.187\n")
-    data = fig2.read_reference_csv(ref)
+    from pipelines.reports.fig2 import read_reference_csv
+
+    data = read_reference_csv(ref)
     assert list(data["h_over_c"]) == [0.5, 1.0]
     with pytest.raises(ValueError, match="unknown Fig. 2 case"):
         fig2.run_case("2z")

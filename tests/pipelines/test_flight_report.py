@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from conftest import DATA
-from pipelines.flight_report import flight_report, render, write_figures
+from pipelines.reports.flight import render, write_figures
+from pipelines.studies.flight import flight_report
 
 
 @pytest.fixture(scope="module")
@@ -18,7 +19,9 @@ def report():
 
 
 def test_figures_and_one_json_object(report, tmp_path):
-    assert json.loads(json.dumps(report, allow_nan=False))["vehicle"] == "reference_vehicle"
+    from frames.files import dumps
+
+    assert json.loads(dumps(report))["vehicle"] == "reference_vehicle"
     paths = write_figures(report, tmp_path)
     assert len(paths) == 7 and all(p.stat().st_size > 10_000 for p in paths)
     assert "root locus" in render(report)

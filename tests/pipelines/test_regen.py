@@ -158,9 +158,9 @@ def test_a_vehicle_database_trims_from_the_command_line(tmp_path):
     assert t.returncode == 0, t.stderr
     rows = json.loads(t.stdout)["rows"]
     ok = {(r["speed"], r["h_over_c"]): r for r in rows if "error" not in r}
-    assert set(ok) == {(40.0, None), (40.0, 1.2)}
-    assert ok[(40.0, 1.2)]["alpha_deg"] < ok[(40.0, None)]["alpha_deg"]
-    assert ok[(40.0, 1.2)]["throttle"] < ok[(40.0, None)]["throttle"] < 1.0
+    assert set(ok) == {(40.0, "inf"), (40.0, 1.2)}
+    assert ok[(40.0, 1.2)]["alpha_deg"] < ok[(40.0, "inf")]["alpha_deg"]
+    assert ok[(40.0, 1.2)]["throttle"] < ok[(40.0, "inf")]["throttle"] < 1.0
     assert all("more power than the engine has" in r["error"] for r in rows if r["speed"] == 75.0)
     turn = subprocess.run([sys.executable, "-m", "pipelines.cli", "trim", str(db), "--speed", "40", "--h-over-c", "2",
                            "--turn-rate", "2", "--json"], capture_output=True, text=True)

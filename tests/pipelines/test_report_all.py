@@ -8,7 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from pipelines import report_all
+from pipelines.reports import html as report_all
+from pipelines.results import CaseResult, Check
 
 ARTEFACTS = Path(__file__).resolve().parents[2] / "test-artefacts"
 
@@ -44,13 +45,13 @@ def _png(path):
 def _fake_stages(calls):
     def good(p, folder, reference_dir=None):
         calls.append("good")
-        return {"text": "a <text> to escape", "figures": [report_all.figure(_png(Path(folder) / "f.png"), "a figure")],
-                "tables": [report_all.table("numbers", ("x", "y"), [[1.0, 2.0], [3.0, None]])],
-                "checks": [report_all.check("good check", "1%", "5%", True)]}
+        return report_all.section("a <text> to escape", [report_all.table("numbers", ("x", "y"), [[1.0, 2.0], [3.0, None]])],
+                                  [report_all.figure(_png(Path(folder) / "f.png"), "a figure")],
+                                  CaseResult({}, [Check.below("good check", 0.01, 0.05, unit="%")]))
 
     def bad(p, folder, reference_dir=None):
         calls.append("bad")
-        return {"text": "", "figures": [], "tables": [], "checks": [report_all.check("bad check", "9%", "5%", False)]}
+        return report_all.section("", [], [], CaseResult({}, [Check.below("bad check", 0.09, 0.05, unit="%")]))
     return (("good", "A good stage", good), ("bad", "A failing stage", bad))
 
 
@@ -164,7 +165,7 @@ def test_the_lagrange_models_follow_the_march_as_the_paper_claims(coarse_report)
     _, rep = coarse_report
     rows = [c for c in rep["summary"] if "Lagrange model against the march" in c["name"]]
     assert len(rows) == 12
-    assert all(c["passed"] for c in rows), [(c["name"], c["measured"]) for c in rows if not c["passed"]]
+    assert all(c["passed"] for c in rows), [(c["name"], c["measured_text"]) for c in rows if not c["passed"]]
     fig2 = next(s for s in rep["sections"] if s["name"] == "fig2")
     assert len(fig2["tables"][0]["rows"]) == 2 * 2 * (1 + 1 + 3)  # (static, descent) x models x wings
 

@@ -13,8 +13,9 @@ import pytest
 
 from conftest import DATA
 from pipelines.regen import regen
-from pipelines.vehicle_figures import write_all
-from pipelines.vehicle_report import render, vehicle_report
+from pipelines.reports.vehicle_figures import write_all
+from pipelines.reports.vehicle import render
+from pipelines.studies.vehicle import vehicle_report
 
 HEIGHTS = [0.25, 0.32, 0.4, 0.5, 0.63, 0.8, 1.0, 1.5, 2.2, 3.5, 6.0]
 
@@ -32,16 +33,16 @@ def test_table2_of_the_model_is_the_lattice_it_was_built_from(coarse_report):
     frozen model's CL_alpha, Cm_alpha and Cm_q are the steady lattice's within 0.5%, CL_h within 2.5%
     (central differences of both); the report's dynamic Cm_q (the pitch rate turning the ground
     normal) departs from the frozen one in ground effect only."""
-    from pipelines.derivatives import longitudinal_derivatives
-    from pipelines.vehicle_report import _Context, database_lattice, model_derivatives
+    from pipelines.studies.derivatives import longitudinal_derivatives
+    from pipelines.studies.vehicle import VehicleContext, database_lattice, model_derivatives
 
     db, r = coarse_report
-    ctx = _Context(db, with_solver=False)
+    ctx = VehicleContext(db, with_solver=False)
     lat = database_lattice(ctx.ds)
     a5 = math.radians(5.0)
     worst = {}
     for key, h in (("inf", math.inf), ("1.0", 1.0), ("0.4", 0.4)):
-        s = longitudinal_derivatives(lat, None if math.isinf(h) else h, a5, "cg")
+        s = longitudinal_derivatives(lat, h, a5, height_point="cg")
         m = model_derivatives(ctx, h, a5, quasi_steady=True)
         assert m is not None, key
         assert (r["table2_alpha5"][key]["Cm_q"] == m["Cm_q"]) == (key == "inf"), key
@@ -79,8 +80,9 @@ def test_edge_suction_raises_the_lift_to_drag_ratio(coarse_report):
 def test_report_text_json_and_figures(coarse_report, tmp_path):
     """One strict JSON object; the text names Table 2's rows; eight PNG figures."""
     db, r = coarse_report
-    text = json.dumps(r, allow_nan=False)
-    assert json.loads(text)["vehicle"] == "reference_vehicle"
+    from frames.files import dumps
+
+    assert json.loads(dumps(r))["vehicle"] == "reference_vehicle"
     out = render(r)
     assert "Table 2" in out and "paper" in out and "Irodov" in out
     paths = write_all(r, tmp_path / "fig")

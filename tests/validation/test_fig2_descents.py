@@ -2,35 +2,34 @@
 
 import pytest
 
-from pipelines import fig2
+from pipelines.reports.fig2 import write_case
+from pipelines.studies import fig2
+from pipelines.validation.fig2 import time_step_checks
 
 pytestmark = pytest.mark.slow
 
 
 def test_fig2b_preset_converged_and_written(tmp_path):
     """Fig. 2b on a coarse lattice, attached and leading-edge separated: halving the time step (16 to
-    32 steps per chord) changes CL at h/c = 0.5 by < 1% and the sink-rate effect itself, a rate
-    effect, by < 6% attached (4.2% measured with the second-order dGamma/dt, 8.7% with the
-    first-order one) and < 8% separated (5.7%);
-    separation adds lift at every height; the CSVs and figure are written; the sink-rate effect is
-    reported with its sign for both flows."""
+    32 steps per chord) changes CL at h/c = 0.5 and the sink-rate effect itself, a rate effect, within
+    the validation's tolerances (measured 4.2% attached with the second-order dGamma/dt, 8.7% with
+    the first-order one; 5.7% separated); separation adds lift at every height; the CSVs and figure
+    are written; the sink-rate effect is reported with its sign for both flows."""
     kw = dict(n_chord=8, n_span=16, h_start=1.5)
     r1 = fig2.run_case("2b", steps_per_chord=16, **kw)
     r2 = fig2.run_case("2b", steps_per_chord=32, **kw)
     assert [e["flow"] for e in r2["sink_rate_effect"]] == ["attached", "le_separated"]
-    for e1, e2 in zip(r1["sink_rate_effect"], r2["sink_rate_effect"]):
-        d1, d2 = e1["dynamic"]["0.5"], e2["dynamic"]["0.5"]
-        s1, s2 = (e["dynamic_minus_quasi_steady"]["0.5"] for e in (e1, e2))
-        print(f"{e2['flow']}: dynamic CL at h/c 0.5, dt and dt/2: {d1:.5f} {d2:.5f}; sink-rate effect "
-              f"{s1:+.5f} {s2:+.5f}")
-        assert abs(d2 / d1 - 1) < 0.01
-        assert s2 > 0 and abs(s2 / s1 - 1) < (0.06 if e2["flow"] == "attached" else 0.08)
+    checks = time_step_checks("2b", r1, r2)
+    for c in checks:
+        print(f"{'pass' if c.passed else 'FAIL'}  {c.name}: {c.measured_text} ({c.tolerance_text})")
+    assert len(checks) == 4 and all(c.passed for c in checks)
+    assert all(e["dynamic_minus_quasi_steady"]["0.5"] > 0 for e in r2["sink_rate_effect"])
     att, sep = r2["sink_rate_effect"]
     assert sep["dynamic"]["0.5"] - att["dynamic"]["0.5"] > 0.05
     stat = {f: sorted((r["h_over_c"], r["CL"]) for r in r2["rows"] if r["flow"] == f and r["variant"] == "static")
             for f in fig2.FLOWS}
     assert all(s[1] > a[1] for a, s in zip(stat["attached"], stat["le_separated"]))
-    files = fig2.write_case(r2, tmp_path)
+    files = write_case(r2, tmp_path)
     assert {f.name for f in files} == {"fig2b_static.csv", "fig2b_quasi_steady.csv", "fig2b_dynamic.csv",
                                        "fig2b_static_le_separated.csv", "fig2b_quasi_steady_le_separated.csv",
                                        "fig2b_dynamic_le_separated.csv", "fig2b.png"}

@@ -4,7 +4,8 @@ experimental leading-edge sheets against the same experiments.
 References: Polhamus, NASA TN D-3767 (1966), Fig. 12 (data/validation/);
 Prandtl lifting line by Glauert's series with R. T. Jones' edge-velocity
 correction (Pearson & Jones, NACA Rep. 635, 1938); Wieselsberger (1922) ground
-factor 1 - sigma. Implementations of the theories: pipelines/theory.py.
+factor 1 - sigma. Implementations of the theories: pipelines/validation/theory.py.
+The tolerances are the validations' own (their checks); these tests read the verdicts.
 """
 
 import math
@@ -12,50 +13,43 @@ import math
 import numpy as np
 import pytest
 
-from pipelines.theory import lifting_line_rectangular, wieselsberger_factor
-from pipelines.validation import ground_induced_drag, polhamus_delta, rotary_damping
+from pipelines.reports.validation import polhamus_figure
+from pipelines.validation.damping import rotary_damping
+from pipelines.validation.ground_drag import ground_induced_drag
+from pipelines.validation.polhamus import polhamus_delta
+from pipelines.validation.theory import lifting_line_rectangular, wieselsberger_factor
 
 pytestmark = pytest.mark.slow
 
 
+def _holds(result):
+    for c in result.checks:
+        print(f"{'pass' if c.passed else 'FAIL'}  {c.name}: {c.measured_text} ({c.tolerance_text})")
+    assert result.status == 0 and not result.failed, result.message
+
+
 @pytest.fixture(scope="module")
-def polhamus(tmp_path_factory):
-    fig = tmp_path_factory.mktemp("fig") / "polhamus.png"
-    return polhamus_delta(figure=fig)
-
-
-def test_potential_lift_constant_below_slender_theory(polhamus):
-    """Kp < pi AR / 2 and Kp / (pi AR / 2) falls as AR grows (slender-wing theory is the AR -> 0 limit)."""
-    ratios = [w["Kp_over_slender"] for w in polhamus["wings"]]
-    print("Kp:", [round(w["Kp"], 4) for w in polhamus["wings"]], "Kp / (pi AR/2):", [round(r, 4) for r in ratios])
-    assert all(r < 1 for r in ratios)
-    assert ratios[0] > ratios[1] > ratios[2]
-
-
-def test_vortex_lift_constant_near_pi(polhamus):
-    """Polhamus' Kv from the lattice's leading-edge suction is about pi for slender deltas (his Fig. 6: 3.1-3.4)."""
-    for w in polhamus["wings"]:
-        assert 3.0 < w["Kv"] < 3.5
+def polhamus():
+    return polhamus_delta()
 
 
 def test_suction_analogy_matches_experiment(polhamus):
-    """CL = Kp sin a cos^2 a + Kv cos a sin^2 a within 10% of every measured point, 8 <= alpha <= 15 deg;
-    the attached-flow lattice stays below the data."""
-    worst = 0.0
-    for w in polhamus["wings"]:
-        assert len(w["points"]) >= 2
-        for p in w["points"]:
-            print(f"AR {w['aspect_ratio']}: alpha {p['alpha_deg']:5.2f}  CL exp {p['CL_measured']:.4f}  "
-                  f"analogy {p['CL_analogy']:.4f} ({100 * p['rel_error_analogy']:+.1f}%)  attached {p['CL_attached']:.4f}")
-            worst = max(worst, abs(p["rel_error_analogy"]))
-            assert abs(p["rel_error_analogy"]) < 0.10
-            assert p["CL_attached"] < p["CL_measured"]
-    print("largest |error| of the analogy:", worst)
+    """The suction analogy's CL within the validation's tolerance of every measured point, 8 <= alpha
+    <= 15 deg; Kv about pi; Kp below slender-wing theory; the attached lattice below the data."""
+    _holds(polhamus)
+    assert all(len(w["points"]) >= 2 for w in polhamus["wings"])
 
 
-def test_polhamus_figure_written(polhamus):
-    import os
-    assert os.path.getsize(polhamus["figure"]) > 20_000
+def test_potential_lift_constant_falls_toward_slender_theory(polhamus):
+    """Kp / (pi AR / 2) falls as AR grows (slender-wing theory is the AR -> 0 limit)."""
+    ratios = [w["Kp_over_slender"] for w in polhamus["wings"]]
+    print("Kp:", [round(w["Kp"], 4) for w in polhamus["wings"]], "Kp / (pi AR/2):", [round(r, 4) for r in ratios])
+    assert ratios[0] > ratios[1] > ratios[2]
+
+
+def test_polhamus_figure_written(polhamus, tmp_path):
+    path = polhamus_figure(polhamus, tmp_path / "polhamus.png")
+    assert path.stat().st_size > 20_000
 
 
 def test_lifting_line_reference_sane():
@@ -66,26 +60,19 @@ def test_lifting_line_reference_sane():
 
 def test_rotary_damping_against_lifting_line():
     """Roll damping (about the centre line) and pitch damping (about the leading edge) of a rectangular
-    AR-6 wing: independent of the rate step to 0.1%, within 10% of lifting line with Jones' correction."""
+    AR-6 wing: independent of the rate step, within the tolerance of lifting line with Jones' correction;
+    both damp."""
     r = rotary_damping()
-    ll = r["lifting_line"]
+    _holds(r)
     base = r["rows"][1]
-    for row in r["rows"]:
-        for k in ("Cl_p", "CL_q", "Cm_q"):
-            assert row[k] == pytest.approx(base[k], rel=1e-3)
-    for k in ("Cl_p", "CL_q", "Cm_q"):
-        print(f"{k}: lattice {base[k]:.4f}  lifting line {ll[k]:.4f}  ({100 * (base[k] / ll[k] - 1):+.1f}%)")
-        assert base[k] == pytest.approx(ll[k], rel=0.10)
     assert base["Cl_p"] < 0 and base["Cm_q"] < 0
 
 
 def test_ground_induced_drag_follows_wieselsberger():
-    """Rectangular AR-8 wing: CDi(h)/CDi(inf) at equal CL within 10% of 1 - sigma for h/b in [0.1, 0.5]."""
+    """Rectangular AR-8 wing: CDi(h)/CDi(inf) at equal CL within the tolerance of 1 - sigma for h/b in
+    [0.1, 0.5]."""
     r = ground_induced_drag()
-    for row in r["rows"]:
-        print(f"h/b {row['h_over_b']:.2f}: lattice {row['CDi_ratio']:.4f}  Wieselsberger {row['wieselsberger']:.4f} "
-              f"({100 * row['rel_error']:+.1f}%)")
-        assert abs(row["rel_error"]) < 0.10
+    _holds(r)
     assert float(wieselsberger_factor(0.1)) == pytest.approx(0.5151, abs=1e-4)
 
 
@@ -94,11 +81,15 @@ def test_le_separation_validation_table(tmp_path):
     8 x 16, 15 deg, 3 chords): its measured CL is Polhamus' points interpolated, the sheets' lift lies
     above the attached lattice's by at least half the suction analogy's vortex lift, and the CSV and
     figure are written."""
-    from pipelines.validation import le_separation_delta, read_polhamus
+    from pipelines.reports.validation import le_separation_figure, write_le_separation_csv
+    from pipelines.validation.le_separation import le_separation_delta
+    from pipelines.validation.polhamus import read_polhamus
     from vlm import InputError
 
     out = le_separation_delta(cases=((1.0, (15.0,)),), n_chord=8, n_span=16, chords=3.0, steps_per_chord=8.0,
-                              figure=tmp_path / "le.png", csv_path=tmp_path / "le.csv", model="free_sheets")
+                              model="free_sheets")
+    le_separation_figure(out, tmp_path / "le.png")
+    write_le_separation_csv(out, tmp_path / "le.csv")
     (r,) = out["rows"]
     pts = read_polhamus()[1.0]
     assert r["CL_measured"] == pytest.approx(np.interp(15.0, pts[:, 0], pts[:, 1]), rel=1e-12)

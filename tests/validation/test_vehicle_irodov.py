@@ -5,7 +5,7 @@ import pytest
 
 from aerodb import store
 from conftest import DATA
-from pipelines.derivatives import longitudinal_derivatives
+from pipelines.studies.derivatives import longitudinal_derivatives
 
 pytestmark = pytest.mark.slow
 

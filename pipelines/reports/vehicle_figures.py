@@ -1,8 +1,16 @@
-"""Figures of the vehicle report (`pipelines.vehicle_report`): the paper's Fig. 3 (three-view) and
+"""Figures of the vehicle study (`pipelines.studies.vehicle`): the paper's Fig. 3 (three-view) and
 Figs. 4-9 for the database's vehicle, and Irodov's criterion against height. Lines: the database
 model; open symbols: the steady lattice at the same point; black crosses: a user's reference
 curves (CSV files in the reference folder named after the figure: fig4.csv ... with columns x, y
-and an optional label)."""
+and an optional label).
+
+Contents
+--------
+- `write_all(result, out_dir, reference_dir)`: every figure of a `vehicle_report` result.
+- `three_view(ds, lattice, path)`, `fig4`, `fig5`, `fig6`, `fig7`, `fig8`, `fig9(data, path, reference_dir)`,
+  `irodov(rows, path, reference_dir)`: one figure each.
+- `reference_points(reference_dir, name)`: a user's reference curves; `COLOURS`.
+"""
 
 from __future__ import annotations
 
@@ -13,27 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .reports.figures import save_png
+from .figures import finish, pyplot
 
 COLOURS = ("C0", "C1", "C2", "C3", "C4")
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def _save(fig, path, title, caption):
-    fig.suptitle(title, fontsize=10)
-    fig.text(0.01, 0.005, caption, fontsize=7, ha="left", va="bottom", wrap=True)
-    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
-    save_png(fig, path, title=title, caption=caption)
-    _plt().close(fig)
-    return Path(path)
+    return finish(fig, path, title, caption, bottom=0.06, wrap=True)
 
 
 def reference_points(reference_dir, name) -> list[tuple[str, np.ndarray, np.ndarray]]:
@@ -93,7 +87,7 @@ def _hlabel(h):
 
 def three_view(ds, lat, path):
     """Fig. 3: top, side and front views of the lattice with the c.g., the height point and c_ref."""
-    plt = _plt()
+    plt = pyplot()
     ref = lat.reference
     name, hp_name = ds.attrs["vehicle"], ds.attrs["height_point"]
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.4), gridspec_kw={"width_ratios": [1.1, 1.1, 1.0]})
@@ -128,7 +122,7 @@ def three_view(ds, lat, path):
 
 
 def fig4(data, path, reference_dir):
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for k, s in enumerate(data["series"]):
         col = COLOURS[k]
@@ -159,7 +153,7 @@ def fig4(data, path, reference_dir):
 
 
 def fig5(data, path, reference_dir):
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.0))
     for s in data["series"]:
         ls = "-" if s["attitude_effect"] else "--"
@@ -175,7 +169,7 @@ def fig5(data, path, reference_dir):
 
 
 def fig6(data, path, reference_dir):
-    plt = _plt()
+    plt = pyplot()
     keys = ("Cx", "Cy", "Cz", "Cl", "Cm", "Cn")
     fig, axes = plt.subplots(2, 3, figsize=(13, 6.5))
     _series(axes.flat, data["series"], "phi_deg", keys, lambda s: _hlabel(s["h_over_c"]))
@@ -189,7 +183,7 @@ def fig6(data, path, reference_dir):
 
 
 def fig7(data, path, reference_dir):
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.0))
     for k, s in enumerate(data["series"]):
         for ax, key in zip(axes, ("CL", "CD", "Cm")):
@@ -203,7 +197,7 @@ def fig7(data, path, reference_dir):
 
 
 def fig8(data, path, reference_dir):
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.0))
     _series(axes, data["series"], "alpha_deg", ("CL_q", "Cm_q"), lambda s: _hlabel(s["h_over_c"]))
     _dress(axes, ("CL_q", "Cm_q"), "alpha [deg]", "fig8", reference_dir, "{} [per rad, q-hat = q c/V]")
@@ -215,7 +209,7 @@ def fig8(data, path, reference_dir):
 
 
 def fig9(data, path, reference_dir):
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.0))
     axes[0].plot(data["alpha_deg"], data["CL_q"], "-", color="C0", label="CL_q, model")
     if data["solver"]:
@@ -238,7 +232,7 @@ def fig9(data, path, reference_dir):
 
 
 def irodov(rows, path, reference_dir):
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(1, 1, figsize=(6.5, 4.0))
     h = [r["h_over_c"] for r in rows]
     ax.plot(h, [r["X_h_minus_X_alpha"] for r in rows], "o-", ms=3, label="X_h - X_alpha (model)")
@@ -258,7 +252,7 @@ def write_all(result, out_dir, reference_dir=None) -> list[Path]:
     """Every figure of a `vehicle_report` result into out_dir (the three-view from its database)."""
     from aerodb import store
 
-    from .vehicle_report import database_lattice
+    from ..studies.vehicle import database_lattice
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

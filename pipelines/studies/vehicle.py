@@ -10,15 +10,24 @@ on the axes, derivatives per radian; h/c is the height of the database's height 
 moments about the database's moment point (the c.g. of a vehicle file); CL_h = dCL/d(h/c),
 q-hat = q c / V.
 
-- `vehicle_report(db_path, out_dir, ...)` -> dict (the `--json` object), figures written to out_dir;
-- `render(result)` -> the text a terminal shows.
+Contents
+--------
+- `vehicle_report(db_path, with_solver, with_convergence, progress)`: the study, a `CaseResult`
+  with its checks (`vehicle_checks`, `TABLE2_TOLERANCE`); its figures and text:
+  `pipelines.reports.vehicle_figures`, `pipelines.reports.vehicle`.
+- `database_lattice(ds, refine)`: the lattice a database was built from.
+- `model_derivatives(ctx, h, alpha, ...)`, `table2(ctx, ...)`, `irodov_curve(ctx, ...)`, `fig4`,
+  `fig5`, `fig6`, `fig7`, `fig8`, `fig9(ctx, ...)`, `convergence(ctx, ...)`: the parts, on a
+  `VehicleContext`.
+- The study's settings: `FIG4_HEIGHTS`, `FIG5_HEIGHT`, `FIG6_HEIGHTS`, `FIG7_GAMMAS_DEG`,
+  `FIG8_HEIGHTS`, `FIG9_HEIGHT`, `TABLE2_HEIGHTS`, `TABLE2_SPEED`, `ALPHA_FIG_DEG`, `REFINEMENTS`,
+  `D_ALPHA`, `D_Q_HAT`.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -26,10 +35,11 @@ import numpy as np
 import frames
 from aerodb import store
 from aerodb.errors import ContactError, EnvelopeError
-from aerodb.model import Model
+from flightsim.dynamics import flight_model
 
+from ..progress import run_steps
+from ..results import CaseResult, Check
 from .derivatives import PAPER_TABLE2, X113_TABLE2, irodov, longitudinal_derivatives
-from .progress import run_steps
 
 #: heights of the paper's figures (h/c of the height point; inf: free air)
 FIG4_HEIGHTS = (0.167, 0.614, 2.792, math.inf)
@@ -45,37 +55,36 @@ ALPHA_FIG_DEG = 5.0
 REFINEMENTS = (0.5, 1.0, 2.0)
 #: steps of the model's central differences
 D_ALPHA, D_Q_HAT = math.radians(0.5), 0.01
+#: Table 2 in free air at the design point: CL_alpha, Cm_alpha, Cm_q against the paper's
+TABLE2_TOLERANCE = 0.10
 
 
 def database_lattice(ds, refine: float = 1.0):
     """The lattice a database was built from (its stored geometry file and panel counts), checked
     against the database's lattice points; refine multiplies the file's panel counts."""
-    from vlm import load_geometry
+    from vlm import geometry_from_text
 
     text = ds.attrs.get("geometry_file")
     if not text:
         raise ValueError(f"database {ds.attrs.get('vehicle', '?')!r} stores no geometry file (built by `wig tensors`?): "
                          "rebuild it with `wig regen GEOMETRY.toml`")
     counts = json.loads(ds.attrs.get("geometry_counts", "[null, null]"))
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / f"{ds.attrs.get('vehicle', 'vehicle')}.toml"
-        path.write_text(text)
-        lat = load_geometry(path, counts[0], counts[1], refine=refine)
+    lat = geometry_from_text(text, f"{ds.attrs.get('vehicle', 'vehicle')}.toml (stored in the database)", counts[0],
+                             counts[1], refine=refine)
     if refine == 1.0 and lat.all_points().shape[0] < ds.sizes["point"]:
         raise ValueError("the database's stored geometry does not give its lattice points: rebuild it with `wig regen`")
     return lat
 
 
-class _Context:
-    """What every piece of the report needs: the database, its model, vehicle, lattice."""
+class VehicleContext:
+    """What every piece of the study needs: the database, its flight model (model, vehicle), the
+    lattice (None without the solver), the height point and the lowest height."""
 
     def __init__(self, db_path, with_solver=True):
-        from flightsim.vehicle import vehicle_from_database
-
         self.path = Path(db_path)
         self.ds = store.load(self.path)
-        self.model = Model.from_dataset(self.ds)
-        self.vehicle = vehicle_from_database(self.ds)
+        self.flight = flight_model(self.ds)
+        self.model, self.vehicle = self.flight.aero.model, self.flight.vehicle
         self.lattice = database_lattice(self.ds) if with_solver else None
         self.c = self.model.c
         self.hp = self.ds.attrs["height_point"]
@@ -104,7 +113,7 @@ class _Context:
         return res if integration is None else res[integration]
 
 
-def model_derivatives(ctx: _Context, h, alpha, attitude_effect=True, quasi_steady=False) -> dict | None:
+def model_derivatives(ctx: VehicleContext, h, alpha, attitude_effect=True, quasi_steady=False) -> dict | None:
     """Table 2's derivatives of the model at h/c and alpha [rad], level flight (pitch = alpha):
     central differences in alpha (the attitude moving with it), q-hat and h/c (2% of it).
     The pitch rate turns the ground normal in body axes: Cm_q holds that attitude-rate term
@@ -115,7 +124,7 @@ def model_derivatives(ctx: _Context, h, alpha, attitude_effect=True, quasi_stead
     base, up, dn, qu, qd = c(), c(a=alpha + D_ALPHA), c(a=alpha - D_ALPHA), c(q=D_Q_HAT), c(q=-D_Q_HAT)
     if any(x is None for x in (base, up, dn, qu, qd)):
         return None
-    out = {"h_over_c": None if math.isinf(h) else h, "alpha_deg": math.degrees(alpha), "CL": base["CL"],
+    out = {"h_over_c": h, "alpha_deg": math.degrees(alpha), "CL": base["CL"],
            "CD": base["CD"], "Cm": base["Cm"],
            "CL_alpha": (up["CL"] - dn["CL"]) / (2 * D_ALPHA), "Cm_alpha": (up["Cm"] - dn["Cm"]) / (2 * D_ALPHA),
            "CL_q": (qu["CL"] - qd["CL"]) / (2 * D_Q_HAT), "Cm_q": (qu["Cm"] - qd["Cm"]) / (2 * D_Q_HAT)}
@@ -134,12 +143,10 @@ def model_derivatives(ctx: _Context, h, alpha, attitude_effect=True, quasi_stead
 
 def _trim_alpha(ctx, h) -> float | None:
     """Level-trim alpha [rad] at TABLE2_SPEED and h/c (None when it does not trim)."""
-    from flightsim.dynamics import DatabaseAerodynamics, FlightModel
     from flightsim.trim import TrimError, trim_level
 
-    fm = FlightModel(ctx.vehicle, DatabaseAerodynamics(ctx.model, ctx.vehicle.cg))
     try:
-        return float(trim_level(fm, TABLE2_SPEED, h * ctx.c).x[0])  # unknowns (alpha, delta_e, delta_T)
+        return trim_level(ctx.flight, TABLE2_SPEED, h * ctx.c).alpha
     except (TrimError, ValueError):
         return None
 
@@ -163,7 +170,7 @@ def table2(ctx, with_solver=True) -> dict:
             d["Cm_q_per_qc_2V"] = 2.0 * d["Cm_q"]
         out["model"][key] = d
         if with_solver:
-            s = longitudinal_derivatives(ctx.lattice, None if math.isinf(h) else h, alpha, ctx.hp)
+            s = longitudinal_derivatives(ctx.lattice, h, alpha, height_point=ctx.hp)
             s["Cm_q_per_qc_2V"] = 2.0 * s["Cm_q"]
             ctx.solves += 9
             out["solver"][key] = s
@@ -338,8 +345,8 @@ def convergence(ctx, refinements=REFINEMENTS) -> list[dict]:
         lat = database_lattice(ctx.ds, f)
         row = {"refine": f, "n_rings": int(lat.n_rings), "derivatives": {}}
         for key, h in TABLE2_HEIGHTS.items():
-            row["derivatives"][key] = longitudinal_derivatives(lat, None if math.isinf(h) else h,
-                                                               math.radians(ALPHA_FIG_DEG), ctx.hp)
+            row["derivatives"][key] = longitudinal_derivatives(lat, h, math.radians(ALPHA_FIG_DEG),
+                                                               height_point=ctx.hp)
             ctx.solves += 9
         rows.append(row)
     fine = rows[-1]["derivatives"]
@@ -354,7 +361,7 @@ def convergence(ctx, refinements=REFINEMENTS) -> list[dict]:
 def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = True, progress=None) -> dict:
     """The report's numbers (the `--json` object; `pipelines.vehicle_figures.write_all` draws
     its figures). progress(done, total, label) after each part."""
-    ctx = _Context(db_path, with_solver or with_convergence)
+    ctx = VehicleContext(db_path, with_solver or with_convergence)
     steps = [("Table 2", lambda: table2(ctx, with_solver)), ("Irodov", lambda: irodov_curve(ctx)),
              ("Fig. 4", lambda: fig4(ctx, with_solver)), ("Fig. 5", lambda: fig5(ctx, with_solver)),
              ("Fig. 6", lambda: fig6(ctx, with_solver)), ("Fig. 7", lambda: fig7(ctx, with_solver)),
@@ -377,7 +384,26 @@ def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = T
         "convergence": parts.get("lattice convergence"),
         "solver_solves": ctx.solves,
     }
-    return result
+    return CaseResult(result, vehicle_checks(result))
+
+
+def vehicle_checks(result: dict) -> list[Check]:
+    """Table 2 in free air at alpha 5 deg (the vehicle file's design point) against the paper's
+    (CL_alpha, Cm_alpha, Cm_q per q c/(2V)) within `TABLE2_TOLERANCE`; Irodov's X_h - X_alpha > 0
+    at every database height (alpha 5 deg)."""
+    free, paper = result["table2_alpha5"]["inf"], result["table2_paper"]["inf"]
+    pairs = (("CL_alpha", "CL_alpha"), ("Cm_alpha", "Cm_alpha"), ("Cm_q_per_qc_2V", "Cm_q"))
+    rel = {k: free[k] / paper[pk] - 1 for k, pk in pairs}
+    rows = [r for r in result["irodov"] if r["X_h_minus_X_alpha"] is not None]
+    least = min(rows, key=lambda r: r["X_h_minus_X_alpha"])
+    return [Check.below("Table 2 in free air at alpha 5 deg: CL_alpha, Cm_alpha, Cm_q against the paper",
+                        max(abs(v) for v in rel.values()), TABLE2_TOLERANCE, unit="%", source="the paper's Table 2",
+                        shown=", ".join(f"{k} {100 * v:+.1f}%" for k, v in rel.items()),
+                        why="the vehicle file's design point; Cm_q per q c/(2V)"),
+            Check.above(f"Irodov's criterion X_h - X_alpha > 0 at every database height (alpha {ALPHA_FIG_DEG:g} deg)",
+                        least["X_h_minus_X_alpha"], 0.0,
+                        shown=f"least {least['X_h_minus_X_alpha']:+.4f} at h/c {least['h_over_c']:.3g}",
+                        why="the height's aerodynamic centre ahead of the pitch's: height-stable")]
 
 
 def _table2_row(d):
@@ -385,56 +411,3 @@ def _table2_row(d):
         return None
     keys = ("alpha_deg", "CL", "CL_alpha", "CL_h", "Cm_alpha", "Cm_h", "Cm_q", "Cm_q_per_qc_2V", "X_h_minus_X_alpha")
     return {k: d.get(k) for k in keys}
-
-
-def render(result: dict) -> str:
-    """Table 2, the L/D maxima, Irodov's criterion and the convergence study as text."""
-    lines = [f"{result['database']}: aerodynamics of {result['vehicle']} (h at the {result['height_point']}, "
-             f"c_ref {result['c_ref']:.4g} m, database from h/c {result['lowest_h_over_c']:g})", "",
-             f"Table 2 at the level-trim alpha for {TABLE2_SPEED:g} m/s, and the model at alpha {ALPHA_FIG_DEG:g} deg "
-             "(\"model 5\": the design point of the vehicle file); per rad, CL_h = dCL/d(h/c), q-hat = q c/V, "
-             "Cm_q2V per q c/(2V)"]
-    head = f"{'h/c':>5} {'source':>8} {'alpha':>6} {'CL_a':>7} {'CL_h':>8} {'Cm_a':>7} {'Cm_h':>8} {'Cm_q':>7} " \
-           f"{'Cm_q2V':>7} {'Xh-Xa':>7}"
-    lines.append(head)
-
-    def f(v, w=7, p=3):
-        return f"{'-':>{w}}" if v is None else f"{v:>{w}.{p}f}"
-    for key in TABLE2_HEIGHTS:
-        for src, tab in (("model", result["table2"]), ("lattice", result["table2_solver"]),
-                         ("model 5", result["table2_alpha5"])):
-            d = tab.get(key)
-            if d is None:
-                if src == "model":
-                    lines.append(f"{key:>5} {src:>8}  outside the database")
-                continue
-            lines.append(f"{key:>5} {src:>8} {f(d['alpha_deg'], 6, 2)} {f(d['CL_alpha'])} {f(d['CL_h'], 8, 4)} "
-                         f"{f(d['Cm_alpha'])} {f(d['Cm_h'], 8, 4)} {f(d['Cm_q'])} {f(d['Cm_q_per_qc_2V'])} "
-                         f"{f(d['X_h_minus_X_alpha'])}")
-        for src, tab in (("paper", result["table2_paper"]), ("X-113", result["table2_x113"])):
-            d = tab[key]
-            x = None if key == "inf" else irodov(d)
-            lines.append(f"{key:>5} {src:>8} {'':>6} {f(d['CL_alpha'])} {f(d['CL_h'], 8, 4)} {f(d['Cm_alpha'])} "
-                         f"{f(d['Cm_h'], 8, 4)} {'':>7} {f(d['Cm_q'])} {f(x)}")
-    lines += ["", "L/D max (CD with CD_f), level flight: pressure jump (no leading-edge suction) | Kutta-Joukowski "
-                  "(rounded-edge suction); paper: about 7 out of ground effect, above 12 at h/c 0.167"]
-    for key, v in result["LD_max"].items():
-        w = result["LD_max_kutta_joukowski"][key]
-        rng = result["LD_alpha_range_deg"].get(key)
-        if v is None and w is None:
-            lines.append(f"  h/c {key:>6}: no lift inside the envelope" + (
-                f" (alpha {rng[0]:g} to {rng[1]:g} deg reachable, lifting above the zero-lift angle only)" if rng else ""))
-            continue
-        lines.append(f"  h/c {key:>6}: " + " | ".join("-" if x is None else
-                                                     f"{x['LD']:5.2f} at alpha {x['alpha_deg']:4.1f} deg" for x in (v, w)))
-    bad = [r for r in result["irodov"] if r["X_h_minus_X_alpha"] is not None and r["X_h_minus_X_alpha"] <= 0]
-    lines += ["", f"Irodov's criterion X_h - X_alpha > 0 (alpha {ALPHA_FIG_DEG:g} deg) at "
-              f"{len(result['irodov']) - len(bad)} of {len(result['irodov'])} database heights"
-              + (": fails at h/c " + ", ".join(f"{r['h_over_c']:.3g} ({r['X_h_minus_X_alpha']:+.3f})" for r in bad)
-                 if bad else "")]
-    if result.get("convergence"):
-        lines += ["", f"lattice convergence of Table 2 (steady lattice, alpha {ALPHA_FIG_DEG:g} deg): largest change "
-                      "against the finest lattice"]
-        for row in result["convergence"]:
-            lines.append(f"  x{row['refine']:<4g} {row['n_rings']:>5} rings: {row['largest_change_percent']:.2f}%")
-    return "\n".join(lines)

@@ -1,47 +1,14 @@
-"""The database commands' cases: querying a database's model, and the text of its summary.
+"""The text of the database commands: `wig model`'s rows and `wig db show`'s summary.
 
-- `query(model, h_over_c, alpha, beta, pitch, roll, rates_hat, ...)`: coefficients of the
-  model at heights over c_ref (inf: free air), both integrations, the keys of `wig steady`.
-- `render_query(file, inputs, rows)`, `render_summary(file, summary)`: their text.
+Contents
+--------
+- `render_query(file, inputs, rows)`: the model's coefficients at the states asked.
+- `render_summary(file, summary)`: a database's provenance, envelope, fits and check cases.
 """
 
 from __future__ import annotations
 
 import math
-
-import frames
-from aerodb.errors import ContactError, EnvelopeError
-
-
-def query(model, h_over_c, alpha: float, beta: float = 0.0, pitch: float | None = None, roll: float = 0.0,
-          rates_hat=(0.0, 0.0, 0.0), model_name: str = "full", wake: str | None = None,
-          quasi_steady: bool = False) -> list[dict]:
-    """Rows {"h_over_c" (None: free air), CL, CD, ..., gamma_deg, clearance_over_c,
-    "kutta_joukowski": {...}} of `aerodb.model.Model.loads` at unit speed; angles [rad], pitch
-    None: level flight. An envelope or contact error is re-raised with its h/c in front."""
-    pitch = frames.level_pitch(alpha, beta, roll) if pitch is None else pitch
-    lam = frames.ground_normal(pitch, roll)
-    v = frames.body_velocity(1.0, alpha, beta)
-    om = frames.dimensional_rates(rates_hat, 1.0, model.b, model.c)
-    rows = []
-    for h in h_over_c:
-        row = {"h_over_c": None if math.isinf(h) else h}
-        try:
-            for integ in ("pressure_jump", "kutta_joukowski"):
-                ld = model.loads(v, om, lam, h * model.c, model=model_name, integration=integ, wake=wake,
-                                 quasi_steady=quasi_steady)
-                if integ == "pressure_jump":
-                    row.update(ld.coefficients)
-                    row["gamma_deg"] = math.degrees(ld.gamma)
-                    row["clearance_over_c"] = None if math.isinf(ld.clearance) else ld.clearance / model.c
-                else:
-                    row["kutta_joukowski"] = ld.coefficients
-        except EnvelopeError as exc:
-            raise EnvelopeError(exc.variable, exc.value, *exc.range, exc.unit, prefix=f"h/c {h:g}: ") from None
-        except ContactError as exc:
-            raise ContactError(exc.index, exc.point, exc.surface, exc.clearance, prefix=f"h/c {h:g}: ") from None
-        rows.append(row)
-    return rows
 
 
 def render_query(file, inputs: dict, rows: list) -> str:
@@ -53,7 +20,7 @@ def render_query(file, inputs: dict, rows: list) -> str:
              f"{'Cm_KJ':>9}  {'gamma':>7}"]
     for r in rows:
         k = r["kutta_joukowski"]
-        h = "free air" if r["h_over_c"] is None else f"{r['h_over_c']:8.4g}"
+        h = "free air" if math.isinf(r["h_over_c"]) else f"{r['h_over_c']:8.4g}"
         lines.append(f"{h:>8}  {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f} {r['CY']:9.5f} {r['Cl']:9.5f} "
                      f"{r['Cn']:9.5f}   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}  {r['gamma_deg']:7.3f}")
     return "\n".join(lines)

@@ -8,7 +8,12 @@ full model the -dh/dt Ms^T nu and -dh/dt Mas^T nu terms (height derivative with
 the lag of the shed wake, `aerodb.tensors.sink_rate_tensors`, sampled at the
 descent's pitch), for the paper's model -dh/dt (Mh + Hh dlam)^T nu (the wake
 moving with the body, first order in attitude). The test asserts the full
-model within 20% of the march at h/c 0.5 and 1.
+model within 20% of the march (`TOLERANCE`), and the paper's model further off.
+
+Contents
+--------
+- `TOLERANCE`: the criterion of the full model's check.
+- `sink_rate_evidence(n_chord, n_span, heights, progress)`: the case, a `CaseResult`.
 """
 
 from __future__ import annotations
@@ -21,10 +26,14 @@ from aerodb.database import build_database
 from aerodb.model import Model
 from vlm import delta_wing
 
-from . import fig2
+from ..results import CaseResult, Check
+from ..studies import fig2
+
+#: the full model's sink-rate terms against the march's dynamic minus quasi-steady CL
+TOLERANCE = 0.20
 
 
-def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5), progress=None) -> dict:
+def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5), progress=None) -> CaseResult:
     """Rows of the march's and the models' sink-rate effect on CL at `heights` [h/c];
     progress(stage, k, n): stage "descent" (time steps) then "database" (unit problems)."""
     # the model's sink-rate terms are those of the attached (potential) flow; the solver's at the
@@ -54,16 +63,20 @@ def sink_rate_evidence(n_chord=16, n_span=32, heights=(0.5, 0.7, 1.0, 1.5), prog
         row["model_sink_rate_terms"] = row["full_model_sink_rate_terms"]
         row["gamma_deg"] = math.degrees(dyn["gamma"])
         rows.append(row)
-    return {"case": "2b descent, alpha 10 deg to the path, gamma -20 deg, theta -10 deg, h at the trailing edge",
-            "rows": rows}
-
-
-def render(out: dict) -> str:
-    """The text table of `sink_rate_evidence`."""
-    lines = [out["case"], "sink-rate effect on CL: the march's dynamic minus quasi-steady, the models' sink-rate terms",
-             f"{'h/c':>6} {'march':>10} {'full model':>11} {'ratio':>6} {'paper model':>12} {'ratio':>6}"]
-    for r in out["rows"]:
-        s_ = r["solver_dynamic_minus_quasi_steady"]
-        f_, p_ = r["full_model_sink_rate_terms"], r["paper_model_sink_rate_terms"]
-        lines.append(f"{r['h_over_c']:6.3g} {s_:+10.5f} {f_:+11.5f} {f_ / s_:6.2f} {p_:+12.5f} {p_ / s_:6.2f}")
-    return "\n".join(lines)
+    out = {"case": "2b descent, alpha 10 deg to the path, gamma -20 deg, theta -10 deg, h at the trailing edge",
+           "rows": rows}
+    ratio = {r["h_over_c"]: r["full_model_sink_rate_terms"] / r["solver_dynamic_minus_quasi_steady"] for r in rows}
+    paper = {r["h_over_c"]: r["paper_model_sink_rate_terms"] / r["solver_dynamic_minus_quasi_steady"] for r in rows}
+    hs = ", ".join(f"{h:g}" for h in heights)
+    return CaseResult(out, [
+        Check.below(f"Sink-rate terms of the full model against the march, Fig. 2b at h/c {hs}",
+                    max(abs(v - 1) for v in ratio.values()), TOLERANCE, unit="%",
+                    source="the march's dynamic minus quasi-steady CL",
+                    shown=", ".join(f"{100 * (v - 1):+.0f}% at {h:g}" for h, v in ratio.items())),
+        Check.above(f"Sink-rate terms: the march's sign (the ground lifts more as it nears), h/c {hs}",
+                    min(min(r["solver_dynamic_minus_quasi_steady"], r["full_model_sink_rate_terms"]) for r in rows),
+                    0.0, why="the least of the march's and the full model's effect"),
+        Check.above(f"Sink-rate terms: the paper's model further from the march than the full one, h/c {hs}",
+                    min(abs(paper[h] - 1) - abs(ratio[h] - 1) for h in ratio), 0.0,
+                    shown=", ".join(f"{100 * (v - 1):+.0f}% at {h:g}" for h, v in paper.items()),
+                    why="the paper's terms move the wake with the body, first order in attitude")])

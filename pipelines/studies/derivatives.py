@@ -13,6 +13,12 @@ central differences of the steady solver (pressure-jump integration, attached fl
   of the pitch centre. Table 2 of the paper gives +0.109 at h/c 1.
 
 Moments are about the lattice reference's moment point, on its c_ref.
+
+Contents
+--------
+- `longitudinal_derivatives(lattice, h_over_c, alpha, height_point=...)`: the steady lattice's.
+- `irodov(derivatives)`: X_h - X_alpha.
+- `PAPER_TABLE2`, `X113_TABLE2`: the paper's Table 2 and the X-113 values it quotes.
 """
 
 from __future__ import annotations
@@ -39,16 +45,16 @@ def _coefficients(lattice, h_over_c, alpha, q_hat, height_point, speed, settings
     ref = lattice.reference
     rates = (0.0, q_hat * speed / ref.c_ref, 0.0)
     flight = FlightCondition(speed, alpha, 0.0, rates, tuple(ref.moment_point))
-    ground = None if h_over_c is None else ground_at_h_over_c(lattice, h_over_c, alpha, 0.0, height_point)
+    ground = None if math.isinf(h_over_c) else ground_at_h_over_c(lattice, h_over_c, alpha, 0.0, height_point)
     return solve_steady(lattice, flight, ground, settings).coefficients["pressure_jump"]
 
 
-def longitudinal_derivatives(lattice, h_over_c: float | None, alpha: float = math.radians(5.0),
-                             height_point="cg", speed: float = 40.0, d_alpha: float = math.radians(0.5),
-                             d_q_hat: float = 0.01, d_h_over_c: float | None = None,
-                             settings: SteadySettings = SteadySettings()) -> dict:
-    """CL, Cm and the Table 2 derivatives at h/c (None: free air) and alpha [rad], level flight;
-    d_h_over_c defaults to 2% of h/c. Returns a dict with "X_h_minus_X_alpha" (None in free air)."""
+def longitudinal_derivatives(lattice, h_over_c: float, alpha: float = math.radians(5.0), *, height_point,
+                             speed: float = 40.0, d_alpha: float = math.radians(0.5), d_q_hat: float = 0.01,
+                             d_h_over_c: float | None = None, settings: SteadySettings = SteadySettings()) -> dict:
+    """CL, Cm and the Table 2 derivatives at h/c of `height_point` (inf: free air) and alpha [rad],
+    level flight; d_h_over_c defaults to 2% of h/c. Returns a dict with "X_h_minus_X_alpha" (None
+    in free air)."""
     def c(h=h_over_c, a=alpha, q=0.0):
         return _coefficients(lattice, h, a, q, height_point, speed, settings)
 
@@ -58,7 +64,7 @@ def longitudinal_derivatives(lattice, h_over_c: float | None, alpha: float = mat
     out = {"h_over_c": h_over_c, "alpha_deg": math.degrees(alpha), "CL": base["CL"], "Cm": base["Cm"],
            "CL_alpha": (up["CL"] - dn["CL"]) / (2 * d_alpha), "Cm_alpha": (up["Cm"] - dn["Cm"]) / (2 * d_alpha),
            "CL_q": (qu["CL"] - qd["CL"]) / (2 * d_q_hat), "Cm_q": (qu["Cm"] - qd["Cm"]) / (2 * d_q_hat)}
-    if h_over_c is None:
+    if math.isinf(h_over_c):
         out.update({"CL_h": 0.0, "Cm_h": 0.0, "X_h_minus_X_alpha": None})
         return out
     dh = 0.02 * h_over_c if d_h_over_c is None else d_h_over_c

@@ -10,8 +10,16 @@ JSBSim against `flightsim`:
   (JSBSim: Adams-Bashforth 4 at 1/240 s; ours: DOP853 at rtol 1e-9), height and alpha compared
   relative to their excursion, and a figure overlaying the two.
 
-`jsbsim_report(db_path, out_dir, progress)` -> dict (the `--json` object); `write_figures(result,
-out_dir)`; `render(result)` -> text; `random_states(fm, n, seed)` for the tests.
+Contents
+--------
+- `TOLERANCES`: the criteria of the checks; `SPEED`, `HEIGHTS`, `PITCH_RATE`, `HISTORY_TIME`,
+  `N_STATES`: the cases.
+- `jsbsim_report(db_path, out_dir, progress, histories)`: export and compare, a `CaseResult`.
+- `jsbsim_checks(result)`: its checks, of `loads_checks`, `trim_checks`, `history_checks`.
+- `random_states(fm, n, seed)`, `aero_loads(fm, x, controls)`, `compare_loads`, `compare_trim`,
+  `compare_history`: the pieces (the tests use them).
+
+Its figure and text: `pipelines.reports.jsbsim`.
 """
 
 from __future__ import annotations
@@ -21,8 +29,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import flight_cases as fc
-from .progress import run_steps
+from flightsim.dynamics import Q, flight_model
+
+from ..progress import run_steps
+from ..results import CaseResult, Check
+from ..studies.flight import history_row, simulate_case
 
 SPEED = 40.0
 HEIGHTS = (1.0, 4.0)
@@ -31,13 +42,6 @@ N_STATES = 50
 #: the issue's tolerances: loads 0.5% of q S (q S c_ref); trim alpha 0.05 deg, elevator 0.1 deg,
 #: throttle 1% (relative); histories 1% of the height's and alpha's excursion
 TOLERANCES = {"loads": 5e-3, "alpha_deg": 0.05, "delta_e_deg": 0.1, "throttle": 0.01, "history": 0.01}
-
-
-def flight_model(db_path):
-    """(FlightModel, Model) of a vehicle database, the attitude effect on, no added-mass inertia
-    (JSBSim's rigid body has none)."""
-    fm = fc.database_flight_models(db_path)[True]
-    return fm, fm.aero.model
 
 
 def random_states(fm, n: int = N_STATES, seed: int = 1):
@@ -98,9 +102,9 @@ def compare_trim(fm, fdm, h_over_c) -> dict:
     from flightsim.trim import trim_level
 
     ours = trim_level(fm, SPEED, h_over_c * fm.aero.c_ref)
-    js = jr.trim_level(fdm, SPEED, h_over_c * fm.aero.c_ref, alpha_guess=float(ours.state[10]))
+    js = jr.trim_level(fdm, SPEED, h_over_c * fm.aero.c_ref, alpha_guess=ours.alpha)
     row = {"h_over_c": h_over_c, "speed": SPEED,
-           "alpha_deg": [math.degrees(ours.state[10]), math.degrees(js["alpha"])],
+           "alpha_deg": [math.degrees(ours.alpha), math.degrees(js["alpha"])],
            "delta_e_deg": [math.degrees(ours.controls[0]), math.degrees(js["delta_e"])],
            "throttle": [float(ours.controls[3]), float(js["throttle"])]}
     row["differences"] = {"alpha_deg": row["alpha_deg"][1] - row["alpha_deg"][0],
@@ -114,12 +118,12 @@ def compare_history(fm, fdm, h_over_c) -> dict:
     from flightsim import jsbsim_run as jr
 
     row, _, js = compare_trim(fm, fdm, h_over_c)
-    _, ds = fc.simulate_case(fm, SPEED, h_over_c, HISTORY_TIME, (0.0, PITCH_RATE, 0.0))
+    _, ds = simulate_case(fm, SPEED, h_over_c, HISTORY_TIME, (0.0, PITCH_RATE, 0.0))
     x = js["state"].copy()
-    x[4] += PITCH_RATE
+    x[Q] += PITCH_RATE
     jr.set_state(fdm, x)
     js_h = jr.history(fdm, HISTORY_TIME)
-    ours = fc.history_row(f"h0/c {h_over_c:g}", ds)
+    ours = history_row(f"h0/c {h_over_c:g}", ds)
     t = np.asarray(ours["time"])
     diff = {}
     for key in ("h_cg", "alpha"):
@@ -136,7 +140,9 @@ def jsbsim_report(db_path, out_dir, progress=None, histories: bool = True) -> di
     from flightsim import jsbsim_run as jr
     from flightsim.jsbsim_export import export_jsbsim
 
-    fm, model = flight_model(db_path)
+    # the attitude effect on, no added-mass inertia: JSBSim's rigid body has none
+    fm = flight_model(db_path)
+    model = fm.aero.model
     root = Path(out_dir) / "jsbsim"
     state = {}
 
@@ -152,77 +158,46 @@ def jsbsim_report(db_path, out_dir, progress=None, histories: bool = True) -> di
     parts = run_steps(steps, progress)
     result = {"database": str(db_path), "vehicle": model.name, "export": parts["export"], "loads": parts["loads"],
               "trims": parts["trims"], "histories": parts["histories"], "tolerances": TOLERANCES}
-    result["passed"] = checks(result)
-    return result
+    return CaseResult(result, jsbsim_checks(result))
 
 
-def checks(result) -> dict:
-    """Each comparison against its tolerance (TOLERANCES): {name: bool}."""
-    t = TOLERANCES
-    ld = result["loads"]
-    out = {"loads": ld["max_force_over_qS"] <= t["loads"] and ld["max_moment_over_qSc"] <= t["loads"]}
-    for r in result["trims"]:
-        d = r["differences"]
-        out[f"trim h/c {r['h_over_c']:g}"] = (abs(d["alpha_deg"]) <= t["alpha_deg"] and abs(d["delta_e_deg"])
-                                              <= t["delta_e_deg"] and abs(d["throttle_relative"]) <= t["throttle"])
-    for r in result["histories"]:
-        out[f"history h0/c {r['h_over_c']:g}"] = all(v["relative"] <= t["history"] for v in r["differences"].values())
-    return out
+def jsbsim_checks(result) -> list[Check]:
+    """Each comparison against its tolerance (`TOLERANCES`): the loads (force and moment), each
+    trim's alpha, elevator and throttle, each history's height and alpha."""
+    return (loads_checks(result["loads"]) + [c for r in result["trims"] for c in trim_checks(r)]
+            + [c for r in result["histories"] for c in history_checks(r)])
 
 
-def plot_histories(result, path):
-    """Height change, alpha, theta and q against time: ours solid, JSBSim dashed, per start height."""
-    plt = fc._plt()
-    keys = (("h_cg", "c.g. height change [m]"), ("alpha", "alpha [deg]"), ("theta", "theta [deg]"), ("q", "q [rad/s]"))
-    fig, axes = plt.subplots(1, 5, figsize=(18, 3.8))
-    for k, row in enumerate(result["histories"]):
-        colour = fc.COLOURS[k % len(fc.COLOURS)]
-        t = np.asarray(row["ours"]["time"])
-        diff = np.interp(t, row["jsbsim"]["time"], row["jsbsim"]["h_cg"]) - np.asarray(row["ours"]["h_cg"])
-        axes[4].plot(t, 1e3 * diff, "-", color=colour, label=f"h0/c {row['h_over_c']:g}")
-        for src, style, label in ((row["ours"], "-", "flightsim"), (row["jsbsim"], "--", "JSBSim")):
-            for ax, (key, name) in zip(axes, keys):
-                y = np.asarray(src[key], float)
-                y = y - y[0] if key == "h_cg" else y
-                ax.plot(src["time"], np.degrees(y) if "deg" in name else y, style, color=colour,
-                        label=f"{label}, h0/c {row['h_over_c']:g}")
-    for ax, (_, name) in zip(axes, keys + ((None, "height, JSBSim - flightsim [mm]"),)):
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel(name)
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
-    axes[4].legend(fontsize=7)
-    worst = max((v["relative"] for r in result["histories"] for v in r["differences"].values()), default=0.0)
-    return fc._finish(fig, path, f"Pitch rate {PITCH_RATE:g} rad/s added to the level trim at {SPEED:g} m/s: "
-                      f"{result['vehicle']} in flightsim and in JSBSim",
-                      f"Each from its own trim; JSBSim AB4 at 1/240 s, flightsim DOP853; largest difference "
-                      f"{100 * worst:.2f}% of the excursion (height, alpha)")
+_SOURCE = "JSBSim 1.3"
 
 
-def write_figures(result, out_dir) -> list[Path]:
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    return [plot_histories(result, out / "jsbsim_pitch_rate.png")] if result["histories"] else []
+def loads_checks(ld: dict) -> list[Check]:
+    """The aerodynamic loads of `compare_loads` within TOLERANCES["loads"] of q S (q S c_ref)."""
+    return [Check.below(f"JSBSim: aerodynamic loads at {ld['states']} random states",
+                        max(ld["max_force_over_qS"], ld["max_moment_over_qSc"]), TOLERANCES["loads"], unit="%",
+                        source=_SOURCE,
+                        shown=f"force {ld['max_force_over_qS']:.1e} qS, moment {ld['max_moment_over_qSc']:.1e} qSc",
+                        why="largest difference of the force over q S and of the moment over q S c_ref")]
 
 
-def render(result) -> str:
-    ld = result["loads"]
-    ex = result["export"]
-    lines = [f"{result['database']}: {result['vehicle']} in JSBSim ({ex['aircraft']}: {ex['tables']} tables, "
-             f"{ex['rows']} rows, {ex['properties']} properties)", "",
-             f"loads at {ld['states']} random states: force within {ld['max_force_over_qS']:.2e} of q S, moment "
-             f"within {ld['max_moment_over_qSc']:.2e} of q S c_ref (tolerance {TOLERANCES['loads']:g})", "",
-             "level trim at 40 m/s            alpha [deg]          delta_e [deg]        throttle"]
-    for r in result["trims"]:
-        lines.append(f"  h/c {r['h_over_c']:<4g} ours / JSBSim   " + "   ".join(
-            f"{r[k][0]:8.4f} / {r[k][1]:8.4f}" for k in ("alpha_deg", "delta_e_deg", "throttle")))
-    lines.append("")
-    for r in result["histories"]:
-        d = r["differences"]
-        lines.append(f"pitch rate {PITCH_RATE:g} rad/s from h0/c {r['h_over_c']:g}: height within "
-                     f"{d['h_cg']['max_difference']:.4f} m ({100 * d['h_cg']['relative']:.2f}% of "
-                     f"{d['h_cg']['excursion']:.3f} m), alpha within {math.degrees(d['alpha']['max_difference']):.4f} "
-                     f"deg ({100 * d['alpha']['relative']:.2f}%); flightsim run: {r['end']}")
-    lines.append("")
-    lines.append("checks: " + ", ".join(f"{k} {'pass' if v else 'FAIL'}" for k, v in result["passed"].items()))
-    return "\n".join(lines)
+def trim_checks(r: dict) -> list[Check]:
+    """A trim of `compare_trim`: alpha, elevator and throttle within their TOLERANCES."""
+    t, d = TOLERANCES, r["differences"]
+    where = f"JSBSim: its own level trim at {r['speed']:g} m/s, h/c {r['h_over_c']:g}"
+    return [Check.below(f"{where}, alpha", abs(d["alpha_deg"]), t["alpha_deg"], unit="deg", source=_SOURCE,
+                        reference=r["alpha_deg"][0], shown=f"{d['alpha_deg']:+.1e} deg"),
+            Check.below(f"{where}, elevator", abs(d["delta_e_deg"]), t["delta_e_deg"], unit="deg", source=_SOURCE,
+                        reference=r["delta_e_deg"][0], shown=f"{d['delta_e_deg']:+.1e} deg"),
+            Check.below(f"{where}, throttle", abs(d["throttle_relative"]), t["throttle"], unit="%", source=_SOURCE,
+                        reference=r["throttle"][0], shown=f"{100 * d['throttle_relative']:+.3f}%")]
+
+
+def history_checks(r: dict) -> list[Check]:
+    """A history of `compare_history`: height and alpha within TOLERANCES["history"] of their
+    excursion."""
+    d = r["differences"]
+    return [Check.below(f"JSBSim: {HISTORY_TIME:g} s after {PITCH_RATE:g} rad/s pitch rate from h0/c "
+                        f"{r['h_over_c']:g}", max(v["relative"] for v in d.values()), TOLERANCES["history"], unit="%",
+                        source=_SOURCE, shown=f"height {100 * d['h_cg']['relative']:.2f}%, alpha "
+                                             f"{100 * d['alpha']['relative']:.2f}% of the excursion",
+                        why="largest difference over the run, relative to the excursion")]

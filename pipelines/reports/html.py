@@ -9,18 +9,22 @@ settings, the date and each stage's run time. The page needs no network.
 
 Stages (`STAGES`, in page order):
 
-- fig2: the paper's Fig. 2 descents (`pipelines.fig2`: static, quasi-steady, dynamic; attached,
-  and with the leading edges separated in the default preset) by the marched solver, and the
-  paper's and the full Lagrange model from each wing's database along them (the paper's claim:
-  within 6%);
+- fig2: the paper's Fig. 2 descents (`pipelines.validation.fig2`: static, quasi-steady, dynamic;
+  attached, and with the leading edges separated in the default preset) by the marched solver,
+  and the paper's and the full Lagrange model from each wing's database along them (the paper's
+  claim: within 6%);
 - convergence: the delta's steady coefficients against the lattice, the descent against the
-  time step;
+  time step (`pipelines.validation.convergence`);
 - polhamus, damping, ground-drag: the lattice against Polhamus' deltas, lifting-line rotary
   damping and Wieselsberger's ground-effect induced drag (`pipelines.validation`);
-- vehicle: the reference vehicle's Table 2, Irodov's criterion and Figs. 3-9 (`vehicle_report`);
-- flight: its flight mechanics, Figs. 10-15 and the paper's findings (`flight_report`);
-- jsbsim: the database flown in JSBSim against flightsim (`jsbsim_report`; skipped, and said so,
-  when JSBSim is not installed).
+- vehicle: the reference vehicle's Table 2, Irodov's criterion and Figs. 3-9
+  (`pipelines.studies.vehicle`);
+- flight: its flight mechanics, Figs. 10-15 and the paper's findings read off them, not yet judged
+  (`pipelines.studies.flight`);
+- jsbsim: the database flown in JSBSim against flightsim (`pipelines.validation.jsbsim`; skipped,
+  and said so, when JSBSim is not installed).
+
+Every check of a section is its case result's (`pipelines.results.Check`), verdict included.
 
 Presets: "coarse" (small lattices and time steps: the whole report in a few minutes, for the tests
 and a first look) and "default" (the lattices of the individual commands).
@@ -29,8 +33,13 @@ The cache: DIR/.cache/STAGE.json holds a stage's section under a key of its inpu
 settings, the files it reads, the source of the packages): a rerun with the same key and every
 figure present reuses it.
 
-`build_report(out_dir, preset, progress)` -> the report dict (also DIR/report.json);
-`write_html(report, out_dir)`.
+Contents
+--------
+- `build_report(out_dir, preset, progress, stages, reference_dir)` -> the report dict (also
+  DIR/report.json); `write_html(report, out_dir)`.
+- `STAGES`, `PRESETS`, `PACKAGES`, `ROOT`; `source_digest()`: the cache's key of the source.
+- `section(text, tables, figures, result)`, `table(...)`, `figure(...)`: a section's pieces;
+  `stage_fig2` ... `stage_jsbsim(preset, folder, reference_dir)`: the stages.
 """
 
 from __future__ import annotations
@@ -44,13 +53,13 @@ import time
 from datetime import datetime, timezone
 from pathlib import Path
 
-import numpy as np
 
-from frames.files import file_sha256, json_default, replacing
+from frames.files import dumps, file_sha256, replacing
 
-from .paths import data_dir
+from ..paths import data_dir
+from .figures import png_caption
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PACKAGES = ("frames", "vlm", "aerodb", "flightsim", "pipelines")
 
 PRESETS = {
@@ -69,11 +78,6 @@ PRESETS = {
 
 
 # ---------------------------------------------------------------------- section pieces
-def check(name, measured, tolerance, passed, text=""):
-    """A summary row: what was compared, the measured difference and its tolerance (strings), pass/fail."""
-    return {"name": name, "measured": measured, "tolerance": tolerance, "passed": bool(passed), "text": text}
-
-
 def table(title, columns, rows, note=""):
     return {"title": title, "columns": list(columns), "rows": [[_cell(v) for v in r] for r in rows], "note": note}
 
@@ -92,26 +96,33 @@ def figure(path, caption):
 
 def _captioned(path, where):
     """A figure with the title and caption its PNG carries (`reports.figures.save_png`), and where."""
-    from .reports.figures import png_caption
-
     title, caption = png_caption(path)
     return figure(path, " ".join(x for x in (f"{title}." if title else "", caption, where) if x))
 
 
+def section(text, tables, figures, result) -> dict:
+    """A report section: its text, tables and figures, and the checks of its case result(s) as
+    data (`Check.as_dict`: the verdict computed once, by the case)."""
+    results = result if isinstance(result, list) else [result]
+    return {"text": text, "tables": tables, "figures": figures,
+            "checks": [c.as_dict() for r in results for c in r["checks"]]}
+
+
 # ---------------------------------------------------------------------- stages
 def stage_fig2(p, folder, reference_dir=None):
-    from . import fig2
+    from ..studies import fig2
+    from ..validation.fig2 import validate_case
+    from . import fig2 as fig2_report
 
-    figs, rows, comp_rows, checks = [], [], [], []
+    figs, rows, comp_rows, results = [], [], [], []
     for name in fig2.PRESETS:
-        res = fig2.run_case(name, n_chord=p["n_chord"], n_span=p["n_span"], steps_per_chord=p["steps_per_chord"],
+        res = validate_case(name, n_chord=p["n_chord"], n_span=p["n_span"], steps_per_chord=p["steps_per_chord"],
                             flows=tuple(p["fig2_flows"]))
-        res["rows"] += fig2.lagrange_rows(res, p["n_chord"], p["n_span"])
-        comparison = fig2.lagrange_comparison(res["rows"])
+        results.append(res)
         ref = None
         if reference_dir and (Path(reference_dir) / f"fig{name}.csv").is_file():
-            ref = fig2.read_reference_csv(Path(reference_dir) / f"fig{name}.csv")
-        files = fig2.write_case(res, folder, ref, f"fig{name}.csv")
+            ref = fig2_report.read_reference_csv(Path(reference_dir) / f"fig{name}.csv")
+        files = fig2_report.write_case(res, folder, ref, f"fig{name}.csv")
         pr = fig2.PRESETS[name]
         for f in files:
             if str(f).endswith(".png"):
@@ -125,156 +136,79 @@ def stage_fig2(p, folder, reference_dir=None):
         for s in res["sink_rate_effect"]:
             for h, v in s["dynamic_minus_quasi_steady"].items():
                 rows.append([f"Fig. {name}", s["flow"], s["aspect_ratio"], s["gamma_deg"], h, v])
-        for c in comparison:
+        for c in res["comparison"]:
             comp_rows.append([f"Fig. {name}", c["aspect_ratio"], c["variant"], c["gamma_deg"], c["model"],
                               *(f"{100 * c[k]:.2f}%" for k in ("CL", "CD", "Cm"))])
-        # what the paper's panel compares: Fig. 2a the lift (increment), 2b-d and 2e-g CL, CD, Cm
-        keys = ("CL",) if pr["quantity"] == "delta_CL" else ("CL", "CD", "Cm")
-        for variant in ("static", "dynamic"):
-            for m in fig2.MODELS:
-                sel = [c for c in comparison if c["variant"] == variant and c["model"] == m]
-                worst = max(max(c[k] for k in keys) for c in sel)
-                what = "static" if variant == "static" else f"descent gamma {sel[0]['gamma_deg']:g} deg"
-                checks.append(check(f"Fig. {name}, {what}: the {'paper' + chr(39) + 's' if m == 'paper' else m} "
-                                    "Lagrange model against the march in "
-                                    f"{', '.join(keys)}, h/c 0.4-3",
-                                    "; ".join(f"{k} {100 * max(c[k] for c in sel):.2f}%" for k in keys),
-                                    "6% (the paper's claim)", worst < 0.06))
-    return {"text": "The paper's Fig. 2 descents by our unsteady vortex-lattice solver (the Nuhait-Mook method), "
-                    "and the Lagrange model from each wing's apparent-mass database along the same states: the "
-                    "paper's model (first order in attitude, its solid lines) and the full one. The sink-rate effect "
-                    "is the dynamic minus the quasi-steady CL. The published curves are not available here "
-                    "(../shared/validation/README.md); a user's CSV curves are overlaid when present in the "
-                    "reference folder (fig2a.csv, fig2b.csv, fig2e.csv). Differences: the largest |model - march| "
-                    "over h/c 0.4-3 over the largest |march| there.",
-            "tables": [table("The Lagrange models against the march, h/c 0.4-3",
-                             ("case", "AR", "variant", "gamma [deg]", "model", "CL", "CD", "Cm"), comp_rows),
-                       table("Sink-rate effect on CL (dynamic minus quasi-steady)",
-                             ("case", "flow", "AR", "gamma [deg]", "h/c", "delta CL"), rows)],
-            "figures": figs, "checks": checks}
+    return section("The paper's Fig. 2 descents by our unsteady vortex-lattice solver (the Nuhait-Mook method), "
+                   "and the Lagrange model from each wing's apparent-mass database along the same states: the "
+                   "paper's model (first order in attitude, its solid lines) and the full one. The sink-rate effect "
+                   "is the dynamic minus the quasi-steady CL. The published curves are not available here "
+                   "(../shared/validation/README.md); a user's CSV curves are overlaid when present in the "
+                   "reference folder (fig2a.csv, fig2b.csv, fig2e.csv). Differences: the largest |model - march| "
+                   "over h/c 0.4-3 over the largest |march| there.",
+                   [table("The Lagrange models against the march, h/c 0.4-3",
+                          ("case", "AR", "variant", "gamma [deg]", "model", "CL", "CD", "Cm"), comp_rows),
+                    table("Sink-rate effect on CL (dynamic minus quasi-steady)",
+                          ("case", "flow", "AR", "gamma [deg]", "h/c", "delta CL"), rows)], figs, results)
 
 
 def stage_polhamus(p, folder, reference_dir=None):
-    from . import validation
+    from ..validation.polhamus import polhamus_delta
+    from .validation import polhamus_figure
 
-    out = validation.polhamus_delta(**p["polhamus"])
-    path = validation.polhamus_figure(out, Path(folder) / "polhamus.png")
-    rows, worst = [], 0.0
-    for w in out["wings"]:
-        for pt in w["points"]:
-            rows.append([w["aspect_ratio"], pt["alpha_deg"], pt["CL_measured"], pt["CL_analogy"],
-                         f"{100 * pt['rel_error_analogy']:+.1f}%", pt["CL_attached"]])
-            worst = max(worst, abs(pt["rel_error_analogy"]))
-    return {"text": f"{out['reference']}: the steady lattice's potential lift and leading-edge suction turned into "
-                    "vortex lift by Polhamus' analogy, against his measured deltas.",
-            "tables": [table("CL of the deltas: measured, the analogy on our lattice, attached flow",
-                             ("AR", "alpha [deg]", "CL measured", "CL analogy", "difference", "CL attached"), rows)],
-            "figures": [figure(path, f"Deltas AR 0.5, 1, 2 in free air, {p['polhamus']['n_chord']} x "
-                                     f"{p['polhamus']['n_span']} cosine "
-                                     "lattice; Kp, Kv from the lattice at alpha 2 deg; points: Polhamus' experiments")],
-            "checks": [check("Polhamus deltas AR 0.5-2, alpha 8-15 deg: CL by the suction analogy",
-                             f"{100 * worst:.1f}%", "10%", worst < 0.10)]}
+    out = polhamus_delta(**p["polhamus"])
+    path = polhamus_figure(out, Path(folder) / "polhamus.png")
+    rows = [[w["aspect_ratio"], pt["alpha_deg"], pt["CL_measured"], pt["CL_analogy"],
+             f"{100 * pt['rel_error_analogy']:+.1f}%", pt["CL_attached"]] for w in out["wings"] for pt in w["points"]]
+    return section(f"{out['reference']}: the steady lattice's potential lift and leading-edge suction turned into "
+                   "vortex lift by Polhamus' analogy, against his measured deltas.",
+                   [table("CL of the deltas: measured, the analogy on our lattice, attached flow",
+                          ("AR", "alpha [deg]", "CL measured", "CL analogy", "difference", "CL attached"), rows)],
+                   [figure(path, f"Deltas AR 0.5, 1, 2 in free air, {p['polhamus']['n_chord']} x "
+                                 f"{p['polhamus']['n_span']} cosine "
+                                 "lattice; Kp, Kv from the lattice at alpha 2 deg; points: Polhamus' experiments")], out)
 
 
 def stage_damping(p, folder, reference_dir=None):
-    from . import validation
+    from ..validation.damping import KEYS, rotary_damping
 
-    out = validation.rotary_damping(**p["damping"])
-    ll, base = out["lifting_line"], out["rows"][1]
-    rows = [[k, base[k], ll[k], f"{100 * (base[k] / ll[k] - 1):+.1f}%"] for k in ("Cl_p", "CL_q", "Cm_q")]
-    worst = max(abs(base[k] / ll[k] - 1) for k in ("Cl_p", "CL_q", "Cm_q"))
-    return {"text": f"Rotary damping of a flat rectangular AR-{out['aspect_ratio']:g} wing in free air, p-hat = p b/V "
-                    f"about the centre line, q-hat = q c/V about the leading edge; {out['reference']}.",
-            "tables": [table("Rotary derivatives: lattice and lifting line", ("derivative", "lattice",
-                                                                            "lifting line", "difference"), rows)],
-            "figures": [], "checks": [check("Rotary damping Cl_p, CL_q, Cm_q against lifting line",
-                                            f"{100 * worst:.1f}%", "10%", worst < 0.10)]}
+    out = rotary_damping(**p["damping"])
+    ll, base = out["lifting_line"], out["rows"][len(out["rows"]) // 2]
+    rows = [[k, base[k], ll[k], f"{100 * (base[k] / ll[k] - 1):+.1f}%"] for k in KEYS]
+    return section(f"Rotary damping of a flat rectangular AR-{out['aspect_ratio']:g} wing in free air, p-hat = p b/V "
+                   f"about the centre line, q-hat = q c/V about the leading edge; {out['reference']}.",
+                   [table("Rotary derivatives: lattice and lifting line", ("derivative", "lattice", "lifting line",
+                                                                         "difference"), rows)], [], out)
 
 
 def stage_ground_drag(p, folder, reference_dir=None):
-    from . import validation
+    from ..validation.ground_drag import ground_induced_drag
 
-    out = validation.ground_induced_drag(**p["ground_drag"])
+    out = ground_induced_drag(**p["ground_drag"])
     rows = [[r["h_over_b"], r["CDi_ratio"], r["wieselsberger"], f"{100 * r['rel_error']:+.1f}%"] for r in out["rows"]]
-    worst = max(abs(r["rel_error"]) for r in out["rows"])
-    return {"text": f"Induced drag in ground effect at equal CL of a rectangular AR-{out['aspect_ratio']:g} wing "
-                    f"(Trefftz plane with its image, h at the root quarter chord); {out['reference']}.",
-            "tables": [table("CDi(h)/CDi(inf)", ("h/b", "lattice", "Wieselsberger", "difference"), rows)],
-            "figures": [], "checks": [check("Ground-effect induced drag against Wieselsberger, h/b 0.1-0.5",
-                                            f"{100 * worst:.1f}%", "10%", worst < 0.10)]}
+    return section(f"Induced drag in ground effect at equal CL of a rectangular AR-{out['aspect_ratio']:g} wing "
+                   f"(Trefftz plane with its image, h at the root quarter chord); {out['reference']}.",
+                   [table("CDi(h)/CDi(inf)", ("h/b", "lattice", "Wieselsberger", "difference"), rows)], [], out)
 
 
 def stage_convergence(p, folder, reference_dir=None):
     """The delta's steady CL, CD, Cm at h/c 0.5 against the lattice, and the Fig. 2b descent's CL
     and sink-rate effect at h/c 0.5 against the time step (on the preset's lattice)."""
-    import matplotlib
+    from ..validation.convergence import convergence
+    from .validation import plot_convergence
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from .reports.figures import save_png
-    from vlm import FlightCondition, delta_wing, ground_at_h_over_c, solve_steady
-
-    from . import fig2
-
-    alpha, h = math.radians(10.0), 0.5
-    lat_rows = []
-    for nc, ns in p["convergence_lattices"]:
-        lat = delta_wing(aspect_ratio=1.456, n_chord=nc, n_span=ns)
-        c = solve_steady(lat, FlightCondition(10.0, alpha), ground_at_h_over_c(lat, h, alpha, 0.0, "trailing_edge"))
-        lat_rows.append([nc * ns, *(c.coefficients["pressure_jump"][k] for k in ("CL", "CD", "Cm"))])
-    step_rows = []
-    for spc in p["convergence_steps"]:
-        res = fig2.run_case("2b", n_chord=p["n_chord"], n_span=p["n_span"], steps_per_chord=spc, flows=("attached",),
-                            summary_heights=(h,))
-        s = next(x for x in res["sink_rate_effect"] if x["gamma_deg"] == -20.0)
-        step_rows.append([spc, s["dynamic"][f"{h:g}"], s["dynamic_minus_quasi_steady"][f"{h:g}"]])
-    lat_a, step_a = np.array(lat_rows), np.array(step_rows)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
-    for k, name in enumerate(("CL", "CD", "Cm")):
-        axes[0].loglog(lat_a[:-1, 0], np.abs(lat_a[:-1, 1 + k] / lat_a[-1, 1 + k] - 1), "o-", label=name)
-    for k, name in enumerate(("CL", "sink-rate effect")):
-        axes[1].loglog(step_a[:-1, 0], np.abs(step_a[:-1, 1 + k] / step_a[-1, 1 + k] - 1), "o-", label=name)
-    axes[0].set_xlabel("rings (one half and its image's: the same)")
-    axes[1].set_xlabel("time steps per root chord travelled")
-    for ax in axes:
-        ax.set_ylabel("relative difference from the finest")
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=8)
-    axes[0].set_title("steady, alpha 10 deg, h/c 0.5 at the trailing edge", fontsize=9)
-    axes[1].set_title(f"Fig. 2b descent (gamma -20 deg) at h/c 0.5, {p['n_chord']} x {p['n_span']}", fontsize=9)
-    fig.suptitle("Convergence: delta AR 1.456, moments about the apex, c = root chord", fontsize=10)
-    fig.tight_layout()
-    path = Path(folder) / "convergence.png"
-    save_png(fig, path)
-    plt.close(fig)
-    # Richardson: the observed order from the three finest lattices (spacing halved each time), and
-    # the finest lattice's error estimate d / (2^p - 1)
-    orders, errors = [], []
-    for k in range(3):
-        c1, c2, c3 = lat_a[-3:, 1 + k]
-        order = math.log2(abs(c2 - c1) / abs(c3 - c2))
-        orders.append(order)
-        errors.append(abs(c3 - c2) / (2.0 ** order - 1.0) / abs(c3))
-    d_cl = abs(step_a[-2, 1] / step_a[-1, 1] - 1)
-    d_sink = abs(step_a[-2, 2] / step_a[-1, 2] - 1)
-    return {"text": "Lattice: the steady AR-1.456 delta (cosine spacing) at alpha 10 deg, h/c 0.5 at the trailing "
-                    "edge, ground image included. Time step: the Fig. 2b descent's CL and its sink-rate effect "
-                    "(dynamic minus quasi-steady CL) at h/c 0.5; the sink-rate effect, a rate, converges more "
-                    "slowly than CL (the shed vortex lags a step).",
-            "tables": [table("Lattice convergence (pressure-jump integration)", ("rings", "CL", "CD", "Cm"), lat_rows),
-                       table("Time-step convergence, Fig. 2b descent at h/c 0.5",
-                             ("steps per chord", "CL", "sink-rate effect"), step_rows)],
-            "figures": [figure(path, "Relative differences from the finest lattice (left) and time step (right): "
-                                     "AR-1.456 delta, alpha 10 deg, h/c 0.5 at the trailing edge; Fig. 2b descent "
-                                     "at gamma -20 deg")],
-            "checks": [check("Lattice convergence: Richardson error of the finest lattice, CL, CD, Cm at h/c 0.5",
-                             ", ".join(f"{k} {100 * e:.2f}% (order {o:.2f})" for k, e, o in
-                                       zip(("CL", "CD", "Cm"), errors, orders)), "2%", max(errors) < 0.02),
-                       check("Time-step convergence: the two finest steps, descent CL at h/c 0.5", f"{100 * d_cl:.3f}%",
-                             "0.5%", d_cl < 0.005),
-                       check("Time-step convergence: the two finest steps, sink-rate effect at h/c 0.5",
-                             f"{100 * d_sink:.1f}%", "15%", d_sink < 0.15)]}
+    out = convergence(p["convergence_lattices"], p["convergence_steps"], p["n_chord"], p["n_span"])
+    path = plot_convergence(out, Path(folder) / "convergence.png")
+    return section("Lattice: the steady AR-1.456 delta (cosine spacing) at alpha 10 deg, h/c 0.5 at the trailing "
+                   "edge, ground image included. Time step: the Fig. 2b descent's CL and its sink-rate effect "
+                   "(dynamic minus quasi-steady CL) at h/c 0.5; the sink-rate effect, a rate, converges more "
+                   "slowly than CL (the shed vortex lags a step).",
+                   [table("Lattice convergence (pressure-jump integration)", ("rings", "CL", "CD", "Cm"), out["lattice"]),
+                    table("Time-step convergence, Fig. 2b descent at h/c 0.5",
+                          ("steps per chord", "CL", "sink-rate effect"), out["steps"])],
+                   [figure(path, "Relative differences from the finest lattice (left) and time step (right): "
+                                 "AR-1.456 delta, alpha 10 deg, h/c 0.5 at the trailing edge; Fig. 2b descent "
+                                 "at gamma -20 deg")], out)
 
 
 def _vehicle_db():
@@ -282,11 +216,11 @@ def _vehicle_db():
 
 
 def stage_vehicle(p, folder, reference_dir=None):
+    from ..studies.vehicle import vehicle_report
     from . import vehicle_figures
-    from .vehicle_report import render, vehicle_report
+    from .vehicle import render
 
-    db = _vehicle_db()
-    res = vehicle_report(db, with_solver=p["vehicle_solver"], with_convergence=p["vehicle_convergence"])
+    res = vehicle_report(_vehicle_db(), with_solver=p["vehicle_solver"], with_convergence=p["vehicle_convergence"])
     paths = vehicle_figures.write_all(res, folder, reference_dir)
     keys = ("CL_alpha", "CL_h", "Cm_alpha", "Cm_h", "Cm_q_per_qc_2V")
     rows = []
@@ -298,34 +232,23 @@ def stage_vehicle(p, folder, reference_dir=None):
             if paper.get(pk) is None and all(v is None for v in vals):
                 continue
             rows.append([key, k, *vals, paper.get(pk)])
-    free, paper_free = res["table2_alpha5"]["inf"], res["table2_paper"]["inf"]
-    worst = max(abs(free[k] / paper_free[pk] - 1) for k, pk in (("CL_alpha", "CL_alpha"), ("Cm_alpha", "Cm_alpha"),
-                                                                 ("Cm_q_per_qc_2V", "Cm_q")))
-    irodov = [r["X_h_minus_X_alpha"] for r in res["irodov"] if r["X_h_minus_X_alpha"] is not None]
     where = (f"{res['vehicle']}: h at the {res['height_point']}, c_ref {res['c_ref']:.4g} m, moments about the c.g."
              + ("" if p["vehicle_solver"] else " (the database model alone: no steady-lattice symbols)"))
-    figs = [_captioned(f, where) for f in paths]
-    return {"text": render(res),
-            "tables": [table("Table 2: our database model at alpha 5 deg (the vehicle file's design point) and at "
-                             "the level-trim alpha for 40 m/s, and the paper's",
-                             ("h/c", "derivative", "ours, alpha 5 deg", "ours, trim alpha", "paper"), rows,
-                             "per rad; CL_h = dCL/d(h/c); Cm_q per q c/(2V)")],
-            "figures": figs,
-            "checks": [check("Table 2 in free air at alpha 5 deg: CL_alpha, Cm_alpha, Cm_q against the paper",
-                             f"{100 * worst:.1f}%",
-                             "10%", worst < 0.10),
-                       check("Irodov's criterion X_h - X_alpha > 0 at every database height", f"least {min(irodov):+.4f}",
-                             "> 0", min(irodov) > 0)]}
+    return section(render(res),
+                   [table("Table 2: our database model at alpha 5 deg (the vehicle file's design point) and at "
+                          "the level-trim alpha for 40 m/s, and the paper's",
+                          ("h/c", "derivative", "ours, alpha 5 deg", "ours, trim alpha", "paper"), rows,
+                          "per rad; CL_h = dCL/d(h/c); Cm_q per q c/(2V)")],
+                   [_captioned(f, where) for f in paths], res)
 
 
 def stage_flight(p, folder, reference_dir=None):
-    from .flight_report import flight_report, render, write_figures
+    from ..studies.flight import flight_report
+    from .flight import render, write_figures
 
     res = flight_report(_vehicle_db())
     paths = write_figures(res, folder)
-    return {"text": render(res), "tables": [],
-            "figures": [_captioned(f, f"{res['vehicle']}, h/c of the c.g.") for f in paths],
-            "checks": []}
+    return section(render(res), [], [_captioned(f, f"{res['vehicle']}, h/c of the c.g.") for f in paths], res)
 
 
 def stage_jsbsim(p, folder, reference_dir=None):
@@ -334,38 +257,18 @@ def stage_jsbsim(p, folder, reference_dir=None):
     if importlib.util.find_spec("jsbsim") is None:
         return {"text": "JSBSim is not installed (pip install 'wig-aero[jsbsim]'): the cross-check did not run.",
                 "tables": [], "figures": [], "checks": []}
-    from . import jsbsim_report as jr
+    from ..validation.jsbsim import jsbsim_report
+    from .jsbsim import render, write_figures
 
-    res = jr.jsbsim_report(_vehicle_db(), folder, histories=p["jsbsim_histories"])
-    paths = jr.write_figures(res, folder)
+    res = jsbsim_report(_vehicle_db(), folder, histories=p["jsbsim_histories"])
+    paths = write_figures(res, folder)
     rows = [[r["h_over_c"], *(f"{r[k][0]:.4f} / {r[k][1]:.4f}" for k in ("alpha_deg", "delta_e_deg", "throttle"))]
             for r in res["trims"]]
-    return {"text": jr.render(res),
-            "tables": [table("Level trim at 40 m/s: flightsim / JSBSim", ("h/c", "alpha [deg]", "delta_e [deg]",
-                                                                          "throttle"), rows)],
-            "figures": [_captioned(f, "flightsim solid, JSBSim dashed; JSBSim on a flat non-rotating planet, "
-                                      "exported with the flight model's constant density") for f in paths],
-            "checks": _jsbsim_checks(res)}
-
-
-def _jsbsim_checks(res):
-    t, ld = res["tolerances"], res["loads"]
-    out = [check(f"JSBSim: aerodynamic loads at {ld['states']} random states",
-                 f"force {ld['max_force_over_qS']:.1e} qS, moment {ld['max_moment_over_qSc']:.1e} qSc",
-                 f"{100 * t['loads']:g}%", res["passed"]["loads"])]
-    for r in res["trims"]:
-        d = r["differences"]
-        out.append(check(f"JSBSim: its own level trim at 40 m/s, h/c {r['h_over_c']:g}",
-                         f"alpha {d['alpha_deg']:+.1e} deg, elevator {d['delta_e_deg']:+.1e} deg, throttle "
-                         f"{100 * d['throttle_relative']:+.3f}%",
-                         f"{t['alpha_deg']:g} deg, {t['delta_e_deg']:g} deg, {100 * t['throttle']:g}%",
-                         res["passed"][f"trim h/c {r['h_over_c']:g}"]))
-    for r in res["histories"]:
-        d = r["differences"]
-        out.append(check(f"JSBSim: 10 s after 0.8 rad/s pitch rate from h0/c {r['h_over_c']:g}",
-                         f"height {100 * d['h_cg']['relative']:.2f}%, alpha {100 * d['alpha']['relative']:.2f}% of "
-                         "the excursion", f"{100 * t['history']:g}%", res["passed"][f"history h0/c {r['h_over_c']:g}"]))
-    return out
+    return section(render(res),
+                   [table("Level trim at 40 m/s: flightsim / JSBSim", ("h/c", "alpha [deg]", "delta_e [deg]",
+                                                                       "throttle"), rows)],
+                   [_captioned(f, "flightsim solid, JSBSim dashed; JSBSim on a flat non-rotating planet, "
+                                  "exported with the flight model's constant density") for f in paths], res)
 
 
 STAGES = (("fig2", "Fig. 2: delta wings descending toward the ground", stage_fig2),
@@ -438,7 +341,7 @@ def build_report(out_dir, preset: str = "coarse", progress=None, stages=None, re
             for f in section["figures"]:  # paths relative to the page
                 f["file"] = str(Path(f["file"]).resolve().relative_to(out.resolve()))
             with replacing(cached) as tmp:
-                tmp.write_text(json.dumps({"key": key, "section": section}, default=json_default))
+                tmp.write_text(dumps({"key": key, "section": section}, indent=None))
             section = dict(section, reused=False)
         sections.append(dict(section, name=name, title=title))
         if progress:
@@ -451,7 +354,7 @@ def build_report(out_dir, preset: str = "coarse", progress=None, stages=None, re
                              "stage_seconds": {s["name"]: round(s["seconds"], 1) for s in sections},
                              "reused": [s["name"] for s in sections if s["reused"]]}}
     with replacing(out / "report.json") as tmp:
-        tmp.write_text(json.dumps(report, indent=1, default=json_default))
+        tmp.write_text(dumps(report))
     write_html(report, out)
     return report
 
@@ -484,7 +387,8 @@ def write_html(report, out_dir) -> Path:
     """DIR/index.html of a report: the summary, the sections, the provenance."""
     e = html.escape
     summary = "\n".join(
-        f'<tr><td>{e(c["name"])}</td><td>{e(c["section"])}</td><td>{e(c["measured"])}</td><td>{e(c["tolerance"])}</td>'
+        f'<tr><td>{e(c["name"])}</td><td>{e(c["section"])}</td><td>{e(c["measured_text"])}</td>'
+        f'<td>{e(c["tolerance_text"])}</td>'
         f'<td class="{"pass" if c["passed"] else "fail"}">{"&#10004; pass" if c["passed"] else "&#10008; FAIL"}</td></tr>'
         for c in report["summary"])
     parts = []

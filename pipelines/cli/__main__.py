@@ -1,0 +1,7 @@
+"""`python -m pipelines.cli`: the `wig` command line."""
+
+import sys
+
+from . import main
+
+sys.exit(main())

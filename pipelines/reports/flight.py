@@ -1,0 +1,179 @@
+"""Figures and text of the flight studies (`pipelines.studies.flight`): the paper's Figs. 10-15.
+
+Contents
+--------
+- `plot_trim(rows, path, turn_rate, title, group)`: Fig. 10 (level trim) or Fig. 12 (banked turn).
+- `plot_root_locus(locus, path, title)`: Fig. 13.
+- `plot_histories(rows, path, kind, title)`: Figs. 14 (pitch) and 15 (roll).
+- `write_figures(result, out_dir)`, `render(result)`: those of `flight_report`.
+- `height_label(h)`, `COLOURS`.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..studies.flight import (FIG11_HEIGHT, FIG12_HEIGHT, FIG12_TURN_DEG_S, LOCUS_SPEED, PITCH_RATE,
+                              ROLL_RATE)
+from .figures import finish, pyplot
+
+COLOURS = ("C0", "C1", "C2", "C3", "C4", "C5", "C6")
+
+
+def height_label(h) -> str:
+    """"free air" or "h/c H" of a height (inf: free air)."""
+    return "free air" if math.isinf(h) else f"h/c {h:g}"
+
+
+def plot_trim(rows, path, turn_rate=None, title="", group=None):
+    """Fig. 10 (level trim: alpha, delta_e, throttle vs V per height) or Fig. 12 (banked turn:
+    alpha, beta, phi, theta, the three controls and the throttle vs V); group(row) -> the label of
+    a row's line (default its height; Figs. 11 and 12 group by the attitude effect)."""
+    plt = pyplot()
+    keys = (("alpha_deg", "alpha [deg]"), ("delta_e_deg", "delta_e [deg]"), ("throttle", "throttle")) \
+        if turn_rate is None else (("alpha_deg", "alpha [deg]"), ("beta_deg", "beta [deg]"), ("phi_deg", "phi [deg]"),
+                                   ("theta_deg", "theta [deg]"), ("delta_e_deg", "delta_e [deg]"),
+                                   ("delta_a_deg", "delta_a [deg]"), ("delta_r_deg", "delta_r [deg]"),
+                                   ("throttle", "throttle"))
+    ncol = 3 if turn_rate is None else 4
+    nrow = math.ceil(len(keys) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow), squeeze=False)
+    group = group or (lambda r: height_label(r["h_over_c"]))
+    labels = list(dict.fromkeys(group(r) for r in rows))
+    for k, lab in enumerate(labels):
+        sel = [r for r in rows if group(r) == lab and "error" not in r]
+        v = [r["speed"] for r in sel]
+        for ax, (key, label) in zip(axes.flat, keys):
+            ax.plot(v, [r[key] for r in sel], "o-", ms=3, color=COLOURS[k % len(COLOURS)], label=lab)
+            ax.set_xlabel("V [m/s]")
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+    for ax in list(axes.flat)[len(keys):]:
+        ax.axis("off")
+    axes.flat[0].legend(fontsize=7)
+    what = "level flight" if turn_rate is None else f"truly banked turn at {turn_rate:g} deg/s"
+    return finish(fig, path, title or f"Trim in {what}",
+                   "Speeds without a trim (beyond the envelope, the power or the control limits) are left out: the "
+                   "table says why; delta_e > 0 trailing edge down, delta_a > 0 right aileron down, delta_r > 0 "
+                   "trailing edge left.")
+
+
+def plot_root_locus(locus, path, title=""):
+    """Fig. 13: the eigenvalues of the level trim against height, one line per tracked branch,
+    its points shaded from the first height (light) to the last (dark), labelled with its name."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
+    for k, br in enumerate(locus["branches"]):
+        col = COLOURS[k % len(COLOURS)]
+        re = np.array([p["real"] for p in br["points"]])
+        im = np.array([p["imag"] for p in br["points"]])
+        names = sorted({p["name"] for p in br["points"]}, key=[p["name"] for p in br["points"]].index)
+        for ax in axes:
+            ax.plot(re, im, "-", color=col, lw=1, label=" -> ".join(names))
+            ax.plot(re, -im, "-", color=col, lw=1)
+            ax.scatter(re, im, c=np.linspace(0.3, 1.0, re.size), cmap="Greys", s=10, zorder=3)
+            ax.plot(re[:1], im[:1], "o", mfc="none", color=col, ms=7)
+            ax.plot(re[-1:], im[-1:], "s", color=col, ms=5)
+    for ax in axes:
+        ax.axvline(0.0, color="k", lw=0.8)
+        ax.set_xlabel("real [1/s]")
+        ax.set_ylabel("imaginary [rad/s]")
+        ax.grid(alpha=0.3)
+    axes[1].set_xlim(-0.5, 0.3)
+    axes[1].set_ylim(-1.5, 1.5)
+    axes[1].set_title("near the origin", fontsize=9)
+    axes[0].legend(fontsize=7, loc="upper left")
+    hs = locus["heights"]
+    return finish(fig, path, title or "Root locus against height",
+                   f"Level trim at each of {len(hs)} heights, h/c {hs[0]:g} (open circle) to {hs[-1]:g} (square); "
+                   "branches tracked by eigenvector correlation (names at each height from participation factors).")
+
+
+def plot_histories(rows, path, kind="pitch", title=""):
+    """Figs. 14 (pitch: height change, alpha, theta, q) and 15 (roll: phi, beta, p, r) against
+    time, one line per starting height; rows of `history_row`."""
+    plt = pyplot()
+    keys = (("h_cg", "c.g. height change [m]"), ("alpha", "alpha [deg]"), ("theta", "theta [deg]"), ("q", "q [rad/s]")) \
+        if kind == "pitch" else (("phi", "phi [deg]"), ("beta", "beta [deg]"), ("p", "p [rad/s]"), ("r", "r [rad/s]"))
+    fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
+    for k, row in enumerate(rows):
+        for ax, (key, name) in zip(axes, keys):
+            y = np.asarray(row[key], float)
+            if key == "h_cg":
+                y = y - y[0]
+            if "deg" in name:
+                y = np.degrees(y)
+            ax.plot(row["time"], y, "-", color=COLOURS[k % len(COLOURS)], label=row["start"])
+    for ax, (_, name) in zip(axes, keys):
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    ends = "; ".join(f"{r['start']}: {r['end']}" for r in rows if r["end"] != "t_end")
+    return finish(fig, path, title or ("Pitch-rate disturbance" if kind == "pitch" else "Roll-rate disturbance"),
+                   "From the level trim, controls held; " + (f"runs ended early: {ends}" if ends else "every run to t_end"))
+
+
+def write_figures(result, out_dir) -> list[Path]:
+    """Figs. 10-15 of a `flight_report` result into out_dir."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    name = result["vehicle"]
+    paths = [
+        plot_trim(result["fig10"], out / "fig10_level_trim.png", title=f"Fig. 10: level trim of {name}"),
+        plot_trim(result["fig11"], out / "fig11_attitude_effect.png", group=lambda r: r["case"],
+                     title=f"Fig. 11: level trim of {name} at h/c {FIG11_HEIGHT:g}, H != 0 and H = 0"),
+        plot_trim(result["fig12"], out / "fig12_banked_turn.png", FIG12_TURN_DEG_S, group=lambda r: r["case"],
+                     title=f"Fig. 12: truly banked turn at {FIG12_TURN_DEG_S:g} deg/s, h/c {FIG12_HEIGHT:g}"),
+        plot_root_locus(result["fig13"]["H"], out / "fig13_root_locus.png",
+                           f"Fig. 13: root locus of {name} at {LOCUS_SPEED:g} m/s, H != 0"),
+        plot_root_locus(result["fig13"]["H0"], out / "fig13_root_locus_H0.png",
+                           f"Fig. 13: root locus of {name} at {LOCUS_SPEED:g} m/s, H = 0"),
+        plot_histories(result["fig14"], out / "fig14_pitch_rate.png", "pitch",
+                          f"Fig. 14: pitch rate {PITCH_RATE:g} rad/s added to the trim at {LOCUS_SPEED:g} m/s"),
+        plot_histories(result["fig15"], out / "fig15_roll_rate.png", "roll",
+                          f"Fig. 15: roll rate {ROLL_RATE:g} rad/s added to the trim at {LOCUS_SPEED:g} m/s"),
+    ]
+    return paths
+
+
+def render(result) -> str:
+    """The trims' reach, the findings and the runs' ends as text."""
+    def reach(rows):
+        ok = [r["speed"] for r in rows if "error" not in r]
+        return f"{min(ok):g}-{max(ok):g} m/s" if ok else "none"
+
+    f = result["findings"]
+
+    def heights(hs):
+        if not hs:
+            return "nowhere"
+        return f"at h/c {hs[0]:.3g}" if len(set(hs)) == 1 else f"from h/c {max(hs):.3g} to {min(hs):.3g}"
+    lines = [f"{result['database']}: flight mechanics of {result['vehicle']}", "",
+             "level trim reached (Fig. 10): " + "; ".join(
+                 f"{height_label(h)} {reach([r for r in result['fig10'] if r['h_over_c'] == h])}"
+                 for h in dict.fromkeys(r["h_over_c"] for r in result["fig10"])),
+             f"banked turn at {FIG12_TURN_DEG_S:g} deg/s, h/c {FIG12_HEIGHT:g} (Fig. 12): H != 0 "
+             f"{reach([r for r in result['fig12'] if r['case'] == 'H != 0'])}, H = 0 "
+             f"{reach([r for r in result['fig12'] if r['case'] == 'H = 0'])}; largest sideslip with H = 0: "
+             + ("-" if f["turn_H0_max_abs_beta_deg"] is None else f"{f['turn_H0_max_abs_beta_deg']:.3f} deg"),
+             "", f"root locus at {LOCUS_SPEED:g} m/s, h/c 50 to 0.6 (Fig. 13):"]
+    for key, label in (("H", "H != 0"), ("H0", "H = 0")):
+        g = f[key]
+        lines.append(f"  {label}: phugoid unstable {heights(g['phugoid_unstable_h_over_c'])}; spiral unstable "
+                     f"{heights(g['spiral_unstable_h_over_c'])}; oscillating rolling {heights(g['oscillating_rolling_h_over_c'])}")
+    if f["dutch_roll_damping_range"]:
+        lo, hi = f["dutch_roll_damping_range"]
+        lines.append(f"  Dutch roll damping ratio {lo:.3f} to {hi:.3f} over the heights (H != 0)")
+    lines.append("")
+    for key, what in (("fig14", f"pitch rate {PITCH_RATE:g} rad/s"), ("fig15", f"roll rate {ROLL_RATE:g} rad/s")):
+        for r in result[key]:
+            h = np.asarray(r["h_cg"])
+            lines.append(f"{what} from {r['start']}: c.g. height {h.min() - h[0]:+.2f} / {h.max() - h[0]:+.2f} m, "
+                         f"alpha {math.degrees(min(r['alpha'])):.2f} to {math.degrees(max(r['alpha'])):.2f} deg, "
+                         f"phi to {math.degrees(max(np.abs(r['phi']))):.2f} deg; {r['end']}"
+                         + (f" ({r['end_reason']})" if r["end"] != "t_end" else ""))
+    return "\n".join(lines)

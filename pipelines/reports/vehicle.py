@@ -1,0 +1,65 @@
+"""The text of the vehicle study (`pipelines.studies.vehicle`): Table 2, the L/D maxima, Irodov's
+criterion and the lattice convergence. Its figures: `pipelines.reports.vehicle_figures`.
+
+Contents
+--------
+- `render(result)`: the text a terminal shows.
+"""
+
+from __future__ import annotations
+
+from ..studies.derivatives import irodov
+from ..studies.vehicle import ALPHA_FIG_DEG, TABLE2_HEIGHTS, TABLE2_SPEED
+
+
+def render(result: dict) -> str:
+    """Table 2, the L/D maxima, Irodov's criterion and the convergence study as text."""
+    lines = [f"{result['database']}: aerodynamics of {result['vehicle']} (h at the {result['height_point']}, "
+             f"c_ref {result['c_ref']:.4g} m, database from h/c {result['lowest_h_over_c']:g})", "",
+             f"Table 2 at the level-trim alpha for {TABLE2_SPEED:g} m/s, and the model at alpha {ALPHA_FIG_DEG:g} deg "
+             "(\"model 5\": the design point of the vehicle file); per rad, CL_h = dCL/d(h/c), q-hat = q c/V, "
+             "Cm_q2V per q c/(2V)"]
+    head = f"{'h/c':>5} {'source':>8} {'alpha':>6} {'CL_a':>7} {'CL_h':>8} {'Cm_a':>7} {'Cm_h':>8} {'Cm_q':>7} " \
+           f"{'Cm_q2V':>7} {'Xh-Xa':>7}"
+    lines.append(head)
+
+    def f(v, w=7, p=3):
+        return f"{'-':>{w}}" if v is None else f"{v:>{w}.{p}f}"
+    for key in TABLE2_HEIGHTS:
+        for src, tab in (("model", result["table2"]), ("lattice", result["table2_solver"]),
+                         ("model 5", result["table2_alpha5"])):
+            d = tab.get(key)
+            if d is None:
+                if src == "model":
+                    lines.append(f"{key:>5} {src:>8}  outside the database")
+                continue
+            lines.append(f"{key:>5} {src:>8} {f(d['alpha_deg'], 6, 2)} {f(d['CL_alpha'])} {f(d['CL_h'], 8, 4)} "
+                         f"{f(d['Cm_alpha'])} {f(d['Cm_h'], 8, 4)} {f(d['Cm_q'])} {f(d['Cm_q_per_qc_2V'])} "
+                         f"{f(d['X_h_minus_X_alpha'])}")
+        for src, tab in (("paper", result["table2_paper"]), ("X-113", result["table2_x113"])):
+            d = tab[key]
+            x = None if key == "inf" else irodov(d)
+            lines.append(f"{key:>5} {src:>8} {'':>6} {f(d['CL_alpha'])} {f(d['CL_h'], 8, 4)} {f(d['Cm_alpha'])} "
+                         f"{f(d['Cm_h'], 8, 4)} {'':>7} {f(d['Cm_q'])} {f(x)}")
+    lines += ["", "L/D max (CD with CD_f), level flight: pressure jump (no leading-edge suction) | Kutta-Joukowski "
+                  "(rounded-edge suction); paper: about 7 out of ground effect, above 12 at h/c 0.167"]
+    for key, v in result["LD_max"].items():
+        w = result["LD_max_kutta_joukowski"][key]
+        rng = result["LD_alpha_range_deg"].get(key)
+        if v is None and w is None:
+            lines.append(f"  h/c {key:>6}: no lift inside the envelope" + (
+                f" (alpha {rng[0]:g} to {rng[1]:g} deg reachable, lifting above the zero-lift angle only)" if rng else ""))
+            continue
+        lines.append(f"  h/c {key:>6}: " + " | ".join("-" if x is None else
+                                                     f"{x['LD']:5.2f} at alpha {x['alpha_deg']:4.1f} deg" for x in (v, w)))
+    bad = [r for r in result["irodov"] if r["X_h_minus_X_alpha"] is not None and r["X_h_minus_X_alpha"] <= 0]
+    lines += ["", f"Irodov's criterion X_h - X_alpha > 0 (alpha {ALPHA_FIG_DEG:g} deg) at "
+              f"{len(result['irodov']) - len(bad)} of {len(result['irodov'])} database heights"
+              + (": fails at h/c " + ", ".join(f"{r['h_over_c']:.3g} ({r['X_h_minus_X_alpha']:+.3f})" for r in bad)
+                 if bad else "")]
+    if result.get("convergence"):
+        lines += ["", f"lattice convergence of Table 2 (steady lattice, alpha {ALPHA_FIG_DEG:g} deg): largest change "
+                      "against the finest lattice"]
+        for row in result["convergence"]:
+            lines.append(f"  x{row['refine']:<4g} {row['n_rings']:>5} rings: {row['largest_change_percent']:.2f}%")
+    return "\n".join(lines)
