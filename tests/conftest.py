@@ -87,9 +87,26 @@ def vehicle_lattice():
     return load_geometry(DATA / "reference_vehicle.toml")
 
 
+#: the heights of the coarse vehicle database (h/c of the c.g.)
+VEHICLE_HEIGHTS = [0.25, 0.32, 0.4, 0.5, 0.63, 0.8, 1.0, 1.5, 2.2, 3.5, 6.0]
+
+
+@pytest.fixture(scope="session")
+def coarse_vehicle_db(tmp_path_factory):
+    """The reference vehicle's database as `wig regen` makes it (the vehicle file's nodes and flight
+    data), coarse: 4 x 6 panels per segment, VEHICLE_HEIGHTS; built once per test run, its path."""
+    from pipelines.regen import regen
+
+    d = tmp_path_factory.mktemp("coarse_vehicle")
+    return regen(DATA / "reference_vehicle.toml", d / "coarse.h5", d / "cache", n_chord=4, n_span=6,
+                 h_over_c=VEHICLE_HEIGHTS).path
+
+
 @pytest.fixture(scope="session")
 def vehicle_db(vehicle):
-    """A coarse database of the reference vehicle (4 x 6 panels per segment, heights 1-8)."""
+    """A small model of the reference vehicle (4 x 6 panels per segment, heights 1-8, the default
+    attitude nodes: a roll envelope of +-10 deg and nothing below h/c 1, which the envelope tests
+    of trim and simulation reach), built once per test run."""
     from aerodb.database import build_database
     from aerodb.model import Model
     from vlm import load_geometry

@@ -71,6 +71,5 @@ def render(result) -> str:
                      f"{d['h_cg']['max_difference']:.4f} m ({100 * d['h_cg']['relative']:.2f}% of "
                      f"{d['h_cg']['excursion']:.3f} m), alpha within {math.degrees(d['alpha']['max_difference']):.4f} "
                      f"deg ({100 * d['alpha']['relative']:.2f}%); flightsim run: {r['end']}")
-    lines.append("")
-    lines.append("checks: " + "; ".join(f"{c.name} {'pass' if c.passed else 'FAIL'}" for c in result["checks"]))
+
     return "\n".join(lines)

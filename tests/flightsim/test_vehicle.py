@@ -61,6 +61,7 @@ def test_free_air_derivatives_are_table_2(vehicle_lattice):
 IRODOV_HEIGHTS = (0.4, 1.0, 5.0, 50.0)
 
 
+@pytest.mark.slow  # 36 steady solves of the 2352-ring lattice
 def test_in_ground_effect_table_2_is_the_comparison_and_irodov_holds(vehicle_lattice):
     """At h/c 1 (not fitted) CL_alpha, Cm_alpha and Cm_q are the paper's within 10% (measured 3.83,
     -0.727, -4.02 per q c/(2V) against 3.70, -0.73, -4.03); CL_h is 0.40 of the paper's (-0.0170

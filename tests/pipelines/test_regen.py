@@ -80,6 +80,7 @@ def test_an_interrupted_run_resumes_with_only_the_missing_tasks(reference, tmp_p
     _same(rep.path, tmp_path / "db.h5")
 
 
+@pytest.mark.slow  # starts two worker processes
 def test_local_dask_workers_give_the_same_database(reference, tmp_path):
     geo, rep = reference
     out = regen(geo, tmp_path / "db.h5", tmp_path / "cache", workers=2, **HEIGHTS)
@@ -93,6 +94,7 @@ def _free_port():
         return s.getsockname()[1]
 
 
+@pytest.mark.slow  # starts a scheduler and a worker process
 def test_a_running_scheduler_gives_the_same_database(reference, tmp_path):
     geo, rep = reference
     dask = shutil.which("dask", path=str(Path(sys.executable).parent))
@@ -127,60 +129,47 @@ def test_a_running_scheduler_gives_the_same_database(reference, tmp_path):
             p.wait(timeout=30)
 
 
-def test_the_command_line_says_what_it_did(tmp_path):
+def test_the_command_line_says_what_it_did(tmp_path, wig):
     geo = tmp_path / "small.toml"
     geo.write_text(SMALL)
-    args = [sys.executable, "-m", "pipelines.cli", "regen", str(geo), "-o", str(tmp_path / "db.h5"),
-            "--h-over-c", "0.5", "1", "2", "4"]
-    p = subprocess.run(args, capture_output=True, text=True)
+    args = ["regen", geo, "-o", tmp_path / "db.h5", "--h-over-c", "0.5", "1", "2", "4"]
+    p = wig(*args)
     assert p.returncode == 0, p.stderr
     assert "written;" in p.stdout and "0 from the cache" in p.stdout and "[1/" in p.stderr
-    q = subprocess.run(args, capture_output=True, text=True)
+    assert "h at the trailing_edge" in p.stdout
+    q = wig(*args)
     assert "up to date" in q.stdout and "nothing computed" in q.stdout
-    bad = subprocess.run(args + ["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], capture_output=True,
-                         text=True)
+    bad = wig(*args, "--workers", "2", "--scheduler", "tcp://127.0.0.1:1")
     assert bad.returncode == 2 and "give one" in bad.stderr
 
 
-def test_a_vehicle_database_trims_from_the_command_line(tmp_path):
+def test_a_vehicle_database_trims_from_the_command_line(coarse_vehicle_db, tmp_path, wig):
     """`wig regen` of the vehicle file (coarse) carries its flight data; `wig trim` flies it: level trim
     at 40 m/s in free air and at h/c 1.2, less alpha and power near the ground, 75 m/s beyond the engine;
     `wig stability` names the modes (spiral unstable out of ground effect)."""
-    import json
-
-    db = tmp_path / "vehicle.h5"
-    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "regen", "data/reference_vehicle.toml", "-o", str(db),
-                        "--n-chord", "4", "--n-span", "6", "--h-over-c", "1", "1.5", "2", "4", "8"],
-                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[2])
-    assert p.returncode == 0, p.stderr
-    t = subprocess.run([sys.executable, "-m", "pipelines.cli", "trim", str(db), "--speed", "40", "75",
-                        "--h-over-c", "inf", "1.2", "--json"], capture_output=True, text=True)
+    db = coarse_vehicle_db
+    t = wig("trim", db, "--speed", "40", "75", "--h-over-c", "inf", "1.2", "--json")
     assert t.returncode == 0, t.stderr
-    rows = json.loads(t.stdout)["rows"]
+    rows = t.json()["rows"]
     ok = {(r["speed"], r["h_over_c"]): r for r in rows if "error" not in r}
     assert set(ok) == {(40.0, "inf"), (40.0, 1.2)}
     assert ok[(40.0, 1.2)]["alpha_deg"] < ok[(40.0, "inf")]["alpha_deg"]
     assert ok[(40.0, 1.2)]["throttle"] < ok[(40.0, "inf")]["throttle"] < 1.0
     assert all("more power than the engine has" in r["error"] for r in rows if r["speed"] == 75.0)
-    turn = subprocess.run([sys.executable, "-m", "pipelines.cli", "trim", str(db), "--speed", "40", "--h-over-c", "2",
-                           "--turn-rate", "2", "--json"], capture_output=True, text=True)
-    row = json.loads(turn.stdout)["rows"][0]
+    row = wig("trim", db, "--speed", "40", "--h-over-c", "2", "--turn-rate", "2", "--json").json()["rows"][0]
     assert abs(row["phi_deg"] - math.degrees(math.atan(40.0 * math.radians(2.0) / 9.80665))) < 0.5
-    st = subprocess.run([sys.executable, "-m", "pipelines.cli", "stability", str(db), "--speed", "40", "--h-over-c",
-                         "20", "--json"], capture_output=True, text=True)
+    st = wig("stability", db, "--speed", "40", "--h-over-c", "20", "--json")
     assert st.returncode == 0, st.stderr
-    modes = {m["name"]: m for m in json.loads(st.stdout)["rows"][0]["modes"]}
+    modes = {m["name"]: m for m in st.json()["rows"][0]["modes"]}
     assert {"phugoid", "short period", "Dutch roll", "roll", "spiral"} <= set(modes)
     assert modes["spiral"]["real"] > 0 and modes["roll"]["real"] < 0 and modes["roll"]["time_to_double"] is None
-    inf = subprocess.run([sys.executable, "-m", "pipelines.cli", "stability", str(db), "--speed", "40",
-                          "--h-over-c", "inf"], capture_output=True, text=True)
+    inf = wig("stability", db, "--speed", "40", "--h-over-c", "inf")
     assert inf.returncode == 2 and "must be finite here" in inf.stderr
     # a database without flight data is refused by name
     small = tmp_path / "small.toml"
     small.write_text(SMALL)
     regen(small, tmp_path / "small.h5", **HEIGHTS)
-    q = subprocess.run([sys.executable, "-m", "pipelines.cli", "trim", str(tmp_path / "small.h5"), "--speed", "40"],
-                       capture_output=True, text=True)
+    q = wig("trim", tmp_path / "small.h5", "--speed", "40")
     assert q.returncode == 2 and "carries no vehicle flight data" in q.stderr
 
 

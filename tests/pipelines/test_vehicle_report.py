@@ -17,15 +17,10 @@ from pipelines.reports.vehicle_figures import write_all
 from pipelines.reports.vehicle import render
 from pipelines.studies.vehicle import vehicle_report
 
-HEIGHTS = [0.25, 0.32, 0.4, 0.5, 0.63, 0.8, 1.0, 1.5, 2.2, 3.5, 6.0]
-
 
 @pytest.fixture(scope="module")
-def coarse_report(tmp_path_factory):
-    d = tmp_path_factory.mktemp("report")
-    db = d / "coarse.h5"
-    regen(DATA / "reference_vehicle.toml", db, d / "cache", n_chord=4, n_span=6, h_over_c=HEIGHTS)
-    return db, vehicle_report(db, with_solver=True, with_convergence=False)
+def coarse_report(coarse_vehicle_db):
+    return coarse_vehicle_db, vehicle_report(coarse_vehicle_db, with_solver=True, with_convergence=False)
 
 
 def test_table2_of_the_model_is_the_lattice_it_was_built_from(coarse_report):
@@ -89,9 +84,8 @@ def test_report_text_json_and_figures(coarse_report, tmp_path):
     assert len(paths) == 8 and all(p.stat().st_size > 10_000 for p in paths)
 
 
-def test_cli_refuses_a_missing_database(tmp_path):
-    run = subprocess.run([sys.executable, "-m", "pipelines.cli", "report", "vehicle", str(tmp_path / "none.h5")],
-                         capture_output=True, text=True)
+def test_cli_refuses_a_missing_database(tmp_path, wig):
+    run = wig("report", "vehicle", tmp_path / "none.h5")
     assert run.returncode == 2 and "not found" in run.stderr and len(run.stderr.strip().splitlines()) == 1
 
 
