@@ -5,8 +5,6 @@ the symmetry of the roll figure, the suction in the L/D, the figures and the one
 import json
 import math
 import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pytest
