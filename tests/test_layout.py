@@ -31,15 +31,15 @@ def _layer(module: str) -> int:
     return LAYERS.index(key)
 
 
-def _imports(module: str, path: Path):
-    """The project's modules a module imports, at any depth of its code (function-level included)."""
-    tree = ast.parse(path.read_text())
+def _imports_from_tree(module, path, nodes):
+    """The project's modules the import statements `nodes` of a module bring in."""
     is_pkg = path.name == "__init__.py"
+    known = {m for m, _ in _modules()}
     out = set()
-    for node in ast.walk(tree):
+    for node in nodes:
         if isinstance(node, ast.Import):
             names = [a.name for a in node.names]
-        elif isinstance(node, ast.ImportFrom):
+        else:
             if node.level:
                 base = module.split(".")
                 base = base if is_pkg else base[:-1]
@@ -47,20 +47,20 @@ def _imports(module: str, path: Path):
                 target = ".".join(base + ([node.module] if node.module else []))
             else:
                 target = node.module
-            names = [target] + [f"{target}.{a.name}" for a in node.names]
-        else:
-            continue
+            # a package's submodule imported by name is that module; a plain name is the package's
+            names = [f"{target}.{a.name}" for a in node.names if f"{target}.{a.name}" in known] or [target]
         for n in names:
-            if n and n.split(".")[0] in PACKAGES:
+            while n not in known and "." in n:
+                n = n.rsplit(".", 1)[0]
+            if n in known and n != module:
                 out.add(n)
-    known = {m for m, _ in _modules()}
-    resolved = set()
-    for n in out:
-        while n not in known and "." in n:  # a name imported from a module: the module
-            n = n.rsplit(".", 1)[0]
-        if n in known:
-            resolved.add(n)
-    return resolved - {module}
+    return out
+
+
+def _imports(module: str, path: Path):
+    """The project's modules a module imports, at any depth of its code (function-level included)."""
+    nodes = [n for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, (ast.Import, ast.ImportFrom))]
+    return _imports_from_tree(module, path, nodes)
 
 
 GRAPH = {m: _imports(m, f) for m, f in _modules()}
@@ -107,32 +107,6 @@ def test_no_circle_between_modules():
     for m in graph:
         if m not in seen:
             visit(m)
-
-
-def _imports_from_tree(module, path, nodes):
-    """The project's modules the import statements `nodes` of a module bring in."""
-    is_pkg = path.name == "__init__.py"
-    known = {m for m, _ in _modules()}
-    out = set()
-    for node in nodes:
-        if isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
-        else:
-            if node.level:
-                base = module.split(".")
-                base = base if is_pkg else base[:-1]
-                base = base[:len(base) - (node.level - 1)]
-                target = ".".join(base + ([node.module] if node.module else []))
-            else:
-                target = node.module
-            # a package's submodule imported by name is that module; a plain name is the package's
-            names = [f"{target}.{a.name}" for a in node.names if f"{target}.{a.name}" in known] or [target]
-        for n in names:
-            while n not in known and "." in n:
-                n = n.rsplit(".", 1)[0]
-            if n in known and n != module:
-                out.add(n)
-    return out
 
 
 def _public_names(mod):

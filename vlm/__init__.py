@@ -1,10 +1,12 @@
 """vlm: vortex-lattice solvers with ground images (steady and time-marching).
 
-Modules: `geometry` (sections -> lattices), `kernels` (numba Biot-Savart and
-images), `ground` (ground plane and clearance), `steady` (rigid-wake solver),
-`unsteady` (time-marching solver: descent, prescribed or free wake),
-`forces` (pressure-jump and Kutta-Joukowski integrations, Trefftz drag),
-`errors`.
+Modules: `geometry` (sections -> lattices, from a file or its text), `junctions`
+(surfaces that cross or nearly meet), `kernels` (numba Biot-Savart and images),
+`ground` (ground plane and clearance), `steady` (rigid-wake solver), `unsteady`
+(time-marching solver: descent, prescribed or free wake), `fmm` (the free wake's
+optional fast multipole sums), `forces` (pressure-jump and Kutta-Joukowski
+integrations, Trefftz drag), `errors`. Heights come in at a named point of the
+lattice (`ground`), never implied.
 """
 
 from .errors import GeometryError, GroundContactError, InputError, VLMError

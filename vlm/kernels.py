@@ -292,19 +292,16 @@ def _ring_velocity(p, t, gamma, ti, has_image, rc):
             g = gamma[r] * FOUR_PI_INV
             if g == 0.0:
                 continue
-            q = _ring_constants(t, r)
-            for i in range(nb):
-                u, v, w = _ring(px[i], py[i], pz[i], q, core)
-                su[i] += g * u
-                sv[i] += g * v
-                sw[i] += g * w
-            if has_image:
-                q = _ring_constants(ti, r)
+            # the ring, then its image of strength -g: one inlined copy of the ring (two doubled the
+            # kernel's compile time; the sums are the same to the bit)
+            for side in range(2 if has_image else 1):
+                q = _ring_constants(t if side == 0 else ti, r)
+                gs = g if side == 0 else -g
                 for i in range(nb):
                     u, v, w = _ring(px[i], py[i], pz[i], q, core)
-                    su[i] -= g * u
-                    sv[i] -= g * v
-                    sw[i] -= g * w
+                    su[i] += gs * u
+                    sv[i] += gs * v
+                    sw[i] += gs * w
         _put(out, i0, su, sv, sw)
     return out
 
@@ -548,9 +545,11 @@ def _grid_velocity_bands(p, nodes, image, has_image, span_g, chord_g, edge_ptr, 
     for k in prange(task_band.shape[0]):
         i0, nb, px, py, pz, su, sv, sw = _block_at(p, task_i0[k], task_n[k])
         e0, e1 = edge_ptr[task_band[k]], edge_ptr[task_band[k] + 1]
-        _grid_sums(nodes, span_g, chord_g, e0, e1, port, star, 1.0, core, px, py, pz, su, sv, sw)
-        if has_image:
-            _grid_sums(image, span_g, chord_g, e0, e1, port, star, -1.0, core, px, py, pz, su, sv, sw)
+        # the grid, then its image of opposite strength: one inlined copy of the sums (two doubled
+        # the kernel's compile time)
+        for side in range(2 if has_image else 1):
+            _grid_sums(nodes if side == 0 else image, span_g, chord_g, e0, e1, port, star, 1.0 - 2.0 * side, core,
+                       px, py, pz, su, sv, sw)
         _put(out, i0, su, sv, sw)
     return out
 
@@ -758,7 +757,7 @@ def _normalwash_rows(p, nrm, t, ti, has_image, rc):
     """W (R, M): normal velocity at every target of each unit ring (and its image)."""
     m = p.shape[1]
     nr = t.shape[1]
-    out = np.empty((nr, m))
+    out = np.zeros((nr, m))
     px = p[0]
     py = p[1]
     pz = p[2]
@@ -769,15 +768,12 @@ def _normalwash_rows(p, nrm, t, ti, has_image, rc):
     for r in prange(nr):
         # vectorised over targets: the ring's constants are broadcast, the targets contiguous
         o = out[r]
-        q = _ring_constants(t, r)
-        for i in range(m):
-            u, v, w = _ring(px[i], py[i], pz[i], q, core)
-            o[i] = FOUR_PI_INV * (u * nx[i] + v * ny[i] + w * nz[i])
-        if has_image:
-            q = _ring_constants(ti, r)
+        for side in range(2 if has_image else 1):  # the ring, then its image: one inlined copy of the ring
+            q = _ring_constants(t if side == 0 else ti, r)
+            f = FOUR_PI_INV if side == 0 else -FOUR_PI_INV
             for i in range(m):
                 u, v, w = _ring(px[i], py[i], pz[i], q, core)
-                o[i] -= FOUR_PI_INV * (u * nx[i] + v * ny[i] + w * nz[i])
+                o[i] += f * (u * nx[i] + v * ny[i] + w * nz[i])
     return out
 
 

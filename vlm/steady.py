@@ -18,7 +18,8 @@ Contents
 - `SteadySystem` / `assemble(lattice, ground, wake_direction, settings)`:
   the factorised influence matrix of one configuration; solves several
   right-hand sides (`rhs_flight`, `rhs_unit`) per factorisation.
-- `SteadyResult` / `solve_steady(lattice, flight, ground, settings)`;
+- `SteadyResult` / `solve_steady(lattice, flight, ground, settings)`; `solve_flight(system, flight,
+  settings)`: the same on an assembled system (flights sharing its wake share its LU);
   `loads_from_gamma(system, flight, gamma, moment_point)`: both integrations of a solution.
 - `build_wake(lattice, direction, length, ground)`, `wake_direction(flight, kind)`,
   `influence_matrix(lattice, wake, ground, rc)`, `wake_normalwash(...)`: the pieces of `assemble`.
@@ -430,8 +431,16 @@ def solve_steady(lattice, flight: FlightCondition, ground: Ground | None = None,
     GroundContactError : a lattice point on or below the ground.
     InputError : non-finite or invalid inputs.
     """
-    ref = reference or lattice.reference
     system = assemble(lattice, ground, wake_direction(flight, settings.wake_direction), settings)
+    return solve_flight(system, flight, settings, reference)
+
+
+def solve_flight(system: SteadySystem, flight: FlightCondition, settings: SteadySettings = SteadySettings(),
+                 reference=None) -> SteadyResult:
+    """`solve_steady` on an assembled system: flights that share its wake (the same speed direction,
+    any rates) share one factorisation."""
+    lattice = system.lattice
+    ref = reference or lattice.reference
     gamma = system.solve(system.rhs_flight(flight))
     if not np.all(np.isfinite(gamma)):
         raise InputError("the lattice system is singular for this configuration (non-finite ring strengths)")
@@ -439,5 +448,5 @@ def solve_steady(lattice, flight: FlightCondition, ground: Ground | None = None,
     names = ("pressure_jump", "kutta_joukowski", "linear_pressure_jump", "linear_kutta_joukowski")
     coeffs = {k: coefficients(ld, ref, flight.speed, flight.alpha, flight.beta, flight.rho)
               for k, ld in zip(names, loads)}
-    return SteadyResult(lattice, flight, ground, settings, gamma, *loads, system.wake, coeffs)
+    return SteadyResult(lattice, flight, system.ground, settings, gamma, *loads, system.wake, coeffs)
 

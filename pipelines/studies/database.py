@@ -27,7 +27,7 @@ def query(model, h_over_c, alpha: float, beta: float = 0.0, pitch: float | None 
     om = frames.dimensional_rates(rates_hat, 1.0, model.b, model.c)
     rows = []
     for h in h_over_c:
-        row = {"h_over_c": h, "h_measured_at": model.height_point_name}
+        row = frames.Height(h, model.height_point_name).as_dict()
         try:
             for integ in ("pressure_jump", "kutta_joukowski"):
                 ld = model.loads(v, om, lam, h * model.c, model=model_name, integration=integ, wake=wake,

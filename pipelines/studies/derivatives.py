@@ -25,7 +25,8 @@ from __future__ import annotations
 
 import math
 
-from vlm import FlightCondition, SteadySettings, ground_at_h_over_c, solve_steady
+from vlm import FlightCondition, SteadySettings, assemble, ground_at_h_over_c
+from vlm.steady import solve_flight, wake_direction
 
 #: the paper's Table 2 (per radian; CL_h = dCL/d(h/c); q-hat = q c / V): our vehicle's targets
 PAPER_TABLE2 = {
@@ -41,22 +42,22 @@ X113_TABLE2 = {
 }
 
 
-def _coefficients(lattice, h_over_c, alpha, q_hat, height_point, speed, settings):
-    ref = lattice.reference
-    rates = (0.0, q_hat * speed / ref.c_ref, 0.0)
-    flight = FlightCondition(speed, alpha, 0.0, rates, tuple(ref.moment_point))
-    ground = None if math.isinf(h_over_c) else ground_at_h_over_c(lattice, h_over_c, alpha, 0.0, height_point)
-    return solve_steady(lattice, flight, ground, settings).coefficients["pressure_jump"]
-
-
 def longitudinal_derivatives(lattice, h_over_c: float, alpha: float = math.radians(5.0), *, height_point,
                              speed: float = 40.0, d_alpha: float = math.radians(0.5), d_q_hat: float = 0.01,
                              d_h_over_c: float | None = None, settings: SteadySettings = SteadySettings()) -> dict:
     """CL, Cm and the Table 2 derivatives at h/c of `height_point` (inf: free air) and alpha [rad],
     level flight; d_h_over_c defaults to 2% of h/c. Returns a dict with "X_h_minus_X_alpha" (None
     in free air)."""
+    ref = lattice.reference
+    systems = {}  # the pitch-rate solves share the factorisation of their (h, alpha): same wake
+
     def c(h=h_over_c, a=alpha, q=0.0):
-        return _coefficients(lattice, h, a, q, height_point, speed, settings)
+        if (h, a) not in systems:
+            ground = None if math.isinf(h) else ground_at_h_over_c(lattice, h, a, 0.0, height_point)
+            systems[h, a] = assemble(lattice, ground, wake_direction(FlightCondition(speed, a),
+                                                                    settings.wake_direction), settings)
+        flight = FlightCondition(speed, a, 0.0, (0.0, q * speed / ref.c_ref, 0.0), tuple(ref.moment_point))
+        return solve_flight(systems[h, a], flight, settings).coefficients["pressure_jump"]
 
     base = c()
     up, dn = c(a=alpha + d_alpha), c(a=alpha - d_alpha)

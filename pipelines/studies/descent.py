@@ -10,6 +10,7 @@ Contents
 
 from __future__ import annotations
 
+from frames import Height
 from vlm.unsteady import UnsteadySettings, fewest_steps_per_chord, march
 
 from ..results import CaseResult
@@ -36,7 +37,7 @@ def run_descent(lattice, reference, kinematics, settings: UnsteadySettings, prog
     "steps_per_chord". progress(k, n, record) after each step."""
     res = march(lattice, kinematics, settings, reference, progress)
     name = lattice.point(kinematics.height_point)[0]
-    series = [{"t": r["t"], "h_over_c": r["h_over_c"], "h_measured_at": name, **{k: r[k] for k in KEYS},
+    series = [{"t": r["t"], **Height(r["h_over_c"], name).as_dict(), **{k: r[k] for k in KEYS},
                "kutta_joukowski": {k: r["kutta_joukowski"][k] for k in KEYS}} for r in res.series]
     return CaseResult({"series": series, "dt": res.dt, "steps_per_chord": settings.steps_per_chord},
                       message="no check: the paper's curves are not available here (../shared/validation/README.md)")

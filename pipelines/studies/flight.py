@@ -31,6 +31,7 @@ import math
 
 import numpy as np
 
+from frames import Height
 from flightsim.dynamics import OMEGA_B, flight_model
 
 from ..progress import run_steps
@@ -61,7 +62,7 @@ def trim_rows(model, speeds, heights, turn_rate_deg=None) -> list[dict]:
     rows = []
     for h in heights:
         for v in speeds:
-            row = {"speed": v, "h_over_c": h, "h_measured_at": "cg"}
+            row = {"speed": v, **Height(h, "cg").as_dict()}
             try:
                 if turn_rate_deg:
                     r = trim_turn(model, v, h * c, math.radians(turn_rate_deg))

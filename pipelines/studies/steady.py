@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 
+from frames import Height
 from vlm import FlightCondition, GroundContactError, SteadySettings, ground_at_h_over_c, solve_steady
 
 
@@ -55,7 +56,7 @@ def run_steady(case: SteadyCase, h_over_c: float) -> dict:
     """One steady solve as a record: h_over_c (inf: free air), h_measured_at (the height point's
     name), the pressure-jump coefficients, kutta_joukowski, linearised and CS_suction."""
     res = solve_steady(case.lattice, case.flight, case.ground(h_over_c), case.settings, case.reference)
-    rec = {"h_over_c": h_over_c, "h_measured_at": case.lattice.point(case.height_point)[0]}
+    rec = Height(h_over_c, case.lattice.point(case.height_point)[0]).as_dict()
     rec.update(res.as_dict())
     return rec
 

@@ -1,8 +1,6 @@
 """`wig descent` and the Fig. 2 presets (coarse lattices: the full ones run from the command line)."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -64,7 +62,7 @@ def test_descent_with_leading_edge_separation(capsys):
     assert dcl[-1] > dcl[0]
 
 
-def test_le_separation_on_the_steady_commands(capsys, tmp_path):
+def test_le_separation_on_the_steady_commands(capsys, tmp_path, wig):
     """--le-separation reaches the steady commands (vortex lift at every height of the sweep) and is
     refused, on one line, where it has no meaning (the potential-flow tensor database)."""
     common = ["--aspect-ratio", "1.456", "--n-chord", "8", "--n-span", "16", "--h-over-c", "0.5", "1", "--json"]
@@ -73,8 +71,7 @@ def test_le_separation_on_the_steady_commands(capsys, tmp_path):
         assert main(["sweep-height", *common, "--plot", str(tmp_path / "s.png"), *extra]) == 0
         out.append([r["CL"] for r in json.loads(capsys.readouterr().out)["rows"]])
     assert all(s - a > 0.05 for a, s in zip(*out))
-    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "tensors", "--le-separation", "-o",
-                        str(tmp_path / "x.h5")], capture_output=True, text=True)
+    p = wig("tensors", "--le-separation", "-o", tmp_path / "x.h5")
     assert p.returncode != 0 and len(p.stderr.strip().splitlines()) == 1 and "--le-separation" in p.stderr
 
 
@@ -83,9 +80,8 @@ def test_le_separation_on_the_steady_commands(capsys, tmp_path):
     (["--steps-per-chord", "4"], "time step too large"),
     (["--pitch", "-10", "--h-end-over-c", "0.15"], "descent stopped"),
 ])
-def test_descent_errors_are_one_line(args, words):
-    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "descent", "--n-chord", "8", "--n-span", "16",
-                        "--spacing", "uniform", "--h-start-over-c", "1", *args], capture_output=True, text=True)
+def test_descent_errors_are_one_line(args, words, wig):
+    p = wig("descent", "--n-chord", "8", "--n-span", "16", "--spacing", "uniform", "--h-start-over-c", "1", *args)
     assert p.returncode != 0
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and words in lines[0], p.stderr

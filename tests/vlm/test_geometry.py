@@ -91,13 +91,10 @@ def test_vehicle_in_ground_effect_lateral_response(vehicle):
     (("chord = 1.4", "chrod = 1.4"), "section 1: unknown key 'chrod'; did you mean 'chord'?"),
     (("\nb = 6.8", '\nb = "6.8"'), "[reference]: b must be number, found '6.8'"),
 ])
-def test_geometry_file_is_strict(tmp_path, edit, words):
+def test_geometry_file_is_strict(tmp_path, edit, words, wig):
     """A typo key, a string for a boolean, a float for a count or a wrong table name is refused
     naming the file, the table and the key (the loader once used the default or read "false" as
     true), and the command line says it in one line with exit 2."""
-    import subprocess
-    import sys
-
     text = (DATA / "lippisch_wig.toml").read_text()
     assert edit[0] in text
     bad = tmp_path / "bad.toml"
@@ -105,8 +102,7 @@ def test_geometry_file_is_strict(tmp_path, edit, words):
     with pytest.raises(GeometryError) as exc:
         load_geometry(bad)
     assert str(bad) in str(exc.value) and words in str(exc.value)
-    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "steady", "--wing", str(bad)], capture_output=True,
-                       text=True)
+    p = wig("steady", "--wing", bad)
     lines = p.stderr.strip().splitlines()
     assert p.returncode == 2 and len(lines) == 1 and words in lines[0] and "Traceback" not in p.stderr
 

@@ -1,7 +1,5 @@
 """Broken multi-surface geometry is refused before any solve; round-off junctions are snapped."""
 
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -62,9 +60,8 @@ def test_a_round_off_junction_is_snapped_said_so_and_solves_as_joined(tmp_path):
     assert abs(cl[1] - cl[0]) < 1e-6 * abs(cl[0]), cl
 
 
-def test_the_command_line_refuses_a_crossing_geometry_before_solving(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "pipelines.cli", "steady", "--wing", str(_fin_moved(tmp_path, -1e-3)),
-                        "--h-over-c", "1"], capture_output=True, text=True, cwd=ROOT)
+def test_the_command_line_refuses_a_crossing_geometry_before_solving(tmp_path, wig):
+    p = wig("steady", "--wing", _fin_moved(tmp_path, -1e-3), "--h-over-c", "1")
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and "cross each other" in lines[0] and "Traceback" not in p.stderr
