@@ -22,7 +22,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from frames.files import check_folder, check_writable, dumps
@@ -155,7 +155,6 @@ class Command:
     options: tuple
     module: str
     function: str
-    description: str = field(default="")
 
     def run(self, args):
         return getattr(sys.modules[self.module], self.function)(args)

@@ -74,7 +74,7 @@ def cmd_report_all(a):
               "reused": rep["provenance"]["reused"]}
     emit(a, result, lambda: "\n".join(
         [f"{result['index']}: {len(rep['sections'])} sections, {len(rep['summary'])} checks, {len(failed)} failed"]
-        + [f"  {'pass' if c['passed'] else 'FAIL'}  {c['name']}: {c['measured_text']} ({c['tolerance_text']})"
+        + [f"  {'pass' if c['passed'] else 'FAIL'}  {c['name']}: {c['measured_text']}; criterion {c['tolerance_text']}"
            for c in rep["summary"]]
         + ["stages: " + ", ".join(f"{k} {'cached' if k in result['reused'] else f'{v:g} s'}"
                                    for k, v in result["stage_seconds"].items())]))

@@ -29,7 +29,7 @@ def render_checks(result) -> str:
     """The checks of a case result, one line each: verdict, name, measured value, criterion."""
     lines = [f"checks: {result['message']}"]
     for c in result["checks"]:
-        lines.append(f"  {'pass' if c.passed else 'FAIL'}  {c.name}: {c.measured_text} ({c.tolerance_text})")
+        lines.append(f"  {'pass' if c.passed else 'FAIL'}  {c.name}: {c.measured_text}; criterion {c.tolerance_text}")
     return "\n".join(lines)
 
 
