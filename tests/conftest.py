@@ -87,6 +87,20 @@ def vehicle_lattice():
     return load_geometry(DATA / "reference_vehicle.toml")
 
 
+@pytest.fixture(scope="session")
+def vehicle_derivatives(vehicle_lattice):
+    """Table 2's derivatives of the vehicle's lattice (`longitudinal_derivatives`: alpha 5 deg, level
+    flight, h/c of the c.g.) at a height, each height solved once per test run: at(h_over_c) -> dict."""
+    from functools import lru_cache
+
+    from pipelines.studies.derivatives import longitudinal_derivatives
+
+    @lru_cache(maxsize=None)
+    def at(h_over_c: float) -> dict:
+        return longitudinal_derivatives(vehicle_lattice, float(h_over_c), height_point="cg")
+    return at
+
+
 #: the heights of the coarse vehicle database (h/c of the c.g.)
 VEHICLE_HEIGHTS = [0.25, 0.32, 0.4, 0.5, 0.63, 0.8, 1.0, 1.5, 2.2, 3.5, 6.0]
 

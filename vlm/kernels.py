@@ -442,7 +442,7 @@ def _add_segment_pair(g, a, b, ax, ay, az, an, bx, by, bz, bn, h, c, d, cx, cy, 
 
 @njit(**_JIT)
 def _grid_velocity_sets(p, nodes, span_g, chord_g, port, star, rc):
-    """(K, 3, M): `_grid_velocity` of K strength sets span_g (K, E, T), chord_g (K, E-1, J), each
+    """(K, 3, M): `grid_velocity` of K strength sets span_g (K, E, T), chord_g (K, E-1, J), each
     segment's velocity evaluated once for all sets."""
     m = p.shape[1]
     ne, nj = nodes.shape[0], nodes.shape[1]
@@ -480,7 +480,7 @@ def _grid_velocity_sets(p, nodes, span_g, chord_g, port, star, rc):
 @njit(inline="always", fastmath=False, cache=True)
 def _grid_sums(nodes, span_g, chord_g, e0, e1, port, star, sign, core, px, py, pz, su, sv, sw):
     """Add sign times the velocity of the grid on row edges e0..e1-1 of nodes (chord_g row e between
-    edges e and e + 1) to the sums of a block of targets (see `_grid_velocity`)."""
+    edges e and e + 1) to the sums of a block of targets (see `grid_velocity`)."""
     nj = nodes.shape[1]
     nt = port.shape[0]
     # node vectors of the current and previous row edge, one array per quantity
@@ -515,26 +515,6 @@ def _grid_sums(nodes, span_g, chord_g, e0, e1, port, star, sign, core, px, py, p
 
 
 @njit(**_JIT)
-def _grid_velocity(p, nodes, span_g, chord_g, port, star, rc):
-    """Velocity (3, M) of a vortex grid: nodes (E, J, 3) in rows (row edges e = 0..E-1),
-    spanwise segments port[t] -> star[t] on every row edge with strength span_g (E, T),
-    chordwise segments node j of edge e -> edge e+1 with strength chord_g (E-1, J).
-
-    Each target's vector to a node and its norm are computed once and shared
-    by the (up to four) segments meeting there.
-    """
-    m = p.shape[1]
-    out = np.zeros((3, m))
-    nblk = (m + BLOCK - 1) // BLOCK
-    core = _core_constants(rc)
-    for blk in prange(nblk):
-        i0, nb, px, py, pz, su, sv, sw = _block(p, blk)
-        _grid_sums(nodes, span_g, chord_g, 0, nodes.shape[0], port, star, 1.0, core, px, py, pz, su, sv, sw)
-        _put(out, i0, su, sv, sw)
-    return out
-
-
-@njit(**_JIT)
 def _grid_velocity_bands(p, nodes, image, has_image, span_g, chord_g, edge_ptr, task_band, task_i0, task_n, port,
                          star, rc):
     """Velocity (3, M): the targets of task k (task_n[k] from task_i0[k]) see grid task_band[k],
@@ -555,16 +535,23 @@ def _grid_velocity_bands(p, nodes, image, has_image, span_g, chord_g, edge_ptr, 
 
 
 def grid_velocity(points, nodes, span_g, chord_g, port, star, rc, core="cutoff"):
-    """Velocity (M, 3) [m/s] at points of a vortex grid (a wake): see `_grid_velocity`. With
-    strengths span_g (K, E, T), chord_g (K, E-1, J), K strength sets on the same grid: (K, M, 3),
-    each segment evaluated once for all."""
+    """Velocity (M, 3) [m/s] at points of a vortex grid (a wake): nodes (E, J, 3) in rows (row
+    edges e = 0..E-1), spanwise segments port[t] -> star[t] on every row edge with strength span_g
+    (E, T), chordwise segments node j of edge e -> edge e+1 with strength chord_g (E-1, J); each
+    target's vector to a node and its norm computed once and shared by the (up to four) segments
+    meeting there. With strengths span_g (K, E, T), chord_g (K, E-1, J), K strength sets on the same
+    grid: (K, M, 3), each segment evaluated once for all. One grid is `grid_velocity_bands` with one
+    band (one kernel, compiled once, for both)."""
     span_g = np.ascontiguousarray(span_g, dtype=np.float64)
-    args = (_soa_points(points), np.ascontiguousarray(nodes, dtype=np.float64), span_g,
-            np.ascontiguousarray(chord_g, dtype=np.float64), np.ascontiguousarray(port, dtype=np.int64),
-            np.ascontiguousarray(star, dtype=np.int64), _core_radius(rc, core))
     if span_g.ndim == 3:
+        args = (_soa_points(points), np.ascontiguousarray(nodes, dtype=np.float64), span_g,
+                np.ascontiguousarray(chord_g, dtype=np.float64), np.ascontiguousarray(port, dtype=np.int64),
+                np.ascontiguousarray(star, dtype=np.int64), _core_radius(rc, core))
         return np.ascontiguousarray(_grid_velocity_sets(*args).transpose(0, 2, 1))
-    return _grid_velocity(*args).T.copy()
+    chord = np.ascontiguousarray(chord_g, dtype=np.float64)
+    if chord.shape[0] < span_g.shape[0]:  # the bands' layout: a chord row per row edge (the last unused)
+        chord = np.concatenate([chord, np.zeros((1,) + chord.shape[1:])])
+    return grid_velocity_bands(points, nodes, span_g, chord, (0, len(span_g)), (0, len(points)), port, star, rc, core)
 
 
 def grid_velocity_bands(points, nodes, span_g, chord_g, edge_ptr, target_ptr, port, star, rc, core="cutoff",
@@ -650,7 +637,7 @@ def _scatter(s, w, wi, has_image, ptr, col, coef, out, i0):
 @njit(**_JIT)
 def _grid_normalwash(p, nrm, nodes, image, has_image, port, star, ptr, col, coef, rc, out):
     """out (C, M) += the normal velocity along nrm (3, M) at targets p (3, M) of each segment of a vortex
-    grid (`_grid_velocity`'s layout; segments numbered spanwise (E, T) then chordwise (E-1, J), row-major)
+    grid (`grid_velocity`'s layout; segments numbered spanwise (E, T) then chordwise (E-1, J), row-major)
     of unit strength, minus that of its image (nodes `image`) when has_image, times coef[k] into
     row col[k], k in ptr[s]..ptr[s+1] (CSR by segment).
 
@@ -740,7 +727,7 @@ def lattice_normalwash_matrix(points, normals, lattice, grids, rc, plane=None) -
 
 
 def grid_segments(nodes, span_g, chord_g, port, star):
-    """The segments (a, b, gamma) of a vortex grid (`_grid_velocity`'s layout), spanwise then chordwise."""
+    """The segments (a, b, gamma) of a vortex grid (`grid_velocity`'s layout), spanwise then chordwise."""
     a = np.concatenate([nodes[:, port].reshape(-1, 3), nodes[:-1].reshape(-1, 3)])
     b = np.concatenate([nodes[:, star].reshape(-1, 3), nodes[1:].reshape(-1, 3)])
     g = np.concatenate([np.asarray(span_g).reshape(-1), np.asarray(chord_g).reshape(-1)])

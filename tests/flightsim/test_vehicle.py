@@ -62,14 +62,14 @@ IRODOV_HEIGHTS = (0.4, 1.0, 5.0, 50.0)
 
 
 @pytest.mark.slow  # 36 steady solves of the 2352-ring lattice
-def test_in_ground_effect_table_2_is_the_comparison_and_irodov_holds(vehicle_lattice):
+def test_in_ground_effect_table_2_is_the_comparison_and_irodov_holds(vehicle_derivatives):
     """At h/c 1 (not fitted) CL_alpha, Cm_alpha and Cm_q are the paper's within 10% (measured 3.83,
     -0.727, -4.02 per q c/(2V) against 3.70, -0.73, -4.03); CL_h is 0.40 of the paper's (-0.0170
     against -0.042: the file's nose-down root incidence, chosen for Irodov's criterion far from the
     ground, lowers the lift and with it the ground effect's gain). Ground effect grows toward the
     ground: CL_alpha and |CL_h| larger at 0.4. Irodov's X_h - X_alpha > 0 (+0.12 at 0.4, +0.081 at
     1, +0.0090 at 5, +0.015 at 50)."""
-    d = {h: longitudinal_derivatives(vehicle_lattice, h, height_point="cg") for h in IRODOV_HEIGHTS}
+    d = {h: vehicle_derivatives(h) for h in IRODOV_HEIGHTS}
     for h in (1.0, 0.4):
         t = PAPER_TABLE2[str(h)]
         print(f"h/c {h}: CL_alpha {d[h]['CL_alpha']:.3f} ({t['CL_alpha']}), CL_h {d[h]['CL_h']:.4f} ({t['CL_h']}), "
