@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from frames.files import file_sha256
+from flightsim.dynamics import PHI, Z_E
 from flightsim.jsbsim_export import FT, LBF, RHO_SLUG_FT3, export_jsbsim, model_program
 from pipelines.validation import jsbsim as jrep
 from pipelines.paths import data_dir
@@ -79,8 +80,8 @@ def test_the_envelope_flag_drops_outside(fm, program):
 
     x = np.array([*frames.body_velocity(40.0, 0.2), 0, 0, 0, 0, 0, -2.0 * fm.aero.c_ref, 0.0, 0.2, 0.0])
     low, rolled = x.copy(), x.copy()
-    low[8] = -0.1 * fm.aero.c_ref
-    rolled[9] = math.radians(40.0)
+    low[Z_E] = -0.1 * fm.aero.c_ref
+    rolled[PHI] = math.radians(40.0)
     flag = program.evaluate(_inputs(np.array([x, low, rolled]), np.tile([0.0, 0.0, 0.0, 0.5], (3, 1)), 1.225))
     assert flag["aero/wig/in-envelope"].tolist() == [1.0, 0.0, 0.0]
 
@@ -93,10 +94,10 @@ def test_outside_the_envelope_the_loads_are_held_at_its_edge(fm, program):
     c = fm.aero.c_ref
     x_edge = np.array([*frames.body_velocity(30.0, 0.05), 0, 0, 0, 0, 0, -0.16 * c, 0.0, 0.05, 0.0])
     below = x_edge.copy()
-    below[8] = -0.01 * c
+    below[Z_E] = -0.01 * c
     beyond, at_node = x_edge.copy(), x_edge.copy()
-    beyond[8] = at_node[8] = -3.0 * c
-    beyond[9], at_node[9] = math.radians(80.0), math.radians(32.0)
+    beyond[Z_E] = at_node[Z_E] = -3.0 * c
+    beyond[PHI], at_node[PHI] = math.radians(80.0), math.radians(32.0)
     env = program.evaluate(_inputs(np.array([x_edge, below, beyond, at_node]), np.tile([0.0, 0.0, 0.0, 0.5], (4, 1)),
                                    1.225))
     for k in ("x", "y", "z"):

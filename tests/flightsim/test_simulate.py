@@ -7,7 +7,7 @@ import pytest
 import scipy.linalg as sla
 
 import frames
-from flightsim.dynamics import DatabaseAerodynamics, FlightModel, STATE_NAMES
+from flightsim.dynamics import Q, STATE_NAMES, Z_E, DatabaseAerodynamics, FlightModel
 from flightsim.simulate import simulate
 from flightsim.stability import linearise
 from flightsim.trim import trim_level
@@ -20,7 +20,7 @@ def test_the_linear_model_predicts_a_small_pitch_perturbation(vehicle, vehicle_d
     fm = FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg))
     r = trim_level(fm, 40.0, 4.0 * vehicle_db.c)
     dx = np.zeros(12)
-    dx[4] = 0.02
+    dx[Q] = 0.02
     ds = simulate(fm, r.state + dx, r.controls, 4.0)
     assert ds.attrs["end"] == "t_end"
     a, _ = linearise(fm, r.state, r.controls)
@@ -57,7 +57,7 @@ def test_a_descent_ends_at_touchdown_naming_the_point(vehicle):
     fm = FlightModel(vehicle, _Plank())
     r = trim_level(fm, 40.0, 20.0)
     x0 = r.state.copy()
-    x0[8] = -3.0           # 3 m up
+    x0[Z_E] = -3.0           # 3 m up
     x0[2] += 2.0           # sinking 2 m/s more
     ds = simulate(fm, x0, r.controls, 10.0)
     print(ds.attrs["end_reason"])
@@ -70,7 +70,7 @@ def test_leaving_the_database_ends_the_run_with_its_message(vehicle, vehicle_db)
     fm = FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg))
     r = trim_level(fm, 40.0, 1.3 * vehicle_db.c)
     x0 = r.state.copy()
-    x0[4] = -0.3  # a strong nose-down pitch rate: down through the lowest sampled height
+    x0[Q] = -0.3  # a strong nose-down pitch rate: down through the lowest sampled height
     ds = simulate(fm, x0, r.controls, 10.0)
     print(ds.attrs["end_reason"])
     assert ds.attrs["end"] == "envelope" and "outside the database's envelope" in ds.attrs["end_reason"]

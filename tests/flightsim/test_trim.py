@@ -10,7 +10,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import frames
-from flightsim.dynamics import STATE_NAMES, DatabaseAerodynamics, FlightModel, level_state
+from flightsim.dynamics import OMEGA_B, STATE_NAMES, U, V_B, Z_E, DatabaseAerodynamics, FlightModel, level_state
 from flightsim.trim import TrimError, trim_level
 from flightsim.vehicle import G0, load_vehicle
 
@@ -63,10 +63,10 @@ def test_level_trim_balances_to_round_off_and_lifts_the_weight():
     assert np.max(np.abs(force)) < 1e-8 * w and np.max(np.abs(moment)) < 1e-8 * w * model.aero.c_ref
     # all but the weight (aerodynamics, elevator, thrust along x_B at alpha, viscous drag) hold it up
     # and add no horizontal force: in Earth axes (z down) they sum to (0, 0, -W)
-    rest = frames.body_to_earth(r.state[10], 0.0) @ (force - model.mass * G0 * frames.ground_normal(r.state[10], 0.0))
+    rest = frames.body_to_earth(r.theta, 0.0) @ (force - model.mass * G0 * frames.ground_normal(r.theta, 0.0))
     np.testing.assert_allclose(rest, [0.0, 0.0, -w], atol=1e-8 * w)
     # the elevator balances Cm0 + Cma alpha: Cm_aero + dCm/d delta_e delta_e (+ the quadratic terms: 0 here) = 0
-    a = r.state[10]
+    a = r.alpha
     assert r.coefficients["Cm"] == pytest.approx(0.02 - 0.7 * a, abs=1e-9)
     assert r.coefficients["Cm"] - 0.923 * r.controls[0] == pytest.approx(0.0, abs=1e-9)
     print(f"textbook trim at 40 m/s: alpha {math.degrees(a):.4f} deg, delta_e {math.degrees(r.controls[0]):.4f} deg, "
@@ -82,8 +82,8 @@ def test_a_ballistic_arc_conserves_energy():
     u0 = (0.0, 0.0, 0.0, 0.0)
 
     def energy(x):
-        return (0.5 * model.mass * x[0:3] @ x[0:3] + 0.5 * x[3:6] @ model.J @ x[3:6]
-                + model.mass * G0 * (-x[8]))
+        return (0.5 * model.mass * x[V_B] @ x[V_B] + 0.5 * x[OMEGA_B] @ model.J @ x[OMEGA_B]
+                + model.mass * G0 * (-x[Z_E]))
 
     sol = solve_ivp(lambda t, x: model.derivatives(x, u0), (0.0, 5.0), x0, rtol=1e-12, atol=1e-12, method="DOP853")
     e = np.array([energy(x) for x in sol.y.T])
@@ -110,7 +110,7 @@ def test_from_an_exact_trim_nothing_moves_for_10_s():
 def test_thrust_needs_forward_speed():
     model = FlightModel(VEHICLE, Textbook())
     x = level_state(40.0, math.inf, 0.1)
-    x[0] = -1.0
+    x[U] = -1.0
     with pytest.raises(ValueError, match="needs u > 0"):
         model.forces(x, (0.0, 0.0, 0.0, 0.5))
 
@@ -124,7 +124,7 @@ def test_the_vehicle_trims_in_level_flight_and_the_ground_lowers_alpha_and_power
         print({k: round(v, 5) for k, v in r.as_dict().items() if k in ("alpha_deg", "delta_e_deg", "throttle", "CL")})
         assert np.max(np.abs(r.fun)) < 1e-8
         assert 0.0 < r.controls[3] < 1.0 and abs(r.controls[0]) < math.radians(25.0)
-    assert near.state[10] < free.state[10] and near.controls[3] < free.controls[3]
+    assert near.alpha < free.alpha and near.controls[3] < free.controls[3]
     # below stall speed for the envelope: the iterate leaves the database's alpha range
     with pytest.raises(TrimError, match="alpha = .* outside the database's envelope"):
         trim_level(model, 25.0, math.inf)
@@ -146,9 +146,9 @@ def test_the_truly_banked_turn_balances_and_follows_the_turn_kinematics(vehicle,
     alpha, beta, phi, theta = r.x[:4]
     print({n: round(math.degrees(v) if n != "delta_T" else v, 4) for n, v in zip(r.names, r.x)})
     assert np.max(np.abs(r.fun)) < 1e-8
-    np.testing.assert_allclose(r.state[3:6], zeta * np.array([-math.sin(theta), math.cos(theta) * math.sin(phi),
+    np.testing.assert_allclose(r.state[OMEGA_B], zeta * np.array([-math.sin(theta), math.cos(theta) * math.sin(phi),
                                                                math.cos(theta) * math.cos(phi)]), atol=1e-15)
-    assert abs(frames.ground_normal(theta, phi) @ r.state[0:3]) < 1e-8 * 40.0
+    assert abs(frames.ground_normal(theta, phi) @ r.state[V_B]) < 1e-8 * 40.0
     assert abs(phi - math.atan(40.0 * zeta / G0)) < math.radians(0.5)
     flat = trim_turn(FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg, attitude_effect=False)),
                      40.0, 2.0 * c, math.radians(5.0))

@@ -29,3 +29,9 @@ def test_a_terminal_gets_one_bar_redrawn_in_place_ending_with_a_newline():
     text = out.getvalue()
     assert text.count("\r") == 4 and text.endswith("\n") and text.count("\n") == 1
     assert "##########" in text.split("\r")[-1] and "[4/4] steps" in text
+
+
+def test_the_warm_up_refuses_an_unknown_group(capsys):
+    from pipelines.warmup import GROUPS, main
+
+    assert main(["nope"]) == 2 and "valid: " + ", ".join(GROUPS) in capsys.readouterr().err
