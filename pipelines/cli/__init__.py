@@ -33,7 +33,7 @@ show, model, export jsbsim), `flight` (trim, stability, simulate), `validate`, `
 shared option types and groups, and `emit`, the one way a command ends: `options`. Every command
 ends in exactly one JSON object with --json, or the text, and only then its figure. Errors print
 one line on stderr and exit with status 2 (an unexpected one: 1, `--debug` for the traceback);
-Ctrl-C exits 130, SIGTERM 143.
+Ctrl-C exits 130, SIGTERM 143, a closed stdout (`| head`) 141 quietly.
 
 Contents
 --------
@@ -42,6 +42,7 @@ Contents
 
 from __future__ import annotations
 
+import os
 import sys
 import warnings
 
@@ -115,6 +116,9 @@ def main(argv=None) -> int:
     except CommandError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # stdout closed early (`wig ... | head`): nothing left to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except (OSError, ValueError) as exc:  # the packages' input errors (VLMError, DatabaseError ...) are ValueErrors
         msg = str(exc).replace("\n", " ")
         print(f"error: {msg}", file=sys.stderr)

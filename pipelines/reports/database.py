@@ -13,8 +13,8 @@ import math
 
 def render_query(file, inputs: dict, rows: list) -> str:
     lines = [f"{file}: {inputs['vehicle']}, {inputs['model']} model, wake {inputs['wake']}, alpha {inputs['alpha']} deg, "
-             f"beta {inputs['beta']} deg, pitch {inputs['pitch']:.3f} deg, roll {inputs['roll']} deg; moments about "
-             f"{inputs['moment_point']}",
+             f"beta {inputs['beta']} deg, pitch {inputs['pitch']:.3f} deg, roll {inputs['roll']} deg; h/c of the "
+             f"{inputs['h_measured_at']}; moments about {inputs['moment_point']}",
              "pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ); gamma the flight-path angle",
              f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':>9}   {'CL_KJ':>9} {'CD_KJ':>9} "
              f"{'Cm_KJ':>9}  {'gamma':>7}"]
