@@ -3,7 +3,7 @@
 Every stage runs (or is reused from the report's cache) and becomes a section of DIR/index.html:
 its text, its tables (the paper's numbers beside ours where the paper gives numbers), its figures
 (PNG, each with a caption stating its conditions) and its checks. A summary at the top lists every
-check with its measured value, tolerance and a pass/fail mark; a provenance block at the end gives
+check with its measured value, criterion and a pass/fail mark; a provenance block at the end gives
 the package version, the git commit, the hashes of the databases read, the preset's solver
 settings, the date and each stage's run time. The page needs no network.
 
@@ -414,7 +414,7 @@ def write_html(report, out_dir) -> Path:
 {e(report["preset"])}; {len(report["summary"])} checks, {n_fail} failed.</p>
 <h2 id="summary">Summary</h2>
 <table class="summary" id="summary-table">
-<tr><th>check</th><th>section</th><th>measured</th><th>tolerance</th><th>result</th></tr>
+<tr><th>check</th><th>section</th><th>measured</th><th>criterion (source)</th><th>result</th></tr>
 {summary}
 </table>
 {chr(10).join(parts)}
