@@ -37,7 +37,8 @@ Ctrl-C exits 130, SIGTERM 143, a closed stdout (`| head`) 141 quietly.
 
 Contents
 --------
-- `COMMANDS`: the table; `build_parser()`: argparse's parser of it; `main(argv)`: the command line.
+- `COMMANDS`: the table; `build_parser()`: argparse's parser of it; `main(argv)`: the command line;
+  `OUTPUTS`: the options a command writes (never onto one of its inputs).
 """
 
 from __future__ import annotations
@@ -82,6 +83,30 @@ def build_parser() -> Parser:
     return p
 
 
+#: the options that name what a command writes
+OUTPUTS = ("output", "plot", "csv", "outdir", "cache")
+
+
+def _refuse_writing_an_input(a) -> None:
+    """No command writes onto one of its own inputs: an output that is the same file as a file
+    another argument names (or as the shipped database a flight command reads by default) is
+    refused before anything runs."""
+    from pathlib import Path
+
+    from ..paths import data_dir
+
+    inputs = [v for k, v in vars(a).items() if k not in OUTPUTS and isinstance(v, str) and Path(v).is_file()]
+    if hasattr(a, "db_file") and not (a.db or a.db_file):
+        inputs.append(str(data_dir() / "reference_vehicle.h5"))
+    for key in OUTPUTS:
+        out = getattr(a, key, None)
+        if not isinstance(out, str) or not Path(out).exists():
+            continue
+        for path in inputs:
+            if os.path.samefile(out, path):
+                raise CommandError(f"--{key} {out} is the input {path}: give another path (nothing was written)")
+
+
 def _parse(parser, argv):
     """The arguments; an option the command does not take is named with the command."""
     args, extra = parser.parse_known_args(argv)
@@ -103,6 +128,7 @@ def main(argv=None) -> int:
     terminate_as_exception()  # SIGTERM unwinds like Ctrl-C: no temporary file is left behind
     try:
         args = _parse(parser, argv)
+        _refuse_writing_an_input(args)
         with warnings.catch_warnings():
             if not args.debug:  # library warnings a user cannot act on (numba, xarray, matplotlib)
                 warnings.simplefilter("ignore")

@@ -223,3 +223,25 @@ def test_every_json_output_is_exactly_one_object(args):
     dec = json.JSONDecoder()
     obj, end = dec.raw_decode(p.stdout.strip())
     assert isinstance(obj, dict) and end == len(p.stdout.strip())  # nothing after the one object
+
+
+@pytest.mark.parametrize("args", [
+    ["regen", "{geo}", "-o", "{geo}"],
+    ["tensors", "--wing", "{geo}", "-o", "{geo}"],
+    ["trim", "--db", "{db}", "--speed", "40", "--plot", "{db}"],
+    ["trim", "--speed", "40", "--plot", "{shipped}"],
+    ["sweep-height", "--wing", "{geo}", "--plot", "{geo}"],
+])
+def test_no_command_writes_onto_its_own_input(args, tmp_path, wig):
+    """An output that is one of the command's inputs (the geometry, the database, the shipped
+    database a flight command reads by default) is refused in one line, and the input is intact."""
+    from conftest import DATA
+
+    geo, db = tmp_path / "g.toml", tmp_path / "d.h5"
+    geo.write_text((DATA / "lippisch_wig.toml").read_text())
+    db.write_bytes((DATA / "reference_vehicle.h5").read_bytes())
+    shipped = DATA / "reference_vehicle.h5"
+    before = {p: p.read_bytes() for p in (geo, db, shipped)}
+    r = wig(*[a.format(geo=geo, db=db, shipped=shipped) for a in args])
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "is the input" in r.stderr, r.stderr
+    assert all(p.read_bytes() == b for p, b in before.items())
