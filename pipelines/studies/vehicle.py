@@ -358,7 +358,7 @@ def convergence(ctx, refinements=REFINEMENTS) -> list[dict]:
     return rows
 
 
-def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = True, progress=None) -> dict:
+def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = True, progress=None) -> CaseResult:
     """The report's numbers (the `--json` object; `pipelines.vehicle_figures.write_all` draws
     its figures). progress(done, total, label) after each part."""
     ctx = VehicleContext(db_path, with_solver or with_convergence)

@@ -135,7 +135,7 @@ def compare_history(fm, fdm, h_over_c) -> dict:
             "jsbsim": {k: v.tolist() for k, v in js_h.items()}, "differences": diff}
 
 
-def jsbsim_report(db_path, out_dir, progress=None, histories: bool = True) -> dict:
+def jsbsim_report(db_path, out_dir, progress=None, histories: bool = True) -> CaseResult:
     """Export, then the loads, trims and (histories=True) histories compared (see the module)."""
     from flightsim import jsbsim_run as jr
     from flightsim.jsbsim_export import export_jsbsim

@@ -2,7 +2,7 @@
 
 For the Fig. 2b descent (AR-1.456 delta, alpha 10 deg to the path, gamma = -20
 deg, theta = -10 deg, h at the trailing edge; attached flow, prescribed wake),
-the solver's sink-rate effect is dynamic minus quasi-steady CL (`pipelines.fig2`);
+the solver's sink-rate effect is dynamic minus quasi-steady CL (`pipelines.studies.fig2`);
 the model's is its coefficient minus the same with `quasi_steady=True`: for the
 full model the -dh/dt Ms^T nu and -dh/dt Mas^T nu terms (height derivative with
 the lag of the shed wake, `aerodb.tensors.sink_rate_tensors`, sampled at the
