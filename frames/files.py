@@ -20,7 +20,7 @@ Contents
   output file or folder that cannot be written.
 - `Terminated`, `terminate_as_exception()`: SIGTERM as an exception that unwinds like Ctrl-C.
 - `file_sha256(path)`: a file's digest.
-- `json_default(o)`, `jsonable(obj)`, `dumps(obj)`: strict JSON of the project's results (numpy
+- `jsonable(obj)`, `dumps(obj)`: strict JSON of the project's results (numpy
   values, paths, dataclasses; an infinite number, free air, as the string "inf"; NaN refused).
 - `check_keys(path, where, table, allowed, is_kind, error)`: an input table's keys and value kinds,
   with the closest known key for a typo.
@@ -130,19 +130,6 @@ def file_sha256(path) -> str:
         for chunk in iter(lambda: f.read(1 << 20), b""):
             h.update(chunk)
     return h.hexdigest()
-
-
-def json_default(o):
-    """json.dumps' default for the project's results: numpy scalars and arrays, paths."""
-    import numpy as np
-
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, Path):
-        return str(o)
-    raise TypeError(f"not JSON serialisable: {type(o)}")
 
 
 def jsonable(obj):

@@ -15,6 +15,8 @@ import math
 
 import numpy as np
 
+from frames import h_over_c_text
+
 from ..paths import data_dir
 from .options import (FLIGHT_DB, Command, CommandError, emit, finite, finite_h_over_c, h_over_c, opt, png,
                       positive)
@@ -44,7 +46,6 @@ def _case_label(a) -> str:
 
 
 def cmd_trim(a):
-    from ..reports.flight import height_label
     from ..studies.flight import trim_rows
 
     turn = a.turn_rate is not None and a.turn_rate != 0.0
@@ -64,7 +65,7 @@ def cmd_trim(a):
                  f"{'V [m/s]':>8} {'h/c':>8} " + " ".join(f"{t:>8}" for _, t in cols)
                  + f" {'throttle':>8} {'CL':>8} {'CD':>8} {'Cm':>8} {'residual':>9}"]
         for r in rows:
-            h = height_label(r["h_over_c"]).replace("h/c ", "")
+            h = h_over_c_text(r["h_over_c"]).replace("h/c ", "")
             if "error" in r:
                 lines.append(f"{r['speed']:8.4g} {h:>8}  no trim: {r['error']}")
             else:
@@ -135,7 +136,6 @@ def cmd_stability(a):
 def cmd_simulate(a):
     from flightsim.trim import TrimError
 
-    from ..reports.flight import height_label
     from ..studies.flight import history_row, simulate_case
 
     if not a.time <= 600:
@@ -150,7 +150,7 @@ def cmd_simulate(a):
             rows.append({"h_over_c": h, "error": exc.reason})
             continue
         row = {"h_over_c": h, "t_end": float(hist["time"].values[-1]), "trim_alpha_deg": math.degrees(trim.alpha)}
-        row.update(history_row(height_label(h).replace("h/c", "h0/c"), hist))
+        row.update(history_row(h_over_c_text(h).replace("h/c", "h0/c"), hist))
         rows.append(row)
     inputs = {"db": a.db, "speed": a.speed, "rates_rad_s": list(rates), "time_s": a.time, "model": a.model,
               "attitude_effect": not a.no_attitude_effect, "h_measured_at": "cg"}
@@ -161,7 +161,7 @@ def cmd_simulate(a):
                  f"{'h0/c':>9} {'alpha0':>7} {'h_cg min':>9} {'h_cg max':>9} {'alpha min':>9} {'alpha max':>9} "
                  f"{'phi min':>8} {'phi max':>8}  end"]
         for r in rows:
-            h = height_label(r["h_over_c"]).replace("h/c ", "")
+            h = h_over_c_text(r["h_over_c"]).replace("h/c ", "")
             if "error" in r:
                 lines.append(f"{h:>9}  no trim: {r['error']}")
                 continue

@@ -25,6 +25,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from frames import check_h_over_c
 from frames.files import check_folder, check_writable, dumps
 
 
@@ -91,14 +92,11 @@ ALPHA, BETA, PITCH, ROLL = angle(90.0), angle(90.0), angle(90.0), angle(180.0)
 
 
 def h_over_c(text: str) -> float:
-    """h/c: a number > 0, or inf (free air)."""
+    """h/c: a number > 0, or inf (free air) (`frames.check_h_over_c`)."""
     try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not v > 0:  # nan too
-        raise argparse.ArgumentTypeError(f"h/c must be > 0 or inf, got {text!r}")
-    return v
+        return check_h_over_c(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def finite_h_over_c(text: str) -> float:

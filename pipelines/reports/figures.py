@@ -3,7 +3,7 @@ written through one helper, which also stores its title and caption in the PNG.
 
 Contents
 --------
-- `pyplot()`: matplotlib.pyplot on the Agg backend.
+- `pyplot()`: matplotlib.pyplot on the Agg backend; `COLOURS`: the line colours, in order.
 - `save_png(fig, path, dpi, title, caption)`: a figure to PNG through `frames.files.replacing`,
   its title and caption in the PNG's text chunks.
 - `png_caption(path)`: (title, caption) of such a PNG.
@@ -15,6 +15,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from frames.files import replacing
+
+#: the line colours of every figure, in order
+COLOURS = ("C0", "C1", "C2", "C3", "C4", "C5", "C6")
 
 
 def pyplot():

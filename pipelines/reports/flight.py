@@ -6,7 +6,6 @@ Contents
 - `plot_root_locus(locus, path, title)`: Fig. 13.
 - `plot_histories(rows, path, kind, title)`: Figs. 14 (pitch) and 15 (roll).
 - `write_figures(result, out_dir)`, `render(result)`: those of `flight_report`.
-- `height_label(h)`, `COLOURS`.
 """
 
 from __future__ import annotations
@@ -18,15 +17,9 @@ import numpy as np
 
 from ..studies.flight import (FIG11_HEIGHT, FIG12_HEIGHT, FIG12_TURN_DEG_S, LOCUS_SPEED, PITCH_RATE,
                               ROLL_RATE)
-from .figures import finish, pyplot
+from frames import h_over_c_text
 
-COLOURS = ("C0", "C1", "C2", "C3", "C4", "C5", "C6")
-
-
-def height_label(h) -> str:
-    """"free air" or "h/c H" of a height (inf: free air)."""
-    return "free air" if math.isinf(h) else f"h/c {h:g}"
-
+from .figures import COLOURS, finish, pyplot
 
 def plot_trim(rows, path, turn_rate=None, title="", group=None):
     """Fig. 10 (level trim: alpha, delta_e, throttle vs V per height) or Fig. 12 (banked turn:
@@ -41,7 +34,7 @@ def plot_trim(rows, path, turn_rate=None, title="", group=None):
     ncol = 3 if turn_rate is None else 4
     nrow = math.ceil(len(keys) / ncol)
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow), squeeze=False)
-    group = group or (lambda r: height_label(r["h_over_c"]))
+    group = group or (lambda r: h_over_c_text(r["h_over_c"]))
     labels = list(dict.fromkeys(group(r) for r in rows))
     for k, lab in enumerate(labels):
         sel = [r for r in rows if group(r) == lab and "error" not in r]
@@ -154,7 +147,7 @@ def render(result) -> str:
         return f"at h/c {hs[0]:.3g}" if len(set(hs)) == 1 else f"from h/c {max(hs):.3g} to {min(hs):.3g}"
     lines = [f"{result['database']}: flight mechanics of {result['vehicle']}", "",
              "level trim reached (Fig. 10): " + "; ".join(
-                 f"{height_label(h)} {reach([r for r in result['fig10'] if r['h_over_c'] == h])}"
+                 f"{h_over_c_text(h)} {reach([r for r in result['fig10'] if r['h_over_c'] == h])}"
                  for h in dict.fromkeys(r["h_over_c"] for r in result["fig10"])),
              f"banked turn at {FIG12_TURN_DEG_S:g} deg/s, h/c {FIG12_HEIGHT:g} (Fig. 12): H != 0 "
              f"{reach([r for r in result['fig12'] if r['case'] == 'H != 0'])}, H = 0 "

@@ -14,8 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..validation.jsbsim import PITCH_RATE, SPEED, TOLERANCES
-from .figures import finish, pyplot
-from .flight import COLOURS
+from .figures import COLOURS, finish, pyplot
 
 
 def plot_histories(result, path):

@@ -9,7 +9,7 @@ Contents
 - `write_all(result, out_dir, reference_dir)`: every figure of a `vehicle_report` result.
 - `three_view(ds, lattice, path)`, `fig4`, `fig5`, `fig6`, `fig7`, `fig8`, `fig9(data, path, reference_dir)`,
   `irodov(rows, path, reference_dir)`: one figure each.
-- `reference_points(reference_dir, name)`: a user's reference curves; `COLOURS`.
+- `reference_points(reference_dir, name)`: a user's reference curves.
 """
 
 from __future__ import annotations
@@ -21,9 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .figures import finish, pyplot
-
-COLOURS = ("C0", "C1", "C2", "C3", "C4")
+from .figures import COLOURS, finish, pyplot
 
 
 def _save(fig, path, title, caption):
