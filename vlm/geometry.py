@@ -25,9 +25,20 @@ Contents
 - `delta_wing(...)`, `rectangular_wing(...)`: generators.
 - `load_geometry(path, ...)`: a multi-surface geometry from a TOML file
   (format documented in `data/README.md`); `geometry_from_text(text, source, ...)`: the same
-  from the file's text (a database's stored geometry).
+  from the file's text (a database's stored geometry); `parse_toml(text, path)`: the TOML
+  document, its syntax or nesting refused naming the file.
 - `GEOMETRY_SCHEMA`: the keys of every table of a geometry file and the type each takes.
 - `spacing(n, kind, cluster)`: panel edges in [0, 1] (`SPACINGS`: uniform, cosine).
+- `check_folds(name, grid)`: a surface that folds back onto itself or passes through itself
+  (`FOLD`), refused; `lattice_rings(surfaces)`: the ring count of surfaces before any is built.
+
+What cannot be right is refused by name (`GeometryError` naming the file, the surface, the section
+or key, and the reason), before any large array is built: counts that are not whole numbers >= 1;
+incidences beyond +-90 deg and dihedrals of 90 deg or more; a lattice whose solve would not fit the
+memory budget (`vlm.steady.solve_memory`); a surface whose panels come within `FOLD` of a panel of
+each other without sharing a node (a fold, or the two halves of a mirrored surface meeting); a
+[reference] area, span or chord more than `REFERENCE_FACTOR` away from the lattice's own (other
+units); and a file nested too deeply to parse.
 """
 
 from __future__ import annotations
@@ -39,14 +50,29 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numbers
+
 import numpy as np
+from scipy.spatial import cKDTree
 
 from frames.files import check_keys
 
 from .errors import GeometryError
 from .junctions import check_surfaces
+from .steady import machine_memory, solve_memory
 
 SPACINGS = ("uniform", "cosine")
+#: two panels of one surface that share no grid node and come closer than FOLD x the smaller panel
+#: height (the centroid of one to the other, or crossing it) are a fold. On any flat or smoothly
+#: curved grid (uniform or cosine, pointed tips, kinks, the shipped vehicles) that distance is at
+#: least about 1.06 panel heights (half the panel itself and a whole one between): a quarter leaves
+#: a factor of four, and a sheet nearer than a quarter panel to another one is not resolved by the
+#: lattice (the induction between them grows as 1/d: the wing folded 1 cm back over itself, CL -0.26
+#: for 0.24; the delta at dihedral 89.99 deg, CL 1521).
+FOLD = 0.25
+#: a [reference] S, b or c_ref more than this factor away from the lattice's own (the panel area,
+#: the span, their ratio) is in other units (millimetres) or of another body
+REFERENCE_FACTOR = 10.0
 
 
 @dataclass(frozen=True)
@@ -275,21 +301,21 @@ def _rotate(v: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
 def _surface_grid(surf: Surface) -> np.ndarray:
     """Panel-corner grid (n_chord+1, n_span_total+1, 3) of a surface, port to starboard."""
     secs = surf.sections
-    if len(secs) < 2:
-        raise GeometryError(f"surface {surf.name!r}: needs at least two sections, got {len(secs)}")
-    if surf.n_chord < 1:
-        raise GeometryError(f"surface {surf.name!r}: n_chord must be >= 1, got {surf.n_chord}")
+    n_span = _span_counts(surf)
     n_seg = len(secs) - 1
-    n_span = (surf.n_span,) * n_seg if isinstance(surf.n_span, int) else tuple(surf.n_span)
-    if len(n_span) != n_seg or any(int(n) < 1 for n in n_span):
-        raise GeometryError(
-            f"surface {surf.name!r}: n_span must be one positive count or one per segment ({n_seg}), got {surf.n_span!r}"
-        )
     le = np.array([s.leading_edge for s in secs], dtype=float)
     chord = np.array([s.chord for s in secs], dtype=float)
     inc = np.array([s.incidence for s in secs], dtype=float)
-    if not (np.all(np.isfinite(le)) and np.all(np.isfinite(chord)) and np.all(np.isfinite(inc))):
+    if not (np.all(np.isfinite(le)) and np.all(np.isfinite(chord)) and np.all(np.isfinite(inc))
+            and math.isfinite(surf.dihedral)):
         raise GeometryError(f"surface {surf.name!r}: non-finite section data")
+    for k, x in enumerate(inc):
+        if abs(x) > 0.5 * math.pi:
+            raise GeometryError(f"surface {surf.name!r} section {k + 1}: incidence {math.degrees(x):.6g} deg is "
+                                "beyond +-90 deg (a chord turned past the vertical: not a lifting section)")
+    if abs(surf.dihedral) >= 0.5 * math.pi:
+        raise GeometryError(f"surface {surf.name!r}: dihedral {math.degrees(surf.dihedral):.6g} deg is not within "
+                            "(-90, 90) deg: at 90 deg or more the surface folds onto itself (its mirror half)")
     if np.any(chord < 0):
         raise GeometryError(f"surface {surf.name!r}: negative chord {chord.min()} m")
     if surf.mirrored:
@@ -344,8 +370,172 @@ def _quad_area_normal(a, b, c, d):
     return 0.5 * np.cross(c - a, d - b)
 
 
+def _is_count(n) -> bool:
+    return isinstance(n, numbers.Integral) and not isinstance(n, (bool, np.bool_)) and n >= 1
+
+
+def _span_counts(surf: Surface) -> tuple:
+    """The spanwise counts of a surface, one per segment, checked (whole numbers >= 1, one or one per
+    segment), with its section count and chordwise count: GeometryError naming the surface."""
+    secs = surf.sections
+    if len(secs) < 2:
+        raise GeometryError(f"surface {surf.name!r}: needs at least two sections, got {len(secs)}")
+    if not _is_count(surf.n_chord):
+        raise GeometryError(f"surface {surf.name!r}: n_chord must be a whole number >= 1, got {surf.n_chord!r}")
+    n_seg = len(secs) - 1
+    n_span = (surf.n_span,) * n_seg if not isinstance(surf.n_span, (tuple, list)) else tuple(surf.n_span)
+    if len(n_span) != n_seg or not all(_is_count(n) for n in n_span):
+        raise GeometryError(f"surface {surf.name!r}: n_span must be one whole number >= 1 or one per segment "
+                            f"({n_seg}), got {surf.n_span!r}")
+    return tuple(int(n) for n in n_span)
+
+
+def lattice_rings(surfaces) -> int:
+    """The number of rings the lattice of `surfaces` has (counts checked, nothing built): n_chord x
+    the spanwise panels (both halves of a mirrored surface), summed over the surfaces."""
+    return sum(int(s.n_chord) * sum(_span_counts(s)) * (2 if s.mirrored else 1) for s in surfaces)
+
+
+def _check_size(surfaces, memory_budget) -> None:
+    """Refuse, before any grid is built, a lattice whose solve would need more than `memory_budget`
+    bytes (default: this machine's memory, the limit `vlm.steady.assemble` applies)."""
+    rings = lattice_rings(surfaces)
+    need = solve_memory(rings)
+    if memory_budget is None:
+        memory_budget = machine_memory() or math.inf
+    if need > memory_budget:
+        counts = ", ".join(f"{s.name!r} {s.n_chord} x {sum(_span_counts(s)) * (2 if s.mirrored else 1)}"
+                           for s in surfaces)
+        raise GeometryError(f"panel counts (chordwise x spanwise) {counts}: {rings} rings, whose solve needs about "
+                            f"{need / 2**30:.3g} GiB for its influence matrix, more than the memory budget of "
+                            f"{memory_budget / 2**30:.3g} GiB: use fewer panels")
+
+
+def _seg_dist(p, a, b):
+    """Distances (K,) of points p to segments a-b (K, 3 each)."""
+    ab = b - a
+    ll = np.einsum("ij,ij->i", ab, ab)
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
+    return np.linalg.norm(p - a - t[:, None] * ab, axis=1)
+
+
+def _tri_dist(p, a, b, c):
+    """Distances (K,) of points p to triangles a, b, c (K, 3 each; a degenerate one: its edges)."""
+    ab, ac, w = b - a, c - a, p - a
+    n = np.cross(ab, ac)
+    nn = np.einsum("ij,ij->i", n, n)
+    ok = nn > 1e-24 * np.maximum(np.einsum("ij,ij->i", ab, ab), np.einsum("ij,ij->i", ac, ac)) ** 2
+    inv = np.where(ok, 1.0 / np.where(ok, nn, 1.0), 0.0)
+    u = np.einsum("ij,ij->i", np.cross(w, ac), n) * inv
+    v = np.einsum("ij,ij->i", np.cross(ab, w), n) * inv
+    inside = ok & (u >= 0) & (v >= 0) & (u + v <= 1)
+    edge = np.minimum(np.minimum(_seg_dist(p, a, b), _seg_dist(p, b, c)), _seg_dist(p, c, a))
+    return np.where(inside, np.abs(np.einsum("ij,ij->i", w, n)) * np.sqrt(inv), edge)
+
+
+def _seg_crosses(o, e, a, b, c, eps=1e-6):
+    """Whether segments o-e pass through triangles a, b, c (K pairs; Moeller-Trumbore, as
+    `vlm.junctions` tests crossings between surfaces): inside the segment, on or inside the triangle."""
+    d, e1, e2 = e - o, b - a, c - a
+    pv = np.cross(d, e2)
+    det = np.einsum("ij,ij->i", e1, pv)
+    ok = np.abs(det) > 1e-9 * np.linalg.norm(d, axis=1) * np.linalg.norm(np.cross(e1, e2), axis=1)
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    tv = o - a
+    u = np.einsum("ij,ij->i", tv, pv) * inv
+    qv = np.cross(tv, e1)
+    v = np.einsum("ij,ij->i", d, qv) * inv
+    t = np.einsum("ij,ij->i", e2, qv) * inv
+    return ok & (u >= -eps) & (v >= -eps) & (u + v <= 1 + eps) & (t > eps) & (t < 1 - eps)
+
+
+def _near_pairs(cen, rad):
+    """Ordered pairs (i, j), i != j, of panels whose centres are nearer than rad_i + rad_j (the only
+    ones that can touch): a k-d tree per class of radius (powers of two), so that small panels
+    beside large ones are not compared with everything within the largest radius."""
+    cls = np.floor(np.log2(rad / rad.min())).astype(int)
+    trees = [(g, cKDTree(cen[g]), rad[g].max()) for g in (np.flatnonzero(cls == k) for k in np.unique(cls))]
+    ii, jj = [], []
+    for a, (ga, ta, ra) in enumerate(trees):
+        for gb, tb, rb in trees[a:]:
+            m = ta.sparse_distance_matrix(tb, ra + rb, output_type="ndarray")
+            x, y = ga[m["i"]], gb[m["j"]]
+            ok = (m["v"] < rad[x] + rad[y]) & (x != y)
+            x, y = x[ok], y[ok]
+            ii += [x] if ga is gb else [x, y]
+            jj += [y] if ga is gb else [y, x]
+    return np.concatenate(ii), np.concatenate(jj)
+
+
+def check_folds(name: str, grid: np.ndarray, mirrored: bool = False) -> None:
+    """Refuse a surface whose panels meet without sharing a grid node: one panel's centre nearer to
+    another panel than `FOLD` x its smaller height, or an edge of one passing through another. That
+    is a surface folded back over itself, passing through itself, or the two halves of a mirrored
+    surface meeting (a dihedral near 90 deg); a smooth grid never comes near it (`FOLD`).
+
+    name : the surface's name (in the message); grid : (nc+1, ns+1, 3) panel corners [m], port to
+    starboard; mirrored : whether it is both halves of a mirrored surface (for the message).
+    Vectorised over the pairs of panels a k-d tree finds within reach (0.03 s on the reference
+    vehicle's 2352 rings, 0.12 s at 9408)."""
+    nc, ns = grid.shape[0] - 1, grid.shape[1] - 1
+    q = np.stack([grid[:-1, :-1], grid[:-1, 1:], grid[1:, 1:], grid[1:, :-1]], axis=2).reshape(-1, 4, 3)
+    cen = q.mean(axis=1)
+    area = 0.5 * np.linalg.norm(np.cross(q[:, 2] - q[:, 0], q[:, 3] - q[:, 1]), axis=1)
+    span_edge = 0.5 * (np.linalg.norm(q[:, 1] - q[:, 0], axis=1) + np.linalg.norm(q[:, 2] - q[:, 3], axis=1))
+    chord_edge = 0.5 * (np.linalg.norm(q[:, 3] - q[:, 0], axis=1) + np.linalg.norm(q[:, 2] - q[:, 1], axis=1))
+    size = np.minimum(area / np.maximum(span_edge, 1e-300), area / np.maximum(chord_edge, 1e-300))
+    rad = np.linalg.norm(q - cen[:, None], axis=2).max(axis=1)
+    if q.shape[0] < 2 or not np.all(area > 1e-12 * area.max()):
+        return  # a zero-area panel: refused by build_lattice, naming it
+    # nodes by position: the corners of a pointed tip are one node, shared by its panels
+    pts = grid.reshape(-1, 3)
+    tol = 1e-9 * max(float(np.ptp(pts, axis=0).max()), 1e-300)
+    node = np.unique(np.round(pts / tol), axis=0, return_inverse=True)[1].reshape(nc + 1, ns + 1)
+    ids = np.stack([node[:-1, :-1], node[:-1, 1:], node[1:, 1:], node[1:, :-1]], axis=2).reshape(-1, 4)
+    i, j = _near_pairs(cen, rad)
+
+    def through(a, b, m):  # segments a-b through panel m (either triangle)
+        return _seg_crosses(a, b, q[m, 0], q[m, 1], q[m, 2]) | _seg_crosses(a, b, q[m, 0], q[m, 2], q[m, 3])
+    # a line joining the centres of neighbouring panels through a third panel, even one sharing a node
+    # with them: two sheets of the surface crossing along a grid line (as `vlm.junctions` tests surfaces)
+    cross = np.zeros(i.size, dtype=bool)
+    ic, jc = np.divmod(i, ns)
+    for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+        inside = (ic + di >= 0) & (ic + di < nc) & (jc + dj >= 0) & (jc + dj < ns)
+        b = np.where(inside, i + di * ns + dj, i)
+        m = inside & (b != j)
+        cross[m] |= through(cen[i[m]], cen[b[m]], j[m])
+    keep = cross | ~np.any(ids[i][:, :, None] == ids[j][:, None, :], axis=(1, 2))  # no node shared
+    i, j, cross = i[keep], j[keep], cross[keep]
+    if not i.size:
+        return
+    p = q[j]
+    d = np.minimum(_tri_dist(cen[i], p[:, 0], p[:, 1], p[:, 2]), _tri_dist(cen[i], p[:, 0], p[:, 2], p[:, 3]))
+    for k in range(4):  # an edge of one panel through another
+        cross |= through(q[i, k], q[i, (k + 1) % 4], j)
+    ratio = np.where(cross, 0.0, d / size[i])
+    k = int(np.argmin(ratio))
+    if ratio[k] >= FOLD:
+        return
+    (i1, j1), (i2, j2) = divmod(int(i[k]), ns), divmod(int(j[k]), ns)
+    c1, c2 = cen[i[k]], cen[j[k]]
+    what = (f"passes through panel (chordwise {i2 + 1}, spanwise {j2 + 1}) at ({c2[0]:.4g}, {c2[1]:.4g}, "
+            f"{c2[2]:.4g}) m" if cross[k] else
+            f"is {d[k]:.3g} m from panel (chordwise {i2 + 1}, spanwise {j2 + 1}) at ({c2[0]:.4g}, {c2[1]:.4g}, "
+            f"{c2[2]:.4g}) m without sharing an edge, less than {FOLD:g} of its panel height "
+            f"({FOLD * size[i[k]]:.3g} m)")
+    halves = mirrored and (j1 < ns // 2) != (j2 < ns // 2)
+    why = ("its two mirrored halves meet (a dihedral near 90 deg?)" if halves else
+           "it passes through itself" if cross[k] else
+           "it folds back onto itself (a section chain turning back over the surface?)")
+    raise GeometryError(f"surface {name!r}: panel (chordwise {i1 + 1}, spanwise {j1 + 1} from the port end) at "
+                        f"({c1[0]:.4g}, {c1[1]:.4g}, {c1[2]:.4g}) m {what}: {why}; "
+                        "panels of one surface may meet only along their common edges")
+
+
 def build_lattice(surfaces, reference: Reference | None = None, reference_points: dict | None = None,
-                  source: dict | None = None, te_offset: float | None = None) -> Lattice:
+                  source: dict | None = None, te_offset: float | None = None,
+                  memory_budget: float | None = None) -> Lattice:
     """Assemble the vortex-ring lattice of one or more surfaces.
 
     Parameters
@@ -365,16 +555,22 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         quarter of the step V dt, where the vortex shed during the last step
         lies (Katz & Plotkin sec. 13.8), so steps shorter than the panels keep
         the shed vortex at the trailing edge.
+    memory_budget : bytes a solve of the lattice may take (`vlm.steady.solve_memory`), checked on
+        the counts before any grid is built; default this machine's memory.
 
     Raises
     ------
-    GeometryError : odd spanwise count on a mirrored surface, zero-area panels,
-        non-finite or inconsistent sections, surfaces that cross or nearly meet
-        (`vlm.junctions.check_surfaces`).
+    GeometryError : counts that are not whole numbers >= 1, a lattice too large for the memory
+        budget, incidences beyond +-90 deg or a dihedral of 90 deg or more, odd spanwise count on a
+        mirrored surface, zero-area panels, non-finite or inconsistent sections, a surface folded
+        onto itself (`check_folds`), surfaces that cross or nearly meet
+        (`vlm.junctions.check_surfaces`), a reference S, b or c_ref off the lattice's own by more
+        than `REFERENCE_FACTOR`.
     """
     surfaces = list(surfaces)
     if not surfaces:
         raise GeometryError("no surfaces given")
+    _check_size(surfaces, memory_budget)
     grids = []
     for s in surfaces:
         g = _surface_grid(s)
@@ -386,6 +582,8 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         pts = np.concatenate([g.reshape(-1, 3) for g in grids])
         grids, notes = check_surfaces([s.name for s in surfaces], grids, float(np.ptp(pts, axis=0).max()))
         notes = tuple(notes)
+    for s, g in zip(surfaces, grids):  # a surface folded onto itself, or its two halves meeting
+        check_folds(s.name, g, s.mirrored)
 
     corners, colloc, normal, panel_area, surf_idx, ci, si = [], [], [], [], [], [], []
     seg_a, seg_b, ring_segs, ring_sign, shed = [], [], [], [], []
@@ -488,6 +686,8 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         if not span > 0:
             raise GeometryError(f"surface {surfaces[0].name!r} has no span: give a reference (S, b, c_ref)")
         reference = Reference(S, span, S / span, "mean_chord S/b", tuple(root_le), "apex")
+    else:
+        _check_reference(reference, panel_area, grids)
     desc = source if source is not None else {"surfaces": [_surface_dict(s) for s in surfaces]}
     h = hashlib.sha256(json.dumps(desc, sort_keys=True, default=str).encode()).hexdigest()
     return Lattice(
@@ -520,6 +720,24 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
     )
 
 
+def _check_reference(ref: Reference, panel_area, grids) -> None:
+    """Refuse a reference area, span or chord more than REFERENCE_FACTOR away from the lattice's
+    own (its panel area, its extent across y, or z where it has none in y, and their ratio): a
+    reference in other units (a wing in millimetres with S in m^2) or of another body."""
+    pts = np.concatenate([g.reshape(-1, 3) for g in grids])
+    ext = np.ptp(pts, axis=0)
+    area = float(panel_area.sum())
+    span = float(max(ext[1], ext[2]))  # a fin alone spans z
+    own = {"S": (area, "m^2", "the lattice's panel area"), "b": (span, "m", "the lattice's span (y, or z)"),
+           "c_ref": (area / span, "m", "the lattice's mean chord (area / span)")}
+    for key, (value, unit, what) in own.items():
+        given = getattr(ref, key)
+        if not (value / REFERENCE_FACTOR <= given <= value * REFERENCE_FACTOR):
+            raise GeometryError(f"reference {key} = {given:.6g} {unit} is more than {REFERENCE_FACTOR:g} times "
+                                f"{'larger' if given > value else 'smaller'} than {what}, {value:.6g} {unit}: "
+                                "the reference and the sections in different units (metres)?")
+
+
 def _surface_dict(s: Surface) -> dict:
     return {
         "name": s.name,
@@ -533,10 +751,16 @@ def _surface_dict(s: Surface) -> dict:
     }
 
 
+def _whole(n) -> bool:
+    """A whole number (an integer, or a float with no fraction), not a boolean."""
+    return not isinstance(n, (bool, np.bool_)) and (
+        isinstance(n, numbers.Integral) or (isinstance(n, (float, np.floating)) and float(n).is_integer()))
+
+
 def _check_counts(n_chord, n_span):
-    if int(n_chord) != n_chord or n_chord < 1:
+    if not (_whole(n_chord) and n_chord >= 1):
         raise GeometryError(f"n_chord must be a positive integer, got {n_chord!r}")
-    if int(n_span) != n_span or n_span < 2:
+    if not (_whole(n_span) and n_span >= 2):
         raise GeometryError(f"n_span (panels across the whole span) must be an integer >= 2, got {n_span!r}")
     if n_span % 2:
         raise GeometryError(
@@ -654,7 +878,8 @@ def _check_table(path, where: str, table: dict, schema: str):
 
 
 def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
-                  spacing_override: str | None = None, refine: float = 1.0) -> Lattice:
+                  spacing_override: str | None = None, refine: float = 1.0,
+                  memory_budget: float | None = None) -> Lattice:
     """Multi-surface geometry from a TOML file (format: data/README.md).
 
     Every table is checked against `GEOMETRY_SCHEMA`: an unknown key (a typo such as
@@ -662,18 +887,61 @@ def load_geometry(path, n_chord: int | None = None, n_span: int | None = None,
     boolean, a float for a count) is refused naming the file, table, key, what was found and
     what is allowed. `n_chord` and `n_span` (per segment, one side) override every surface's
     counts when given, to refine or coarsen a geometry file uniformly; `refine` multiplies the
-    file's own counts instead (rounded, at least 1: a lattice convergence study).
+    file's own counts instead (rounded, at least 1: a lattice convergence study). Counts that
+    are not whole numbers >= 1 (in the file or given), incidences beyond +-90 deg, dihedrals of 90
+    deg or more and a file nested too deeply to parse are refused naming the file, the surface, the
+    section and the key; `memory_budget` [bytes]: that of `build_lattice`, checked on the counts
+    before any grid is built.
     """
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as exc:
         raise GeometryError(f"{path}: cannot read geometry: {exc}") from exc
-    return geometry_from_text(text, path, n_chord, n_span, spacing_override, refine)
+    return geometry_from_text(text, path, n_chord, n_span, spacing_override, refine, memory_budget)
+
+
+def parse_toml(text: str, path) -> dict:
+    """A geometry file's TOML document, or GeometryError naming `path` and the reason (a syntax
+    error, or nesting so deep that the parser runs out of stack: not a RecursionError)."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise GeometryError(f"{path}: cannot read geometry: {exc}") from exc
+    except RecursionError:
+        raise GeometryError(f"{path}: cannot read geometry: arrays or tables nested too deeply to parse (a geometry "
+                    "file nests at most a few levels)") from None
+
+
+def _file_counts(path, name, sd, n_chord, n_span):
+    """The file's counts of one surface table and the overrides, checked: whole numbers >= 1."""
+    for key, value in (("n_chord", n_chord), ("n_span", n_span)):
+        if value is not None and not (_whole(value) and value >= 1):
+            raise GeometryError(f"{path}: surface {name!r}: the {key} override must be a whole number >= 1, "
+                                f"got {value!r}")
+    for key in ("n_chord", "n_span"):
+        value = sd.get(key, 8)
+        if not all(v >= 1 for v in (value if isinstance(value, list) else [value])):
+            raise GeometryError(f"{path}: surface {name!r}: {key} must be a whole number >= 1 (a panel count), "
+                                f"found {value!r}")
+
+
+def _file_angles(path, name, sd):
+    """Incidences beyond +-90 deg and a dihedral of 90 deg or more, refused naming the key."""
+    for j, sec in enumerate(sd.get("section", [])):
+        x = sec.get("incidence_deg", 0.0)
+        if not (math.isfinite(x) and abs(x) <= 90.0):
+            raise GeometryError(f"{path}: surface {name!r} section {j + 1}: incidence_deg = {x!r} is beyond "
+                                "+-90 deg (a chord turned past the vertical: not a lifting section)")
+    x = sd.get("dihedral_deg", 0.0)
+    if not (math.isfinite(x) and abs(x) < 90.0):
+        raise GeometryError(f"{path}: surface {name!r}: dihedral_deg = {x!r} is not within (-90, 90) deg: at 90 deg "
+                            "or more the surface folds onto itself (its mirror half)")
 
 
 def geometry_from_text(text: str, source="geometry", n_chord: int | None = None, n_span: int | None = None,
-                       spacing_override: str | None = None, refine: float = 1.0) -> Lattice:
+                       spacing_override: str | None = None, refine: float = 1.0,
+                       memory_budget: float | None = None) -> Lattice:
     """The lattice of a geometry file's text (`load_geometry`; `source` names it in errors and
     in the lattice's source: a path or a label). The vehicle tables of the text ([mass],
     [propulsion], [drag], [controls]) and its [database] table are allowed and left to their
@@ -684,10 +952,7 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
 
     def scaled(n):
         return max(1, int(round(n * refine)))
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise GeometryError(f"{path}: cannot read geometry: {exc}") from exc
+    doc = parse_toml(text, path)
     _check_table(path, "top level", doc, "top")
     if "reference" in doc:
         _check_table(path, "[reference]", doc["reference"], "reference")
@@ -700,6 +965,8 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
         _check_table(path, f"surface {name!r}", sd, "surface")
         for j, sec in enumerate(sd.get("section", [])):
             _check_table(path, f"surface {name!r} section {j + 1}", sec, "section")
+        _file_counts(path, name, sd, n_chord, n_span)
+        _file_angles(path, name, sd)
         try:
             sections = tuple(
                 Section(tuple(float(x) for x in sec["leading_edge"]), float(sec["chord"]),
@@ -709,8 +976,8 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
             surfaces.append(Surface(
                 name=name,
                 sections=sections,
-                n_chord=int(n_chord or scaled(sd.get("n_chord", 8))),
-                n_span=int(n_span) if n_span else (
+                n_chord=int(n_chord) if n_chord is not None else scaled(sd.get("n_chord", 8)),
+                n_span=int(n_span) if n_span is not None else (
                     tuple(scaled(n) for n in sd["n_span"]) if isinstance(sd.get("n_span", 8), list)
                     else scaled(sd.get("n_span", 8))),
                 chord_spacing=spacing_override or sd.get("chord_spacing", "cosine"),
@@ -732,5 +999,9 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
         except (KeyError, TypeError, ValueError) as exc:
             raise GeometryError(f"{path}: [reference]: {_why(exc)}") from exc
     pts = {k: v for k, v in doc.get("points", {}).items()}
-    return build_lattice(surfaces, ref, pts, source={"file": path.name, "doc": doc,
-                                                     "n_chord": n_chord, "n_span": n_span, "refine": refine})
+    try:
+        return build_lattice(surfaces, ref, pts, source={"file": path.name, "doc": doc, "n_chord": n_chord,
+                                                         "n_span": n_span, "refine": refine},
+                             memory_budget=memory_budget)
+    except GeometryError as exc:  # the lattice's refusals name the file too
+        raise GeometryError(f"{path}: {exc}") from exc
