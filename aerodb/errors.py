@@ -29,5 +29,7 @@ class ContactError(ValueError):
     def __init__(self, index: int, point, surface: str, clearance: float, prefix: str = ""):
         self.index, self.point, self.surface, self.clearance = index, tuple(point), surface, clearance
         p = ", ".join(f"{x:.4g}" for x in point)
+        where = (f"{clearance:.4g} m above" if clearance > 0 else f"{-clearance:.4g} m below" if clearance < 0
+                 else "on")  # the words of vlm.ground.clearance_text (aerodb's flight side imports no vlm)
         super().__init__(f"{prefix}ground contact: lattice point {index} of surface {surface!r} at ({p}) m "
-                         f"is {clearance:.4g} m above the ground")
+                         f"is {where} the ground")

@@ -13,7 +13,8 @@ Contents
 - `Ground`: lambda, h and the height point; `plane`, `heights`, `images`.
 - `ground_from_attitude(lattice, h, pitch, roll, height_point)`: the ground at h [m] of a point;
   `ground_at_h_over_c(lattice, h_over_c, pitch, roll, height_point)`: at h/c of it.
-- `check_clearance(lattice, ground, min_clearance)`.
+- `check_clearance(lattice, ground, min_clearance)`; `clearance_text(height)`: a signed height as
+  words ("0.26 m below the ground", never "-0.26 m above" it).
 """
 
 from __future__ import annotations
@@ -91,6 +92,16 @@ def ground_at_h_over_c(lattice, h_over_c: float, pitch: float, roll: float, heig
     return ground_from_attitude(lattice, h_over_c * lattice.reference.c_ref, pitch, roll, height_point)
 
 
+def clearance_text(height: float) -> str:
+    """A signed height [m] in words that mean what they say: "0.1 m above the ground", "on the
+    ground", "0.26 m below the ground" (`aerodb.errors` words the model's contact alike)."""
+    if height > 0:
+        return f"{height:.4g} m above the ground"
+    if height < 0:
+        return f"{-height:.4g} m below the ground"
+    return "on the ground"
+
+
 def check_clearance(lattice, ground: Ground | None, min_clearance: float = 0.0) -> float:
     """Smallest height of any lattice point [m]; raises if it is <= min_clearance.
 
@@ -106,8 +117,8 @@ def check_clearance(lattice, ground: Ground | None, min_clearance: float = 0.0) 
     if hts[k] <= min_clearance:
         p = pts[k]
         raise GroundContactError(
-            f"lattice point ({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m is {hts[k]:.4g} m above the ground "
-            f"(minimum clearance {min_clearance:.4g} m) with h = {ground.h:.4g} m at the "
+            f"lattice point ({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m is {clearance_text(hts[k])} "
+            f"(the minimum clearance is {min_clearance:.4g} m above the ground) with h = {ground.h:.4g} m at the "
             f"{ground.height_point_name} point; raise h or reduce the attitude"
         )
     return float(hts[k])
