@@ -25,6 +25,8 @@ Contents
   `influence_matrix(lattice, wake, ground, rc)`, `wake_normalwash(...)`: the pieces of `assemble`.
 - `machine_memory()`, `solve_memory(n_rings)`, `check_memory(n_rings, budget)`: a solve's
   memory against a budget (default `MEMORY_FRACTION` of the machine's).
+- `check_rates(lattice, flight)`: body rates beyond the quasi-steady model (`MAX_ROTATION_SPEED`),
+  refused before any solve by `solve_steady` and `solve_flight`.
 """
 
 from __future__ import annotations
@@ -73,6 +75,41 @@ def check_memory(n_rings: int, budget: float | None = None) -> int:
         raise InputError(f"a lattice of {n_rings} rings needs about {need / 2**30:.3g} GiB for its influence matrix, "
                          f"more than the memory budget of {budget / 2**30:.3g} GiB (--max-memory): use fewer panels")
     return need
+
+
+#: the largest speed the rotation may add at a lattice point, |omega x (r - r_c)|, over the flight speed V
+MAX_ROTATION_SPEED = 0.5
+
+
+def check_rates(lattice, flight) -> float:
+    """Refuse (InputError naming the rates, the point and the speeds) body rates beyond the steady
+    solver's quasi-steady model; returns the largest |omega x (r - r_c)| / V at a lattice point.
+
+    The criterion: the speed the rotation adds at any lattice point (ring corners and grid nodes),
+    r taken from the rotation centre, must stay below `MAX_ROTATION_SPEED` = 0.5 of the flight
+    speed V. The solver sheds a straight rigid wake along the free stream and its strengths are
+    linear in the rates (the apparent-mass and damping derivatives are their slopes). At
+    |omega x r| = 0.5 V the local flow at that point is turned by atan(0.5) = 27 deg from the free
+    stream (beyond the small angles of a thin lifting surface), and the real wake is a helix of
+    radius V / omega = 2 r: curved within a span of the trailing edge, where the rigid wake is
+    straight. The flight range is far inside it: p b/(2V) of 0.1 at a wing tip is 0.1 V. The limit
+    of `wig steady --rates-hat 0 20 0` (q c/V = 20, CL 55) is 0.5 / (the farthest point's distance
+    from the rotation centre over c_ref)."""
+    w = np.asarray(flight.rates, float)
+    if not np.any(w):
+        return 0.0
+    pts = lattice.all_points()
+    speed = np.linalg.norm(np.cross(w, pts - np.asarray(flight.rotation_centre, float)), axis=1)
+    k = int(np.argmax(speed))
+    if speed[k] >= MAX_ROTATION_SPEED * flight.speed:
+        p, c = pts[k], flight.rotation_centre
+        raise InputError(
+            f"body rates (p, q, r) = ({w[0]:.4g}, {w[1]:.4g}, {w[2]:.4g}) rad/s about ({c[0]:.4g}, {c[1]:.4g}, "
+            f"{c[2]:.4g}) m move lattice point ({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m at {speed[k]:.4g} m/s, "
+            f"not below {MAX_ROTATION_SPEED:g} of the speed V = {flight.speed:.4g} m/s: beyond the quasi-steady "
+            "model (a rigid straight wake, loads linear in the rates); reduce the rates (--rates, --rates-hat) "
+            "or move the rotation centre onto the body")
+    return float(speed[k] / flight.speed)
 
 
 #: leading-edge flow models of the steady solver (None: attached)
@@ -429,8 +466,10 @@ def solve_steady(lattice, flight: FlightCondition, ground: Ground | None = None,
     Raises
     ------
     GroundContactError : a lattice point on or below the ground.
-    InputError : non-finite or invalid inputs.
+    InputError : non-finite or invalid inputs; body rates beyond the quasi-steady model
+        (`check_rates`), before anything is assembled.
     """
+    check_rates(lattice, flight)
     system = assemble(lattice, ground, wake_direction(flight, settings.wake_direction), settings)
     return solve_flight(system, flight, settings, reference)
 
@@ -438,8 +477,10 @@ def solve_steady(lattice, flight: FlightCondition, ground: Ground | None = None,
 def solve_flight(system: SteadySystem, flight: FlightCondition, settings: SteadySettings = SteadySettings(),
                  reference=None) -> SteadyResult:
     """`solve_steady` on an assembled system: flights that share its wake (the same speed direction,
-    any rates) share one factorisation."""
+    any rates) share one factorisation; rates beyond the quasi-steady model are refused
+    (`check_rates`)."""
     lattice = system.lattice
+    check_rates(lattice, flight)
     ref = reference or lattice.reference
     gamma = system.solve(system.rhs_flight(flight))
     if not np.all(np.isfinite(gamma)):
