@@ -27,7 +27,8 @@ Contents
 - `has_flight_data(doc)`: whether a parsed geometry file carries flight tables.
 - `vehicle_from_database(ds)`, `vehicle_json(vehicle)`: the flight data a database carries.
 - `paper_inertia(mass, span, length)`: the paper's inertia formula.
-- `VehicleError`: a vehicle file's table, key or value refused.
+- `VehicleError`: a vehicle file's table, key or value refused (an inertia no body has: not
+  positive definite, or principal moments that break the triangle inequality).
 - `G0`, `VEHICLE_SCHEMA`, `FLIGHT_TABLES`, `CONTROL_COEFFICIENTS`, `CONTROL_TERMS`.
 """
 
@@ -136,8 +137,26 @@ def paper_inertia(mass: float, span: float, length: float) -> np.ndarray:
     return np.diag([0.02 * mass * span ** 2, 0.02 * mass * length ** 2, 0.02 * mass * (span ** 2 + length ** 2)])
 
 
+def _check_inertia(path, j: np.ndarray, moments, products) -> None:
+    """Refuse an inertia tensor no body has: not positive definite, or principal moments (the
+    eigenvalues, products of inertia included) that break the triangle inequality J1 + J2 >= J3
+    (each moment is the integral of the squared distance from its axis; the flat plate's J3 = J1 +
+    J2 is the limit, the paper's inertia formula; 1e-9 relative allowed for round-off)."""
+    given = f"inertia_kg_m2 {list(moments)}" + (f", products_kg_m2 {list(products)}" if products is not None else "")
+    lam = np.linalg.eigvalsh(j)
+    if np.any(lam <= 0):
+        raise VehicleError(f"{path}: [mass] {given}: the inertia tensor must be positive definite, its principal "
+                           f"moments are {', '.join(f'{x:.6g}' for x in lam)} kg m^2")
+    a, b, c = np.sort(lam)
+    if a + b < c * (1.0 - 1e-9):
+        raise VehicleError(f"{path}: [mass] {given}: the principal moments {a:.6g}, {b:.6g}, {c:.6g} kg m^2 break "
+                           f"the triangle inequality J1 + J2 >= J3 ({a:.6g} + {b:.6g} < {c:.6g}): no distribution "
+                           "of mass has them (a flat plate is the limit, J3 = J1 + J2)")
+
+
 def has_flight_data(doc: dict) -> bool:
-    """Whether a parsed geometry file (a TOML document) carries any flight table."""
+    """Whether a parsed geometry file (a TOML document) carries any flight table: by its parsed
+    tables (`[ mass ]` is one, a comment naming [mass] is none), never by its text."""
     return any(t in doc for t in FLIGHT_TABLES)
 
 
@@ -159,6 +178,8 @@ def vehicle_from_text(text: str, source="vehicle") -> Vehicle:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise VehicleError(f"{path}: cannot read vehicle: {exc}") from exc
+    except RecursionError:
+        raise VehicleError(f"{path}: cannot read vehicle: arrays or tables nested too deeply to parse") from None
     for table in FLIGHT_TABLES:
         if table not in doc:
             raise VehicleError(f"{path}: a vehicle file needs a [{table}] table (flightsim.vehicle)")
@@ -176,8 +197,7 @@ def vehicle_from_text(text: str, source="vehicle") -> Vehicle:
     j[0, 1] = j[1, 0] = -pxy
     j[0, 2] = j[2, 0] = -pxz
     j[1, 2] = j[2, 1] = -pyz
-    if np.any(np.linalg.eigvalsh(j) <= 0):
-        raise VehicleError(f"{path}: [mass] the inertia tensor must be positive definite, got {j.tolist()}")
+    _check_inertia(path, j, m["inertia_kg_m2"], m.get("products_kg_m2"))
     p = doc["propulsion"]
     if not (p["max_power_W"] > 0 and 0 < p["efficiency"] <= 1):
         raise VehicleError(f"{path}: [propulsion] needs max_power_W > 0 and 0 < efficiency <= 1, got {p}")
