@@ -34,7 +34,6 @@ import hashlib
 import json
 import math
 import os
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -254,16 +253,20 @@ def database_table(path, doc: dict) -> dict:
 def read_vehicle_file(path, n_chord: int | None = None, n_span: int | None = None):
     """(text, TOML document, lattice, Vehicle or None) of a geometry or vehicle file, read once:
     the geometry tables by `vlm`, the flight tables (when the file has any) by `flightsim`, and
-    the c.g. checked against the reference moment point (moments are taken about it)."""
+    the c.g. checked against the reference moment point (moments are taken about it) and against
+    the lattice: farther than the reference chord outside its bounding box, it is not this
+    vehicle's (other units, a sign). A vehicle is known by its parsed tables (`has_flight_data`),
+    never by its text."""
     from flightsim.vehicle import VehicleError, has_flight_data, vehicle_from_text
     from vlm import GeometryError, geometry_from_text
+    from vlm.geometry import parse_toml
 
     path = Path(path)
     try:
         text = path.read_text()
-        doc = tomllib.loads(text)
-    except (OSError, tomllib.TOMLDecodeError) as exc:
+    except OSError as exc:
         raise GeometryError(f"{path}: cannot read geometry: {exc}") from exc
+    doc = parse_toml(text, path)
     lattice = geometry_from_text(text, path, n_chord, n_span)
     if not has_flight_data(doc):
         return text, doc, lattice, None
@@ -271,6 +274,15 @@ def read_vehicle_file(path, n_chord: int | None = None, n_span: int | None = Non
     if not np.allclose(vehicle.cg, lattice.reference.moment_point, atol=1e-9):
         raise VehicleError(f"{path}: [mass] cg {vehicle.cg.tolist()} differs from [reference] moment_point "
                            f"{list(lattice.reference.moment_point)}: moments are taken about the c.g.")
+    pts = lattice.all_points()
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    out = float(np.linalg.norm(np.maximum(lo - vehicle.cg, 0.0) + np.maximum(vehicle.cg - hi, 0.0)))
+    c = lattice.reference.c_ref
+    if out > c:
+        box = ", ".join(f"{a} {lo[k]:.4g} to {hi[k]:.4g}" for k, a in enumerate("xyz"))
+        raise VehicleError(f"{path}: [mass] cg {vehicle.cg.tolist()} is {out:.4g} m outside the lattice's bounding "
+                           f"box ({box} m), more than the reference chord c_ref = {c:.4g} m: not this vehicle's "
+                           "c.g. (other units, a sign?)")
     return text, doc, lattice, vehicle
 
 
