@@ -24,6 +24,10 @@ Contents
   values, paths, dataclasses; an infinite number, free air, as the string "inf"; NaN refused).
 - `check_keys(path, where, table, allowed, is_kind, error)`: an input table's keys and value kinds,
   with the closest known key for a typo.
+- `FIGURE_FORMATS`, `figure_format(path)`: the file types a figure may be written as (matplotlib's).
+- `file_kind(path)`, `check_replaceable(path, kind, what, force)`: an existing file is replaced only
+  by an output of its own kind (a database over a database of this tool, a PNG over a PNG), unless
+  forced: a user's other files are never destroyed by a mistyped path.
 """
 
 from __future__ import annotations
@@ -61,6 +65,37 @@ def target_of(path) -> Path:
     return Path(os.path.realpath(path)) if path.is_symlink() else path
 
 
+def _process_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # alive, another user's
+        return True
+    return True
+
+
+def _remove_stale_temporaries(target: Path) -> None:
+    """Remove `.NAME.PID.XXXX.tmp` beside `target` whose writer process is gone (and those of the
+    earlier naming without a process id, `.NAME.XXXX.tmp`, which no running version writes)."""
+    prefix = f".{target.name}."
+    try:
+        entries = list(os.scandir(target.parent))
+    except OSError:
+        return
+    for e in entries:
+        if not (e.name.startswith(prefix) and e.name.endswith(".tmp")) or not e.is_file(follow_symlinks=False):
+            continue
+        middle = e.name[len(prefix):-len(".tmp")]
+        pid, _, rest = middle.partition(".")
+        if rest and pid.isdigit() and _process_alive(int(pid)):
+            continue
+        try:
+            os.unlink(e.path)
+        except OSError:
+            pass
+
+
 @contextmanager
 def replacing(path):
     """Yield a temporary path beside `path`'s target (its folder created); on success it is
@@ -72,7 +107,10 @@ def replacing(path):
         mode = stat.S_IMODE(os.stat(target).st_mode)
     except FileNotFoundError:
         mode = 0o666 & ~_umask()
-    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    _remove_stale_temporaries(target)
+    # the writer's process id is in the name: a later write removes the temporaries of writers that
+    # are gone (a SIGKILL leaves one), never those of a write still running
+    fd, name = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=target.parent)
     os.close(fd)
     tmp = Path(name)
     try:
@@ -184,3 +222,84 @@ def check_keys(path, where: str, table: dict, allowed: dict, is_kind, error=Valu
             raise error(f"{path}: {where}: unknown key {key!r}{hint} (allowed: {', '.join(allowed)})")
         if not is_kind(value, allowed[key]):
             raise error(f"{path}: {where}: {key} must be {allowed[key]}, found {value!r}")
+
+
+#: the file types a figure may be written as: matplotlib's (`FigureCanvasBase.get_supported_filetypes`,
+#: which a test compares with this list)
+FIGURE_FORMATS = ("avif", "eps", "gif", "jpeg", "jpg", "pdf", "pgf", "png", "ps", "raw", "rgba", "svg", "svgz",
+                  "tif", "tiff", "webp")
+
+
+def figure_format(path) -> str:
+    """The figure format of a path's extension (ValueError for one matplotlib does not write)."""
+    ext = Path(path).suffix.lower().lstrip(".")
+    if ext not in FIGURE_FORMATS:
+        raise ValueError(f"figure {path}: {'.' + ext if ext else 'no extension'} is not a figure format "
+                         f"(one of {', '.join('.' + f for f in FIGURE_FORMATS)})")
+    return ext
+
+
+#: the first bytes of the file types the project writes, by kind (a figure format's kind is its format)
+_MAGIC = {"hdf5": (b"\x89HDF\r\n\x1a\n",), "png": (b"\x89PNG\r\n\x1a\n",), "pdf": (b"%PDF",),
+          "ps": (b"%!PS",), "eps": (b"%!PS", b"\xc5\xd0\xd3\xc6"), "jpeg": (b"\xff\xd8\xff",),
+          "tiff": (b"II*\x00", b"MM\x00*"),
+          "svgz": (b"\x1f\x8b",), "gif": (b"GIF87a", b"GIF89a")}
+
+
+def _looks_like(head: bytes, kind: str) -> bool:
+    if kind in _MAGIC:
+        return head.startswith(_MAGIC[kind])
+    if kind == "webp":
+        return head[:4] == b"RIFF" and head[8:12] == b"WEBP"
+    if kind == "avif":
+        return head[4:8] == b"ftyp" and head[8:12] in (b"avif", b"avis")
+    if kind == "svg":
+        return b"<svg" in head
+    if kind == "pgf":
+        return head.startswith(b"%%") and b"pgf" in head.lower()
+    if kind == "csv":  # text whose first line has a comma
+        try:
+            first = head.decode("utf-8").splitlines()[0] if head else ""
+        except UnicodeDecodeError:
+            return False
+        return "\x00" not in first and "," in first
+    return False  # raw, rgba: no signature to recognise
+
+
+def file_kind(path, kind: str) -> bool:
+    """Whether the existing file `path` is an output of `kind`: "database" (an HDF5 file whose root
+    carries this tool's `schema_version`), "csv", or a figure format ("png", "pdf", ...)."""
+    with open(path, "rb") as f:
+        head = f.read(4096)
+    if kind != "database":
+        return _looks_like(head, kind)
+    if not _looks_like(head, "hdf5"):
+        return False
+    try:
+        import h5py
+
+        with h5py.File(path, "r") as f:
+            return "schema_version" in f.attrs
+    except Exception:  # a damaged HDF5 file is not known to be ours
+        return False
+
+
+_KIND_TEXT = {"database": "a database of this tool", "csv": "a CSV table"}
+
+
+def check_replaceable(path, kind: str, what: str = "output", force: bool = False) -> Path:
+    """Refuse (ValueError) to replace an existing file that is not an earlier output of `kind`
+    (`file_kind`), unless `force`; a figure's extension must be one of `FIGURE_FORMATS` (its kind
+    is then that format). A path that does not exist yet, or a folder's, is left to `check_writable`."""
+    path = Path(path)
+    if kind == "figure":
+        kind = figure_format(path)
+        kind = {"jpg": "jpeg", "tif": "tiff"}.get(kind, kind)
+    target = target_of(path)
+    if force or not target.is_file():
+        return path
+    if not file_kind(target, kind):
+        name = _KIND_TEXT.get(kind, f"a {kind.upper()} file")
+        raise ValueError(f"{what} {path} exists and is not {name}: it would be destroyed; "
+                         "give another path, or --force to replace it")
+    return path

@@ -32,13 +32,17 @@ The command modules: `lattice` (steady, sweep-height, descent, tensors), `databa
 show, model, export jsbsim), `flight` (trim, stability, simulate), `validate`, `report`; their
 shared option types and groups, and `emit`, the one way a command ends: `options`. Every command
 ends in exactly one JSON object with --json, or the text, and only then its figure. Errors print
-one line on stderr and exit with status 2 (an unexpected one: 1, `--debug` for the traceback);
+one line on stderr and exit with status 2 (an unexpected one: 1, `--debug` for the traceback); a
+command over several speeds or heights keeps the rows it computed and exits 3 when any other
+row failed, each failed row with its reason (table and JSON);
 Ctrl-C exits 130, SIGTERM 143, a closed stdout (`| head`) 141 quietly.
 
 Contents
 --------
-- `COMMANDS`: the table; `build_parser()`: argparse's parser of it; `main(argv)`: the command line;
-  `OUTPUTS`: the options a command writes (never onto one of its inputs).
+- `COMMANDS`: the table; `build_parser()`: argparse's parser of it; `main(argv)`: the command line.
+- `OUTPUTS`, `DATABASE_OUTPUT`, `output_kinds(a)`: the options a command writes and their kinds;
+  `check_outputs(a)`: the one guard of them (never onto an input, never over a file of another
+  kind without --force), before anything runs.
 """
 
 from __future__ import annotations
@@ -78,33 +82,70 @@ def build_parser() -> Parser:
                 groups[head] = sp.add_subparsers(dest="_".join(head) + "_command", required=True, parser_class=Parser)
         sub = groups[cmd.words[:-1]].add_parser(cmd.words[-1], help=cmd.help, description=cmd.help)
         add_options(sub, cmd.options)
+        if any(d in OUTPUTS for d in _dests(cmd.options)):
+            sub.add_argument("--force", action="store_true",
+                             help="replace an existing output file even when it is not an earlier output of its kind")
         sub.set_defaults(command_spec=cmd)
         parsers[cmd.words] = sub
     return p
 
 
-#: the options that name what a command writes
-OUTPUTS = ("output", "plot", "csv", "outdir", "cache")
+#: what each output option writes: a kind of file (`frames.files.check_replaceable`) or a folder;
+#: -o/--output is a database for the commands of `DATABASE_OUTPUT`, a folder for the others
+OUTPUTS = {"output": "folder", "plot": "figure", "csv": "csv", "outdir": "folder", "cache": "folder"}
+DATABASE_OUTPUT = {("tensors",), ("regen",)}
 
 
-def _refuse_writing_an_input(a) -> None:
-    """No command writes onto one of its own inputs: an output that is the same file as a file
-    another argument names (or as the shipped database a flight command reads by default) is
-    refused before anything runs."""
+def _dests(options):
+    """The argparse destinations of a command's options (groups flattened)."""
+    for o in options:
+        if hasattr(o, "options"):
+            yield from _dests(o.options)
+        else:
+            long = [f for f in o.flags if f.startswith("--")] or list(o.flags)
+            yield o.kw.get("dest", long[0].lstrip("-").replace("-", "_"))
+
+
+def output_kinds(a) -> dict:
+    """{option: kind} of what the parsed command `a` writes."""
+    kinds = {k: v for k, v in OUTPUTS.items() if k in vars(a)}
+    if "output" in kinds and a.command_spec.words in DATABASE_OUTPUT:
+        kinds["output"] = "database"
+    return kinds
+
+
+def check_outputs(a) -> None:
+    """One guard for every output, before anything runs: an output that resolves (links followed)
+    to one of the command's inputs (a file or folder another argument names, or the shipped
+    database a flight command reads by default) is refused; an existing file is replaced only by
+    an output of its own kind (a database over a database of this tool, a PNG over a PNG) unless
+    --force; a figure's extension must be a format matplotlib writes (none: .png is added)."""
     from pathlib import Path
 
-    from ..paths import data_dir
+    from frames.files import check_replaceable
 
-    inputs = [v for k, v in vars(a).items() if k not in OUTPUTS and isinstance(v, str) and Path(v).is_file()]
+    from ..paths import data_dir
+    from .options import png
+
+    kinds = output_kinds(a)
+    inputs = [v for k, v in vars(a).items() if k not in kinds and isinstance(v, str) and Path(v).exists()]
     if hasattr(a, "db_file") and not (a.db or a.db_file):
         inputs.append(str(data_dir() / "reference_vehicle.h5"))
-    for key in OUTPUTS:
+    for key, kind in kinds.items():
         out = getattr(a, key, None)
-        if not isinstance(out, str) or not Path(out).exists():
+        if not isinstance(out, str):
             continue
+        if kind == "figure":
+            out = str(png(out))
         for path in inputs:
-            if os.path.samefile(out, path):
+            if os.path.realpath(out) == os.path.realpath(path) or (
+                    Path(out).exists() and os.path.samefile(out, path)):
                 raise CommandError(f"--{key} {out} is the input {path}: give another path (nothing was written)")
+        if kind != "folder" and not Path(out).is_dir():  # a folder: the command's own check refuses it
+            try:
+                check_replaceable(out, kind, f"--{key}", getattr(a, "force", False))
+            except ValueError as exc:
+                raise CommandError(str(exc)) from None
 
 
 def _parse(parser, argv):
@@ -128,11 +169,11 @@ def main(argv=None) -> int:
     terminate_as_exception()  # SIGTERM unwinds like Ctrl-C: no temporary file is left behind
     try:
         args = _parse(parser, argv)
-        _refuse_writing_an_input(args)
+        check_outputs(args)
         with warnings.catch_warnings():
             if not args.debug:  # library warnings a user cannot act on (numba, xarray, matplotlib)
                 warnings.simplefilter("ignore")
-            args.command_spec.run(args)
+            rc = args.command_spec.run(args)
     except Terminated:
         print("terminated", file=sys.stderr)
         return 143
@@ -158,7 +199,7 @@ def main(argv=None) -> int:
         print(f"error: wig {cmd}: unexpected {type(exc).__name__}: {msg} (rerun with --debug for the traceback)",
               file=sys.stderr)
         return 1
-    return 0
+    return rc or 0
 
 
 if __name__ == "__main__":

@@ -13,7 +13,8 @@ Contents
 - `Opt`, `opt(*flags, **kw)`, `Group`: options and groups as data; `Command`: a row of the table;
   `add_options(parser, options)`: a command's options onto its parser.
 - Groups: `WING`, `FLIGHT`, `SOLVER`, `LE_SEPARATION`, `JSON`, `FLIGHT_DB`.
-- `emit(a, result, render, figure)`, `dump(obj)`: the one way a command ends; `check_output`,
+- `emit(a, result, render, figure)`, `dump(obj)`: the one way a command ends (`ROWS_FAILED`: the
+  exit status when some rows failed); `check_output`,
   `png`: output paths checked before computing.
 """
 
@@ -26,7 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from frames import check_h_over_c
-from frames.files import check_folder, check_writable, dumps
+from frames.files import check_folder, check_replaceable, check_writable, dumps
 
 
 class CommandError(Exception):
@@ -244,32 +245,50 @@ def dump(obj) -> None:
     print(dumps(obj))
 
 
-def emit(a, result, render, figure=None) -> None:
+#: the exit status of a command some of whose rows (speeds, heights) could not be computed: the
+#: others are printed, each failed row with its reason
+ROWS_FAILED = 3
+
+
+def emit(a, result, render, figure=None) -> int:
     """The one way a command ends: exactly one JSON object (--json) or the text of `render()`,
     flushed, and only then the figure (`figure`: (path, write(path))), so that a failing figure
-    cannot lose the results."""
+    cannot lose the results. A result with "rows" gets "failed_rows", the number of them with an
+    "error"; returns the exit status: 0, or `ROWS_FAILED` when a row failed."""
+    failed = 0
+    if isinstance(result.get("rows"), list):
+        failed = sum(1 for r in result["rows"] if isinstance(r, dict) and "error" in r)
+        result = {**result, "failed_rows": failed}
     if figure is not None:
         result = {**result, "figure": str(figure[0])}
     if getattr(a, "json", False):
         dump(result)
     else:
         print(render())
+        if failed:
+            print(f"{failed} of {len(result['rows'])} rows could not be computed (each says why)")
     sys.stdout.flush()
     if figure is not None:
         figure[1](figure[0])
         if not getattr(a, "json", False):
             print(f"figure: {figure[0]}")
+    return ROWS_FAILED if failed else 0
 
 
-def check_output(path_text, what, folder=False) -> Path:
-    """Refuse an output path (folder=True: an output folder) that cannot be written, before any computing."""
+def check_output(path_text, what, folder=False, kind=None, force=False) -> Path:
+    """Refuse an output path (folder=True: an output folder) that cannot be written, before any
+    computing; kind ("figure", "csv", "database"): an existing file of another kind is refused too,
+    unless force (`frames.files.check_replaceable`; the command line's guard does this for the
+    outputs it sees, this for a default a command chooses itself)."""
     try:
-        return (check_folder if folder else check_writable)(path_text, what)
+        path = (check_folder if folder else check_writable)(path_text, what)
+        return check_replaceable(path, kind, what, force) if kind else path
     except ValueError as exc:
         raise CommandError(str(exc)) from None
 
 
 def png(path_text) -> Path:
-    """A figure path, .png added when it has no suffix."""
+    """A figure path, .png added when it has no suffix (a folder is left as it is, for the output
+    check to refuse)."""
     p = Path(path_text)
-    return p if p.suffix else p.with_suffix(".png")
+    return p if p.suffix or not p.name or p.is_dir() else p.with_suffix(".png")

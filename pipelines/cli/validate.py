@@ -72,7 +72,7 @@ def _sink_rate(a):
 
 
 def _le_prepare(a):
-    a.csv = str(check_output(a.csv or "validation_le_separation.csv", "--csv"))
+    a.csv = str(check_output(a.csv or "validation_le_separation.csv", "--csv", kind="csv", force=a.force))
     a.model = a.model or "suction-analogy"
     if a.chords is not None and a.chords > 100:  # a mistyped length would run for hours
         raise CommandError(f"--chords must be at most 100 chords travelled, got {a.chords:g}")
@@ -178,7 +178,8 @@ def cmd_validate(a):
     unused = [flag for name, flag in _FLAGS.items() if getattr(a, name) is not None and name not in v.options]
     if unused:
         raise CommandError(f"wig validate {a.case} does not use {', '.join(unused)}")
-    path = png(check_output(a.plot or v.default_plot, "--plot")) if v.figure is not None else None
+    path = check_output(png(a.plot or v.default_plot), "--plot", kind="figure", force=a.force) \
+        if v.figure is not None else None
     if v.prepare is not None:
         v.prepare(a)
     result = v.run(a)

@@ -20,7 +20,7 @@ import numpy as np
 from frames.files import replacing
 
 from ..studies.fig2 import FLOWS, MODELS, PRESETS
-from .figures import pyplot, save_png
+from .figures import pyplot, save_figure
 
 
 def read_reference_csv(path) -> dict:
@@ -162,7 +162,7 @@ def write_case(result: dict, outdir, reference=None, reference_name: str = "refe
     fig.suptitle(f"{p['title']}\n{notes}", fontsize=8)
     fig.tight_layout()
     png = outdir / f"fig{name}.png"
-    save_png(fig, png)
+    save_figure(fig, png)
     plt.close(fig)
     written.append(png)
     return written

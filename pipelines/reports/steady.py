@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .figures import pyplot, save_png
+from .figures import pyplot, save_figure
 
 
 def plot_height_sweep(rows, path, title: str = "", free_air: dict | None = None) -> Path:
@@ -69,7 +69,7 @@ def _finish_panels(fig, axes, path, title: str, title_size: int) -> Path:
     path = Path(path)
     if not path.suffix:
         path = path.with_suffix(".png")
-    save_png(fig, path)
+    save_figure(fig, path)
     plt.close(fig)
     return path
 

@@ -22,7 +22,7 @@ from frames.files import replacing
 from ..validation.le_separation import _LE_LABEL
 from ..validation.polhamus import TOLERANCE as POLHAMUS_TOLERANCE
 from ..validation.polhamus import analogy_CL, read_polhamus
-from .figures import pyplot, save_png
+from .figures import pyplot, save_figure
 
 
 def render_checks(result) -> str:
@@ -76,7 +76,7 @@ def _polhamus_figure(curves, path, alpha_range):
     fig.suptitle("Flat sharp-edged deltas, free air: lattice, Polhamus analogy, experiment "
                  "(shaded: compared range)", fontsize=9)
     fig.tight_layout()
-    save_png(fig, path)
+    save_figure(fig, path)
     plt.close(fig)
 
 
@@ -134,7 +134,7 @@ def _le_separation_figure(rows, curves, histories, path, tolerance, method, mode
     axes[0].legend(handles, labels, loc="upper left", fontsize=6.5)
     fig.suptitle("Leading-edge separation, flat deltas in free air\n" + method, fontsize=8)
     fig.tight_layout(h_pad=2.0)
-    save_png(fig, path)
+    save_figure(fig, path)
     plt.close(fig)
 
 
@@ -215,7 +215,7 @@ def plot_convergence(out: dict, path) -> Path:
     axes[1].set_title(f"Fig. 2b descent (gamma -20 deg) at h/c 0.5, {out['n_chord']} x {out['n_span']}", fontsize=9)
     fig.suptitle("Convergence: delta AR 1.456, moments about the apex, c = root chord", fontsize=10)
     fig.tight_layout()
-    save_png(fig, path)
+    save_figure(fig, path)
     plt.close(fig)
     return Path(path)
 

@@ -68,18 +68,22 @@ def test_unwritable_outputs_are_refused_by_name(tmp_path):
 # `wig tensors` on a tiny lattice whose HDF5 write stalls half-way (a marker file says when), so
 # that the signal lands during the write
 _STALLED_WRITE = r'''
-import sys, time, xarray
+import sys, time
+from contextlib import contextmanager
 from pathlib import Path
+import aerodb.store
 marker = Path(sys.argv[1])
-real = xarray.Dataset.to_netcdf
-def slow(self, path, *a, **k):
-    real(self, path, *a, **k)
-    marker.write_text(str(path))
-    time.sleep(60)
-xarray.Dataset.to_netcdf = slow
+real = aerodb.store.replacing
+@contextmanager
+def slow(path):  # the database's bytes are in the temporary, not yet renamed over the target
+    with real(path) as tmp:
+        yield tmp
+        marker.write_text(str(tmp))
+        time.sleep(60)
+aerodb.store.replacing = slow
 from pipelines.cli import main
 sys.exit(main(["tensors", "--wing", "delta", "--n-chord", "2", "--n-span", "4", "--h-over-c", "0.5", "1",
-               "--first-order-attitude", "--body-x-wake", "--degree", "1", "-o", sys.argv[2]]))
+               "--first-order-attitude", "--body-x-wake", "--degree", "1", "-o", sys.argv[2], "--force"]))
 '''
 
 
@@ -88,8 +92,11 @@ def test_a_signal_during_the_database_write_leaves_the_old_file_and_no_temporary
     out = tmp_path / "db.h5"
     out.write_bytes(b"the old database")
     marker = tmp_path / "writing"
+    # SIGINT's default action restored in the child: a suite started in the background (`nohup ...
+    # &`) hands its children SIGINT ignored, and Python then keeps it ignored
     p = subprocess.Popen([sys.executable, "-c", _STALLED_WRITE, str(marker), str(out)], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
+                         stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     t0 = time.monotonic()
     while not marker.exists():
         assert p.poll() is None, p.communicate()
@@ -103,3 +110,74 @@ def test_a_signal_during_the_database_write_leaves_the_old_file_and_no_temporary
     assert err.strip().splitlines()[-1] == word and "Traceback" not in err
     assert out.read_bytes() == b"the old database"
     assert sorted(x.name for x in tmp_path.iterdir()) == ["db.h5", "writing"]
+
+
+def test_a_later_write_removes_the_temporaries_of_writers_that_are_gone(tmp_path):
+    """A SIGKILL leaves `.NAME.PID.XXXX.tmp`; the next write of NAME removes it (and one of the
+    earlier naming without a process id), but never the temporary of a writer still running."""
+    out = tmp_path / "fig.png"
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                          text=True).stdout.strip()
+    stale = [tmp_path / f".fig.png.{dead}.k3j2.tmp", tmp_path / ".fig.png.a8b7c6.tmp"]
+    live = tmp_path / f".fig.png.{os.getpid()}.zz9.tmp"
+    other = tmp_path / f".other.png.{dead}.k3j2.tmp"  # another target's: not this write's business
+    for p in (*stale, live, other):
+        p.write_text("half")
+    with replacing(out) as tmp:
+        tmp.write_text("whole")
+    assert out.read_text() == "whole"
+    assert not any(p.exists() for p in stale)
+    assert live.exists() and other.exists()
+
+
+def test_figure_formats_are_matplotlibs():
+    """The extensions a figure may have are exactly those matplotlib writes."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from frames.files import FIGURE_FORMATS
+
+    assert set(FIGURE_FORMATS) == set(FigureCanvasAgg(Figure()).get_supported_filetypes())
+
+
+@pytest.mark.parametrize("kind, content, ok", [
+    ("png", b"\x89PNG\r\n\x1a\n....", True), ("png", b"my notes\n", False),
+    ("pdf", b"%PDF-1.4 ...", True), ("pdf", b"\x89PNG\r\n\x1a\n", False),
+    ("csv", b"alpha_deg,CL\n1,2\n", True), ("csv", b"\x00\x01binary", False),
+    ("database", b"\x89HDF\r\n\x1a\n not really", False), ("database", b"a geometry = 1\n", False),
+])
+def test_an_existing_file_is_replaced_only_by_its_own_kind(tmp_path, kind, content, ok):
+    from frames.files import check_replaceable
+
+    path = tmp_path / f"out.{'h5' if kind == 'database' else kind}"
+    path.write_bytes(content)
+    if ok:
+        assert check_replaceable(path, "figure" if kind in ("png", "pdf") else kind) == path
+    else:
+        with pytest.raises(ValueError, match="exists and is not .*--force"):
+            check_replaceable(path, "figure" if kind in ("png", "pdf") else kind)
+        assert check_replaceable(path, kind if kind != "png" else "figure", force=True) == path
+    assert path.read_bytes() == content
+
+
+def test_a_database_of_this_tool_may_be_replaced_a_foreign_hdf5_not(tmp_path):
+    import h5py
+
+    from frames.files import check_replaceable
+
+    ours, foreign = tmp_path / "ours.h5", tmp_path / "foreign.h5"
+    with h5py.File(ours, "w") as f:
+        f.attrs["schema_version"] = "x"
+    with h5py.File(foreign, "w") as f:
+        f["data"] = [1.0, 2.0]
+    assert check_replaceable(ours, "database") == ours
+    with pytest.raises(ValueError, match="foreign.h5 exists and is not a database of this tool"):
+        check_replaceable(foreign, "database")
+
+
+@pytest.mark.parametrize("name", ["fig.h5", "fig.txt"])
+def test_a_figure_extension_matplotlib_does_not_write_is_refused(tmp_path, name):
+    from frames.files import check_replaceable
+
+    with pytest.raises(ValueError, match="is not a figure format"):
+        check_replaceable(tmp_path / name, "figure")
