@@ -30,12 +30,14 @@ WING_DEFAULTS = {"aspect_ratio": None, "sweep": None, "root_chord": 1.0, "dihedr
 
 
 def lattice_of(a):
-    """The lattice of the wing options, refused before any solve when its influence matrix would
-    not fit the memory budget (--max-memory)."""
+    """The lattice of the wing options, refused before it is built when its influence matrix would
+    not fit the memory budget (--max-memory: on the counts of the options or of the file), and a
+    --dihedral or --sweep outside (-90, 90) deg (at 90 deg the wing folds onto itself)."""
     from vlm import VLMError, delta_wing, load_geometry, rectangular_wing
-    from vlm.steady import check_memory
+    from vlm.steady import MEMORY_FRACTION, check_memory, machine_memory
 
     w = a.wing
+    budget = a.max_memory * 2**30 if a.max_memory is not None else (MEMORY_FRACTION * machine_memory() or None)
     if w not in ("delta", "rectangular"):
         # a geometry file carries its own shape and counts: a generator's option would be dropped
         given = ["--" + n.replace("_", "-") for n in WING_DEFAULTS if getattr(a, n) is not None]
@@ -44,7 +46,7 @@ def lattice_of(a):
                                f"{', '.join(given)}: options of the generated wings (--wing delta or rectangular) only")
         if not Path(w).is_file():
             raise CommandError(f"--wing: {w!r} is neither 'delta', 'rectangular' nor a geometry file")
-        lat = load_geometry(w)
+        lat = load_geometry(w, memory_budget=budget)
     else:
         if w == "delta" and a.sweep is not None and a.aspect_ratio is not None:
             raise CommandError("--sweep and --aspect-ratio both set the delta's planform: give one")
@@ -53,6 +55,14 @@ def lattice_of(a):
         for name, value in WING_DEFAULTS.items():
             if getattr(a, name) is None:
                 setattr(a, name, value)
+        for flag, value in (("--dihedral", a.dihedral), ("--sweep", a.sweep)):
+            if value is not None and not abs(value) < 90.0:
+                raise CommandError(f"{flag} {value:g} deg is outside (-90, 90) deg: at 90 deg or more the wing "
+                                   "folds onto itself")
+        try:  # the counts before the lattice: its grids alone would not fit beyond the budget
+            check_memory(a.n_chord * a.n_span, budget)
+        except VLMError as exc:
+            raise CommandError(f"--n-chord {a.n_chord} x --n-span {a.n_span}: {exc}") from None
         common = dict(n_chord=a.n_chord, n_span=a.n_span, chord_spacing=a.spacing, span_spacing=a.spacing,
                       dihedral=math.radians(a.dihedral))
         if w == "delta":
@@ -64,10 +74,6 @@ def lattice_of(a):
                                    chord=a.root_chord, **common)
     for note in lat.notes:
         print(f"note: {note}", file=sys.stderr)
-    try:
-        check_memory(lat.n_rings, None if a.max_memory is None else a.max_memory * 2**30)
-    except VLMError as exc:
-        raise CommandError(str(exc)) from None
     return lat
 
 
@@ -114,11 +120,22 @@ def flight_case(a):
     return SteadyCase(lat, flight, pitch, roll, hp, settings, ref)
 
 
-def _inputs(a, **more) -> dict:
+def _inputs(a, lat, **more) -> dict:
+    """The options as used: a geometry file's own panel counts and spacings (per surface, n_span
+    per segment on one side of a mirrored surface, as the file gives them), not the generated
+    wings' defaults; the lattice's ring count."""
     d = {k: v for k, v in vars(a).items() if k not in ("command_spec", "debug")}
     d["h_measured_at"] = d.pop("height_at", None)
     if d.get("pitch") is None and "pitch" in d:
         d["pitch_level_flight"] = True
+    if a.wing not in ("delta", "rectangular"):
+        d["n_chord"] = {s.name: s.n_chord for s in lat.surfaces}
+        d["n_span"] = {s.name: list(s.n_span) if isinstance(s.n_span, tuple) else s.n_span for s in lat.surfaces}
+        d["spacing"] = {s.name: {"chord": s.chord_spacing, "span": s.span_spacing} for s in lat.surfaces}
+        d["panel_counts_from"] = "geometry file"
+    else:
+        d["panel_counts_from"] = "options"
+    d["n_rings"] = lat.n_rings
     return {**d, **more}
 
 
@@ -131,7 +148,7 @@ def cmd_steady(a):
     header = (f"steady lattice: {case.lattice.n_rings} rings, alpha {a.alpha} deg, beta {a.beta} deg, "
               f"pitch {math.degrees(case.pitch):.3f} deg, roll {a.roll} deg, V {a.speed} m/s, "
               f"{frames.Height(a.h_over_c, rec['h_measured_at'])}")
-    emit(a, {"inputs": _inputs(a), "reference": case.reference_dict(), **rec},
+    emit(a, {"inputs": _inputs(a, case.lattice), "reference": case.reference_dict(), **rec},
          lambda: render_steady(rec, header, a.le_separation))
 
 
@@ -148,7 +165,8 @@ def cmd_sweep_height(a):
              f"pitch {math.degrees(case.pitch):.2f} deg, h at {case.reference_dict()['height_point']['name']}, "
              f"c_ref = {case.reference.c_ref_definition}, moments about {case.reference.moment_point_name}, "
              f"{case.lattice.n_rings} rings, {_flow_label(a)}")
-    emit(a, {"inputs": _inputs(a), "reference": case.reference_dict(), "rows": rows, "free_air": free},
+    emit(a, {"inputs": _inputs(a, case.lattice), "reference": case.reference_dict(), "rows": rows,
+             "free_air": free},
          lambda: render_sweep(title, rows, free), (png(a.plot), lambda p: plot_height_sweep(rows, p, title, free)))
 
 
@@ -179,7 +197,7 @@ def cmd_descent(a):
             k, n, f"h/c {rec['h_over_c']:.4g}, CL {rec['CL']:.5f}"))
     series = res["series"]
     ref_d = reference_dict(lat, ref, hp)
-    inputs = _inputs(a, theta_deg=math.degrees(theta), alpha_to_path_deg=math.degrees(theta - gamma),
+    inputs = _inputs(a, lat, theta_deg=math.degrees(theta), alpha_to_path_deg=math.degrees(theta - gamma),
                      steps_per_chord=settings.steps_per_chord, dt=res["dt"])
     wake = "free" if a.free_wake else "prescribed"
     title = (f"{a.wing} descent: theta {math.degrees(theta):.2f} deg, gamma {a.gamma} deg, alpha to the path "
