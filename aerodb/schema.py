@@ -8,19 +8,20 @@ Contents
 --------
 - The names: `SCHEMA_VERSION`, `LABELS_I`, `LABELS_J`, `UNITS_I`, `INTEGRATIONS`, `TENSORS`,
   `DERIVED`, `SINK`, `FAMILIES`, `K_NAMES`, `ATTITUDE_FAMILIES`, `WAKE_NAMES`, `LONG_NAMES`,
-  `UNIT_SUFFIX`, `REQUIRED_ATTRS`, `RUN_ATTRS`, `DIGEST`.
+  `UNIT_SUFFIX`, `REQUIRED_ATTRS`, `RUN_ATTRS`, `DIGEST`, `ATTRS_DIGEST`.
 - `family_units(name)`, `k_attrs(name)`, `variable_attrs(name)`: a variable's CF attributes;
   `required_variables(attrs)`: what a file must hold.
 
 Schema 2.0 adds to 1.0: attitude nodes with roll symmetry,
 the lattice points (clearance), the envelope, the moment point, serialised
 solver settings, and a SHA-256 digest of every variable's data, verified on
-load.
+load. Schema 2.2 adds a SHA-256 digest of every attribute the model reads (every attribute of
+the Dataset and of each variable but the digests themselves: `ATTRS_DIGEST`), verified on load.
 """
 
 from __future__ import annotations
 
-SCHEMA_VERSION = "2.1"
+SCHEMA_VERSION = "2.2"
 
 LABELS_I = ("u", "v", "w", "p", "q", "r")
 LABELS_J = ("x", "y", "z")
@@ -67,6 +68,9 @@ REQUIRED_ATTRS = ("schema_version", "package_version", "vehicle", "geometry_name
 RUN_ATTRS = ("created", "package_version")
 #: name of the per-variable data digest attribute
 DIGEST = "sha256"
+#: name of the attribute (of the Dataset, and of each variable) holding the digests of its other
+#: attributes: a JSON object {attribute name: SHA-256 of its canonical JSON} (`aerodb.store.attr_digests`)
+ATTRS_DIGEST = "attrs_sha256"
 
 
 def family_units(name: str) -> str:
