@@ -439,7 +439,10 @@ def _seg_crosses(o, e, a, b, c, eps=1e-6):
     d, e1, e2 = e - o, b - a, c - a
     pv = np.cross(d, e2)
     det = np.einsum("ij,ij->i", e1, pv)
-    ok = np.abs(det) > 1e-9 * np.linalg.norm(d, axis=1) * np.linalg.norm(np.cross(e1, e2), axis=1)
+    area = np.linalg.norm(np.cross(e1, e2), axis=1)
+    big = np.maximum(np.einsum("ij,ij->i", e1, e1), np.einsum("ij,ij->i", e2, e2))
+    # a degenerate triangle (the half of a pointed tip's panel) is none: no hit from round-off
+    ok = (area > 1e-9 * big) & (np.abs(det) > 1e-9 * np.linalg.norm(d, axis=1) * area)
     inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
     tv = o - a
     u = np.einsum("ij,ij->i", tv, pv) * inv
@@ -493,26 +496,43 @@ def check_folds(name: str, grid: np.ndarray, mirrored: bool = False) -> None:
     node = np.unique(np.round(pts / tol), axis=0, return_inverse=True)[1].reshape(nc + 1, ns + 1)
     ids = np.stack([node[:-1, :-1], node[:-1, 1:], node[1:, 1:], node[1:, :-1]], axis=2).reshape(-1, 4)
     i, j = _near_pairs(cen, rad)
+    tris = ((0, 1, 2), (0, 2, 3))
+    normals = [np.cross(q[:, y] - q[:, x], q[:, z] - q[:, x]) for x, y, z in tris]
 
-    def through(a, b, m):  # segments a-b through panel m (either triangle)
-        return _seg_crosses(a, b, q[m, 0], q[m, 1], q[m, 2]) | _seg_crosses(a, b, q[m, 0], q[m, 2], q[m, 3])
-    # a line joining the centres of neighbouring panels through a third panel, even one sharing a node
-    # with them: two sheets of the surface crossing along a grid line (as `vlm.junctions` tests surfaces)
+    def through(a, b, m):
+        """Segments a-b (K, 3) through panels m (K,), either triangle: Moeller-Trumbore on the segments
+        whose ends lie on both sides of the triangle's plane (the cheap test first)."""
+        hit = np.zeros(len(m), dtype=bool)
+        tol = 1e-10 * np.linalg.norm(b - a, axis=1)
+        for n, (x, y, z) in zip(normals, tris):
+            nm, o = n[m], q[m, x]
+            ln = np.linalg.norm(nm, axis=1) * tol
+            sa, sb = np.einsum("ij,ij->i", a - o, nm), np.einsum("ij,ij->i", b - o, nm)
+            k = np.flatnonzero((sa * sb < 0) & (np.abs(sa) > ln) & (np.abs(sb) > ln))
+            if k.size:
+                hit[k] |= _seg_crosses(a[k], b[k], q[m[k], x], q[m[k], y], q[m[k], z])
+        return hit
+    shared = np.any(ids[i][:, :, None] == ids[j][:, None, :], axis=(1, 2))
     cross = np.zeros(i.size, dtype=bool)
-    ic, jc = np.divmod(i, ns)
+    # panels sharing a node: a line joining the centres of neighbouring panels through the other one, two
+    # sheets of the surface crossing along a grid line (as `vlm.junctions` tests surfaces)
+    s_ = np.flatnonzero(shared)
+    ic, jc = np.divmod(i[s_], ns)
     for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)):
         inside = (ic + di >= 0) & (ic + di < nc) & (jc + dj >= 0) & (jc + dj < ns)
-        b = np.where(inside, i + di * ns + dj, i)
-        m = inside & (b != j)
-        cross[m] |= through(cen[i[m]], cen[b[m]], j[m])
-    keep = cross | ~np.any(ids[i][:, :, None] == ids[j][:, None, :], axis=(1, 2))  # no node shared
-    i, j, cross = i[keep], j[keep], cross[keep]
+        nb = i[s_] + di * ns + dj
+        k = np.flatnonzero(inside & (nb != j[s_]))
+        cross[s_[k]] |= through(cen[i[s_[k]]], cen[nb[k]], j[s_[k]])
+    # panels sharing none: an edge of one through the other, or its centre within FOLD of its height
+    k = np.flatnonzero(~shared)
+    for e in range(4):
+        cross[k] |= through(q[i[k], e], q[i[k], (e + 1) % 4], j[k])
+    d = np.full(i.size, np.inf)
+    k = k[np.linalg.norm(cen[i[k]] - cen[j[k]], axis=1) < FOLD * size[i[k]] + rad[j[k]]]
+    p = q[j[k]]
+    d[k] = np.minimum(_tri_dist(cen[i[k]], p[:, 0], p[:, 1], p[:, 2]), _tri_dist(cen[i[k]], p[:, 0], p[:, 2], p[:, 3]))
     if not i.size:
         return
-    p = q[j]
-    d = np.minimum(_tri_dist(cen[i], p[:, 0], p[:, 1], p[:, 2]), _tri_dist(cen[i], p[:, 0], p[:, 2], p[:, 3]))
-    for k in range(4):  # an edge of one panel through another
-        cross |= through(q[i, k], q[i, (k + 1) % 4], j)
     ratio = np.where(cross, 0.0, d / size[i])
     k = int(np.argmin(ratio))
     if ratio[k] >= FOLD:
