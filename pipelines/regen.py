@@ -13,9 +13,14 @@ and the task itself, and a version of the tasks' own format, not the package ver
 - a rerun with unchanged inputs computes nothing, says so, and leaves the database file as it
   was (byte-identical): the database records the key of all its inputs (`regen_key`).
 
+A damaged cache entry (a truncated or overwritten `.npz`) is computed again, with one line on
+stderr naming it; an absent one silently.
+
 Where the tasks run: here, one after the other (default); on `workers` processes of a
 `dask.distributed.LocalCluster` started for the run; or on a running scheduler (`scheduler`
-address, as on a cluster; `DASK_SCHEDULER_ADDRESS` too). A worker runs one task at a time with
+address, as on a cluster; `DASK_SCHEDULER_ADDRESS` too). A scheduler that does not answer
+within `SCHEDULER_TIMEOUT` seconds (20) is an error (`SchedulerError`) naming its address and
+where it came from. A worker runs one task at a time with
 numba and BLAS threads limited so that the workers share the cores without oversubscribing
 them. Results come back to this process, which writes the cache and the database.
 
@@ -25,15 +30,17 @@ Contents
 - `read_vehicle_file(path, n_chord, n_span)`: a geometry or vehicle file read once (lattice and
   flight data); `database_table(path, doc)`: its [database] table (`DATABASE_TABLE`).
 - `CachedRunner`: the tasks from the cache or computed here or on Dask; `lattice_key`, `task_key`:
-  the content keys (`TASK_FORMAT`, `KEY_DIGITS`).
+  the content keys (`TASK_FORMAT`, `KEY_DIGITS`); `SCHEDULER_TIMEOUT`, `SchedulerError`.
 """
 
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import math
 import os
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -103,18 +110,38 @@ def task_key(lat_key: str, plan, settings: dict, task) -> str:
                     "task": list(task)})
 
 
+#: seconds a running Dask scheduler (`scheduler`, `DASK_SCHEDULER_ADDRESS`) has to answer
+#: distributed's handshake before a regeneration gives up on it (`SchedulerError`)
+SCHEDULER_TIMEOUT = 20.0
+
+
+class SchedulerError(OSError):
+    """A Dask scheduler that cannot be reached or does not answer in time: the message names its
+    address and where the address came from."""
+
+
+def _warn(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
 def _save(path: Path, result: dict) -> None:
-    with replacing(path) as tmp:
-        with open(tmp, "wb") as f:
-            np.savez(f, **{k.replace("/", "__"): v for k, v in result.items()})
+    buf = io.BytesIO()  # the bytes first: a full disk fails in one write, the old entry kept
+    np.savez(buf, **{k.replace("/", "__"): v for k, v in result.items()})
+    store.write_bytes(path, buf.getbuffer(), "cache entry")
 
 
-def _load(path: Path) -> dict | None:
+def _load(path: Path, warn=_warn) -> dict | None:
+    """A cached task result; None when absent, or damaged (a truncated or overwritten file: then
+    one line through `warn` names it, and the task is computed again)."""
     try:
         with np.load(path) as z:
             return {k.replace("__", "/"): z[k] for k in z.files}
-    except (OSError, ValueError, EOFError):
-        return None  # absent or unreadable (a half-written file cannot exist): compute it again
+    except FileNotFoundError:
+        return None
+    except Exception as exc:  # zipfile, numpy and zlib raise many types for a damaged entry
+        why = " ".join(str(exc).split())
+        warn(f"regen: cache entry {path} is damaged ({type(exc).__name__}: {why}): recomputed")
+        return None
 
 
 def _worker_init(threads: int):
@@ -134,9 +161,13 @@ def _run_remote(lattice, plan, task, threads):
 class CachedRunner:
     """A plan's tasks, each from the cache or computed (here or on Dask), then cached under its key."""
 
-    def __init__(self, cache_dir, workers: int | None = None, scheduler: str | None = None, stop_after=None):
+    def __init__(self, cache_dir, workers: int | None = None, scheduler: str | None = None, stop_after=None,
+                 scheduler_source: str = "the --scheduler option", scheduler_timeout: float | None = None, warn=_warn):
         self.cache = Path(cache_dir)
         self.workers, self.scheduler = workers, scheduler
+        self.scheduler_source = scheduler_source  # where the address came from, for the messages
+        self.scheduler_timeout = SCHEDULER_TIMEOUT if scheduler_timeout is None else float(scheduler_timeout)
+        self.warn = warn
         self.stop_after = stop_after  # tests: raise KeyboardInterrupt after this many computed tasks
         self.computed = self.cached = 0
         self.keys = []
@@ -148,7 +179,7 @@ class CachedRunner:
         results: list = [None] * len(tasks)
         todo = []
         for k, key in enumerate(self.keys):
-            results[k] = _load(self.cache / f"{key}.npz")
+            results[k] = _load(self.cache / f"{key}.npz", self.warn)
             if results[k] is None:
                 todo.append(k)
         self.cached = len(tasks) - len(todo)
@@ -180,8 +211,12 @@ class CachedRunner:
 
         cores = os.cpu_count() or 1
         if self.scheduler is not None:
-            client, cluster = Client(self.scheduler), None
-            n = max(1, len(client.scheduler_info().get("workers", {})))
+            client, cluster = connect_scheduler(self.scheduler, self.scheduler_source, self.scheduler_timeout), None
+            n = len(client.scheduler_info().get("workers", {}))
+            if not n:
+                self.warn(f"regen: the Dask scheduler {self.scheduler} (from {self.scheduler_source}) has no workers "
+                          f"yet: the tasks wait for one (`dask worker {self.scheduler}`)")
+            n = max(1, n)
         else:
             n = int(self.workers)
             # numba's threads are limited per task (`_worker_init`: numba.set_num_threads), not by
@@ -210,6 +245,44 @@ class CachedRunner:
             client.close()
             if cluster is not None:
                 cluster.close()
+
+
+def _probe_scheduler(address: str, timeout: float) -> None:
+    """Connect to `address` and complete distributed's handshake within `timeout` seconds, or
+    raise. (distributed's connect timeout bounds the TCP connection only: a peer that accepts and
+    never answers holds its handshake, and so `Client(address, timeout=...)`, for ever.)"""
+    import asyncio
+    from concurrent.futures import ThreadPoolExecutor
+
+    from distributed.comm import connect
+
+    async def probe():
+        comm = await connect(address, timeout=timeout)
+        await comm.close()
+
+    async def bounded():
+        await asyncio.wait_for(probe(), timeout)
+
+    with ThreadPoolExecutor(1) as pool:  # an event loop of its own, whatever runs in this thread
+        pool.submit(asyncio.run, bounded()).result()
+
+
+def connect_scheduler(address: str, source: str = "the --scheduler option", timeout: float | None = None):
+    """A `dask.distributed.Client` of the running scheduler at `address` (`source`: where the
+    address came from, for the message); `SchedulerError` if it does not answer within `timeout`
+    seconds (default `SCHEDULER_TIMEOUT`)."""
+    from dask.distributed import Client
+
+    timeout = SCHEDULER_TIMEOUT if timeout is None else float(timeout)
+    try:
+        _probe_scheduler(address, timeout)
+        return Client(address, timeout=timeout)
+    except Exception as exc:
+        if isinstance(exc, TimeoutError):
+            why = f"it did not answer within {timeout:g} s: is a Dask scheduler running there?"
+        else:
+            why = f"{type(exc).__name__}: {' '.join(str(exc).split())}"
+        raise SchedulerError(f"cannot use the Dask scheduler {address} (from {source}): {why}") from exc
 
 
 def _settings_dict(lattice, plan) -> dict:
@@ -288,11 +361,13 @@ def read_vehicle_file(path, n_chord: int | None = None, n_span: int | None = Non
 
 def regen(geometry, output, cache_dir=None, workers: int | None = None, scheduler: str | None = None,
           height_point=None, degree: int = 3, progress=None, stop_after=None, n_chord: int | None = None,
-          n_span: int | None = None, **database_options) -> RegenReport:
+          n_span: int | None = None, scheduler_timeout: float | None = None, **database_options) -> RegenReport:
     """Regenerate the database of a geometry (or vehicle) file into `output` (HDF5).
 
     cache_dir: the task cache (default `<output>.cache` beside it); workers: processes of a local
-    Dask cluster; scheduler: the address of a running Dask scheduler; height_point: where h is
+    Dask cluster; scheduler: the address of a running Dask scheduler (default
+    `DASK_SCHEDULER_ADDRESS`), which has `scheduler_timeout` seconds to answer (default
+    `SCHEDULER_TIMEOUT`); height_point: where h is
     measured (default the file's c.g. when it names one, else the trailing edge); n_chord, n_span: every surface's panel counts (`vlm.load_geometry`'s
     overrides, to coarsen or refine a file uniformly); database_options: those of
     `aerodb.database.plan_database` (h_over_c, rho, pitch_nodes, roll_nodes, wake_nodes, margin_over_c)."""
@@ -304,8 +379,11 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
     if height_point is None:
         height_point = "cg" if "cg" in lattice.reference_points else "trailing_edge"
     origin = tuple(lattice.reference.moment_point)
-    scheduler = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
-    runner = CachedRunner(cache_dir or output.with_name(output.name + ".cache"), workers, scheduler, stop_after)
+    source = "the --scheduler option"
+    if not scheduler and os.environ.get("DASK_SCHEDULER_ADDRESS"):
+        scheduler, source = os.environ["DASK_SCHEDULER_ADDRESS"], "the DASK_SCHEDULER_ADDRESS variable"
+    runner = CachedRunner(cache_dir or output.with_name(output.name + ".cache"), workers, scheduler or None,
+                          stop_after, scheduler_source=source, scheduler_timeout=scheduler_timeout)
     plan = plan_database(lattice, database_options.pop("h_over_c", None), height_point, origin=origin,
                          **database_options)
     tasks = plan.tasks()
@@ -317,11 +395,11 @@ def regen(geometry, output, cache_dir=None, workers: int | None = None, schedule
                        "counts": [n_chord, n_span],
                        "options": {k: str(v) for k, v in database_options.items()}})
     if output.exists():
-        try:
+        try:  # load checks every digest: a file whose data or attributes changed is not up to date
             if store.load(output).attrs.get("regen_key") == overall:
                 return RegenReport(output, len(keys), 0, len(keys), False, overall, frames.point_name(height_point))
         except store.DatabaseError:
-            pass  # an unreadable or foreign file is replaced
+            pass  # an unreadable, damaged, older or foreign file is replaced
     results = runner(lattice, plan, tasks, keys, progress)
     ds = assemble_database(lattice, plan, dict(zip(tasks, results)), degree, name=name)
     ds.attrs["regen_key"] = overall
