@@ -31,7 +31,8 @@ and a first look) and "default" (the lattices of the individual commands).
 
 The cache: DIR/.cache/STAGE.json holds a stage's section under a key of its inputs (the preset's
 settings, the files it reads, the source of the packages): a rerun with the same key and every
-figure present reuses it.
+figure present reuses it; a damaged entry (not JSON, or not a section's shape) is recomputed with
+one line on stderr naming it.
 
 Contents
 --------
@@ -49,6 +50,7 @@ import html
 import json
 import math
 import subprocess
+import sys
 import time
 from datetime import datetime, timezone
 from pathlib import Path
@@ -302,6 +304,46 @@ def _git_commit() -> str:
         return "unknown"
 
 
+def _check_section(sec) -> None:
+    """Raise ValueError naming what a cached section lacks that the page reads."""
+    kinds = {"text": str, "tables": list, "figures": list, "checks": list, "seconds": (int, float)}
+    if not isinstance(sec, dict):
+        raise ValueError("the section is not an object")
+    for k, kind in kinds.items():
+        if not isinstance(sec.get(k), kind) or isinstance(sec.get(k), bool):
+            raise ValueError(f"the section's {k!r} is missing or not a {getattr(kind, '__name__', 'number')}")
+    for k, fields in (("figures", ("file", "caption")), ("tables", ("title", "columns", "rows")),
+                      ("checks", ("name", "measured_text", "tolerance_text", "passed"))):
+        for item in sec[k]:
+            if not isinstance(item, dict) or any(f not in item for f in fields):
+                raise ValueError(f"an entry of the section's {k!r} lacks one of {', '.join(fields)}")
+            if k == "figures" and not isinstance(item["file"], str):
+                raise ValueError("a figure's file is not a path")
+
+
+def _cached_section(path: Path, key: str, out: Path):
+    """The section cached in `path` if it is there under `key` with every figure present, else None.
+    A damaged entry (not JSON, not a cache entry's shape) is said in one line on stderr naming it,
+    and the stage recomputed."""
+    if not path.is_file():
+        return None
+    try:
+        old = json.loads(path.read_bytes().decode("utf-8"))
+        if not isinstance(old, dict) or not isinstance(old.get("key"), str) or "section" not in old:
+            raise ValueError("not an object with a key and a section")
+        if old["key"] != key:
+            return None  # the inputs changed: computed again
+        _check_section(old["section"])
+    except (OSError, ValueError) as exc:  # JSONDecodeError, UnicodeDecodeError are ValueErrors
+        why = " ".join(str(exc).split())
+        print(f"report: cache entry {path} is damaged ({type(exc).__name__}: {why}): recomputed", file=sys.stderr,
+              flush=True)
+        return None
+    if not all(Path(out / f["file"]).is_file() for f in old["section"]["figures"]):
+        return None
+    return dict(old["section"], reused=True)
+
+
 def build_report(out_dir, preset: str = "coarse", progress=None, stages=None, reference_dir=None) -> dict:
     """Run (or reuse) every stage into out_dir and write index.html; progress(done, total, label)."""
     from importlib.metadata import version
@@ -327,11 +369,7 @@ def build_report(out_dir, preset: str = "coarse", progress=None, stages=None, re
                                          "reference": [(f.name, file_sha256(f)) for f in ref_files]},
                                         sort_keys=True).encode()).hexdigest()
         cached = cache / f"{name}.json"
-        section = None
-        if cached.is_file():
-            old = json.loads(cached.read_text())
-            if old.get("key") == key and all(Path(out / f["file"]).is_file() for f in old["section"]["figures"]):
-                section = dict(old["section"], reused=True)
+        section = _cached_section(cached, key, out)
         if section is None:
             folder = out / name
             folder.mkdir(parents=True, exist_ok=True)
