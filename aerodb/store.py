@@ -23,6 +23,7 @@
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import math
@@ -46,9 +47,9 @@ class DatabaseError(ValueError):
     """A database file that cannot be trusted; the message names the file and the problem."""
 
 
-class DatabaseWriteError(OSError):
-    """A file that could not be written (a full disk, a file-size limit, ...); the message names
-    the path and says that the old file is left as it was."""
+class DatabaseWriteError(DatabaseError, OSError):
+    """A file that could not be written (a full disk, a file-size limit, ...): an OSError too; the
+    message names the path and says that the old file is left as it was."""
 
 
 def digest(values) -> str:
@@ -126,9 +127,9 @@ def write_bytes(path, data, what: str = "file") -> Path:
                 f.write(data)
     except OSError as exc:
         reason = exc.strerror or str(exc)
-        raise DatabaseWriteError(f"cannot write the {what} {path}: {reason} ({len(data)} bytes; a full disk or "
-                                 "a file-size limit?); nothing was written, the old file (if any) is left as it "
-                                 "was") from exc
+        full = "; a full disk or a file-size limit" if exc.errno in (errno.ENOSPC, errno.EFBIG, errno.EDQUOT) else ""
+        raise DatabaseWriteError(f"cannot write the {what} {path}: {reason} ({len(data)} bytes{full}); nothing was "
+                                 "written, the old file (if any) is left as it was") from exc
     return path
 
 
