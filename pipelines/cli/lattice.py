@@ -235,7 +235,6 @@ def cmd_tensors(a):
     path = store.write(ds, a.output)
     fits = ds.attrs["fits"] if int(ds.attrs["fit_degree"]) == 0 else f"tau fits of degree {a.degree}"
     print(f"{path}: {ds.sizes['h_over_c']} heights of the {ds.attrs['height_point']}, {fits}")
-    return path
 
 
 COMMANDS = (
