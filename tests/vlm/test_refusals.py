@@ -63,8 +63,8 @@ def _loop(y_back: float) -> str:
 
 
 # ---------------------------------------------------------------------- 1. folds
-def test_the_shipped_and_generated_geometries_build_unchanged():
-    vehicle = load_geometry(DATA / "reference_vehicle.toml")
+def test_the_shipped_and_generated_geometries_build_unchanged(vehicle_lattice):
+    vehicle = vehicle_lattice  # load_geometry(data/reference_vehicle.toml)
     assert vehicle.n_rings == 2352 and vehicle.surface_names == ("wing", "fin", "tailplane")
     assert load_geometry(DATA / "lippisch_wig.toml").n_rings == 240
     assert delta_wing(aspect_ratio=1.456).n_rings == 512
@@ -73,14 +73,21 @@ def test_the_shipped_and_generated_geometries_build_unchanged():
     assert geometry_from_text(WING, "plate.toml").n_rings == 64
 
 
-def test_the_fold_check_is_fast_on_the_refined_vehicle():
-    lat = load_geometry(DATA / "reference_vehicle.toml", refine=2.0)
+def test_the_fold_check_is_fast_on_the_refined_vehicle(vehicle_lattice):
+    """The vehicle with every count doubled (the convergence study's lattice): its grids, without the
+    rest of a build, checked well under a second."""
+    from dataclasses import replace
+
+    from vlm.geometry import _surface_grid
+
+    surfaces = [replace(s, n_chord=2 * s.n_chord, n_span=2 * s.n_span) for s in vehicle_lattice.surfaces]
+    grids = [_surface_grid(s) for s in surfaces]
     t0 = time.perf_counter()
-    for s, g in zip(lat.surfaces, lat.grids):
+    for s, g in zip(surfaces, grids):
         check_folds(s.name, g, s.mirrored)
     took = time.perf_counter() - t0
-    print(f"fold check of {lat.n_rings} rings: {took:.3f} s")
-    assert lat.n_rings > 9000 and took < 1.0
+    print(f"fold check of {lattice_rings(surfaces)} rings: {took:.3f} s")
+    assert lattice_rings(surfaces) == 9408 and took < 1.0
 
 
 @pytest.mark.parametrize("dihedral", [89.99, -89.9])
@@ -296,8 +303,9 @@ def test_json_inputs_record_the_counts_used(wig, tmp_path):
     assert inputs["n_chord"] == {"wing": 4} and inputs["n_span"] == {"wing": 6} and inputs["n_rings"] == 48
     assert inputs["panel_counts_from"] == "geometry file" and inputs["spacing"] == {"wing": {"chord": "cosine",
                                                                                              "span": "cosine"}}
-    veh = wig("steady", "--wing", DATA / "reference_vehicle.toml", "--json").json()["inputs"]
-    assert veh["n_chord"] == {"wing": 18, "fin": 12, "tailplane": 12} and veh["n_rings"] == 2352
+    lip = wig("steady", "--wing", DATA / "lippisch_wig.toml", "--json").json()["inputs"]
+    assert lip["n_chord"] == {"wing": 8, "fin": 4, "tailplane": 4} and lip["n_rings"] == 240
+    assert lip["n_span"] == {"wing": 12, "fin": 4, "tailplane": 4}
     gen = wig("steady", "--n-chord", "4", "--n-span", "8", "--json").json()["inputs"]
     assert (gen["n_chord"], gen["n_span"], gen["n_rings"], gen["panel_counts_from"]) == (4, 8, 32, "options")
     default = wig("steady", "--json").json()["inputs"]
