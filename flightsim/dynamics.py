@@ -32,6 +32,8 @@ Contents
 - `flight_model(db, ...)`: the one constructor of a FlightModel from a vehicle database (a path
   or a loaded Dataset): its flight data and `DatabaseAerodynamics`.
 - `Aerodynamics`: the interface; `DatabaseAerodynamics`: `aerodb.model.Model.loads` as one.
+- `FlightRangeError`, `ROTATION_SPEED_FRACTION`: a state outside the flight model's range (no
+  airspeed, flying backwards, rotation too fast for the quasi-steady aerodynamics).
 - The state by name: `FlightState`, `pack_state`, `unpack_state`, the slices `V_B`, `OMEGA_B`,
   `R_E` and the indices `U` ... `PSI`; `STATE_NAMES`, `CONTROL_NAMES`; `level_state`.
 """
@@ -156,6 +158,19 @@ class DatabaseAerodynamics:
         return ld.F_b, ld.Q_b
 
 
+class FlightRangeError(ValueError):
+    """A state outside the flight model's range: no forward airspeed, or body rates whose rotation
+    speed at the vehicle's extremities exceeds `ROTATION_SPEED_FRACTION` of the airspeed."""
+
+
+#: the largest rotation speed |omega x r| at the vehicle's extremities (r: half the length along x,
+#: half the span along y, from the c.g.), as a fraction of the airspeed, that the quasi-steady
+#: rate terms of the database hold for: they are linear in the rates about a rigid free-stream
+#: wake, which a local flow turned by more than about 27 deg (atan 0.5) no longer resembles. The
+#: paper's disturbances stay below 0.08 (0.8 rad/s in pitch at 40 m/s: 2.4 m/s at 3 m).
+ROTATION_SPEED_FRACTION = 0.5
+
+
 @dataclass
 class FlightModel:
     """A vehicle's equations of motion: `flightsim.vehicle.Vehicle` data, its aerodynamics, rho."""
@@ -200,17 +215,34 @@ class FlightModel:
         return np.concatenate([force - self.mass * np.cross(om, v_b), moment - np.cross(om, self.J @ om),
                                frames.body_to_earth(s.theta, s.phi, s.psi) @ v_b, frames.euler_rates(s.theta, s.phi, om)])
 
+    def check_range(self, v_b, omega_b) -> float:
+        """The airspeed [m/s] of a state within the model's range; `FlightRangeError` (naming the
+        values) for no airspeed, u <= 0 (the thrust Pi delta_T eta / u needs u > 0), or rates whose
+        rotation speed at the vehicle's extremities exceeds ROTATION_SPEED_FRACTION of it."""
+        speed = float(np.linalg.norm(v_b))
+        if not speed > 0:
+            raise FlightRangeError("the flight model needs a non-zero airspeed")
+        if not v_b[0] > 0:
+            raise FlightRangeError(f"thrust Pi delta_T eta / u needs u > 0, got u = {v_b[0]:.6g} m/s")
+        half_l, half_b = 0.5 * self.vehicle.length, 0.5 * self.aero.b
+        corners = np.array([[half_l, half_b, 0.0], [half_l, -half_b, 0.0]])
+        rot = float(np.max(np.linalg.norm(np.cross(omega_b, corners), axis=1)))
+        if rot > ROTATION_SPEED_FRACTION * speed:
+            p, q, r = (float(w) for w in omega_b)
+            raise FlightRangeError(
+                f"body rates (p, q, r) = ({p:.4g}, {q:.4g}, {r:.4g}) rad/s turn the flow at the vehicle's extremities "
+                f"at {rot:.4g} m/s, more than {ROTATION_SPEED_FRACTION:g} of the airspeed {speed:.4g} m/s: beyond the "
+                "quasi-steady rate terms of the database")
+        return speed
+
     def forces(self, x, controls):
         """(F_b, Q_b, extras): total external force [N] and moment about the c.g. [N m], body axes,
-        with extras {"aero": (F, Q) of the database model, "thrust" (3,), "weight" (3,) [N], "V",
+        with extras {"aero": (F, Q) of the database model, "controls": (F, Q) of the control
+        increments, "viscous" (3,) the viscous drag CD_f, "thrust" (3,), "weight" (3,) [N], "V",
         "alpha", "beta", "q_dyn"} of state x and controls."""
         s = unpack_state(x)
         v_b, om, lam, h_cg = s.v_b, s.omega_b, s.lambda_b, s.h_cg
-        speed = float(np.linalg.norm(v_b))
-        if not speed > 0:
-            raise ValueError("the flight model needs a non-zero airspeed")
-        if not v_b[0] > 0:
-            raise ValueError(f"thrust Pi delta_T eta / u needs u > 0, got u = {v_b[0]:.6g} m/s")
+        speed = self.check_range(v_b, om)
         de, da, dr, dt = (float(c) for c in controls)
         veh, aero, rho = self.vehicle, self.aero, self.rho
         f_a, q_a = aero.loads(v_b, om, lam, h_cg, rho)
@@ -225,7 +257,7 @@ class FlightModel:
         force = f_a + f_c + f_v + thrust + weight
         moment = q_a + q_c
         _, alpha, beta = frames.wind_angles(v_b)
-        return force, moment, {"aero": (f_a, q_a), "thrust": thrust, "weight": weight, "V": speed, "alpha": alpha,
+        return force, moment, {"aero": (f_a, q_a), "controls": (f_c, q_c), "viscous": f_v, "thrust": thrust, "weight": weight, "V": speed, "alpha": alpha,
                                "beta": beta, "q_dyn": qd}
 
     def derivatives(self, x, controls) -> np.ndarray:

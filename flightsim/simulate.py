@@ -22,7 +22,7 @@ from scipy.integrate import solve_ivp
 import frames
 from aerodb.errors import ContactError, EnvelopeError
 
-from .dynamics import CONTROL_NAMES, STATE_NAMES, Z_E, unpack_state
+from .dynamics import CONTROL_NAMES, STATE_NAMES, Z_E, FlightRangeError, unpack_state
 
 
 class _Left(Exception):
@@ -42,6 +42,11 @@ def simulate(model, state0, controls, t_end: float, rtol: float = 1e-9, atol: fl
         raise ValueError(f"the initial state must be 12 finite numbers ({', '.join(STATE_NAMES)}), got {state0!r}")
     if not (math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end must be finite and > 0 s, got {t_end!r}")
+    s0 = unpack_state(x0)
+    try:  # a state the model does not hold is refused before any integration
+        model.check_range(s0.v_b, s0.omega_b)
+    except FlightRangeError as exc:
+        raise FlightRangeError(f"the initial state: {exc}") from None
     ctrl = controls if callable(controls) else (lambda t, c=np.asarray(controls, float): c)
     aero = model.aero
     has_clearance = hasattr(aero, "clearance")
@@ -57,6 +62,8 @@ def simulate(model, state0, controls, t_end: float, rtol: float = 1e-9, atol: fl
             return model.derivatives(x, ctrl(t))
         except ContactError:  # a trial step probing below the ground: the event stops the run before
             return np.zeros_like(x)
+        except FlightRangeError as exc:  # the path left the model's range: the run ends there
+            raise _Left(t, exc) from None
         except EnvelopeError as exc:
             if exc.variable.startswith("clearance") and margin > 0.0:
                 return np.zeros_like(x)  # as for contact: the clearance event ends the run before

@@ -50,6 +50,17 @@ DEFAULT_CONTROL_STEPS = np.array([1e-5, 1e-5, 1e-5, 1e-5])
 _SYMMETRIC = {"u", "w", "alpha", "q", "theta", "z", "h", "x"}
 _ANTISYMMETRIC = {"v", "beta", "p", "r", "phi", "psi", "y"}
 _ZERO = 1e-9
+#: |Re lambda| [1/s] at or below which a mode is "neutral", neither stable nor unstable: a time to
+#: double or halve beyond 8 days (ln 2 / 1e-6 s), which no flight of a WIG craft sees. The
+#: reference vehicle's height root at h/c 100 is +6.4e-8 1/s (the same to 3 digits for
+#: linearisation steps 0.25 to 4 times the default: the model's value, not round-off, but of no
+#: consequence); at h/c 20 it is -6.5e-5 1/s, stable.
+NEUTRAL_RATE = 1e-6
+
+
+def stability_word(real: float) -> str:
+    """"stable", "unstable", or "neutral" within `NEUTRAL_RATE` of zero, of an eigenvalue's real part [1/s]."""
+    return "neutral" if abs(real) <= NEUTRAL_RATE else "stable" if real < 0 else "unstable"
 
 
 def _jacobians(fn, state, controls, steps, control_steps):
@@ -101,14 +112,20 @@ class Mode:
 
     @property
     def stable(self) -> bool:
-        return self.eigenvalue.real < 0
+        """Decaying faster than `NEUTRAL_RATE`."""
+        return self.stability == "stable"
+
+    @property
+    def stability(self) -> str:
+        """"stable", "unstable" or "neutral" (`stability_word`)."""
+        return stability_word(self.eigenvalue.real)
 
     def as_dict(self) -> dict:
         def finite(x):  # JSON has no infinity: a time that never comes is null
             return None if math.isinf(x) else float(x)
 
         return {"name": self.name, "real": float(self.eigenvalue.real), "imag": float(self.eigenvalue.imag),
-                "frequency": self.frequency, "damping": self.damping, "time_to_half": finite(self.time_to_half),
+                "stability": self.stability, "frequency": self.frequency, "damping": self.damping, "time_to_half": finite(self.time_to_half),
                 "time_to_double": finite(self.time_to_double), "symmetric": self.symmetric,
                 "participation": {k: float(v) for k, v in self.participation.items()}}
 

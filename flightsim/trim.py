@@ -26,7 +26,7 @@ import frames
 
 from aerodb.errors import ContactError, EnvelopeError
 
-from .dynamics import FlightModel, level_state, pack_state, unpack_state
+from .dynamics import FlightModel, FlightRangeError, level_state, pack_state, unpack_state
 from .vehicle import G0
 
 
@@ -34,7 +34,7 @@ from .vehicle import G0
 class TrimResult:
     """A trim: success, status, message, fun (scaled residuals), x (the unknowns' iterate),
     names (of x), state (12,), controls (delta_e, delta_a, delta_r, delta_T), coefficients
-    (CL, CD, Cm of the aerodynamics, wind axes, about the c.g.), speed, h_cg."""
+    (`trim_coefficients`: CL, CD, Cm ... that fly, and the clean database's as CL_clean ...), speed, h_cg."""
 
     success: bool
     status: int
@@ -76,6 +76,20 @@ class TrimError(ValueError):
         self.where, self.reason, self.result = where, reason, result
 
 
+def trim_coefficients(model: FlightModel, state, controls, keys=("CL", "CD", "Cm")) -> dict:
+    """The aerodynamic coefficients of a state (wind axes, moments about the c.g., on q S and b or
+    c_ref): under their own names (CL, CD, Cm ...) the totals that fly, the database's aerodynamics
+    plus the control increments plus the viscous drag CD_f (thrust apart: Cm is 0 at a trim, the
+    thrust acting through the c.g.); as CL_clean, CD_clean, Cm_clean ... the database's alone."""
+    _, _, extra = model.forces(state, controls)
+    (fa, qa), (fc, qc), fv = extra["aero"], extra["controls"], extra["viscous"]
+    qs = extra["q_dyn"] * model.aero.S
+    args = (extra["alpha"], extra["beta"], qs, model.aero.b, model.aero.c_ref)
+    total = frames.wind_coefficients(fa + fc + fv, qa + qc, *args)
+    clean = frames.wind_coefficients(fa, qa, *args)
+    return {**{k: float(total[k]) for k in keys}, **{f"{k}_clean": float(clean[k]) for k in keys}}
+
+
 def _level_residual(model: FlightModel, speed, h_cg, z):
     alpha, de, dt = z
     x = level_state(speed, h_cg, alpha)
@@ -101,12 +115,13 @@ def trim_level(model: FlightModel, speed: float, h_cg: float, guess=None, tol: f
                             ftol=1e-14, gtol=1e-14, max_nfev=400)
     except (EnvelopeError, ContactError) as exc:  # the iterate left the database: no trim there
         raise TrimError(f"level trim at {speed:g} m/s, h_cg {h_cg:g} m", str(exc)) from exc
+    except FlightRangeError as exc:
+        raise TrimError(f"level trim at {speed:g} m/s, h_cg {h_cg:g} m",
+                        f"the search left the flight model's range ({exc})") from exc
     alpha, de, dt = sol.x
     state = level_state(speed, h_cg, alpha)
     controls = np.array([de, 0.0, 0.0, dt])
-    _, _, extra = model.forces(state, controls)
-    wc = frames.wind_coefficients(*extra["aero"], alpha, 0.0, qs, model.aero.b, model.aero.c_ref)
-    coef = {k: float(wc[k]) for k in ("CL", "CD", "Cm")}
+    coef = trim_coefficients(model, state, controls)
     res = TrimResult(bool(sol.success and np.max(np.abs(sol.fun)) < tol), int(sol.status), str(sol.message),
                      sol.fun, sol.x, names, state, controls, float(speed), float(h_cg), coef)
     where = f"level trim at {speed:g} m/s, h_cg {h_cg:g} m"
@@ -175,14 +190,12 @@ def trim_turn(model: FlightModel, speed: float, h_cg: float, turn_rate: float, g
                             method="lm", xtol=1e-14, ftol=1e-14, gtol=1e-14, max_nfev=2000)
     except (EnvelopeError, ContactError) as exc:
         raise TrimError(where, str(exc)) from exc
+    except FlightRangeError as exc:
+        raise TrimError(where, f"the search left the flight model's range ({exc})") from exc
     alpha, beta, phi, theta, de, da, dr, dt = sol.x
     state = turn_state(speed, h_cg, alpha, beta, phi, theta, turn_rate)
     controls = np.array([de, da, dr, dt])
-    _, _, extra = model.forces(state, controls)
-    fa, qa = extra["aero"]
-    qs = 0.5 * model.rho * speed ** 2 * model.aero.S
-    wc = frames.wind_coefficients(fa, qa, alpha, beta, qs, model.aero.b, model.aero.c_ref)
-    coef = {k: float(wc[k]) for k in ("CL", "CD", "CY", "Cl", "Cm", "Cn")}
+    coef = trim_coefficients(model, state, controls, ("CL", "CD", "CY", "Cl", "Cm", "Cn"))
     res = TrimResult(bool(sol.success and np.max(np.abs(sol.fun)) < tol), int(sol.status), str(sol.message), sol.fun,
                      sol.x, names, state, controls, float(speed), float(h_cg), coef)
     if not res.success:

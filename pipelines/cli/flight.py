@@ -73,19 +73,21 @@ def cmd_trim(a):
                              + f" {r['throttle']:8.4f} {r['CL']:8.4f} {r['CD']:8.4f} {r['Cm']:8.4f} "
                                f"{r['residual']:9.1e}")
         return "\n".join(lines + ["angles in degrees; delta_e > 0 trailing edge down, delta_a > 0 right aileron "
-                                   "down, delta_r > 0 trailing edge left; CL, CD, Cm of the aerodynamics (controls, "
-                                   "thrust and viscous drag apart), moments about the c.g."])
+                                   "down, delta_r > 0 trailing edge left; CL, CD, Cm the totals that fly (control "
+                                   "increments and viscous drag CD_f included, thrust apart: Cm is 0 at a trim), "
+                                   "moments about the c.g.; the clean database's: CL_clean, CD_clean, Cm_clean "
+                                   "(--json)"])
     figure = None
     if a.plot:
         from ..reports.flight import plot_trim
 
         figure = (png(a.plot), lambda p: plot_trim(rows, p, a.turn_rate if turn else None))
-    emit(a, {"inputs": inputs, "rows": rows}, render, figure)
+    return emit(a, {"inputs": inputs, "rows": rows}, render, figure)
 
 
 def cmd_stability(a):
     from flightsim.dynamics import STATE_NAMES
-    from flightsim.stability import root_locus
+    from flightsim.stability import NEUTRAL_RATE, root_locus
 
     fm = flight_model_of(a)
     locus = root_locus(fm, a.speed, a.h_over_c)
@@ -100,11 +102,12 @@ def cmd_stability(a):
             row["modes"] = [m.as_dict() for m in ms]
         rows.append(row)
     inputs = {"db": a.db, "speed": a.speed, "model": a.model, "attitude_effect": not a.no_attitude_effect,
-              "added_mass_inertia": a.added_mass_inertia, "h_measured_at": "cg", "states": list(STATE_NAMES)}
+              "added_mass_inertia": a.added_mass_inertia, "h_measured_at": "cg", "states": list(STATE_NAMES),
+              "neutral_rate_1_s": NEUTRAL_RATE}
 
     def render():
         lines = [f"{a.db}: modes of the level trim at {a.speed:g} m/s, {_case_label(a)}, h/c of the c.g.; "
-                 "eigenvalue [1/s] (damping, period)"]
+                 f"eigenvalue [1/s] (damping, period); neutral: |real part| <= {NEUTRAL_RATE:g} 1/s"]
         for row in rows:
             if "error" in row:
                 lines.append(f"h/c {row['h_over_c']:g}: no trim: {row['error']}")
@@ -115,7 +118,7 @@ def cmd_stability(a):
             for m in row["modes"]:
                 osc = f", zeta {m['damping']:.3f}, period {2 * math.pi / m['imag']:.3g} s" if m["imag"] > 0 else ""
                 lines.append(f"   {m['name']:<20} {m['real']:+9.4f} {m['imag']:+9.4f}j  "
-                             f"{'stable' if m['real'] < 0 else 'UNSTABLE' if m['real'] > 1e-9 else 'neutral'}{osc}")
+                             f"{m['stability'].replace('unstable', 'UNSTABLE')}{osc}")
         if len(rows) > 1:
             lines.append("branches (tracked by eigenvector correlation from the first height to the last):")
             for br in locus["branches"]:
@@ -130,10 +133,11 @@ def cmd_stability(a):
 
         title = f"Root locus of {fm.vehicle.name} at {a.speed:g} m/s" + ("" if not a.no_attitude_effect else ", H = 0")
         figure = (png(a.plot), lambda p: plot_root_locus(locus, p, title))
-    emit(a, {"inputs": inputs, "rows": rows, "branches": locus["branches"]}, render, figure)
+    return emit(a, {"inputs": inputs, "rows": rows, "branches": locus["branches"]}, render, figure)
 
 
 def cmd_simulate(a):
+    from flightsim.dynamics import FlightRangeError
     from flightsim.trim import TrimError
 
     from ..studies.flight import history_row, simulate_case
@@ -142,12 +146,16 @@ def cmd_simulate(a):
         raise CommandError(f"--time must be in (0, 600] s, got {a.time:g}")
     fm = flight_model_of(a)
     rates = (a.roll_rate, a.pitch_rate, a.yaw_rate)
+    try:  # rates the model does not hold are refused before any trim or integration
+        fm.check_range(np.array([a.speed, 0.0, 0.0]), np.array(rates, float))
+    except FlightRangeError as exc:
+        raise CommandError(f"--roll-rate, --pitch-rate, --yaw-rate: {exc}") from None
     rows = []
     for h in a.h_over_c:
         try:
             trim, hist = simulate_case(fm, a.speed, h, a.time, rates)
-        except TrimError as exc:
-            rows.append({"h_over_c": h, "error": exc.reason})
+        except (TrimError, FlightRangeError) as exc:
+            rows.append({"h_over_c": h, "error": getattr(exc, "reason", str(exc))})
             continue
         row = {"h_over_c": h, "t_end": float(hist["time"].values[-1]), "trim_alpha_deg": math.degrees(trim.alpha)}
         row.update(history_row(h_over_c_text(h).replace("h/c", "h0/c"), hist))
@@ -176,7 +184,7 @@ def cmd_simulate(a):
 
         kind = "roll" if abs(a.roll_rate) > abs(a.pitch_rate) else "pitch"
         figure = (png(a.plot), lambda p: plot_histories([r for r in rows if "error" not in r], p, kind))
-    emit(a, {"inputs": inputs, "rows": rows}, render, figure)
+    return emit(a, {"inputs": inputs, "rows": rows}, render, figure)
 
 
 COMMANDS = (

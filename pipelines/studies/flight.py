@@ -103,8 +103,11 @@ def findings(locus_on, locus_off, turn_rows) -> dict:
     unstable against height (with and without the attitude effect), where roll and spiral merge
     into the oscillating rolling pair, the Dutch roll's damping range, and the largest sideslip of
     the banked turn with H = 0."""
+    from flightsim.stability import stability_word
+
     def unstable(locus, name):
-        return [p["h_over_c"] for br in locus["branches"] for p in br["points"] if p["name"] == name and p["real"] > 0]
+        return [p["h_over_c"] for br in locus["branches"] for p in br["points"]
+                if p["name"] == name and stability_word(p["real"]) == "unstable"]
 
     def named(locus, name):
         return [p["h_over_c"] for br in locus["branches"] for p in br["points"] if p["name"] == name]

@@ -67,8 +67,9 @@ def test_level_trim_balances_to_round_off_and_lifts_the_weight():
     np.testing.assert_allclose(rest, [0.0, 0.0, -w], atol=1e-8 * w)
     # the elevator balances Cm0 + Cma alpha: Cm_aero + dCm/d delta_e delta_e (+ the quadratic terms: 0 here) = 0
     a = r.alpha
-    assert r.coefficients["Cm"] == pytest.approx(0.02 - 0.7 * a, abs=1e-9)
-    assert r.coefficients["Cm"] - 0.923 * r.controls[0] == pytest.approx(0.0, abs=1e-9)
+    assert r.coefficients["Cm_clean"] == pytest.approx(0.02 - 0.7 * a, abs=1e-9)
+    assert r.coefficients["Cm_clean"] - 0.923 * r.controls[0] == pytest.approx(0.0, abs=1e-9)
+    assert r.coefficients["Cm"] == pytest.approx(0.0, abs=1e-9)  # the moment that flies: none at a trim
     print(f"textbook trim at 40 m/s: alpha {math.degrees(a):.4f} deg, delta_e {math.degrees(r.controls[0]):.4f} deg, "
           f"throttle {r.controls[3]:.4f}")
 

@@ -118,7 +118,8 @@ def test_model_command_is_the_solver_at_a_node(tmp_path, wig):
     wing = ["--n-chord", "4", "--n-span", "8"]
     assert wig("tensors", *wing, "--h-over-c", "0.3", "0.5", "1", "2", "5", "-o", db).returncode == 0
     m = wig("model", db, "--h-over-c", "0.5", "inf", "--alpha", "6", "--pitch", "4", "--quasi-steady", "--json").json()
-    assert set(m) == {"inputs", "rows"} and [r["h_over_c"] for r in m["rows"]] == [0.5, "inf"]
+    assert set(m) == {"inputs", "rows", "failed_rows"} and m["failed_rows"] == 0
+    assert [r["h_over_c"] for r in m["rows"]] == [0.5, "inf"]
     assert m["inputs"]["h_measured_at"] == "trailing_edge" and m["rows"][1]["clearance_over_c"] == "inf"
     s = wig("steady", *wing, "--alpha", "6", "--pitch", "4", "--h-over-c", "0.5", "--json").json()
     row = m["rows"][0]

@@ -18,7 +18,7 @@ def test_height_must_be_positive(delta8):
 def test_lattice_point_below_ground_is_named(delta8):
     # nose-down pitch with h at the trailing edge puts the apex below the ground
     g = ground_from_attitude(delta8, 0.05, math.radians(-10.0), 0.0, "trailing_edge")
-    with pytest.raises(GroundContactError, match=r"lattice point \(.*\) m is -0\.1"):
+    with pytest.raises(GroundContactError, match=r"lattice point \(.*\) m is 0\.1\d* m below the ground"):
         solve_steady(delta8, FlightCondition(10.0, 0.1), g)
 
 
