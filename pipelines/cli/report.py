@@ -36,13 +36,27 @@ def _report(a, label, run, render, figures):
             print(f"figure: {p}")
 
 
+def _check_references(folder) -> None:
+    """A --reference folder and every CSV in it read before any compute (a bad file is named now,
+    not after the report's minutes of work)."""
+    from ..reports.vehicle_figures import check_reference_dir
+
+    if folder is None:
+        return
+    if not Path(folder).is_dir():
+        raise CommandError(f"--reference {folder}: not a folder of reference CSV files")
+    try:
+        check_reference_dir(folder)
+    except ValueError as exc:
+        raise CommandError(f"--reference: {exc}") from None
+
+
 def cmd_report_vehicle(a):
     from ..reports.vehicle import render
     from ..reports.vehicle_figures import write_all
     from ..studies.vehicle import vehicle_report
 
-    if a.reference is not None and not Path(a.reference).is_dir():
-        raise CommandError(f"--reference {a.reference}: not a folder of reference CSV files")
+    _check_references(a.reference)
     _report(a, "vehicle report",
             lambda bar: vehicle_report(a.db, not a.no_lattice, not (a.no_lattice or a.no_convergence), bar.update),
             render, lambda result, out: write_all(result, out, a.reference))
@@ -60,8 +74,7 @@ def cmd_report_all(a):
     from ..reports.html import STAGES, build_report
 
     out = check_output(a.output, "--output", folder=True)
-    if a.reference and not Path(a.reference).is_dir():
-        raise CommandError(f"--reference {a.reference}: not a folder")
+    _check_references(a.reference)
     names = [s[0] for s in STAGES]
     bad = [s for s in (a.stage or []) if s not in names]
     if bad:

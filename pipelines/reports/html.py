@@ -97,7 +97,7 @@ def figure(path, caption):
 
 
 def _captioned(path, where):
-    """A figure with the title and caption its PNG carries (`reports.figures.save_png`), and where."""
+    """A figure with the title and caption its PNG carries (`reports.figures.save_figure`), and where."""
     title, caption = png_caption(path)
     return figure(path, " ".join(x for x in (f"{title}." if title else "", caption, where) if x))
 

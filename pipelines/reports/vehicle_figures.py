@@ -9,7 +9,8 @@ Contents
 - `write_all(result, out_dir, reference_dir)`: every figure of a `vehicle_report` result.
 - `three_view(ds, lattice, path)`, `fig4`, `fig5`, `fig6`, `fig7`, `fig8`, `fig9(data, path, reference_dir)`,
   `irodov(rows, path, reference_dir)`: one figure each.
-- `reference_points(reference_dir, name)`: a user's reference curves.
+- `reference_points(reference_dir, name)`: a user's reference curves; `check_reference_dir(dir)`:
+  every one of them read before any compute.
 """
 
 from __future__ import annotations
@@ -40,10 +41,29 @@ def reference_points(reference_dir, name) -> list[tuple[str, np.ndarray, np.ndar
     try:
         with path.open(newline="") as fh:
             for row in csv.DictReader(fh):
-                series.setdefault(row.get("label") or "reference", []).append((float(row["x"]), float(row["y"])))
-    except (KeyError, ValueError, TypeError) as exc:
-        raise ValueError(f"{path}: reference curves need columns x, y[, label] of numbers ({exc})") from exc
+                x, y = float(row["x"]), float(row["y"])
+                if not (np.isfinite(x) and np.isfinite(y)):
+                    raise ValueError(f"x = {row['x']!r}, y = {row['y']!r} is not finite")
+                series.setdefault(row.get("label") or "reference", []).append((x, y))
+    except (KeyError, ValueError, TypeError, UnicodeDecodeError, csv.Error) as exc:
+        raise ValueError(f"{path}: reference curves need columns x, y[, label] of finite numbers ({exc})") from exc
     return [(k, np.array(v)[:, 0], np.array(v)[:, 1]) for k, v in series.items()]
+
+
+def check_reference_dir(reference_dir) -> list[str]:
+    """Read every reference CSV of a folder before any compute (fig2*.csv in the Fig. 2 format of
+    `reports.fig2.read_reference_csv`, the others as `reference_points`): a malformed one raises
+    ValueError naming it, before the report's minutes of work rather than after. Returns the names."""
+    from .fig2 import read_reference_csv
+
+    names = []
+    for path in sorted(Path(reference_dir).glob("*.csv")):
+        if path.stem.startswith("fig2"):
+            read_reference_csv(path)
+        else:
+            reference_points(reference_dir, path.stem)
+        names.append(path.name)
+    return names
 
 
 def _overlay(ax, reference_dir, name):
