@@ -165,9 +165,10 @@ def cmd_sweep_height(a):
              f"pitch {math.degrees(case.pitch):.2f} deg, h at {case.reference_dict()['height_point']['name']}, "
              f"c_ref = {case.reference.c_ref_definition}, moments about {case.reference.moment_point_name}, "
              f"{case.lattice.n_rings} rings, {_flow_label(a)}")
-    emit(a, {"inputs": _inputs(a, case.lattice), "reference": case.reference_dict(), "rows": rows,
-             "free_air": free},
-         lambda: render_sweep(title, rows, free), (png(a.plot), lambda p: plot_height_sweep(rows, p, title, free)))
+    solved = any("error" not in r for r in rows)  # no figure of heights that all touched the ground
+    return emit(a, {"inputs": _inputs(a, case.lattice), "reference": case.reference_dict(), "rows": rows,
+                    "free_air": free}, lambda: render_sweep(title, rows, free),
+                (png(a.plot), lambda p: plot_height_sweep(rows, p, title, free)) if solved else None)
 
 
 def cmd_descent(a):

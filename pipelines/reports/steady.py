@@ -24,6 +24,7 @@ def plot_height_sweep(rows, path, title: str = "", free_air: dict | None = None)
 
     plt = pyplot()
 
+    rows = [r for r in rows if "error" not in r]  # a height in contact has no coefficients to draw
     h = np.array([r["h_over_c"] for r in rows], float)
     order = np.argsort(h)
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
@@ -79,9 +80,11 @@ HEADER = (f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':
 
 
 def row_line(r: dict) -> str:
-    """One record of `run_steady` as a line under HEADER."""
-    k = r["kutta_joukowski"]
+    """One record of `run_steady` as a line under HEADER (a row that failed: its reason)."""
     h = "free air" if math.isinf(r["h_over_c"]) else f"{r['h_over_c']:8.4g}"
+    if "error" in r:
+        return f"{h:>8}  no solve: {r['error']}"
+    k = r["kutta_joukowski"]
     return (f"{h:>8}  {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f} {r['CY']:9.5f} {r['Cl']:9.5f} {r['Cn']:9.5f}"
             f"   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}   {r['CS_suction']:8.5f}")
 

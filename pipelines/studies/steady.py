@@ -5,7 +5,7 @@ Contents
 - `SteadyCase`: a lattice, a flight condition, the attitude to the ground and the point its
   height is measured at.
 - `run_steady(case, h_over_c)`: the JSON-ready record of one solve (h/c inf: free air).
-- `height_sweep(case, h_over_c_list, progress)`: records over heights.
+- `height_sweep(case, h_over_c_list, progress)`: records over heights (a height in contact: a row with its reason).
 - `reference_dict(lattice, reference, height_point)`: the reference record of an output.
 """
 
@@ -62,13 +62,15 @@ def run_steady(case: SteadyCase, h_over_c: float) -> dict:
 
 
 def height_sweep(case: SteadyCase, h_over_c_list, progress=None) -> list[dict]:
-    """Records of `run_steady` at each h/c; `progress(k, n, h)` is called after each."""
+    """Records of `run_steady` at each h/c; a height at which the lattice touches the ground is a
+    row {"h_over_c", "error"} with the reason, the other heights kept. `progress(k, n, h)` is
+    called after each."""
     rows = []
     for k, h in enumerate(h_over_c_list):
         try:
             rows.append(run_steady(case, h))
         except GroundContactError as exc:
-            raise GroundContactError(f"at h/c = {h:g}: {exc}") from exc
+            rows.append({"h_over_c": h, "error": str(exc)})
         if progress:
             progress(k + 1, len(h_over_c_list), h)
     return rows

@@ -112,3 +112,21 @@ def test_a_bad_reference_file_is_named_before_the_compute(name, content, words, 
         r = wig(*cmd, "--reference", refs, "-o", tmp_path / "out")
         assert r.returncode == 2 and words in r.stderr, r.stderr
         assert not (tmp_path / "out").exists()  # refused before anything ran
+
+
+@pytest.mark.parametrize("heights, bad", [(("0.1", "0.5", "1"), 1), (("0.5", "0.05"), 1)])
+def test_a_height_that_touches_the_ground_keeps_the_finished_heights(heights, bad, tmp_path, wig):
+    """h measured at the apex, alpha 10 deg: the trailing edge is 0.17 c lower, below the ground at
+    h/c 0.1 and 0.05; that row says so, the others are solved (sweep-height dropped them all)."""
+    png = tmp_path / "sweep.png"
+    r = wig("sweep-height", "--n-chord", "4", "--n-span", "8", "--height-at", "apex", "--h-over-c", *heights,
+            "--plot", png, "--json")
+    assert r.returncode == 3, r.stderr
+    out = r.json()
+    assert out["failed_rows"] == bad and len(out["rows"]) == len(heights)
+    for row in out["rows"]:
+        if row["h_over_c"] < 0.17:
+            assert "below the ground" in row["error"]
+        else:
+            assert "error" not in row and row["CL"] > 0.3
+    assert png.read_bytes().startswith(b"\x89PNG")
