@@ -32,8 +32,8 @@ Contents
 - `flight_model(db, ...)`: the one constructor of a FlightModel from a vehicle database (a path
   or a loaded Dataset): its flight data and `DatabaseAerodynamics`.
 - `Aerodynamics`: the interface; `DatabaseAerodynamics`: `aerodb.model.Model.loads` as one.
-- `FlightRangeError`, `ROTATION_SPEED_FRACTION`: a state outside the flight model's range (no
-  airspeed, flying backwards, rotation too fast for the quasi-steady aerodynamics).
+- `FlightRangeError`: a state outside the flight model's range (no airspeed, flying backwards,
+  rotation too fast for the quasi-steady aerodynamics: `frames.MAX_ROTATION_SPEED`).
 - The state by name: `FlightState`, `pack_state`, `unpack_state`, the slices `V_B`, `OMEGA_B`,
   `R_E` and the indices `U` ... `PSI`; `STATE_NAMES`, `CONTROL_NAMES`; `level_state`.
 """
@@ -160,15 +160,7 @@ class DatabaseAerodynamics:
 
 class FlightRangeError(ValueError):
     """A state outside the flight model's range: no forward airspeed, or body rates whose rotation
-    speed at the vehicle's extremities exceeds `ROTATION_SPEED_FRACTION` of the airspeed."""
-
-
-#: the largest rotation speed |omega x r| at the vehicle's extremities (r: half the length along x,
-#: half the span along y, from the c.g.), as a fraction of the airspeed, that the quasi-steady
-#: rate terms of the database hold for: they are linear in the rates about a rigid free-stream
-#: wake, which a local flow turned by more than about 27 deg (atan 0.5) no longer resembles. The
-#: paper's disturbances stay below 0.08 (0.8 rad/s in pitch at 40 m/s: 2.4 m/s at 3 m).
-ROTATION_SPEED_FRACTION = 0.5
+    speed at the vehicle's extremities exceeds `frames.MAX_ROTATION_SPEED` of the airspeed."""
 
 
 @dataclass
@@ -218,7 +210,9 @@ class FlightModel:
     def check_range(self, v_b, omega_b) -> float:
         """The airspeed [m/s] of a state within the model's range; `FlightRangeError` (naming the
         values) for no airspeed, u <= 0 (the thrust Pi delta_T eta / u needs u > 0), or rates whose
-        rotation speed at the vehicle's extremities exceeds ROTATION_SPEED_FRACTION of it."""
+        rotation speed at the vehicle's extremities (half the length along x, half the span along
+        y, from the c.g.) exceeds `frames.MAX_ROTATION_SPEED` of it (the database's rate terms are
+        those of the lattice's quasi-steady range)."""
         speed = float(np.linalg.norm(v_b))
         if not speed > 0:
             raise FlightRangeError("the flight model needs a non-zero airspeed")
@@ -226,12 +220,12 @@ class FlightModel:
             raise FlightRangeError(f"thrust Pi delta_T eta / u needs u > 0, got u = {v_b[0]:.6g} m/s")
         half_l, half_b = 0.5 * self.vehicle.length, 0.5 * self.aero.b
         corners = np.array([[half_l, half_b, 0.0], [half_l, -half_b, 0.0]])
-        rot = float(np.max(np.linalg.norm(np.cross(omega_b, corners), axis=1)))
-        if rot > ROTATION_SPEED_FRACTION * speed:
+        rot, _ = frames.rotation_speed(omega_b, corners)
+        if rot > frames.MAX_ROTATION_SPEED * speed:
             p, q, r = (float(w) for w in omega_b)
             raise FlightRangeError(
                 f"body rates (p, q, r) = ({p:.4g}, {q:.4g}, {r:.4g}) rad/s turn the flow at the vehicle's extremities "
-                f"at {rot:.4g} m/s, more than {ROTATION_SPEED_FRACTION:g} of the airspeed {speed:.4g} m/s: beyond the "
+                f"at {rot:.4g} m/s, more than {frames.MAX_ROTATION_SPEED:g} of the airspeed {speed:.4g} m/s: beyond the "
                 "quasi-steady rate terms of the database")
         return speed
 

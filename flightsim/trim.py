@@ -12,6 +12,9 @@ residuals are below `tol` (1e-8 scaled by default). A trim that does not converg
 control or throttle beyond its limits, raises `TrimError` carrying the result; a state outside
 the database's envelope or in ground contact raises the database's own error, with the speed
 and height in front.
+
+`trim_coefficients(model, state, controls)`: a trim's CL, CD, Cm ... as they fly (the database's
+aerodynamics, the control increments and the viscous drag) and the clean database's beside them.
 """
 
 from __future__ import annotations

@@ -20,6 +20,9 @@ Contents
 - `hat_rates(omega, V, b, c)` / `dimensional_rates(hats, V, b, c)`: p b/V, q c/V, r b/V.
 - `point_height(h_ref, lam, r, r_ref)`: height above the ground of body point r.
 - `LAMBDA0`: the ground normal of level flight, (0, 0, 1).
+- `MAX_ROTATION_SPEED`, `rotation_speed(omega, points, centre)`: the quasi-steady range of body
+  rates, which the lattice (`vlm.steady.check_rates`) and the flight model
+  (`flightsim.dynamics.FlightModel.check_range`) both hold to.
 """
 
 from __future__ import annotations
@@ -30,10 +33,30 @@ import numpy as np
 
 __all__ = ["body_to_earth", "ground_normal", "attitude_from_normal", "normal_rate", "euler_rates",
            "body_velocity", "wind_angles", "wind_axes", "wind_coefficients", "level_pitch",
-           "flight_path_angle", "hat_rates", "dimensional_rates", "point_height", "LAMBDA0"]
+           "flight_path_angle", "hat_rates", "dimensional_rates", "point_height", "LAMBDA0",
+           "MAX_ROTATION_SPEED", "rotation_speed"]
 
 #: ground normal of level flight in body axes
 LAMBDA0 = np.array([0.0, 0.0, 1.0])
+
+#: the largest speed a rotation may add at a point of the vehicle, |omega x (r - r_c)|, over the
+#: flight speed V, for the quasi-steady aerodynamics: the lattice sheds a straight rigid wake
+#: along the free stream and its strengths are linear in the rates (the apparent-mass and damping
+#: derivatives are their slopes). At 0.5 V the local flow is turned by atan(0.5) = 27 deg from the
+#: free stream (beyond the small angles of a thin lifting surface), and the real wake is a helix
+#: of radius V / omega = 2 r, curved within a span of the trailing edge. Flight is far inside it:
+#: p b/(2V) of 0.1 at a wing tip is 0.1 V; the paper's pitch disturbance of 0.8 rad/s at 40 m/s
+#: adds 0.06 V at the reference vehicle's nose.
+MAX_ROTATION_SPEED = 0.5
+
+
+def rotation_speed(omega, points, centre=(0.0, 0.0, 0.0)) -> tuple[float, int]:
+    """(the largest |omega x (r - centre)| [m/s] over points (n, 3) [m], the index of its point),
+    for body rates omega [rad/s]."""
+    speed = np.linalg.norm(np.cross(np.asarray(omega, float), np.asarray(points, float) - np.asarray(centre, float)),
+                           axis=-1)
+    k = int(np.argmax(speed))
+    return float(speed[k]), k
 
 
 def body_to_earth(theta: float, phi: float, psi: float = 0.0) -> np.ndarray:

@@ -25,7 +25,7 @@ Contents
   `influence_matrix(lattice, wake, ground, rc)`, `wake_normalwash(...)`: the pieces of `assemble`.
 - `machine_memory()`, `solve_memory(n_rings)`, `check_memory(n_rings, budget)`: a solve's
   memory against a budget (default `MEMORY_FRACTION` of the machine's).
-- `check_rates(lattice, flight)`: body rates beyond the quasi-steady model (`MAX_ROTATION_SPEED`),
+- `check_rates(lattice, flight)`: body rates beyond the quasi-steady model (`frames.MAX_ROTATION_SPEED`),
   refused before any solve by `solve_steady` and `solve_flight`.
 """
 
@@ -38,6 +38,9 @@ from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
+
+import frames
+from frames import MAX_ROTATION_SPEED
 
 from .errors import InputError
 from .forces import (Loads, checked_le_model, coefficients, integrate_rings, segment_midpoints, segment_strengths,
@@ -77,39 +80,28 @@ def check_memory(n_rings: int, budget: float | None = None) -> int:
     return need
 
 
-#: the largest speed the rotation may add at a lattice point, |omega x (r - r_c)|, over the flight speed V
-MAX_ROTATION_SPEED = 0.5
-
-
 def check_rates(lattice, flight) -> float:
     """Refuse (InputError naming the rates, the point and the speeds) body rates beyond the steady
     solver's quasi-steady model; returns the largest |omega x (r - r_c)| / V at a lattice point.
 
-    The criterion: the speed the rotation adds at any lattice point (ring corners and grid nodes),
-    r taken from the rotation centre, must stay below `MAX_ROTATION_SPEED` = 0.5 of the flight
-    speed V. The solver sheds a straight rigid wake along the free stream and its strengths are
-    linear in the rates (the apparent-mass and damping derivatives are their slopes). At
-    |omega x r| = 0.5 V the local flow at that point is turned by atan(0.5) = 27 deg from the free
-    stream (beyond the small angles of a thin lifting surface), and the real wake is a helix of
-    radius V / omega = 2 r: curved within a span of the trailing edge, where the rigid wake is
-    straight. The flight range is far inside it: p b/(2V) of 0.1 at a wing tip is 0.1 V. The limit
-    of `wig steady --rates-hat 0 20 0` (q c/V = 20, CL 55) is 0.5 / (the farthest point's distance
-    from the rotation centre over c_ref)."""
+    The criterion (`frames.MAX_ROTATION_SPEED`, with its reasons): the speed the rotation adds at
+    any lattice point (ring corners and grid nodes), r taken from the rotation centre, must stay
+    below 0.5 of the flight speed V. The limit of `wig steady --rates-hat 0 20 0` (q c/V = 20,
+    CL 55) is 0.5 / (the farthest point's distance from the rotation centre over c_ref)."""
     w = np.asarray(flight.rates, float)
     if not np.any(w):
         return 0.0
     pts = lattice.all_points()
-    speed = np.linalg.norm(np.cross(w, pts - np.asarray(flight.rotation_centre, float)), axis=1)
-    k = int(np.argmax(speed))
-    if speed[k] >= MAX_ROTATION_SPEED * flight.speed:
+    top, k = frames.rotation_speed(w, pts, flight.rotation_centre)
+    if top >= MAX_ROTATION_SPEED * flight.speed:
         p, c = pts[k], flight.rotation_centre
         raise InputError(
             f"body rates (p, q, r) = ({w[0]:.4g}, {w[1]:.4g}, {w[2]:.4g}) rad/s about ({c[0]:.4g}, {c[1]:.4g}, "
-            f"{c[2]:.4g}) m move lattice point ({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m at {speed[k]:.4g} m/s, "
+            f"{c[2]:.4g}) m move lattice point ({p[0]:.4g}, {p[1]:.4g}, {p[2]:.4g}) m at {top:.4g} m/s, "
             f"not below {MAX_ROTATION_SPEED:g} of the speed V = {flight.speed:.4g} m/s: beyond the quasi-steady "
             "model (a rigid straight wake, loads linear in the rates); reduce the rates (--rates, --rates-hat) "
             "or move the rotation centre onto the body")
-    return float(speed[k] / flight.speed)
+    return top / flight.speed
 
 
 #: leading-edge flow models of the steady solver (None: attached)
