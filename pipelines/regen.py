@@ -30,7 +30,8 @@ Contents
 - `read_vehicle_file(path, n_chord, n_span)`: a geometry or vehicle file read once (lattice and
   flight data); `database_table(path, doc)`: its [database] table (`DATABASE_TABLE`).
 - `CachedRunner`: the tasks from the cache or computed here or on Dask; `lattice_key`, `task_key`:
-  the content keys (`TASK_FORMAT`, `KEY_DIGITS`); `SCHEDULER_TIMEOUT`, `SchedulerError`.
+  the content keys (`TASK_FORMAT`, `KEY_DIGITS`); `connect_scheduler(address, source, timeout)`:
+  a running scheduler's client, or `SchedulerError` after `SCHEDULER_TIMEOUT`.
 """
 
 from __future__ import annotations

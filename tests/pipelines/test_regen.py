@@ -39,12 +39,14 @@ def _sha(path):
 
 
 def _same(a_path, b_path):
-    """Databases equal but for creation time: data within rtol 1e-12 (bitwise here), attributes."""
+    """Databases equal but for creation time (and the attribute digests, which cover it): data
+    within rtol 1e-12 (bitwise here), attributes."""
     a, b = store.load(a_path), store.load(b_path)
     assert set(a.data_vars) == set(b.data_vars)
     for k in a.data_vars:
         np.testing.assert_allclose(a[k].values, b[k].values, rtol=1e-12, atol=0, err_msg=k)
-    assert {k: v for k, v in a.attrs.items() if k != "created"} == {k: v for k, v in b.attrs.items() if k != "created"}
+    skip = ("created", "attrs_sha256")
+    assert {k: v for k, v in a.attrs.items() if k not in skip} == {k: v for k, v in b.attrs.items() if k not in skip}
 
 
 @pytest.fixture(scope="module")
@@ -149,7 +151,7 @@ def test_a_vehicle_database_trims_from_the_command_line(coarse_vehicle_db, tmp_p
     `wig stability` names the modes (spiral unstable out of ground effect)."""
     db = coarse_vehicle_db
     t = wig("trim", db, "--speed", "40", "75", "--h-over-c", "inf", "1.2", "--json")
-    assert t.returncode == 0, t.stderr
+    assert t.returncode == 3 and t.json()["failed_rows"] == 2, t.stderr  # 75 m/s: a row each, with its reason
     rows = t.json()["rows"]
     ok = {(r["speed"], r["h_over_c"]): r for r in rows if "error" not in r}
     assert set(ok) == {(40.0, "inf"), (40.0, 1.2)}
