@@ -9,6 +9,24 @@ import pytest
 from vlm import delta_wing
 
 DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def delta_toml(name: str, n_chord: int, n_span: int, tables: str = "") -> str:
+    """A geometry file's text: a mirrored delta, root chord 1 m, span 1.4 m, n_chord x n_span
+    panels per half, then `tables` (a [database] table, say)."""
+    return f"""name = "{name}"
+[[surface]]
+name = "wing"
+mirrored = true
+n_chord = {n_chord}
+n_span = {n_span}
+  [[surface.section]]
+  leading_edge = [0.0, 0.0, 0.0]
+  chord = 1.0
+  [[surface.section]]
+  leading_edge = [-1.0, 0.7, 0.0]
+  chord = 0.0
+""" + tables
 ALPHA10 = math.radians(10.0)
 
 

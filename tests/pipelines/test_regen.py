@@ -16,21 +16,10 @@ import numpy as np
 import pytest
 
 from aerodb import store
+from conftest import delta_toml
 from pipelines.regen import regen
 
-SMALL = """name = "small_delta"
-[[surface]]
-name = "wing"
-mirrored = true
-n_chord = 3
-n_span = 3
-  [[surface.section]]
-  leading_edge = [0.0, 0.0, 0.0]
-  chord = 1.0
-  [[surface.section]]
-  leading_edge = [-1.0, 0.7, 0.0]
-  chord = 0.0
-"""
+SMALL = delta_toml("small_delta", 3, 3)
 HEIGHTS = {"h_over_c": [0.5, 1.0, 2.0, 4.0]}
 
 

@@ -21,29 +21,18 @@ import pytest
 
 from aerodb import store
 from pipelines import regen as regen_module
+from conftest import delta_toml
 from pipelines.regen import SchedulerError, regen
 
 ROOT = Path(__file__).resolve().parents[2]
 
 #: a 2 x 4 delta with single attitude and wake nodes: five tasks (four heights and free air)
-TINY = """name = "tiny_delta"
-[[surface]]
-name = "wing"
-mirrored = true
-n_chord = 2
-n_span = 4
-  [[surface.section]]
-  leading_edge = [0.0, 0.0, 0.0]
-  chord = 1.0
-  [[surface.section]]
-  leading_edge = [-1.0, 0.7, 0.0]
-  chord = 0.0
-[database]
+TINY = delta_toml("tiny_delta", 2, 4, """[database]
 pitch_nodes_deg = [0.0]
 roll_nodes_deg = [0.0]
 wake_alpha_nodes_deg = [0.0]
 wake_beta_nodes_deg = [0.0]
-"""
+""")
 HEIGHTS = [0.5, 1.0, 2.0, 4.0]
 
 
@@ -294,6 +283,8 @@ def test_a_refused_connection_names_the_scheduler_too(tmp_path):
     with socket.socket() as s:  # a port nobody listens on
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
+    # the reason is distributed's refusal, or the probe's time-out on a loaded machine: either way
+    # the address and where it came from
     with pytest.raises(SchedulerError, match=rf"cannot use the Dask scheduler tcp://127.0.0.1:{port} \(from the "
-                                             r"--scheduler option\): OSError: Timed out trying to connect"):
+                                             r"--scheduler option\): "):
         regen_module.connect_scheduler(f"tcp://127.0.0.1:{port}", timeout=1.0)
