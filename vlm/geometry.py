@@ -29,6 +29,8 @@ Contents
   document, its syntax or nesting refused naming the file.
 - `GEOMETRY_SCHEMA`: the keys of every table of a geometry file and the type each takes.
 - `spacing(n, kind, cluster)`: panel edges in [0, 1] (`SPACINGS`: uniform, cosine).
+- `has_camber(surface)`, `cambered_normals(grid, normal, slope)`: cambered sections (mean lines of
+  `vlm.camber`): the mean line's normals of the boundary condition.
 - `check_folds(name, grid)`: a surface that folds back onto itself or passes through itself
   (`FOLD`), refused; `lattice_rings(surfaces)`: the ring count of surfaces before any is built.
 
@@ -86,11 +88,15 @@ class Section:
     incidence : rotation of the chord line about the local spanwise axis
         (root -> tip), right-handed [rad]; on a starboard wing panel it is the
         nose-up twist.
+    camber : the section's mean line (`vlm.camber.MeanLine`), None for a flat one;
+        between sections the camber (its slope, or z/c with the surface's
+        camber_geometry) is interpolated along the span like the incidence.
     """
 
     leading_edge: tuple[float, float, float]
     chord: float
     incidence: float = 0.0
+    camber: object = None
 
 
 @dataclass(frozen=True)
@@ -115,6 +121,10 @@ class Surface:
     sharp_leading_edge : whether the leading edge is sharp or rounded; with
         leading-edge separation the suction of a sharp one becomes vortex lift
         (`vlm.forces.suction_analogy`), a rounded one keeps it.
+    camber_geometry : with cambered sections, move the panel corners onto the
+        mean line; False (the default): the lattice stays on the chord surface and
+        the boundary condition takes the mean line's normal at each collocation
+        point (the thin-surface approximation, as AVL does).
     """
 
     name: str
@@ -126,6 +136,7 @@ class Surface:
     mirrored: bool = True
     dihedral: float = 0.0
     sharp_leading_edge: bool = True
+    camber_geometry: bool = False
 
 
 @dataclass(frozen=True)
@@ -298,10 +309,13 @@ def _rotate(v: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
     return v * c + np.cross(axis, v) * s + axis * np.dot(axis, v) * (1.0 - c)
 
 
-def _surface_grid(surf: Surface) -> np.ndarray:
-    """Panel-corner grid (n_chord+1, n_span_total+1, 3) of a surface, port to starboard."""
+def _surface_grid(surf: Surface, on_mean_line: bool | None = None) -> np.ndarray:
+    """Panel-corner grid (n_chord+1, n_span_total+1, 3) of a surface, port to starboard; on the
+    mean line of cambered sections when on_mean_line (default: the surface's camber_geometry),
+    else on the chord surface."""
+    if on_mean_line is None:
+        on_mean_line = surf.camber_geometry
     secs = surf.sections
-    n_span = _span_counts(surf)
     n_seg = len(secs) - 1
     le = np.array([s.leading_edge for s in secs], dtype=float)
     chord = np.array([s.chord for s in secs], dtype=float)
@@ -347,22 +361,69 @@ def _surface_grid(surf: Surface) -> np.ndarray:
 
     fc = spacing(surf.n_chord, surf.chord_spacing)
     cols = []
-    for k in range(n_seg):
-        cluster = "both"
-        if surf.mirrored and k == 0:
-            cluster = "end"
-        eta = spacing(n_span[k], surf.span_spacing, cluster)
-        if k > 0:
-            eta = eta[1:]
+    for k, eta in _span_stations(surf):
         lead = le[k][None, :] * (1 - eta[:, None]) + le[k + 1][None, :] * eta[:, None]
         cv = chord_vec[k][None, :] * (1 - eta[:, None]) + chord_vec[k + 1][None, :] * eta[:, None]
-        cols.append(lead[None, :, :] + fc[:, None, None] * cv[None, :, :])
+        col = lead[None, :, :] + fc[:, None, None] * cv[None, :, :]
+        if on_mean_line:  # the corners onto the mean line: z/c along the section's upper side
+            z = _camber_at(surf, k, eta, fc, "z")                     # (n_chord + 1, columns)
+            ax = axes[k][None, :] * (1 - eta[:, None]) + axes[k + 1][None, :] * eta[:, None]
+            up = np.cross(cv, ax)                                   # chord (aft) x span: the upper side
+            up /= np.maximum(np.linalg.norm(up, axis=-1, keepdims=True), 1e-300)
+            col = col + z[..., None] * np.linalg.norm(cv, axis=-1)[None, :, None] * up[None, :, :]
+        cols.append(col)
     grid = np.concatenate(cols, axis=1)
     if surf.mirrored:
         mirror = grid[:, :0:-1, :].copy()
         mirror[..., 1] *= -1.0
         grid = np.concatenate([mirror, grid], axis=1)
     return grid
+
+
+def _span_stations(surf: Surface):
+    """(segment k, eta) of the grid's columns, root to tip: eta the fraction along segment k
+    (each segment's first column is the last of the one before, so it is left out after the first)."""
+    n_span = _span_counts(surf)
+    for k in range(len(surf.sections) - 1):
+        eta = spacing(n_span[k], surf.span_spacing, "end" if surf.mirrored and k == 0 else "both")
+        yield k, (eta if k == 0 else eta[1:])
+
+
+def _camber_at(surf: Surface, k: int, eta, x, what: str) -> np.ndarray:
+    """z/c (what="z") or dz/dx ("slope") at chord fractions x (n,) and segment-k fractions eta (m,):
+    (n, m), each section's mean line (none: flat) interpolated linearly along the span."""
+    a, b = surf.sections[k].camber, surf.sections[k + 1].camber
+    fa = np.zeros(len(x)) if a is None else getattr(a, what)(x)
+    fb = np.zeros(len(x)) if b is None else getattr(b, what)(x)
+    return fa[:, None] * (1 - eta[None, :]) + fb[:, None] * eta[None, :]
+
+
+def has_camber(surf: Surface) -> bool:
+    """Whether any section of the surface carries a mean line with camber."""
+    return any(s.camber is not None and np.any(s.camber.z(np.linspace(0, 1, 11)) != 0) for s in surf.sections)
+
+
+def _camber_slopes(surf: Surface) -> np.ndarray:
+    """dz/dx of the mean line at each panel's collocation point (3/4 of its chordwise extent, the
+    middle of its span), (n_chord, n_span_total), port to starboard like the grid."""
+    fc = spacing(surf.n_chord, surf.chord_spacing)
+    x_col = fc[:-1] + 0.75 * np.diff(fc)
+    nodes = np.concatenate([_camber_at(surf, k, eta, x_col, "slope") for k, eta in _span_stations(surf)], axis=1)
+    if surf.mirrored:
+        nodes = np.concatenate([nodes[:, :0:-1], nodes], axis=1)
+    return 0.5 * (nodes[:, :-1] + nodes[:, 1:])  # linear along the span: the mean of the panel's two columns
+
+
+def cambered_normals(grid: np.ndarray, normal: np.ndarray, slope: np.ndarray) -> np.ndarray:
+    """The mean line's unit normals (n_chord, n_span, 3) of panels on the chord surface: the panel
+    normal n (to the lower side) rotated about the local spanwise axis by the camber slope s, n + s
+    e_c normalised, e_c the panel's chordwise unit vector (aft) made normal to n. The thin-surface
+    approximation: the mean line z = z(x) has the tangent e_c - s n, to which this is normal."""
+    ec = 0.5 * ((grid[1:, :-1] - grid[:-1, :-1]) + (grid[1:, 1:] - grid[:-1, 1:]))
+    ec = ec - np.sum(ec * normal, axis=-1, keepdims=True) * normal
+    ec /= np.linalg.norm(ec, axis=-1, keepdims=True)
+    nc = normal + slope[..., None] * ec
+    return nc / np.linalg.norm(nc, axis=-1, keepdims=True)
 
 
 def _quad_area_normal(a, b, c, d):
@@ -640,7 +701,17 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
                 f"(area {area[i, j]:.3e} m^2); check chords and section positions"
             )
         panel_area.append(area.reshape(-1))
-        normal.append((pa / area[..., None]).reshape(-1, 3))
+        n_panel = pa / area[..., None]
+        if has_camber(s):
+            # the boundary condition on the mean line's normal at the collocation point, from the
+            # chord surface's frame: on a lattice moved onto the mean line too, where a panel's own
+            # (secant) normal is the slope at its middle, not at its 3/4 point (an O(panel) error:
+            # the lift of a 2408 converged as 1/n, 7% low at 8 panels, 1.1% at 64)
+            flat = g if not s.camber_geometry else _surface_grid(s, on_mean_line=False)
+            fn = _quad_area_normal(flat[:nc, :ns], flat[:nc, 1:], flat[1:, 1:], flat[1:, :ns])
+            fn /= np.linalg.norm(fn, axis=-1, keepdims=True)
+            n_panel = cambered_normals(flat, fn, _camber_slopes(s))
+        normal.append(n_panel.reshape(-1, 3))
         surf_idx.append(np.full(nc * ns, k))
         ii, jj = np.meshgrid(np.arange(nc), np.arange(ns), indexing="ij")
         ci.append(ii.reshape(-1))
@@ -761,13 +832,15 @@ def _check_reference(ref: Reference, panel_area, grids) -> None:
 def _surface_dict(s: Surface) -> dict:
     return {
         "name": s.name,
-        "sections": [[list(x.leading_edge), x.chord, x.incidence] for x in s.sections],
+        "sections": [[list(x.leading_edge), x.chord, x.incidence] + ([x.camber.as_dict()] if x.camber else [])
+                     for x in s.sections],
         "n_chord": s.n_chord,
         "n_span": s.n_span,
         "chord_spacing": s.chord_spacing,
         "span_spacing": s.span_spacing,
         "mirrored": s.mirrored,
         "dihedral": s.dihedral,
+        **({"camber_geometry": True} if s.camber_geometry else {}),
     }
 
 
@@ -874,8 +947,9 @@ GEOMETRY_SCHEMA = {
                   "moment_point": "3 numbers", "moment_point_name": "string"},
     "surface": {"name": "string", "mirrored": "boolean", "n_chord": "integer", "n_span": "integer or list of integers",
                 "chord_spacing": "string", "span_spacing": "string", "dihedral_deg": "number",
-                "sharp_leading_edge": "boolean", "section": "array of tables"},
-    "section": {"leading_edge": "3 numbers", "chord": "number", "incidence_deg": "number"},
+                "sharp_leading_edge": "boolean", "camber_geometry": "boolean", "section": "array of tables"},
+    "section": {"leading_edge": "3 numbers", "chord": "number", "incidence_deg": "number",
+                "camber": "a NACA four-digit string or a table of [x/c, z/c] pairs"},
 }
 
 
@@ -889,7 +963,10 @@ def _is(value, kind: str) -> bool:
                 isinstance(value, list) and bool(value) and all(isinstance(v, int) and not isinstance(v, bool)
                                                                 for v in value)),
             "3 numbers": isinstance(value, list) and len(value) == 3 and all(
-                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)}[kind]
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value),
+            "a NACA four-digit string or a table of [x/c, z/c] pairs": isinstance(value, str) or (
+                isinstance(value, list) and all(isinstance(r, list) and len(r) == 2 and all(
+                    isinstance(v, (int, float)) and not isinstance(v, bool) for v in r) for r in value))}[kind]
 
 
 def _check_table(path, where: str, table: dict, schema: str):
@@ -946,6 +1023,18 @@ def _file_counts(path, name, sd, n_chord, n_span):
                                 f"found {value!r}")
 
 
+def _file_camber(path, name, j, sec):
+    """A section's mean line (`vlm.camber.mean_line`), or GeometryError naming the section."""
+    if "camber" not in sec:
+        return None
+    from .camber import mean_line
+
+    try:
+        return mean_line(sec["camber"])
+    except ValueError as exc:
+        raise GeometryError(f"{path}: surface {name!r} section {j + 1}: {exc}") from None
+
+
 def _file_angles(path, name, sd):
     """Incidences beyond +-90 deg and a dihedral of 90 deg or more, refused naming the key."""
     for j, sec in enumerate(sd.get("section", [])):
@@ -990,8 +1079,9 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
         try:
             sections = tuple(
                 Section(tuple(float(x) for x in sec["leading_edge"]), float(sec["chord"]),
-                        math.radians(float(sec.get("incidence_deg", 0.0))))
-                for sec in sd["section"]
+                        math.radians(float(sec.get("incidence_deg", 0.0))),
+                        _file_camber(path, name, j, sec))
+                for j, sec in enumerate(sd["section"])
             )
             surfaces.append(Surface(
                 name=name,
@@ -1005,6 +1095,7 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
                 mirrored=sd.get("mirrored", True),
                 dihedral=math.radians(float(sd.get("dihedral_deg", 0.0))),
                 sharp_leading_edge=sd.get("sharp_leading_edge", True),
+                camber_geometry=sd.get("camber_geometry", False),
             ))
         except (KeyError, TypeError, ValueError) as exc:
             raise GeometryError(f"{path}: surface {name!r}: {_why(exc)}") from exc
