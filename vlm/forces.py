@@ -1,6 +1,6 @@
 """Force integrations on a vortex-ring lattice, coefficients, Trefftz-plane drag.
 
-Two integrations, side by side (DESIGN.md):
+Two integrations, side by side (DESIGN.md), and the one the geometry's edges call for:
 
 - pressure jump: each ring's bound segments carry that ring's Gamma; their
   Kutta-Joukowski forces rho Gamma (V x dl) are projected on the ring normal,
@@ -8,6 +8,12 @@ Two integrations, side by side (DESIGN.md):
   suction). The rear segment of a trailing-edge ring is shed (its vortex
   continues into the wake) and carries no bound force.
 - full Kutta-Joukowski: the same segment forces, not projected (with suction).
+- edge (the one a vehicle flies): each ring's pressure-jump force plus its surface's
+  suction efficiency times the ring's in-plane (suction) part, KJ - PJ: a rounded leading edge
+  (`edge = "rounded"`, efficiency eta in [0, 1], 1 by default) keeps eta of its suction, a sharp
+  one (`edge = "sharp"`) none, and with the leading edges separated gets the suction analogy's
+  vortex lift instead. On a lattice of rounded surfaces at eta = 1 it is the full KJ force, on one
+  of sharp surfaces the pressure jump, bit for bit.
 
 V is the local velocity at the segment midpoints (kinematic plus induced by
 lattice, wake and images), or the kinematic velocity alone for the linearised
@@ -17,7 +23,8 @@ Contents
 --------
 - `Loads`: force and moment [N, N m] of one integration, and coefficients.
 - `integrate_rings(lattice, gamma, seg_velocity, rho, moment_point, dgamma_dt)`;
-  `integrate_rings_bilinear(...)`: the same for many strength sets and velocity fields at once.
+  `integrate_rings_bilinear(...)`: the same for many strength sets and velocity fields at once;
+  `integrate_edge(...)`: the edge integration; `suction_weights(lattice)`: its per-ring weights.
 - `leading_edge_suction(lattice, gamma, seg_velocity, rho)`: the in-plane force of
   each strip along the normal of its sharp leading edge (Lamar's suction distribution).
 - `suction_analogy(lattice, gamma, seg_velocity, rho, moment_point)`: Polhamus'
@@ -105,22 +112,53 @@ def integrate_rings(lattice, gamma, seg_velocity, rho: float, moment_point,
     -------
     (pressure_jump, kutta_joukowski) : `Loads` about `moment_point`.
     """
-    gamma = np.asarray(gamma, float)
     mp = np.asarray(moment_point, float)
-    f = _segment_forces(lattice, gamma, seg_velocity, rho)           # (N, 4, 3)
-    n = lattice.ring_normal
-    fp = np.einsum("rsk,rk->rs", f, n)[..., None] * n[:, None, :]
-    r = (segment_midpoints(lattice)[lattice.ring_segments] - mp).reshape(-1, 3)
-    f, fp = f.reshape(-1, 3), fp.reshape(-1, 3)
+    f, fp, r = _ring_forces(lattice, gamma, seg_velocity, rho, mp)
     kj_f, kj_m = f.sum(axis=0), _moment_sum(r, f)
     pj_f, pj_m = fp.sum(axis=0), _moment_sum(r, fp)
     if dgamma_dt is not None:
-        # positive Gamma lifts along -n (n points down on a wing), and so does a growing Gamma
-        fu = -rho * np.asarray(dgamma_dt, float)[:, None] * lattice.ring_area[:, None] * n
-        mu = _moment_sum(lattice.collocation - mp, fu)
-        fu = fu.sum(axis=0)
+        fu, mu = _unsteady_term(lattice, dgamma_dt, rho, mp)
         kj_f, kj_m, pj_f, pj_m = kj_f + fu, kj_m + mu, pj_f + fu, pj_m + mu
     return Loads(pj_f, pj_m, mp), Loads(kj_f, kj_m, mp)
+
+
+def suction_weights(lattice) -> np.ndarray:
+    """(N,) the share of each ring's suction (its KJ - PJ force) the edge integration keeps: its
+    surface's suction efficiency for a rounded leading edge, 0 for a sharp one."""
+    eff = lattice.suction_efficiency or (1.0,) * len(lattice.sharp_leading_edge)
+    eta = np.array([0.0 if sharp else e for sharp, e in zip(lattice.sharp_leading_edge, eff)])
+    return eta[lattice.surface]
+
+
+def integrate_edge(lattice, gamma, seg_velocity, rho: float, moment_point, dgamma_dt=None) -> Loads:
+    """The edge integration's loads (module docstring): per ring PJ + w (KJ - PJ), w =
+    `suction_weights` (attached flow; `with_le_separation` adds the sharp edges' vortex lift)."""
+    mp = np.asarray(moment_point, float)
+    f, fp, r = _ring_forces(lattice, gamma, seg_velocity, rho, mp)
+    w = np.repeat(suction_weights(lattice), 4)[:, None]  # (4N, 1): the ring's four segments
+    fe = fp + w * (f - fp)
+    ld = Loads(fe.sum(axis=0), _moment_sum(r, fe), mp)
+    if dgamma_dt is not None:
+        fu, mu = _unsteady_term(lattice, dgamma_dt, rho, mp)
+        ld = Loads(ld.force + fu, ld.moment + mu, mp)
+    return ld
+
+
+def _ring_forces(lattice, gamma, seg_velocity, rho, mp):
+    """Per bound segment (4N, 3): the KJ force, its pressure-jump part (on the ring normal) and
+    the arm from mp."""
+    f = _segment_forces(lattice, np.asarray(gamma, float), seg_velocity, rho)   # (N, 4, 3)
+    n = lattice.ring_normal
+    fp = np.einsum("rsk,rk->rs", f, n)[..., None] * n[:, None, :]
+    r = (segment_midpoints(lattice)[lattice.ring_segments] - mp).reshape(-1, 3)
+    return f.reshape(-1, 3), fp.reshape(-1, 3), r
+
+
+def _unsteady_term(lattice, dgamma_dt, rho, mp):
+    """The unsteady Bernoulli force -rho dGamma/dt A n (summed) and its moment about mp: positive
+    Gamma lifts along -n (n points down on a wing), and so does a growing Gamma."""
+    fu = -rho * np.asarray(dgamma_dt, float)[:, None] * lattice.ring_area[:, None] * lattice.ring_normal
+    return fu.sum(axis=0), _moment_sum(lattice.collocation - mp, fu)
 
 
 def _cross(a, b):
@@ -146,7 +184,8 @@ def integrate_rings_bilinear(lattice, gammas, seg_velocities, rho: float, moment
     The bound Kutta-Joukowski force rho Gamma V x dl is bilinear in (Gamma, V), so the loads of
     strengths gammas[:, a] (N, m) in the velocity field seg_velocities[b] (k, S, 3) are arrays
     (m, k, 3): {"pj_force", "pj_moment", "kj_force", "kj_moment"} about `moment_point`, equal to
-    m * k calls of `integrate_rings` (without dGamma/dt) to round-off.
+    m * k calls of `integrate_rings` (without dGamma/dt) to round-off; and "edge_force",
+    "edge_moment" of `integrate_edge`.
     """
     g = np.asarray(gammas, float)
     w = np.asarray(seg_velocities, float)
@@ -159,10 +198,16 @@ def integrate_rings_bilinear(lattice, gammas, seg_velocities, rho: float, moment
     cn = np.einsum("krsj,rj->kr", c, n)                     # normal part of each ring's force
     kj_m = np.cross(r[None], c).sum(axis=2)                 # (k, N, 3)
     pj_m = np.einsum("krs,rsj->krj", np.einsum("krsj,rj->krs", c, n), np.cross(r, n[:, None, :]))
-    return {"kj_force": rho * np.einsum("ra,krsj->akj", g, c),
-            "kj_moment": rho * np.einsum("ra,krj->akj", g, kj_m),
-            "pj_force": rho * np.einsum("ra,kr,rj->akj", g, cn, n),
-            "pj_moment": rho * np.einsum("ra,krj->akj", g, pj_m)}
+    out = {"kj_force": rho * np.einsum("ra,krsj->akj", g, c),
+           "kj_moment": rho * np.einsum("ra,krj->akj", g, kj_m),
+           "pj_force": rho * np.einsum("ra,kr,rj->akj", g, cn, n),
+           "pj_moment": rho * np.einsum("ra,krj->akj", g, pj_m)}
+    # the edge integration: per ring PJ + w (KJ - PJ)
+    w = suction_weights(lattice)
+    gw, g1 = g * w[:, None], g * (1.0 - w)[:, None]
+    out["edge_force"] = rho * (np.einsum("ra,krsj->akj", gw, c) + np.einsum("ra,kr,rj->akj", g1, cn, n))
+    out["edge_moment"] = rho * (np.einsum("ra,krj->akj", gw, kj_m) + np.einsum("ra,krj->akj", g1, pj_m))
+    return out
 
 
 def add_loads(a: Loads, b: Loads) -> Loads:
@@ -234,7 +279,7 @@ def leading_edge_suction(lattice, gamma, seg_velocity, rho: float) -> EdgeSuctio
     vortex), which the thrust leaves out and a projection on the edge normal,
     nearly spanwise on a slender wing, would not (26% more suction on the AR-1
     delta). Edges within 3 deg of streamwise, and strips of surfaces whose leading
-    edge is rounded (`sharp_leading_edge` False), carry none.
+    edge is rounded (`sharp_leading_edge` False: a file's edge = "rounded"), carry none.
     """
     f = _segment_forces(lattice, gamma, seg_velocity, rho).sum(axis=1)
     n = lattice.ring_normal
@@ -294,7 +339,7 @@ def suction_analogy(lattice, gamma, seg_velocity, rho: float, moment_point) -> t
         raise InputError(
             f"leading-edge separation (suction analogy) needs sharp edges swept {MIN_ANALOGY_SWEEP_DEG:g} deg or "
             f"more; surface {name!r} has a sharp leading edge swept {es.sweep_deg[k]:.1f} deg: mark it rounded "
-            f"(sharp_leading_edge = false) or run attached flow")
+            "(edge = \"rounded\" in its geometry file) or run attached flow")
     s = np.maximum(es.force, 0.0)
     # the strip's normal load lifts along -n for a positive leading-edge ring strength
     side = -np.sign(np.asarray(gamma, float)[es.ring])[:, None] * es.normal

@@ -118,9 +118,13 @@ class Surface:
     mirrored : reflect about y = 0 (sections given with y >= 0).
     dihedral : rotation of the sections about the x axis through the root
         leading edge, tips up for positive values [rad] (mirrored surfaces).
-    sharp_leading_edge : whether the leading edge is sharp or rounded; with
-        leading-edge separation the suction of a sharp one becomes vortex lift
-        (`vlm.forces.suction_analogy`), a rounded one keeps it.
+    sharp_leading_edge : whether the leading edge is sharp or rounded (a file's
+        `edge = "sharp"` or `"rounded"`); the edge integration (`vlm.forces`) keeps
+        suction_efficiency (0 to 1) of a rounded one's suction and none of a sharp
+        one's, whose suction becomes vortex lift with leading-edge separation
+        (`vlm.forces.suction_analogy`).
+    suction_efficiency : the share of a rounded leading edge's suction that is
+        realised, in [0, 1] (1: all of it, potential flow).
     camber_geometry : with cambered sections, move the panel corners onto the
         mean line; False (the default): the lattice stays on the chord surface and
         the boundary condition takes the mean line's normal at each collocation
@@ -137,6 +141,7 @@ class Surface:
     dihedral: float = 0.0
     sharp_leading_edge: bool = True
     camber_geometry: bool = False
+    suction_efficiency: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -207,7 +212,7 @@ class Lattice:
     te_ring : (T,) trailing-edge ring of each wake strip; te_port, te_starboard :
         (T, 3) the strip's rear corners D and C, where the wake leaves the lattice.
     grids : per-surface panel-corner grids, (n_chord+1, n_span+1, 3) each.
-    surface_names : names of the surfaces; sharp_leading_edge : per surface.
+    surface_names : names of the surfaces; sharp_leading_edge, suction_efficiency : per surface.
     reference : default `Reference` of the coefficients.
     reference_points : named points ("apex", "trailing_edge",
         "root_chord_midpoint", "quarter_chord") of the first surface's root chord.
@@ -236,6 +241,7 @@ class Lattice:
     surface_names: tuple
     sharp_leading_edge: tuple
     reference: Reference
+    suction_efficiency: tuple = ()
     reference_points: dict = field(default_factory=dict)
     source_hash: str = ""
     surfaces: tuple = ()
@@ -665,6 +671,8 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         notes = tuple(notes)
     for s, g in zip(surfaces, grids):  # a surface folded onto itself, or its two halves meeting
         check_folds(s.name, g, s.mirrored)
+        if not (math.isfinite(s.suction_efficiency) and 0.0 <= s.suction_efficiency <= 1.0):
+            raise GeometryError(f"surface {s.name!r}: suction_efficiency {s.suction_efficiency!r} is not within [0, 1]")
 
     corners, colloc, normal, panel_area, surf_idx, ci, si = [], [], [], [], [], [], []
     seg_a, seg_b, ring_segs, ring_sign, shed = [], [], [], [], []
@@ -802,6 +810,7 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         grids=tuple(grids),
         surface_names=tuple(s.name for s in surfaces),
         sharp_leading_edge=tuple(s.sharp_leading_edge for s in surfaces),
+        suction_efficiency=tuple(float(s.suction_efficiency) for s in surfaces),
         reference=reference,
         reference_points=points,
         source_hash=h,
@@ -841,6 +850,7 @@ def _surface_dict(s: Surface) -> dict:
         "mirrored": s.mirrored,
         "dihedral": s.dihedral,
         **({"camber_geometry": True} if s.camber_geometry else {}),
+        **({"edge": "rounded", "suction_efficiency": s.suction_efficiency} if not s.sharp_leading_edge else {}),
     }
 
 
@@ -947,7 +957,8 @@ GEOMETRY_SCHEMA = {
                   "moment_point": "3 numbers", "moment_point_name": "string"},
     "surface": {"name": "string", "mirrored": "boolean", "n_chord": "integer", "n_span": "integer or list of integers",
                 "chord_spacing": "string", "span_spacing": "string", "dihedral_deg": "number",
-                "sharp_leading_edge": "boolean", "camber_geometry": "boolean", "section": "array of tables"},
+                "edge": "string", "suction_efficiency": "number", "camber_geometry": "boolean",
+                "section": "array of tables"},
     "section": {"leading_edge": "3 numbers", "chord": "number", "incidence_deg": "number",
                 "camber": "a NACA four-digit string or a table of [x/c, z/c] pairs"},
 }
@@ -1023,6 +1034,26 @@ def _file_counts(path, name, sd, n_chord, n_span):
                                 f"found {value!r}")
 
 
+#: a surface's leading edge in a geometry file: keeps its suction, or sheds it
+EDGES = ("rounded", "sharp")
+
+
+def _file_edge(path, name, sd) -> str:
+    """A surface table's `edge` ("sharp" when not given, as before the key existed) and its
+    `suction_efficiency`, checked: GeometryError naming the surface."""
+    edge = sd.get("edge", "sharp")
+    if edge not in EDGES:
+        raise GeometryError(f"{path}: surface {name!r}: edge = {edge!r} is not one of {', '.join(map(repr, EDGES))}")
+    if "suction_efficiency" in sd:
+        eta = sd["suction_efficiency"]
+        if edge != "rounded":
+            raise GeometryError(f"{path}: surface {name!r}: suction_efficiency is the share of a rounded edge's "
+                                f"suction; this edge is {edge!r}")
+        if not (math.isfinite(eta) and 0.0 <= eta <= 1.0):
+            raise GeometryError(f"{path}: surface {name!r}: suction_efficiency = {eta!r} is not within [0, 1]")
+    return edge
+
+
 def _file_camber(path, name, j, sec):
     """A section's mean line (`vlm.camber.mean_line`), or GeometryError naming the section."""
     if "camber" not in sec:
@@ -1071,17 +1102,21 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
     surfaces = []
     for k, sd in enumerate(doc.get("surface", [])):
         name = sd.get("name", f"surface{k}")
+        if "sharp_leading_edge" in sd:
+            raise GeometryError(f"{path}: surface {name!r}: sharp_leading_edge is now edge = \"sharp\" or "
+                                "\"rounded\" (a rounded edge keeps its suction, with suction_efficiency)")
         _check_table(path, f"surface {name!r}", sd, "surface")
         for j, sec in enumerate(sd.get("section", [])):
             _check_table(path, f"surface {name!r} section {j + 1}", sec, "section")
         _file_counts(path, name, sd, n_chord, n_span)
         _file_angles(path, name, sd)
+        edge = _file_edge(path, name, sd)
+        cambers = [_file_camber(path, name, j, sec) for j, sec in enumerate(sd.get("section", []))]
         try:
             sections = tuple(
                 Section(tuple(float(x) for x in sec["leading_edge"]), float(sec["chord"]),
-                        math.radians(float(sec.get("incidence_deg", 0.0))),
-                        _file_camber(path, name, j, sec))
-                for j, sec in enumerate(sd["section"])
+                        math.radians(float(sec.get("incidence_deg", 0.0))), cam)
+                for sec, cam in zip(sd["section"], cambers)
             )
             surfaces.append(Surface(
                 name=name,
@@ -1094,7 +1129,8 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
                 span_spacing=spacing_override or sd.get("span_spacing", "cosine"),
                 mirrored=sd.get("mirrored", True),
                 dihedral=math.radians(float(sd.get("dihedral_deg", 0.0))),
-                sharp_leading_edge=sd.get("sharp_leading_edge", True),
+                sharp_leading_edge=edge == "sharp",
+                suction_efficiency=float(sd.get("suction_efficiency", 1.0)),
                 camber_geometry=sd.get("camber_geometry", False),
             ))
         except (KeyError, TypeError, ValueError) as exc:

@@ -20,7 +20,7 @@ Contents
   right-hand sides (`rhs_flight`, `rhs_unit`) per factorisation.
 - `SteadyResult` / `solve_steady(lattice, flight, ground, settings)`; `solve_flight(system, flight,
   settings)`: the same on an assembled system (flights sharing its wake share its LU);
-  `loads_from_gamma(system, flight, gamma, moment_point)`: both integrations of a solution.
+  `loads_from_gamma(system, flight, gamma, moment_point)`: the integrations of a solution.
 - `build_wake(lattice, direction, length, ground)`, `wake_direction(flight, kind)`,
   `influence_matrix(lattice, wake, ground, rc)`, `wake_normalwash(...)`: the pieces of `assemble`.
 - `machine_memory()`, `solve_memory(n_rings)`, `check_memory(n_rings, budget)`: a solve's
@@ -43,8 +43,8 @@ import frames
 from frames import MAX_ROTATION_SPEED
 
 from .errors import InputError
-from .forces import (Loads, checked_le_model, coefficients, integrate_rings, segment_midpoints, segment_strengths,
-                     trefftz_drag, with_le_separation)
+from .forces import (Loads, add_loads, checked_le_model, coefficients, integrate_edge, integrate_rings,
+                     segment_midpoints, segment_strengths, suction_analogy, trefftz_drag, with_le_separation)
 from .ground import Ground, check_clearance
 from .kernels import lattice_normalwash_matrix, lattice_velocity, ring_normalwash_matrix, ring_velocity
 
@@ -383,7 +383,8 @@ class SteadyResult:
 
     gamma : (N,) ring strengths [m^2/s]; pressure_jump, kutta_joukowski : `Loads`
     with the local velocity; linear_pressure_jump, linear_kutta_joukowski : the
-    same with the kinematic velocity only; suction : full KJ minus pressure jump
+    same with the kinematic velocity only; edge : the edge integration's (`vlm.forces`: the
+    suction each surface's leading edge keeps); suction : full KJ minus pressure jump
     (the leading-edge suction force, body axes [N]; with le_separation it has
     become normal force in both: zero on a flat wing in symmetric flight, the
     chordwise segments' side forces otherwise); coefficients of each under
@@ -401,6 +402,7 @@ class SteadyResult:
     linear_kutta_joukowski: Loads
     wake: Wake
     coefficients: dict = field(default_factory=dict)
+    edge: Loads | None = None
 
     @property
     def suction(self) -> np.ndarray:
@@ -431,8 +433,9 @@ class SteadyResult:
 
 
 def loads_from_gamma(system: SteadySystem, flight: FlightCondition, gamma, moment_point, le_separation=None):
-    """The four loads (pressure jump and KJ, local and kinematic velocity) of strengths gamma;
-    with le_separation="suction_analogy" the first two include the vortex lift."""
+    """The five loads (pressure jump and KJ, local and kinematic velocity; the edge integration
+    with the local velocity) of strengths gamma; with le_separation="suction_analogy" the first
+    two include the vortex lift, and the edge integration that of the sharp edges."""
     lat = system.lattice
     mids = segment_midpoints(lat)
     v_kin = flight.kinematic_velocity(mids)
@@ -440,7 +443,10 @@ def loads_from_gamma(system: SteadySystem, flight: FlightCondition, gamma, momen
     pj, kj = with_le_separation(le_separation, lat, gamma, v_loc, flight.rho,
                                 *integrate_rings(lat, gamma, v_loc, flight.rho, moment_point))
     lpj, lkj = integrate_rings(lat, gamma, v_kin, flight.rho, moment_point)
-    return pj, kj, lpj, lkj
+    edge = integrate_edge(lat, gamma, v_loc, flight.rho, moment_point)
+    if le_separation == "suction_analogy":  # the sharp edges' suction becomes vortex lift
+        edge = add_loads(edge, suction_analogy(lat, gamma, v_loc, flight.rho, moment_point)[0])
+    return pj, kj, lpj, lkj, edge
 
 
 def solve_steady(lattice, flight: FlightCondition, ground: Ground | None = None,
@@ -478,8 +484,9 @@ def solve_flight(system: SteadySystem, flight: FlightCondition, settings: Steady
     if not np.all(np.isfinite(gamma)):
         raise InputError("the lattice system is singular for this configuration (non-finite ring strengths)")
     loads = loads_from_gamma(system, flight, gamma, np.asarray(ref.moment_point, float), settings.le_separation)
-    names = ("pressure_jump", "kutta_joukowski", "linear_pressure_jump", "linear_kutta_joukowski")
+    names = ("pressure_jump", "kutta_joukowski", "linear_pressure_jump", "linear_kutta_joukowski", "edge")
     coeffs = {k: coefficients(ld, ref, flight.speed, flight.alpha, flight.beta, flight.rho)
               for k, ld in zip(names, loads)}
-    return SteadyResult(lattice, flight, system.ground, settings, gamma, *loads, system.wake, coeffs)
+    return SteadyResult(lattice, flight, system.ground, settings, gamma, *loads[:4], system.wake, coeffs,
+                        edge=loads[4])
 

@@ -83,7 +83,7 @@ camber = "2x12"
 leading_edge = [0.0, 1.0, 0.0]
 chord = 1.0
 """
-    with pytest.raises(GeometryError, match=r"w.toml: surface 'wing' section 1: camber '2x12' is not a NACA"):
+    with pytest.raises(GeometryError, match=r"^w.toml: surface 'wing' section 1: camber '2x12' is not a NACA"):
         geometry_from_text(text, "w.toml")
     with pytest.raises(GeometryError, match="camber must be a NACA four-digit string or a table"):
         geometry_from_text(text.replace('"2x12"', "12"), "w.toml")
