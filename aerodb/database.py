@@ -25,7 +25,8 @@ the level samples.
 - `default_attitude_nodes()`, `default_grid(lattice, height_point, ...)`;
 - `plan_database(lattice, ...)` -> `DatabasePlan` (its `tasks()`), `run_task`,
   `assemble_database`: the pieces `pipelines.regen` caches and distributes;
-- `build_database(lattice, h_over_c, ...)` -> xarray.Dataset.
+- `build_database(lattice, h_over_c, ...)` -> xarray.Dataset; `leading_edges(lattice)`: the
+  surfaces' edges its edge integration flies (its attribute `leading_edges`).
 - `lowest_height(lattice, height_point, theta_range, phi_range, margin)`: the least h/c clear of
   the ground over an attitude box; `is_mirror_symmetric(lattice)`; `lattice_points(lattice)`: the
   points the clearance scans.
@@ -557,6 +558,14 @@ def build_database(lattice, h_over_c, height_point, origin=None, rho: float = 1.
     return assemble_database(lattice, plan, dict(zip(tasks, results)), degree, fit_min, name)
 
 
+def leading_edges(lattice) -> dict:
+    """{surface: {"edge": "rounded" or "sharp", "suction_efficiency": eta}}: what the edge
+    integration of the lattice keeps of each leading edge's suction (`vlm.forces.suction_weights`)."""
+    eff = lattice.suction_efficiency or (1.0,) * len(lattice.surface_names)
+    return {name: {"edge": "sharp" if sharp else "rounded", "suction_efficiency": 0.0 if sharp else float(e)}
+            for name, sharp, e in zip(lattice.surface_names, lattice.sharp_leading_edge, eff)}
+
+
 def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 3, fit_min: float = 0.25,
                       name: str = "wing") -> xr.Dataset:
     """The Dataset of a plan from its tasks' results ({task: dict of arrays}), fits and attributes."""
@@ -687,6 +696,7 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
         "vehicle": name,
         "geometry_name": _geometry_name(lattice, name),
         "source_geometry_sha256": lattice.source_hash,
+        "leading_edges": json.dumps(leading_edges(lattice)),
         "S": ref.S, "b": ref.b, "c_ref": c, "c_ref_definition": ref.c_ref_definition,
         "rho": rho,
         "tensor_origin": json.dumps(list(origin)),

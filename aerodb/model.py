@@ -31,7 +31,8 @@ P = M^T nu, first index the unit problem):
 - ``model="full"`` (default, the corrected model): the steady tensor model plus
   the remainder quadratic form K of the chosen integration (backwash and
   sidewash of the images, rate terms, and for "kutta_joukowski" induced drag and
-  suction), the tensors and K interpolated at the state's (theta, phi) over the
+  suction; "edge", the integration a vehicle flies: the suction of its rounded leading edges,
+  none of its sharp ones: `leading_edges`), the tensors and K interpolated at the state's (theta, phi) over the
   database's attitude nodes (a database without nodes says so in its
   `attitude_model` attribute and is first order through H, Hw, HNw), and the
   sink-rate and attitude-rate terms
@@ -593,6 +594,8 @@ class Model:
         self.moment_point = np.array(json.loads(at["moment_point"]), float)
         self.height_point = np.array(json.loads(at["height_point_coordinates"]), float)
         self.height_point_name = str(at["height_point"])  # where the database's h is measured
+        # each surface's leading edge, as the edge integration flies it
+        self.leading_edges = json.loads(at["leading_edges"])
         env = json.loads(at["envelope"])
         self.envelope = env
         hs = ds["h_over_c"].values.astype(float)

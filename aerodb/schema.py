@@ -17,16 +17,20 @@ the lattice points (clearance), the envelope, the moment point, serialised
 solver settings, and a SHA-256 digest of every variable's data, verified on
 load. Schema 2.2 adds a SHA-256 digest of every attribute the model reads (every attribute of
 the Dataset and of each variable but the digests themselves: `ATTRS_DIGEST`), verified on load.
+Schema 2.3 adds the edge integration (K_F_edge, K_Q_edge and their wake corrections) and the
+attribute `leading_edges`: each surface's edge ("rounded", "sharp") and suction efficiency.
 """
 
 from __future__ import annotations
 
-SCHEMA_VERSION = "2.2"
+SCHEMA_VERSION = "2.3"
 
 LABELS_I = ("u", "v", "w", "p", "q", "r")
 LABELS_J = ("x", "y", "z")
 UNITS_I = ("kg", "kg", "kg", "kg m", "kg m", "kg m")
-INTEGRATIONS = ("pressure_jump", "kutta_joukowski")
+#: the force integrations whose remainder K the database holds (`vlm.forces`): "edge" is the one a
+#: vehicle flies, each surface's leading edge keeping the suction its geometry file says
+INTEGRATIONS = ("pressure_jump", "kutta_joukowski", "edge")
 
 #: tensors sampled at every height (level attitude) and at the attitude nodes
 TENSORS = ("M", "Mw", "Nw", "Ma")
@@ -63,7 +67,7 @@ REQUIRED_ATTRS = ("schema_version", "package_version", "vehicle", "geometry_name
                   "S", "b", "c_ref", "c_ref_definition", "rho", "tensor_origin", "moment_point",
                   "height_point", "height_point_coordinates", "solver_settings", "fit_degree",
                   "fit_min_h_over_c", "tau_definition", "attitude_nodes", "roll_symmetric", "envelope",
-                  "clearance_margin_over_c", "surface_names", "wake_nodes", "created")
+                  "clearance_margin_over_c", "surface_names", "leading_edges", "wake_nodes", "created")
 #: attributes that change from run to run with the same inputs (provenance, not content)
 RUN_ATTRS = ("created", "package_version")
 #: name of the per-variable data digest attribute

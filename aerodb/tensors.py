@@ -306,7 +306,7 @@ def solver_form(unit: UnitSolution) -> dict:
         v_unit[i] += -np.eye(3)[i] if i < 3 else -np.cross(np.eye(3)[i - 3], rel)
     bil = integrate_rings_bilinear(lat, unit.gamma, v_unit, unit.config.rho, origin)
     out = {}
-    for name, key in (("pressure_jump", "pj"), ("kutta_joukowski", "kj")):
+    for name, key in (("pressure_jump", "pj"), ("kutta_joukowski", "kj"), ("edge", "edge")):
         bf, bq = bil[key + "_force"], bil[key + "_moment"]
         out[name] = {"B_F": 0.5 * (bf + bf.transpose(1, 0, 2)), "B_Q": 0.5 * (bq + bq.transpose(1, 0, 2))}
     return out
@@ -334,7 +334,7 @@ def remainder(unit: UnitSolution | None = None, form: dict | None = None, tensor
 
     With the body-x wake every solver force with the local velocity is an exact
     quadratic form in nu (`solver_form`). For each integration ("pressure_jump",
-    "kutta_joukowski") K_F and K_Q (moment about the tensor origin) are symmetric in
+    "kutta_joukowski", "edge") K_F and K_Q (moment about the tensor origin) are symmetric in
     (i, i2), and at this configuration F = -u Mw^T nu + nu_i nu_i2 K_F[i, i2] (likewise Q
     with -v x M^T nu - u Nw^T nu) reproduce the solver to round-off, rate terms, backwash and
     suction included. `form` (`solver_form`) and `tensors` (`apparent_mass`) of the unit solution

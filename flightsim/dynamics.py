@@ -123,12 +123,15 @@ class DatabaseAerodynamics:
     """`aerodb.model.Model.loads` as flight aerodynamics: h of the database's height point from the
     c.g. height and the attitude, the sink rate from the kinematics, moments about the c.g.
     model: "full" or "paper"; attitude_effect False: lambda = lambda0 and H = 0 (the paper's
-    dashed curves)."""
+    dashed curves); integration: the full model's force integration, by default "edge": each
+    surface's leading edge keeps the suction its geometry file gives it (rounded: its suction
+    efficiency of it, sharp: none; the database's `leading_edges`)."""
 
     model: object
     cg: np.ndarray
     model_name: str = "full"
     attitude_effect: bool = True
+    integration: str = "edge"
 
     def __post_init__(self):
         self.S, self.b, self.c_ref = self.model.S, self.model.b, self.model.c
@@ -154,7 +157,7 @@ class DatabaseAerodynamics:
     def loads(self, v_b, omega_b, lambda_b, h_cg, rho):
         h = self.height_point(h_cg, lambda_b)
         ld = self.model.loads(v_b, omega_b, lambda_b, h, about=self.cg, rho=rho, model=self.model_name,
-                              attitude_effect=self.attitude_effect)
+                              integration=self.integration, attitude_effect=self.attitude_effect)
         return ld.F_b, ld.Q_b
 
 

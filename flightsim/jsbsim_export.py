@@ -280,10 +280,11 @@ def _dot(a, b):
     return add(*(mul(x, y) for x, y in zip(a, b)))
 
 
-def model_program(model, vehicle, density=None, integration="pressure_jump") -> Program:
+def model_program(model, vehicle, density=None, integration="edge") -> Program:
     """The `Program` of the full model (`aerodb.model`, free-stream wake when the database has it),
     plus the control increments, viscous drag and the envelope flag of `flightsim.dynamics`:
-    properties aero/wig/*. density: None for JSBSim's atmosphere, else a constant [kg/m^3]."""
+    properties aero/wig/*. density: None for JSBSim's atmosphere, else a constant [kg/m^3];
+    integration: the force integration flown ("edge", as `flightsim.dynamics.DatabaseAerodynamics`)."""
     if not model.has_attitude:
         raise ValueError(f"database {model.name!r} has no attitude nodes: the JSBSim export writes the full "
                          "model, which interpolates them (regenerate with pitch and roll nodes)")
@@ -603,13 +604,15 @@ def export_jsbsim(db_path, out_dir, name=None, density=None) -> dict:
     name = name or model.name
     if not name.replace("_", "").replace("-", "").isalnum():
         raise ValueError(f"aircraft name {name!r}: letters, digits, '-' and '_' only (it names a folder and a file)")
-    program = model_program(model, vehicle, density=density)
+    program = model_program(model, vehicle, density=density, integration=fm.aero.integration)
     n_tables, n_rows = program.table_count()
+    edges = ", ".join(f"{k} {v['edge']}" for k, v in model.leading_edges.items())
     header = "\n".join([
         f"JSBSim aircraft exported by wig-aero from the database {db_path.name}",
         f"  database sha256 {file_sha256(db_path)}",
         f"  vehicle {model.name}, regen key {ds.attrs.get('regen_key', '?')}",
-        f"  model: full (pressure_jump), wake {'free stream' if model.has_wake else 'body x'}; "
+        f"  model: full ({fm.aero.integration} integration; leading edges {edges}), "
+        f"wake {'free stream' if model.has_wake else 'body x'}; "
         f"  exact: every spline as its polynomial pieces, {n_tables} tables, {n_rows} rows",
         f"  density: {'JSBSim atmosphere' if density is None else f'{density:g} kg/m^3 constant'}",
         "  body axes of the database: x forward, y starboard, z down [m]; here JSBSim's structural frame [ft]"])

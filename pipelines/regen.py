@@ -50,11 +50,11 @@ import numpy as np
 import frames
 from aerodb import store
 from aerodb.database import assemble_database, plan_database, run_task
-from frames.files import replacing
 from aerodb.tensors import Configuration
 
 #: version of the tasks' result format (a change of what a task computes must change it)
-TASK_FORMAT = "3"  # 2: floats rounded to KEY_DIGITS; 3: linearised strength derivatives (aerodb.tensors.DERIVATIVES)
+TASK_FORMAT = "4"  # 2: floats rounded to KEY_DIGITS; 3: linearised strength derivatives (aerodb.tensors.DERIVATIVES);
+#                   4: the edge integration's K
 
 
 @dataclass

@@ -425,6 +425,7 @@ class SteadyResult:
         c = self.coefficients
         out = dict(c["pressure_jump"])
         out["kutta_joukowski"] = dict(c["kutta_joukowski"])
+        out["edge"] = dict(c["edge"])  # the integration of the surfaces' own leading edges
         out["linearised"] = {"pressure_jump": dict(c["linear_pressure_jump"]),
                              "kutta_joukowski": dict(c["linear_kutta_joukowski"])}
         out["CS_suction"] = self.CS_suction

@@ -41,6 +41,11 @@ def flight_model_of(a):
         raise CommandError(str(exc)) from exc
 
 
+def _flown(fm) -> dict:
+    """What the flight model flies: its force integration and each surface's leading edge."""
+    return {"integration": fm.aero.integration, "leading_edges": fm.aero.model.leading_edges}
+
+
 def _case_label(a) -> str:
     return f"{a.model} model, attitude effect {'on' if not a.no_attitude_effect else 'off (H = 0)'}"
 
@@ -54,7 +59,7 @@ def cmd_trim(a):
     rows = trim_rows(fm, a.speed, a.h_over_c, a.turn_rate if turn else None)
     inputs = {"db": a.db, "vehicle": vehicle.name, "model": a.model, "attitude_effect": not a.no_attitude_effect,
               "weight_N": vehicle.weight, "h_measured_at": "cg", "database_height_point": fm.aero.model.height_point_name,
-              "turn_rate_deg_s": a.turn_rate}
+              "turn_rate_deg_s": a.turn_rate, **_flown(fm)}
     cols = (("alpha_deg", "alpha"), ("beta_deg", "beta"), ("phi_deg", "phi"), ("theta_deg", "theta"),
             ("delta_e_deg", "delta_e"), ("delta_a_deg", "delta_a"), ("delta_r_deg", "delta_r")) if turn else (
         ("alpha_deg", "alpha"), ("delta_e_deg", "delta_e"))
@@ -103,7 +108,7 @@ def cmd_stability(a):
         rows.append(row)
     inputs = {"db": a.db, "speed": a.speed, "model": a.model, "attitude_effect": not a.no_attitude_effect,
               "added_mass_inertia": a.added_mass_inertia, "h_measured_at": "cg", "states": list(STATE_NAMES),
-              "neutral_rate_1_s": NEUTRAL_RATE}
+              "neutral_rate_1_s": NEUTRAL_RATE, **_flown(fm)}
 
     def render():
         lines = [f"{a.db}: modes of the level trim at {a.speed:g} m/s, {_case_label(a)}, h/c of the c.g.; "
@@ -161,7 +166,7 @@ def cmd_simulate(a):
         row.update(history_row(h_over_c_text(h).replace("h/c", "h0/c"), hist))
         rows.append(row)
     inputs = {"db": a.db, "speed": a.speed, "rates_rad_s": list(rates), "time_s": a.time, "model": a.model,
-              "attitude_effect": not a.no_attitude_effect, "h_measured_at": "cg"}
+              "attitude_effect": not a.no_attitude_effect, "h_measured_at": "cg", **_flown(fm)}
 
     def render():
         lines = [f"{a.db}: {a.time:g} s from the level trim at {a.speed:g} m/s with (p, q, r) = {rates} rad/s added, "

@@ -131,10 +131,10 @@ def test_an_older_schema_is_refused_with_the_command_that_rebuilds_it(tiny, tmp_
     with h5py.File(old, "r+") as f:  # a 2.1 file: no attribute digests
         f.attrs["schema_version"] = "2.1"
         del f.attrs[schema.ATTRS_DIGEST]
-    _refused(old, r"schema version '2.1', this program reads '2.2'; rebuild it with `wig regen`")
+    _refused(old, rf"schema version '2.1', this program reads '{schema.SCHEMA_VERSION}'; rebuild it with `wig regen`")
     flipped = _copy(path, tmp_path, "flipped.h5")
     with h5py.File(flipped, "r+") as f:  # the version itself damaged: said as damage, not as a version
-        f.attrs["schema_version"] = "2.3"
+        f.attrs["schema_version"] = "9.9"
     _refused(flipped, "attribute 'schema_version' does not match its digest")
 
 
