@@ -157,3 +157,18 @@ def test_the_truly_banked_turn_balances_and_follows_the_turn_kinematics(vehicle,
     assert abs(flat.x[1]) < math.radians(0.2) and np.max(np.abs(flat.fun)) < 1e-8
     with pytest.raises(TrimError, match="phi = .* outside the database's envelope"):
         trim_turn(FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg)), 40.0, 2.0 * c, math.radians(5.0))
+
+
+def test_the_flight_model_flies_the_edge_integration_and_the_shipped_vehicles_edges_are_sharp():
+    """The reference vehicle's file gives no edges (sharp: no suction), so its edge integration is
+    the pressure jump: the same trim to round-off either way; the database says what it flies."""
+    from conftest import DATA
+    from flightsim.dynamics import flight_model
+
+    fm = flight_model(DATA / "reference_vehicle.h5")
+    assert fm.aero.integration == "edge"
+    assert {v["edge"] for v in fm.aero.model.leading_edges.values()} == {"sharp"}
+    edge = trim_level(fm, 40.0, 2.0 * fm.aero.c_ref)
+    fm_pj = dataclasses.replace(fm, aero=dataclasses.replace(fm.aero, integration="pressure_jump"))
+    pj = trim_level(fm_pj, 40.0, 2.0 * fm.aero.c_ref)
+    assert np.max(np.abs(edge.x - pj.x)) < 1e-12
