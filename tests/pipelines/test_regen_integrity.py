@@ -13,6 +13,7 @@ import subprocess
 import sys
 import threading
 import time
+import zipfile
 from pathlib import Path
 
 import h5py
@@ -155,7 +156,11 @@ def test_a_damaged_task_entry_is_computed_again_with_a_line_naming_it(reference,
     truncated.write_bytes(truncated.read_bytes()[: truncated.stat().st_size // 2])
     garbage.write_bytes(b"not a cache entry\n" * 40)
     raw = bytearray(empty.read_bytes())  # one byte of a stored array flipped: the zip's CRC fails
-    raw[len(raw) // 2] ^= 0x40
+    with zipfile.ZipFile(empty) as z:  # in the middle of the largest array's data (not a header's padding)
+        info = max(z.infolist(), key=lambda i: i.compress_size)
+    off = info.header_offset
+    start = off + 30 + int.from_bytes(raw[off + 26:off + 28], "little") + int.from_bytes(raw[off + 28:off + 30], "little")
+    raw[start + info.compress_size // 2] ^= 0x40
     empty.write_bytes(bytes(raw))
     capsys.readouterr()
     out = regen(geo, tmp_path / "db.h5", mine, h_over_c=HEIGHTS)

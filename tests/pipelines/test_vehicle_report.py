@@ -96,4 +96,4 @@ def test_the_shipped_database_is_current(tmp_path):
     rep = regen(DATA / "reference_vehicle.toml", copy, tmp_path / "cache", stop_after=0)
     assert not rep.written and rep.computed == 0
     assert copy.read_bytes() == shipped.read_bytes()
-    assert shipped.stat().st_size < 2_000_000
+    assert shipped.stat().st_size < 2_500_000  # small enough to ship: 2.31 MB with three integrations
