@@ -1,7 +1,8 @@
 """vlm: vortex-lattice solvers with ground images (steady and time-marching).
 
 Modules: `geometry` (sections -> lattices, from a file or its text), `camber` (the mean
-lines of cambered sections, thin-airfoil theory's values of them), `junctions`
+lines of cambered sections, thin-airfoil theory's values of them), `controls` (control
+surfaces: hinge, span range, gains; a deflection as the rotation of the normals), `junctions`
 (surfaces that cross or nearly meet), `kernels` (numba Biot-Savart and images),
 `ground` (ground plane and clearance), `steady` (rigid-wake solver), `unsteady`
 (time-marching solver: descent, prescribed or free wake), `fmm` (the free wake's

@@ -125,6 +125,7 @@ class Surface:
         (`vlm.forces.suction_analogy`).
     suction_efficiency : the share of a rounded leading edge's suction that is
         realised, in [0, 1] (1: all of it, potential flow).
+    controls : `vlm.controls.Control`s of the surface (hinge, span range, gains).
     camber_geometry : with cambered sections, move the panel corners onto the
         mean line; False (the default): the lattice stays on the chord surface and
         the boundary condition takes the mean line's normal at each collocation
@@ -142,6 +143,7 @@ class Surface:
     sharp_leading_edge: bool = True
     camber_geometry: bool = False
     suction_efficiency: float = 1.0
+    controls: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -213,6 +215,7 @@ class Lattice:
         (T, 3) the strip's rear corners D and C, where the wake leaves the lattice.
     grids : per-surface panel-corner grids, (n_chord+1, n_span+1, 3) each.
     surface_names : names of the surfaces; sharp_leading_edge, suction_efficiency : per surface.
+    controls : `vlm.controls.LatticeControl`s (their rings, hinge axes, gains); `deflected`.
     reference : default `Reference` of the coefficients.
     reference_points : named points ("apex", "trailing_edge",
         "root_chord_midpoint", "quarter_chord") of the first surface's root chord.
@@ -242,11 +245,21 @@ class Lattice:
     sharp_leading_edge: tuple
     reference: Reference
     suction_efficiency: tuple = ()
+    controls: tuple = ()
     reference_points: dict = field(default_factory=dict)
     source_hash: str = ""
     surfaces: tuple = ()
     build_args: dict = field(default_factory=dict)
     notes: tuple = ()
+
+    def deflected(self, deflections: dict) -> "Lattice":
+        """The same lattice with controls deflected, {name: delta [rad]}: the normals of their
+        panels rotated about the hinge axes (`vlm.controls.deflected_normals`)."""
+        import dataclasses
+
+        from .controls import deflected_normals
+
+        return dataclasses.replace(self, normal=deflected_normals(self, deflections))
 
     def with_te_offset(self, te_offset: float) -> "Lattice":
         """The same lattice with the trailing-edge rings' rear segment te_offset [m] behind the TE."""
@@ -669,12 +682,16 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         pts = np.concatenate([g.reshape(-1, 3) for g in grids])
         grids, notes = check_surfaces([s.name for s in surfaces], grids, float(np.ptp(pts, axis=0).max()))
         notes = tuple(notes)
+    names = [c.name for s in surfaces for c in s.controls]
+    if len(set(names)) < len(names):
+        dup = sorted({n for n in names if names.count(n) > 1})
+        raise GeometryError(f"control {dup[0]!r} is given twice: a control's name must be unique in the geometry")
     for s, g in zip(surfaces, grids):  # a surface folded onto itself, or its two halves meeting
         check_folds(s.name, g, s.mirrored)
         if not (math.isfinite(s.suction_efficiency) and 0.0 <= s.suction_efficiency <= 1.0):
             raise GeometryError(f"surface {s.name!r}: suction_efficiency {s.suction_efficiency!r} is not within [0, 1]")
 
-    corners, colloc, normal, panel_area, surf_idx, ci, si = [], [], [], [], [], [], []
+    corners, colloc, normal, panel_area, surf_idx, ci, si, controls = [], [], [], [], [], [], [], []
     seg_a, seg_b, ring_segs, ring_sign, shed = [], [], [], [], []
     te_ring, te_port, te_star = [], [], []
     offset = 0
@@ -720,6 +737,10 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
             fn /= np.linalg.norm(fn, axis=-1, keepdims=True)
             n_panel = cambered_normals(flat, fn, _camber_slopes(s))
         normal.append(n_panel.reshape(-1, 3))
+        if s.controls:
+            from .controls import lattice_controls
+
+            controls.extend(lattice_controls(s, g, n_panel, spacing(s.n_chord, s.chord_spacing), offset))
         surf_idx.append(np.full(nc * ns, k))
         ii, jj = np.meshgrid(np.arange(nc), np.arange(ns), indexing="ij")
         ci.append(ii.reshape(-1))
@@ -811,6 +832,7 @@ def build_lattice(surfaces, reference: Reference | None = None, reference_points
         surface_names=tuple(s.name for s in surfaces),
         sharp_leading_edge=tuple(s.sharp_leading_edge for s in surfaces),
         suction_efficiency=tuple(float(s.suction_efficiency) for s in surfaces),
+        controls=tuple(controls),
         reference=reference,
         reference_points=points,
         source_hash=h,
@@ -851,6 +873,7 @@ def _surface_dict(s: Surface) -> dict:
         "dihedral": s.dihedral,
         **({"camber_geometry": True} if s.camber_geometry else {}),
         **({"edge": "rounded", "suction_efficiency": s.suction_efficiency} if not s.sharp_leading_edge else {}),
+        **({"controls": [[c.name, c.hinge, list(c.span), list(c.gains)] for c in s.controls]} if s.controls else {}),
     }
 
 
@@ -958,7 +981,8 @@ GEOMETRY_SCHEMA = {
     "surface": {"name": "string", "mirrored": "boolean", "n_chord": "integer", "n_span": "integer or list of integers",
                 "chord_spacing": "string", "span_spacing": "string", "dihedral_deg": "number",
                 "edge": "string", "suction_efficiency": "number", "camber_geometry": "boolean",
-                "section": "array of tables"},
+                "section": "array of tables", "control": "array of tables"},
+    "control": {"name": "string", "hinge": "number", "span": "2 numbers", "gains": "2 numbers"},
     "section": {"leading_edge": "3 numbers", "chord": "number", "incidence_deg": "number",
                 "camber": "a NACA four-digit string or a table of [x/c, z/c] pairs"},
 }
@@ -974,6 +998,8 @@ def _is(value, kind: str) -> bool:
                 isinstance(value, list) and bool(value) and all(isinstance(v, int) and not isinstance(v, bool)
                                                                 for v in value)),
             "3 numbers": isinstance(value, list) and len(value) == 3 and all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) for v in value),
+            "2 numbers": isinstance(value, list) and len(value) == 2 and all(
                 isinstance(v, (int, float)) and not isinstance(v, bool) for v in value),
             "a NACA four-digit string or a table of [x/c, z/c] pairs": isinstance(value, str) or (
                 isinstance(value, list) and all(isinstance(r, list) and len(r) == 2 and all(
@@ -1054,6 +1080,26 @@ def _file_edge(path, name, sd) -> str:
     return edge
 
 
+def _file_controls(path, name, sd) -> tuple:
+    """A surface table's [[surface.control]] tables as `vlm.controls.Control`s, checked (keys,
+    hinge, span range, gains): GeometryError naming the file, the surface and the control."""
+    from .controls import Control, check_control
+
+    out = []
+    for k, cd in enumerate(sd.get("control", [])):
+        _check_table(path, f"surface {name!r} control {k + 1}", cd, "control")
+        if "name" not in cd or "hinge" not in cd:
+            raise GeometryError(f"{path}: surface {name!r} control {k + 1}: needs a name and a hinge (chord fraction)")
+        c = Control(cd["name"], float(cd["hinge"]), tuple(cd.get("span", (0.0, 1.0))),
+                    tuple(cd.get("gains", (1.0, 1.0))))
+        try:
+            check_control(name, c)
+        except GeometryError as exc:
+            raise GeometryError(f"{path}: {exc}") from None
+        out.append(c)
+    return tuple(out)
+
+
 def _file_camber(path, name, j, sec):
     """A section's mean line (`vlm.camber.mean_line`), or GeometryError naming the section."""
     if "camber" not in sec:
@@ -1111,6 +1157,7 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
         _file_counts(path, name, sd, n_chord, n_span)
         _file_angles(path, name, sd)
         edge = _file_edge(path, name, sd)
+        controls = _file_controls(path, name, sd)
         cambers = [_file_camber(path, name, j, sec) for j, sec in enumerate(sd.get("section", []))]
         try:
             sections = tuple(
@@ -1130,6 +1177,7 @@ def geometry_from_text(text: str, source="geometry", n_chord: int | None = None,
                 mirrored=sd.get("mirrored", True),
                 dihedral=math.radians(float(sd.get("dihedral_deg", 0.0))),
                 sharp_leading_edge=edge == "sharp",
+                controls=controls,
                 suction_efficiency=float(sd.get("suction_efficiency", 1.0)),
                 camber_geometry=sd.get("camber_geometry", False),
             ))
