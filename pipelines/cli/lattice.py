@@ -13,6 +13,7 @@ Contents
 
 from __future__ import annotations
 
+import argparse
 import math
 import sys
 from pathlib import Path
@@ -81,6 +82,8 @@ def _lattice_and_reference(a):
     """The lattice of the wing options, its reference moved to --moment-point if given, and the
     --height-at point (an unknown name refused here, before any solve)."""
     lat = lattice_of(a)
+    if getattr(a, "deflect", None):
+        lat = lat.deflected(deflections(a))
     ref = lat.reference
     mp = point(a.moment_point)
     if mp is not None:
@@ -89,6 +92,19 @@ def _lattice_and_reference(a):
     hp = point(a.height_at)
     lat.point(hp)
     return lat, ref, hp
+
+
+def deflections(a) -> dict:
+    """{control: delta [rad]} of the --deflect options (a name given twice refused)."""
+    out = {}
+    for name, deg in a.deflect or ():
+        if name in out:
+            raise CommandError(f"--deflect {name} given twice")
+        try:
+            out[name] = math.radians(finite(deg))
+        except argparse.ArgumentTypeError as exc:
+            raise CommandError(f"--deflect {name} {deg}: {exc}") from None
+    return out
 
 
 def _le_model(a):
@@ -126,6 +142,9 @@ def _inputs(a, lat, **more) -> dict:
     wings' defaults; the lattice's ring count."""
     d = {k: v for k, v in vars(a).items() if k not in ("command_spec", "debug")}
     d["h_measured_at"] = d.pop("height_at", None)
+    if "deflect" in d:
+        d["deflect_deg"] = {k: math.degrees(v) for k, v in deflections(a).items()}
+        del d["deflect"]
     if d.get("pitch") is None and "pitch" in d:
         d["pitch_level_flight"] = True
     if a.wing not in ("delta", "rectangular"):

@@ -213,6 +213,9 @@ FLIGHT = Group("flight", (
         help="rotation centre, body axes [m] [the moment point]"),
     opt("--pitch", type=PITCH, default=None, help="pitch to the ground [deg] [level flight: alpha]"),
     ROLL_OPT, HEIGHT_AT, MOMENT_POINT,
+    opt("--deflect", nargs=2, action="append", metavar=("CONTROL", "DEG"), default=None,
+        help="deflect a control surface of the geometry file [deg], trailing edge toward the normal's side "
+             "(down on a wing) times its gains; repeatable"),
 ))
 
 #: the steady solver's rigid wake

@@ -246,3 +246,33 @@ def test_no_command_writes_onto_its_own_input(args, tmp_path, wig):
     r = wig(*[a.format(geo=geo, db=db, shipped=shipped) for a in args])
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "is the input" in r.stderr, r.stderr
     assert all(p.read_bytes() == b for p, b in before.items())
+
+
+def test_steady_deflects_a_control_of_the_geometry_file(tmp_path, wig):
+    """--deflect flap 5: more lift and a nose-down moment, the deflection in the inputs; a control
+    the file does not have, or a deflection beyond 90 deg, refused in one line."""
+    geo = tmp_path / "flap.toml"
+    geo.write_text("""
+[[surface]]
+name = "wing"
+n_chord = 10
+n_span = 8
+chord_spacing = "uniform"
+  [[surface.control]]
+  name = "flap"
+  hinge = 0.7
+  [[surface.section]]
+  leading_edge = [0.0, 0.0, 0.0]
+  chord = 1.0
+  [[surface.section]]
+  leading_edge = [0.0, 3.0, 0.0]
+  chord = 1.0
+""")
+    clean = wig("steady", "--wing", geo, "--alpha", "4", "--json").json()
+    flap = wig("steady", "--wing", geo, "--alpha", "4", "--deflect", "flap", "5", "--json").json()
+    assert flap["inputs"]["deflect_deg"] == {"flap": 5.0}
+    assert flap["CL"] > clean["CL"] + 0.2 and flap["Cm"] < clean["Cm"] - 0.05
+    for args, words in ((("elevator", "5"), "no control 'elevator' in this lattice (controls: flap)"),
+                        (("flap", "95"), "is not within +-90 deg")):
+        r = wig("steady", "--wing", geo, "--deflect", *args)
+        assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1
