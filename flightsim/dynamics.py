@@ -187,6 +187,12 @@ class FlightModel:
         if db_name is not None and getattr(v, "name", db_name) != db_name:
             raise ValueError(f"vehicle {v.name!r} cannot fly on the database of {db_name!r}: regenerate the database "
                              "from this vehicle's file (wig regen)")
+        points = getattr(getattr(self.aero, "model", None), "points", None)
+        if points is not None:  # the lattice's points about the c.g.: where the rotation is fastest
+            self._extremities = np.asarray(points, float) - np.asarray(v.cg, float)
+        else:
+            half_l, half_b = 0.5 * v.length, 0.5 * self.aero.b
+            self._extremities = np.array([[half_l, half_b, 0.0], [half_l, -half_b, 0.0]])
         if self.added_mass_inertia and not hasattr(self.aero, "apparent_mass"):
             raise ValueError("added_mass_inertia needs an aerodynamics with an apparent mass (a database's)")
 
@@ -213,17 +219,15 @@ class FlightModel:
     def check_range(self, v_b, omega_b) -> float:
         """The airspeed [m/s] of a state within the model's range; `FlightRangeError` (naming the
         values) for no airspeed, u <= 0 (the thrust Pi delta_T eta / u needs u > 0), or rates whose
-        rotation speed at the vehicle's extremities (half the length along x, half the span along
-        y, from the c.g.) exceeds `frames.MAX_ROTATION_SPEED` of it (the database's rate terms are
-        those of the lattice's quasi-steady range)."""
+        rotation speed at a point of the vehicle (the database's lattice points, from the c.g.; an
+        aerodynamics without them: half the length along x and half the span along y) exceeds
+        `frames.MAX_ROTATION_SPEED` of it: the lattice's own quasi-steady range (`vlm.steady.check_rates`)."""
         speed = float(np.linalg.norm(v_b))
         if not speed > 0:
             raise FlightRangeError("the flight model needs a non-zero airspeed")
         if not v_b[0] > 0:
             raise FlightRangeError(f"thrust Pi delta_T eta / u needs u > 0, got u = {v_b[0]:.6g} m/s")
-        half_l, half_b = 0.5 * self.vehicle.length, 0.5 * self.aero.b
-        corners = np.array([[half_l, half_b, 0.0], [half_l, -half_b, 0.0]])
-        rot, _ = frames.rotation_speed(omega_b, corners)
+        rot, _ = frames.rotation_speed(omega_b, self._extremities)
         if rot > frames.MAX_ROTATION_SPEED * speed:
             p, q, r = (float(w) for w in omega_b)
             raise FlightRangeError(

@@ -76,19 +76,22 @@ def _process_alive(pid: int) -> bool:
 
 
 def _remove_stale_temporaries(target: Path) -> None:
-    """Remove `.NAME.PID.XXXX.tmp` beside `target` whose writer process is gone (and those of the
-    earlier naming without a process id, `.NAME.XXXX.tmp`, which no running version writes)."""
-    prefix = f".{target.name}."
+    """Remove `.NAME.PID.XXXXXXXX.tmp` beside `target` (exactly `replacing`'s names for this
+    target: tempfile's 8 random characters) whose writer process is gone, and those of the
+    earlier naming without a process id, `.NAME.XXXXXXXX.tmp`, which no running version writes.
+    Nothing else is touched: another target's temporaries, a live writer's, a user's files."""
+    import re
+
+    pattern = re.compile(rf"^\.{re.escape(target.name)}\.(?:(\d+)\.)?[a-z0-9_]{{8}}\.tmp$")
     try:
         entries = list(os.scandir(target.parent))
     except OSError:
         return
     for e in entries:
-        if not (e.name.startswith(prefix) and e.name.endswith(".tmp")) or not e.is_file(follow_symlinks=False):
+        m = pattern.match(e.name)
+        if m is None or not e.is_file(follow_symlinks=False):
             continue
-        middle = e.name[len(prefix):-len(".tmp")]
-        pid, _, rest = middle.partition(".")
-        if rest and pid.isdigit() and _process_alive(int(pid)):
+        if m.group(1) is not None and _process_alive(int(m.group(1))):
             continue
         try:
             os.unlink(e.path)
@@ -225,9 +228,10 @@ def check_keys(path, where: str, table: dict, allowed: dict, is_kind, error=Valu
 
 
 #: the file types a figure may be written as: matplotlib's (`FigureCanvasBase.get_supported_filetypes`,
-#: which a test compares with this list)
-FIGURE_FORMATS = ("avif", "eps", "gif", "jpeg", "jpg", "pdf", "pgf", "png", "ps", "raw", "rgba", "svg", "svgz",
-                  "tif", "tiff", "webp")
+#: which a test compares with this list) but raw and rgba (bare pixels: an earlier figure could not
+#: be told from a user's file, so none could be replaced) and pgf (it needs a TeX installation,
+#: which would fail only after the compute)
+FIGURE_FORMATS = ("avif", "eps", "gif", "jpeg", "jpg", "pdf", "png", "ps", "svg", "svgz", "tif", "tiff", "webp")
 
 
 def figure_format(path) -> str:
@@ -255,15 +259,13 @@ def _looks_like(head: bytes, kind: str) -> bool:
         return head[4:8] == b"ftyp" and head[8:12] in (b"avif", b"avis")
     if kind == "svg":
         return b"<svg" in head
-    if kind == "pgf":
-        return head.startswith(b"%%") and b"pgf" in head.lower()
     if kind == "csv":  # text whose first line has a comma
         try:
             first = head.decode("utf-8").splitlines()[0] if head else ""
         except UnicodeDecodeError:
             return False
         return "\x00" not in first and "," in first
-    return False  # raw, rgba: no signature to recognise
+    return False
 
 
 def file_kind(path, kind: str) -> bool:

@@ -40,6 +40,11 @@ class MeanLine:
     x: tuple | None = None
     z_table: tuple | None = None
 
+    @property
+    def cambered(self) -> bool:
+        """Whether the mean line has any camber (a NACA m > 0, a table with a z/c other than 0)."""
+        return bool(self.m > 0) if self.m is not None else any(z != 0.0 for z in self.z_table)
+
     def z(self, x) -> np.ndarray:
         """z/c at chord fractions x (0 at the leading edge, 1 at the trailing edge)."""
         x = np.clip(np.asarray(x, float), 0.0, 1.0)

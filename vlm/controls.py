@@ -120,19 +120,23 @@ def lattice_controls(surface, grid: np.ndarray, normal: np.ndarray, chord_fracti
     return out
 
 
-def deflected_normals(lattice, deflections: dict) -> np.ndarray:
-    """The lattice's normals (N, 3) with each named control deflected by its delta [rad]
-    ({name: delta}; positive: trailing edge toward the normal's side, times each panel's gain).
-    InputError for an unknown name or a deflection of 90 deg or more."""
+def deflected_normals(lattice, deflections: dict, normals=None) -> np.ndarray:
+    """normals (N, 3) (default the lattice's boundary-condition normals) with each named control
+    deflected by its delta [rad] ({name: delta}; positive: trailing edge toward the normal's side,
+    times each panel's gain). InputError for an unknown name or a rotation (gain times delta) of
+    90 deg or more."""
     known = {c.name: c for c in lattice.controls}
-    n = np.array(lattice.normal, float)
+    n = np.array(lattice.normal if normals is None else normals, float)
     for name, delta in deflections.items():
         if name not in known:
             raise InputError(f"no control {name!r} in this lattice (controls: {', '.join(known) or 'none'})")
-        if not (math.isfinite(delta) and abs(delta) < 0.5 * math.pi):
-            raise InputError(f"control {name!r}: a deflection of {math.degrees(delta):.6g} deg is not within +-90 deg")
         c = known[name]
+        if not math.isfinite(delta):
+            raise InputError(f"control {name!r}: the deflection must be finite, got {delta!r}")
         ang = c.gain * float(delta)
+        if np.max(np.abs(ang)) >= 0.5 * math.pi:
+            raise InputError(f"control {name!r}: a deflection of {math.degrees(delta):.6g} deg turns its panels by "
+                             f"{math.degrees(np.max(np.abs(ang))):.6g} deg (times its gains), not within +-90 deg")
         nr = n[c.rings]
         n[c.rings] = nr * np.cos(ang)[:, None] + np.cross(c.axis, nr) * np.sin(ang)[:, None]
     return n

@@ -419,7 +419,7 @@ def _camber_at(surf: Surface, k: int, eta, x, what: str) -> np.ndarray:
 
 def has_camber(surf: Surface) -> bool:
     """Whether any section of the surface carries a mean line with camber."""
-    return any(s.camber is not None and np.any(s.camber.z(np.linspace(0, 1, 11)) != 0) for s in surf.sections)
+    return any(s.camber is not None and s.camber.cambered for s in surf.sections)
 
 
 def _camber_slopes(surf: Surface) -> np.ndarray:

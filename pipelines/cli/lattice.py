@@ -7,7 +7,8 @@ lattice options) or a geometry file (which sets its own shape and counts). Heigh
 Contents
 --------
 - `COMMANDS`: their rows of the command table.
-- `lattice_of(a)`, `flight_case(a)`: the lattice and the steady case of the options.
+- `lattice_of(a)`, `flight_case(a)`: the lattice and the steady case of the options;
+  `deflections(a)`: the --deflect options as {control: delta [rad]}.
 - `cmd_steady`, `cmd_sweep_height`, `cmd_descent`, `cmd_tensors`: the commands.
 """
 

@@ -51,13 +51,16 @@ def reference_points(reference_dir, name) -> list[tuple[str, np.ndarray, np.ndar
 
 
 def check_reference_dir(reference_dir) -> list[str]:
-    """Read every reference CSV of a folder before any compute (fig2*.csv in the Fig. 2 format of
-    `reports.fig2.read_reference_csv`, the others as `reference_points`): a malformed one raises
-    ValueError naming it, before the report's minutes of work rather than after. Returns the names."""
+    """Read every reference CSV of a folder that a report overlays (fig*.csv, irodov.csv; fig2*.csv
+    in the Fig. 2 format of `reports.fig2.read_reference_csv`, the others as `reference_points`)
+    before any compute: a malformed one raises ValueError naming it, before the report's minutes
+    of work rather than after. A user's other files are left alone. Returns the names read."""
     from .fig2 import read_reference_csv
 
     names = []
     for path in sorted(Path(reference_dir).glob("*.csv")):
+        if not (path.stem.startswith("fig") or path.stem == "irodov"):
+            continue
         if path.stem.startswith("fig2"):
             read_reference_csv(path)
         else:

@@ -118,16 +118,18 @@ def test_a_later_write_removes_the_temporaries_of_writers_that_are_gone(tmp_path
     out = tmp_path / "fig.png"
     dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
                           text=True).stdout.strip()
-    stale = [tmp_path / f".fig.png.{dead}.k3j2.tmp", tmp_path / ".fig.png.a8b7c6.tmp"]
-    live = tmp_path / f".fig.png.{os.getpid()}.zz9.tmp"
-    other = tmp_path / f".other.png.{dead}.k3j2.tmp"  # another target's: not this write's business
-    for p in (*stale, live, other):
+    stale = [tmp_path / f".fig.png.{dead}.k3j2ab_9.tmp", tmp_path / ".fig.png.a8b7c6d5.tmp"]
+    live = tmp_path / f".fig.png.{os.getpid()}.zz9abcde.tmp"
+    # not this write's: another target's (fig.png.h5, fig.h5, other.png), a live writer's, a user's
+    kept = [tmp_path / f".other.png.{dead}.k3j2ab_9.tmp", tmp_path / f".fig.png.h5.{dead}.abcdefgh.tmp",
+            tmp_path / ".fig.png.notes.tmp", tmp_path / f".fig.png.{dead}.short.tmp", live]
+    for p in (*stale, *kept):
         p.write_text("half")
     with replacing(out) as tmp:
         tmp.write_text("whole")
     assert out.read_text() == "whole"
     assert not any(p.exists() for p in stale)
-    assert live.exists() and other.exists()
+    assert all(p.exists() for p in kept)
 
 
 def test_figure_formats_are_matplotlibs():
@@ -137,7 +139,7 @@ def test_figure_formats_are_matplotlibs():
 
     from frames.files import FIGURE_FORMATS
 
-    assert set(FIGURE_FORMATS) == set(FigureCanvasAgg(Figure()).get_supported_filetypes())
+    assert set(FIGURE_FORMATS) == set(FigureCanvasAgg(Figure()).get_supported_filetypes()) - {"raw", "rgba", "pgf"}
 
 
 @pytest.mark.parametrize("kind, content, ok", [
@@ -175,7 +177,7 @@ def test_a_database_of_this_tool_may_be_replaced_a_foreign_hdf5_not(tmp_path):
         check_replaceable(foreign, "database")
 
 
-@pytest.mark.parametrize("name", ["fig.h5", "fig.txt"])
+@pytest.mark.parametrize("name", ["fig.h5", "fig.txt", "fig.raw", "fig.pgf"])
 def test_a_figure_extension_matplotlib_does_not_write_is_refused(tmp_path, name):
     from frames.files import check_replaceable
 

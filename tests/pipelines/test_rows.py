@@ -130,3 +130,11 @@ def test_a_height_that_touches_the_ground_keeps_the_finished_heights(heights, ba
         else:
             assert "error" not in row and row["CL"] > 0.3
     assert png.read_bytes().startswith(b"\x89PNG")
+
+
+def test_a_users_other_csv_in_the_reference_folder_is_left_alone(tmp_path):
+    from pipelines.reports.vehicle_figures import check_reference_dir
+
+    (tmp_path / "fig4.csv").write_text("x,y\n1,2\n")
+    (tmp_path / "my_notes.csv").write_text("alpha_deg,CL\n4,0.3\n")
+    assert check_reference_dir(tmp_path) == ["fig4.csv"]

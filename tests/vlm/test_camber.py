@@ -135,3 +135,25 @@ def test_the_lattice_on_the_mean_line_agrees_in_free_air_and_shows_the_gap_near_
     diffs = [lift(flat, 2.0, h)[0] / lift(on, 2.0, h)[0] - 1 for h in (0.1, 0.25, 0.5, 1.0)]
     assert all(d > 0 for d in diffs) and all(a > b for a, b in zip(diffs, diffs[1:]))
     assert diffs[2] < 0.01 and diffs[0] > 2 * diffs[2]
+
+
+def test_a_table_mean_line_cambered_only_between_round_fractions_counts():
+    """A bump at x/c 0 to 0.1 whose points miss 0, 0.1, 0.2 ... is camber all the same."""
+    ml = mean_line([[0.0, 0.0], [0.05, 0.02], [0.1, 0.0], [1.0, 0.0]])
+    assert ml.cambered and not mean_line("0012").cambered
+    text = f"""
+[[surface]]
+name = "wing"
+n_chord = 20
+n_span = 4
+chord_spacing = "uniform"
+[[surface.section]]
+leading_edge = [0.0, 0.0, 0.0]
+chord = 1.0
+camber = {[[0.0, 0.0], [0.05, 0.02], [0.1, 0.0], [1.0, 0.0]]}
+[[surface.section]]
+leading_edge = [0.0, 3.0, 0.0]
+chord = 1.0
+"""
+    flat = wing(None, 20, 4, chord_spacing="uniform")
+    assert not np.array_equal(geometry_from_text(text, "bump.toml").normal[:, 0], flat.normal[:, 0])

@@ -90,3 +90,10 @@ def test_a_deflection_of_no_control_or_beyond_90_deg_is_refused():
         lat.deflected({"elevator": 0.1})
     with pytest.raises(InputError, match="not within"):
         lat.deflected({"flap": math.radians(95.0)})
+
+
+def test_a_gain_that_turns_the_panels_past_90_deg_is_refused():
+    lat = wing(control(gains="[3.0, 3.0]"))
+    assert lat.deflected({"flap": math.radians(20.0)}) is not None  # 60 deg: within
+    with pytest.raises(InputError, match=r"turns its panels by 120 deg \(times its gains\)"):
+        lat.deflected({"flap": math.radians(40.0)})
