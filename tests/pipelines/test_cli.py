@@ -273,6 +273,6 @@ chord_spacing = "uniform"
     assert flap["inputs"]["deflect_deg"] == {"flap": 5.0}
     assert flap["CL"] > clean["CL"] + 0.2 and flap["Cm"] < clean["Cm"] - 0.05
     for args, words in ((("elevator", "5"), "no control 'elevator' in this lattice (controls: flap)"),
-                        (("flap", "95"), "is not within +-90 deg")):
+                        (("flap", "95"), "not within +-90 deg")):
         r = wig("steady", "--wing", geo, "--deflect", *args)
         assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1
