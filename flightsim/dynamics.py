@@ -166,6 +166,18 @@ class FlightRangeError(ValueError):
     speed at the vehicle's extremities exceeds `frames.MAX_ROTATION_SPEED` of the airspeed."""
 
 
+def _hull_vertices(points: np.ndarray) -> np.ndarray:
+    """The vertices of the points' convex hull (all of them if they span no volume): |omega x r|
+    is convex in r, so its largest value over the points is at one of them (12 of the reference
+    vehicle's 5088 lattice points; checked on every force evaluation, so it must be cheap)."""
+    from scipy.spatial import ConvexHull, QhullError
+
+    try:
+        return points[ConvexHull(points).vertices]
+    except (QhullError, ValueError):
+        return points
+
+
 @dataclass
 class FlightModel:
     """A vehicle's equations of motion: `flightsim.vehicle.Vehicle` data, its aerodynamics, rho."""
@@ -189,7 +201,7 @@ class FlightModel:
                              "from this vehicle's file (wig regen)")
         points = getattr(getattr(self.aero, "model", None), "points", None)
         if points is not None:  # the lattice's points about the c.g.: where the rotation is fastest
-            self._extremities = np.asarray(points, float) - np.asarray(v.cg, float)
+            self._extremities = _hull_vertices(np.asarray(points, float) - np.asarray(v.cg, float))
         else:
             half_l, half_b = 0.5 * v.length, 0.5 * self.aero.b
             self._extremities = np.array([[half_l, half_b, 0.0], [half_l, -half_b, 0.0]])

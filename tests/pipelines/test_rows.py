@@ -76,6 +76,14 @@ def test_the_flight_models_range_is_checked_by_name():
             fm.check_range(v, bad)
     with pytest.raises(FlightRangeError, match="u > 0"):
         fm.check_range(np.array([-1.0, 0.0, 3.0]), om)
+    # the check reads the lattice points' hull: the same fastest point as all of them
+    import frames
+
+    pts = fm.aero.model.points - fm.vehicle.cg
+    assert len(fm._extremities) < len(pts) / 100
+    for w in np.random.default_rng(3).normal(size=(50, 3)):
+        assert frames.rotation_speed(w, fm._extremities)[0] == pytest.approx(frames.rotation_speed(w, pts)[0],
+                                                                             rel=1e-12)
 
 
 @pytest.mark.parametrize("real, word", [(1.5e-7, "neutral"), (-6.4e-8, "neutral"), (-6.5e-5, "stable"),
