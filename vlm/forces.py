@@ -26,7 +26,8 @@ Contents
   `integrate_rings_bilinear(...)`: the same for many strength sets and velocity fields at once;
   `integrate_edge(...)`: the edge integration; `suction_weights(lattice)`: its per-ring weights.
 - `leading_edge_suction(lattice, gamma, seg_velocity, rho)`: the in-plane force of
-  each strip along the normal of its sharp leading edge (Lamar's suction distribution).
+  each strip along the normal of its sharp leading edge (Lamar's suction distribution);
+  `suction_forms(...)`: the same for every pair of strength sets and velocity fields.
 - `suction_analogy(lattice, gamma, seg_velocity, rho, moment_point)`: Polhamus'
   leading-edge-separated loads: the suction rotated onto the wing's normal.
 - `coefficients(loads, ...)` (wind axes from `frames`).
@@ -195,18 +196,22 @@ def integrate_rings_bilinear(lattice, gammas, seg_velocities, rho: float, moment
     c = np.cross(w[:, idx], dl[None])                       # (k, N, 4, 3): V x dl per segment
     n = lattice.ring_normal
     r = segment_midpoints(lattice)[idx] - np.asarray(moment_point, float)
-    cn = np.einsum("krsj,rj->kr", c, n)                     # normal part of each ring's force
+    kj_f = c.sum(axis=2)                                    # (k, N, 3): each ring's force per unit strength
+    cs = np.einsum("krsj,rj->krs", c, n)                    # normal part of each segment's force
+    pj_f = cs.sum(axis=2)[..., None] * n                    # (k, N, 3)
     kj_m = np.cross(r[None], c).sum(axis=2)                 # (k, N, 3)
-    pj_m = np.einsum("krs,rsj->krj", np.einsum("krsj,rj->krs", c, n), np.cross(r, n[:, None, :]))
-    out = {"kj_force": rho * np.einsum("ra,krsj->akj", g, c),
-           "kj_moment": rho * np.einsum("ra,krj->akj", g, kj_m),
-           "pj_force": rho * np.einsum("ra,kr,rj->akj", g, cn, n),
-           "pj_moment": rho * np.einsum("ra,krj->akj", g, pj_m)}
+    pj_m = np.einsum("krs,rsj->krj", cs, np.cross(r, n[:, None, :]))
+    nk, nr = c.shape[0], c.shape[1]
+
+    def contract(gam, per_ring):  # sum_r gam[r, a] per_ring[k, r, j] -> (a, k, 3), one matrix product
+        return rho * (gam.T @ per_ring.transpose(1, 0, 2).reshape(nr, 3 * nk)).reshape(-1, nk, 3)
+
+    out = {"kj_force": contract(g, kj_f), "kj_moment": contract(g, kj_m),
+           "pj_force": contract(g, pj_f), "pj_moment": contract(g, pj_m)}
     # the edge integration: per ring PJ + w (KJ - PJ)
-    w = suction_weights(lattice)
-    gw, g1 = g * w[:, None], g * (1.0 - w)[:, None]
-    out["edge_force"] = rho * (np.einsum("ra,krsj->akj", gw, c) + np.einsum("ra,kr,rj->akj", g1, cn, n))
-    out["edge_moment"] = rho * (np.einsum("ra,krj->akj", gw, kj_m) + np.einsum("ra,krj->akj", g1, pj_m))
+    w = suction_weights(lattice)[None, :, None]
+    out["edge_force"] = contract(g, pj_f + w * (kj_f - pj_f))
+    out["edge_moment"] = contract(g, pj_m + w * (kj_m - pj_m))
     return out
 
 
@@ -282,16 +287,22 @@ def leading_edge_suction(lattice, gamma, seg_velocity, rho: float) -> EdgeSuctio
     edge is rounded (`sharp_leading_edge` False: a file's edge = "rounded"), carry none.
     """
     f = _segment_forces(lattice, gamma, seg_velocity, rho).sum(axis=1)
+    geo, project = _edge_strips(lattice)
+    return EdgeSuction(geo["ring"], project(f), geo["direction"], geo["normal"], geo["point"], geo["sweep_deg"])
+
+
+def _edge_strips(lattice):
+    """The strips of the sharp leading edges (`leading_edge_suction`): their geometry {"ring",
+    "direction", "normal", "point", "sweep_deg"} and the map from ring forces (..., N, 3) to the
+    strips' suction (..., T) [N] (linear: it takes the bilinear forces of many strength sets too)."""
     n = lattice.ring_normal
-    f_plane = f - np.einsum("rk,rk->r", f, n)[:, None] * n
     sharp = np.array(lattice.sharp_leading_edge, bool)[lattice.surface]
     key = lattice.surface.astype(np.int64) * (int(lattice.span_index.max()) + 1) + lattice.span_index
     le = np.flatnonzero((lattice.chord_index == 0) & sharp)
     order = np.argsort(key[le])
     ks = key[le][order]
     sel = np.isin(key, ks)
-    total = np.zeros((len(le), 3))
-    np.add.at(total, order[np.searchsorted(ks, key[sel])], f_plane[sel])
+    strip = order[np.searchsorted(ks, key[sel])]
     a, b = lattice.corners[le, 0], lattice.corners[le, 1]
     t = np.cross(b - a, n[le])
     t /= np.linalg.norm(t, axis=1)[:, None]
@@ -302,8 +313,36 @@ def leading_edge_suction(lattice, gamma, seg_velocity, rho: float) -> EdgeSuctio
     ex /= np.linalg.norm(ex, axis=1)[:, None]
     cos_sweep = np.einsum("rk,rk->r", t, ex)
     ok = cos_sweep > math.sin(math.radians(3.0))
-    force = np.where(ok, np.einsum("rk,rk->r", total, ex) / np.where(ok, cos_sweep, 1.0), 0.0)
-    return EdgeSuction(le, force, t, n[le], 0.5 * (a + b), np.degrees(np.arccos(np.clip(cos_sweep, -1.0, 1.0))))
+    # each ring's thrust (its in-plane force along ex of its strip), summed per strip
+    ring_ex = np.zeros_like(n)
+    ring_ex[np.flatnonzero(sel)] = ex[strip]
+
+    def project(f):
+        f = np.asarray(f, float)
+        f_plane = f - np.einsum("...rk,rk->...r", f, n)[..., None] * n
+        thrust = np.einsum("...rk,rk->...r", f_plane, ring_ex)[..., sel]
+        total = np.zeros(thrust.shape[:-1] + (len(le),))
+        np.add.at(total, (Ellipsis, strip), thrust)
+        return np.where(ok, total / np.where(ok, cos_sweep, 1.0), 0.0)
+
+    geo = {"ring": le, "direction": t, "normal": n[le], "point": 0.5 * (a + b),
+           "sweep_deg": np.degrees(np.arccos(np.clip(cos_sweep, -1.0, 1.0)))}
+    return geo, project
+
+
+def suction_forms(lattice, gammas, seg_velocities, rho: float):
+    """`leading_edge_suction` for every pair of m strength sets gammas (N, m) and k velocity
+    fields seg_velocities (k, S, 3) at once (the suction is bilinear in them): the strips'
+    geometry (as `_edge_strips`) and the suction (m, k, T) [N]."""
+    g = np.asarray(gammas, float)
+    w = np.asarray(seg_velocities, float)
+    idx = lattice.ring_segments
+    dl = (lattice.seg_b - lattice.seg_a)[idx] * lattice.ring_segment_sign[..., None]
+    dl = np.where(lattice.shed[..., None], 0.0, dl)
+    c = np.cross(w[:, idx], dl[None]).sum(axis=2)               # (k, N, 3): V x dl per ring
+    f = rho * g.T[:, None, :, None] * c[None]                   # (m, k, N, 3)
+    geo, project = _edge_strips(lattice)
+    return geo, project(f)
 
 
 def suction_analogy(lattice, gamma, seg_velocity, rho: float, moment_point) -> tuple[Loads, Loads]:

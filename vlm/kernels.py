@@ -441,9 +441,9 @@ def _add_segment_pair(g, a, b, ax, ay, az, an, bx, by, bz, bn, h, c, d, cx, cy, 
 
 
 @njit(**_JIT)
-def _grid_velocity_sets(p, nodes, span_g, chord_g, port, star, rc):
+def _grid_velocity_sets_axpy(p, nodes, span_g, chord_g, port, star, rc):
     """(K, 3, M): `grid_velocity` of K strength sets span_g (K, E, T), chord_g (K, E-1, J), each
-    segment's velocity evaluated once for all sets."""
+    segment's velocity evaluated once and added to every set's sums (few sets: `SETS_BY_PRODUCT`)."""
     m = p.shape[1]
     ne, nj = nodes.shape[0], nodes.shape[1]
     nt = port.shape[0]
@@ -473,6 +473,75 @@ def _grid_velocity_sets(p, nodes, span_g, chord_g, port, star, rc):
                                    cn[j], core, tu, tv, tw)
                     _add_sets(g, tu, tv, tw, su, sv, sw)
             cx, cy, cz, cn, qx, qy, qz, qn = qx, qy, qz, qn, cx, cy, cz, cn  # this edge is the next's previous
+        _put_sets(out, i0, su, sv, sw)
+    return out
+
+
+#: segments per batch of the many-set kernel: their unit velocities at a block of targets are kept
+#: and applied to every strength set by one matrix product (BLAS), not one update per set
+SET_BATCH = 128
+#: the fewest strength sets for which the matrix products pay (measured on 2352 rings, 4704 targets:
+#: 6 sets 0.09 s one update per set, 0.14 s by products; 24 sets 0.27 s and 0.16 s)
+SETS_BY_PRODUCT = 12
+
+
+@njit(inline="always", cache=True)
+def _flush_sets(gb, tb, tmp, su, sv, sw):
+    """su += gb @ tb[0] (likewise v, w): a batch of segments applied to every set (tmp: scratch)."""
+    np.dot(gb, tb[0], tmp)
+    su += tmp
+    np.dot(gb, tb[1], tmp)
+    sv += tmp
+    np.dot(gb, tb[2], tmp)
+    sw += tmp
+
+
+@njit(**_JIT)
+def _grid_velocity_sets_product(p, nodes, span_g, chord_g, port, star, rc):
+    """`_grid_velocity_sets_axpy` by matrix products: batches of SET_BATCH segments' unit
+    velocities (SET_BATCH, nb) times their strengths (K, SET_BATCH)."""
+    m = p.shape[1]
+    ne, nj = nodes.shape[0], nodes.shape[1]
+    nt = port.shape[0]
+    nk = span_g.shape[0]
+    out = np.zeros((nk, 3, m))
+    nblk = (m + BLOCK - 1) // BLOCK
+    core = _core_constants(rc)
+    for blk in prange(nblk):
+        i0, nb, px, py, pz, tu, tv, tw = _block(p, blk)
+        su, sv, sw, _ = _set_sums(nk, nb)
+        gb = np.zeros((nk, SET_BATCH))
+        tb = np.zeros((3, SET_BATCH, nb))
+        tmp = np.empty((nk, nb))
+        n = 0
+        cx, cy, cz, cn, qx, qy, qz, qn = _edge_buffers((nj, nb))
+        for e in range(ne):
+            _edge_vectors(nodes, e, px, py, pz, cx, cy, cz, cn)
+            for t in range(nt):
+                for k in range(nk):
+                    gb[k, n] = FOUR_PI_INV * span_g[k, e, t]
+                a = port[t]
+                b = star[t]
+                _segment_block(nodes[e, a], nodes[e, b], cx[a], cy[a], cz[a], cn[a], cx[b], cy[b], cz[b], cn[b],
+                               core, tb[0, n], tb[1, n], tb[2, n])
+                n += 1
+                if n == SET_BATCH:
+                    _flush_sets(gb, tb, tmp, su, sv, sw)
+                    n = 0
+            if e > 0:
+                for j in range(nj):
+                    for k in range(nk):
+                        gb[k, n] = FOUR_PI_INV * chord_g[k, e - 1, j]
+                    _segment_block(nodes[e - 1, j], nodes[e, j], qx[j], qy[j], qz[j], qn[j], cx[j], cy[j], cz[j],
+                                   cn[j], core, tb[0, n], tb[1, n], tb[2, n])
+                    n += 1
+                    if n == SET_BATCH:
+                        _flush_sets(gb, tb, tmp, su, sv, sw)
+                        n = 0
+            cx, cy, cz, cn, qx, qy, qz, qn = qx, qy, qz, qn, cx, cy, cz, cn  # this edge is the next's previous
+        if n > 0:  # the last, partial batch: its unused columns contribute nothing
+            gb[:, n:] = 0.0
+            _flush_sets(gb, tb, tmp, su, sv, sw)
         _put_sets(out, i0, su, sv, sw)
     return out
 
@@ -547,7 +616,8 @@ def grid_velocity(points, nodes, span_g, chord_g, port, star, rc, core="cutoff")
         args = (_soa_points(points), np.ascontiguousarray(nodes, dtype=np.float64), span_g,
                 np.ascontiguousarray(chord_g, dtype=np.float64), np.ascontiguousarray(port, dtype=np.int64),
                 np.ascontiguousarray(star, dtype=np.int64), _core_radius(rc, core))
-        return np.ascontiguousarray(_grid_velocity_sets(*args).transpose(0, 2, 1))
+        kernel = _grid_velocity_sets_product if span_g.shape[0] >= SETS_BY_PRODUCT else _grid_velocity_sets_axpy
+        return np.ascontiguousarray(kernel(*args).transpose(0, 2, 1))
     chord = np.ascontiguousarray(chord_g, dtype=np.float64)
     if chord.shape[0] < span_g.shape[0]:  # the bands' layout: a chord row per row edge (the last unused)
         chord = np.concatenate([chord, np.zeros((1,) + chord.shape[1:])])

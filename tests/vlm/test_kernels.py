@@ -151,6 +151,18 @@ def test_strength_sets_equal_one_set_at_a_time(case, core):
     assert got.shape == (3, len(pts), 3)
     for k in range(3):
         assert _rel_err(got[k], K.grid_velocity(pts, nodes, sg[k], cg[k], port, star, rc, core)) < 1e-14
+    # many sets go by matrix products (K.SETS_BY_PRODUCT), over more segments than one batch
+    nodes = rng.uniform(-1, 1, size=(12, 15, 3))
+    port, star = np.arange(14), np.arange(1, 15)
+    n = K.SETS_BY_PRODUCT + 1
+    sg, cg = rng.normal(size=(n, 12, 14)), rng.normal(size=(n, 11, 15))
+    sg[3] = 0.0
+    cg[3] = 0.0
+    got = K.grid_velocity(pts, nodes, sg, cg, port, star, rc, core)
+    assert 12 * 14 + 11 * 15 > K.SET_BATCH and got.shape == (n, len(pts), 3)
+    for k in (0, 5, n - 1):
+        assert _rel_err(got[k], K.grid_velocity(pts, nodes, sg[k], cg[k], port, star, rc, core)) < 1e-13
+    assert np.all(got[3] == 0.0)
 
 
 def test_smooth_core_line_profile():
