@@ -358,6 +358,9 @@ def _surface_grid(surf: Surface, on_mean_line: bool | None = None) -> np.ndarray
             raise GeometryError(
                 f"surface {surf.name!r}: a mirrored surface must start at y = 0 (root at y = {le[0, 1]} m)"
             )
+        if np.all(np.abs(le[:, 1]) <= 1e-12):
+            raise GeometryError(f"surface {surf.name!r} lies in the plane of symmetry y = 0: mirrored, its two halves "
+                                "would coincide (a singular system); a fin is given with mirrored = false")
     if surf.dihedral != 0.0:
         rot = _rotate  # dihedral: rotate about x through the root leading edge, tips up
         le = np.array([le[0] + rot(p - le[0], np.array([1.0, 0, 0]), -surf.dihedral) for p in le])

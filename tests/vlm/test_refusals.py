@@ -318,3 +318,12 @@ def test_the_ground_check_still_names_the_point_in_a_solve(delta8):
         solve_steady(delta8, FlightCondition(10.0, 0.1), g)
     assert np.isfinite(solve_steady(delta8, FlightCondition(10.0, 0.1),
                                     ground_from_attitude(delta8, 0.5, 0.1, 0.0, "apex")).gamma).all()
+
+
+def test_a_mirrored_surface_in_the_plane_of_symmetry_is_refused():
+    """A fin left mirrored (the default) would coincide with its own mirror half: a singular system
+    and NaN loads, refused by name before any solve."""
+    fin = WING.replace('name = "wing"', 'name = "fin"').replace("[0.0, 2.0, 0.0]", "[-0.2, 0.0, -1.0]")
+    with pytest.raises(GeometryError, match="surface 'fin' lies in the plane of symmetry y = 0: mirrored"):
+        geometry_from_text(fin, "fin.toml")
+    assert geometry_from_text(fin.replace("mirrored = true", "mirrored = false"), "fin.toml").n_rings == 32
