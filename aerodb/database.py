@@ -27,6 +27,9 @@ the level samples.
   `assemble_database`: the pieces `pipelines.regen` caches and distributes;
 - `build_database(lattice, h_over_c, ...)` -> xarray.Dataset; `leading_edges(lattice)`: the
   surfaces' edges its edge integration flies (its attribute `leading_edges`).
+- `control_families(lattice)`: the optional families a lattice's database holds (vortex lift, controls);
+  `has_vortex_lift(lattice)`: whether a sharp edge is swept enough for it; `control_parity(lattice)`:
+  each control's mirror parity; `controls_attribute(lattice)`: the `controls` attribute.
 - `lowest_height(lattice, height_point, theta_range, phi_range, margin)`: the least h/c clear of
   the ground over an attitude box; `is_mirror_symmetric(lattice)`; `lattice_points(lattice)`: the
   points the clearance scans.
@@ -49,10 +52,12 @@ from vlm.forces import integrate_rings, segment_midpoints
 
 from . import fit as taufit
 from . import schema
-from .schema import ATTITUDE_FAMILIES, FAMILIES, INTEGRATIONS, K_NAMES, LABELS_I, LABELS_J, TENSORS, WAKE_NAMES
+from .schema import (ATTITUDE_FAMILIES, CONTROL_NAMES, FAMILIES, INTEGRATIONS, K_NAMES, LABELS_I, LABELS_J, TENSORS,
+                     VORTEX_NAMES, WAKE_NAMES)
 from .tables import mirror_signs
-from .tensors import (DERIVATIVES, Configuration, apparent_mass, ground_at, remainder, sink_rate_tensors, solver_form,
-                      strength_derivative, tensor_families, unit_solution, wake_correction)
+from .tensors import (DERIVATIVES, Configuration, apparent_mass, control_forms, control_strengths, ground_at, remainder, sink_rate_tensors,
+                      solver_form, strength_derivative, tensor_families, unit_solution, unit_velocities,
+                      vortex_lift_forms, vortex_lift_strips, wake_correction)
 
 FIT_BAND = (0.25, 50.0)
 FIT_TOLERANCE = 5e-3
@@ -139,6 +144,69 @@ def lattice_points(lattice) -> tuple[np.ndarray, np.ndarray]:
     _, first = np.unique(np.round(pts, 9), axis=0, return_index=True)
     first = np.sort(first)
     return pts[first], surf[first].astype(np.int32)
+
+
+def control_families(lattice) -> tuple:
+    """The optional families a database of the lattice holds: the vortex lift's
+    (`schema.VORTEX_NAMES`) when a sharp leading edge is swept enough for it (`has_vortex_lift`),
+    the control families (`schema.CONTROL_NAMES`) when it has controls."""
+    return (VORTEX_NAMES if has_vortex_lift(lattice) else ()) + (CONTROL_NAMES if lattice.controls else ())
+
+
+def has_vortex_lift(lattice) -> bool:
+    """Whether a strip of a sharp leading edge is swept enough for Polhamus' vortex lift
+    (`aerodb.tensors.vortex_lift_strips`)."""
+    return bool(np.any(vortex_lift_strips(lattice)))
+
+
+def control_parity(lattice, tol_over_c: float = 1e-9) -> tuple:
+    """Each control's mirror parity on a mirror-symmetric lattice (y -> -y): +1 when the mirror
+    image of a deflection is the same deflection (an elevator: equal gains), -1 when it is its
+    negative (ailerons: opposite gains; a rudder on a fin in the plane of symmetry), 0 when it is
+    neither or the lattice is not mirror-symmetric. The boundary condition only sees the line of
+    each normal: ring k's mirror ring m has R n_m = s n_k (s = +-1, R = diag(1, -1, 1)), and the
+    parity p is R dn_m = p s dn_k on every ring (dn: `aerodb.tensors.control_normals`)."""
+    from .tensors import control_normals
+
+    if not lattice.controls:
+        return ()
+    if not is_mirror_symmetric(lattice):
+        return (0,) * len(lattice.controls)
+    scale = tol_over_c * 1e3 * lattice.reference.c_ref
+    key = {tuple(k): r for r, k in enumerate(np.round(lattice.collocation / scale).astype(np.int64))}
+    mirror_pts = np.round(lattice.collocation * np.array([1.0, -1.0, 1.0]) / scale).astype(np.int64)
+    m = np.array([key.get(tuple(k), -1) for k in mirror_pts])
+    if np.any(m < 0):
+        return (0,) * len(lattice.controls)
+    r = np.array([1.0, -1.0, 1.0])
+    n = lattice.normal
+    s = np.sign(np.einsum("kj,kj->k", n[m] * r, n))
+    out = []
+    for c in lattice.controls:
+        dn = control_normals(lattice, c)
+        mirrored = dn[m] * r
+        tol = 1e-9 * max(1.0, float(np.abs(dn).max()))
+        if np.allclose(mirrored, s[:, None] * dn, rtol=0.0, atol=tol):
+            out.append(1)
+        elif np.allclose(mirrored, -s[:, None] * dn, rtol=0.0, atol=tol):
+            out.append(-1)
+        else:
+            out.append(0)
+    return tuple(out)
+
+
+def controls_attribute(lattice) -> dict:
+    """{control: {"surface", "hinge", "span", "gains", "parity"}}: the `controls` attribute of the
+    lattice's database (hinge a chord fraction, span fractions of the half-span, gains (port,
+    starboard), parity `control_parity`), in the order of the `control` coordinate."""
+    spec = {c.name: c for s in lattice.surfaces for c in getattr(s, "controls", ())}
+    out = {}
+    for lc, p in zip(lattice.controls, control_parity(lattice)):
+        c = spec.get(lc.name)
+        out[lc.name] = {"surface": lc.surface, "hinge": float(c.hinge) if c else None,
+                        "span": [float(x) for x in c.span] if c else None,
+                        "gains": [float(x) for x in c.gains] if c else None, "parity": int(p)}
+    return out
 
 
 def _check_heights(samples_h):
@@ -272,15 +340,37 @@ class DatabasePlan:
                 "lambda_step": LAMBDA_STEP, "check_alphas_deg": list(CHECK_ALPHAS_DEG)}
 
 
-def _level_families(cfg, unit):
-    """Tensor families and K of a configuration at level attitude (its unit solution given)."""
-    fam = tensor_families(cfg, h_step=H_STEP, lam_step=LAMBDA_STEP, unit=unit)
-    form = solver_form(unit)
-    rem = remainder(form=form, tensors=fam)
-    level = dict(fam)
+def _forms(unit, tensors, out):
+    """Into out: K of every integration (the solver form less the tensor model `tensors`) and, for
+    a lattice with controls, the control families. Returns the solver form."""
+    lattice = unit.system.lattice
+    dg = dv = None
+    if lattice.controls:  # the controls' strength derivatives, their velocity in the unit problems' pass
+        dg = control_strengths(unit)
+        v_unit, dv = unit_velocities(unit, dg)
+    else:
+        v_unit = unit_velocities(unit)
+    form = solver_form(unit, v_unit)
+    rem = remainder(form=form, tensors=tensors)
     for integ in INTEGRATIONS:
         for kk in ("K_F", "K_Q"):
-            level[f"{kk}_{integ}"] = rem[integ][kk]
+            out[f"{kk}_{integ}"] = rem[integ][kk]
+    if has_vortex_lift(lattice):
+        out.update(vortex_lift_forms(unit, v_unit))
+    if lattice.controls:
+        cf = control_forms(unit, v_unit, dg, dv)
+        for integ in INTEGRATIONS:
+            for kk in ("F", "Q"):
+                out[f"Kdelta_{kk}_{integ}"] = cf[integ]["B_" + kk]
+    return form
+
+
+def _level_families(cfg, unit):
+    """Tensor families, K and the control families of a configuration at level attitude (its unit
+    solution given)."""
+    fam = tensor_families(cfg, h_step=H_STEP, lam_step=LAMBDA_STEP, unit=unit)
+    level = dict(fam)
+    form = _forms(unit, fam, level)
     return level, form
 
 
@@ -292,12 +382,9 @@ def run_task(lattice, plan: DatabasePlan, task) -> dict:
         cfg = Configuration(lattice, None, origin, rho)
         unit = unit_solution(cfg)
         free = dict(apparent_mass(unit))
-        form = solver_form(unit)
-        rem = remainder(form=form, tensors=free)
-        for integ in INTEGRATIONS:
-            for kk in ("K_F", "K_Q"):
-                free[f"{kk}_{integ}"] = rem[integ][kk]
-        out = {f"free/{k}": np.asarray(v) for k, v in free.items() if k in TENSORS + K_NAMES}
+        form = _forms(unit, dict(free), free)
+        out = {f"free/{k}": np.asarray(v) for k, v in free.items()
+               if k in TENSORS + K_NAMES + control_families(lattice)}
         if plan.has_wake:
             out.update(_wake_nodes(unit, form, plan))
         return out
@@ -307,7 +394,7 @@ def run_task(lattice, plan: DatabasePlan, task) -> dict:
         cfg = Configuration(lattice, ground_at_h_over_c(lattice, h, 0.0, 0.0, hp), origin, rho)
         unit = unit_solution(cfg)
         level, form = _level_families(cfg, unit)
-        out = {f"level/{k}": np.asarray(level[k]) for k in FAMILIES + K_NAMES}
+        out = {f"level/{k}": np.asarray(level[k]) for k in FAMILIES + K_NAMES + control_families(lattice)}
         if h in plan.check_h:
             ci, co = _check_cases(lattice, {h: unit}, origin, rho)
             out["check/inputs"], out["check/expected"] = ci, co
@@ -317,18 +404,18 @@ def run_task(lattice, plan: DatabasePlan, task) -> dict:
     if task[0] == "slope":
         th, ph = SLOPE_ATTITUDES[task[2]]
         t, _, _ = _attitude_families(lattice, plan, h, th, ph)
-        return {f"slope/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES}
+        return {f"slope/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES + control_families(lattice)}
     th, ph = float(plan.thetas[task[2]]), float(plan.phis[task[3]])
     t, gu, nform = _attitude_families(lattice, plan, h, th, ph)
-    out = {f"att/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES}
+    out = {f"att/{f}": np.asarray(t[f]) for f in ATTITUDE_FAMILIES + control_families(lattice)}
     if plan.has_wake and ph == 0.0 and th != 0.0 and th in plan.thetas_w:
         out.update(_wake_nodes(gu, nform, plan))
     return out
 
 
 def _attitude_families(lattice, plan, h, th, ph):
-    """ATTITUDE_FAMILIES at h/c h, pitch th and roll ph [rad] to the ground; the unit solution and
-    its solver form (for the wake nodes)."""
+    """ATTITUDE_FAMILIES (and the control families) at h/c h, pitch th and roll ph [rad] to the
+    ground; the unit solution and its solver form (for the wake nodes)."""
     c = lattice.reference.c_ref
     ncfg = Configuration(lattice, ground_at_h_over_c(lattice, h, th, ph, plan.height_point), plan.origin, plan.rho)
     gu = unit_solution(ncfg)
@@ -336,15 +423,11 @@ def _attitude_families(lattice, plan, h, th, ph):
     dh = H_STEP * h * c
     gh = strength_derivative(gu, ground_at(ncfg, h=h * c + dh), ground_at(ncfg, h=h * c - dh), dh)
     t.update(sink_rate_tensors(gu, gh))
-    nform = solver_form(gu)
-    r = remainder(form=nform, tensors=t)
-    for integ in INTEGRATIONS:
-        for kk in ("K_F", "K_Q"):
-            t[f"{kk}_{integ}"] = r[integ][kk]
+    nform = _forms(gu, dict(t), t)
     return t, gu, nform
 
 
-def _slopes(results, att_index, sampled, family, mirrored):
+def _slopes(results, att_index, sampled, family, mirrored, parities=None):
     """{m: (d/dtheta, d/dphi)} of a family at level attitude at the attitude heights m with nodes
     too near the ground (central differences; roll mirrored on a symmetric lattice)."""
     out = {}
@@ -353,7 +436,7 @@ def _slopes(results, att_index, sampled, family, mirrored):
             continue
         val = {ax: results[("slope", int(n), ax)][f"slope/{family}"] for ax in SLOPE_AXES[:3]}
         if mirrored:
-            signs = mirror_signs(family).reshape(val["roll+"].shape)
+            signs = mirror_signs(family, parities).reshape(val["roll+"].shape)
             val["roll-"] = signs * val["roll+"]
         else:
             val["roll-"] = results[("slope", int(n), "roll-")][f"slope/{family}"]
@@ -466,6 +549,11 @@ def plan_database(lattice, h_over_c, height_point, origin=None, rho: float = 1.2
             raise ValueError(f"{label} nodes must be finite and within +-45 deg, got {np.degrees(nodes).tolist()} deg")
     symmetric = is_mirror_symmetric(lattice)
     mirrored = has_nodes and symmetric and phis[0] >= 0.0
+    if mirrored and 0 in control_parity(lattice):
+        odd = [c.name for c, p in zip(lattice.controls, control_parity(lattice)) if p == 0]
+        raise ValueError(f"control(s) {', '.join(map(repr, odd))} of this mirror-symmetric lattice are neither "
+                         "symmetric (equal gains) nor antisymmetric (opposite gains): the roll nodes cannot be "
+                         "mirrored; give roll nodes on both sides of 0 (roll_nodes_deg) or gains of one parity")
     if has_nodes and (0.0 not in thetas or 0.0 not in phis):
         raise ValueError("the attitude nodes must contain level attitude (pitch 0 and roll 0)")
     box = _attitude_box(thetas, phis, mirrored) if has_nodes else _attitude_box(th_def, ph_def, True)
@@ -559,11 +647,22 @@ def build_database(lattice, h_over_c, height_point, origin=None, rho: float = 1.
 
 
 def leading_edges(lattice) -> dict:
-    """{surface: {"edge": "rounded" or "sharp", "suction_efficiency": eta}}: what the edge
-    integration of the lattice keeps of each leading edge's suction (`vlm.forces.suction_weights`)."""
+    """{surface: {"edge": "rounded" or "sharp", "suction_efficiency": eta, "vortex_lift_strips": [n,
+    of]}}: what the edge integration of the lattice keeps of each leading edge's suction
+    (`vlm.forces.suction_weights`), and on how many of a sharp edge's strips it gives Polhamus'
+    vortex lift (those swept enough: `aerodb.tensors.vortex_lift_strips`)."""
+    from vlm.forces import _edge_strips
+
     eff = lattice.suction_efficiency or (1.0,) * len(lattice.surface_names)
-    return {name: {"edge": "sharp" if sharp else "rounded", "suction_efficiency": 0.0 if sharp else float(e)}
-            for name, sharp, e in zip(lattice.surface_names, lattice.sharp_leading_edge, eff)}
+    on = vortex_lift_strips(lattice)
+    strip_surface = lattice.surface[_edge_strips(lattice)[0]["ring"]]
+    out = {}
+    for k, (name, sharp, e) in enumerate(zip(lattice.surface_names, lattice.sharp_leading_edge, eff)):
+        d = {"edge": "sharp" if sharp else "rounded", "suction_efficiency": 0.0 if sharp else float(e)}
+        if sharp:
+            d["vortex_lift_strips"] = [int(np.sum(on[strip_surface == k])), int(np.sum(strip_surface == k))]
+        out[name] = d
+    return out
 
 
 def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 3, fit_min: float = 0.25,
@@ -575,12 +674,14 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
     thetas_w, alphas_w, betas_w = plan.thetas_w, plan.alphas_w, plan.betas_w
     origin, rho, symmetric, mirrored, box = plan.origin, plan.rho, plan.symmetric, plan.mirrored, plan.box
     hp_name, hp, margin_over_c = plan.hp_name, np.array(plan.hp), plan.margin_over_c
-    samples = {k: [results[("level", n)][f"level/{k}"] for n in range(len(hs))] for k in FAMILIES + K_NAMES}
+    controls = control_families(lattice)  # the optional families: vortex lift, controls
+    parities = control_parity(lattice)
+    samples = {k: [results[("level", n)][f"level/{k}"] for n in range(len(hs))] for k in FAMILIES + K_NAMES + controls}
     att_index, sampled = plan.att_index, plan.sampled
     dtype = np.dtype(plan.precision)
     att = {}
     if has_nodes:
-        for f in ATTITUDE_FAMILIES:
+        for f in ATTITUDE_FAMILIES + controls:
             att[f] = np.zeros((len(att_index), len(thetas), len(phis)) + samples[f][0].shape)
             for m, n in enumerate(att_index):
                 for a, th in enumerate(thetas):
@@ -590,8 +691,8 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
                         elif sampled[m, a, b]:
                             att[f][m, a, b] = results[("attitude", n, a, b)][f"att/{f}"]
             _fill_nodes(att[f], sampled, thetas, phis, np.array([samples[f][n] for n in att_index]),
-                        _slopes(results, att_index, sampled, f, mirrored),
-                        mirror_signs(f).reshape(samples[f][0].shape) if mirrored else None)
+                        _slopes(results, att_index, sampled, f, mirrored, parities),
+                        mirror_signs(f, parities).reshape(samples[f][0].shape) if mirrored else None)
             att[f] = att[f].astype(dtype)
     free = {k[5:]: v for k, v in results[("free",)].items() if k.startswith("free/")}
     if has_wake:
@@ -619,12 +720,21 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
               "i": list(LABELS_I), "i2": list(LABELS_I), "j": list(LABELS_J),
               "k": list(LABELS_J), "units_i": ("i", list(schema.UNITS_I))}
     data = {}
+    if lattice.controls:
+        coords["control"] = ("control", [c.name for c in lattice.controls],
+                             {"long_name": "control surfaces of the lattice (attribute controls)"})
     for k, v in samples.items():
         arr = np.array(v)
-        dims = {3: ("h_over_c", "i", "j"), 4: ("h_over_c", "i", "j", "k")}[arr.ndim] if not k.startswith("K_") \
-            else ("h_over_c", "i", "i2", "j")
+        if k.startswith("Kdelta_"):
+            dims = ("h_over_c", "control", "i", "i2", "j")
+        elif k == "GV":
+            dims = ("h_over_c", "i")
+        elif k.startswith(("K_", "KV_")):
+            dims = ("h_over_c", "i", "i2", "j")
+        else:
+            dims = {3: ("h_over_c", "i", "j"), 4: ("h_over_c", "i", "j", "k")}[arr.ndim]
         data[k] = _var(k, dims, arr)
-    for k in TENSORS + K_NAMES:
+    for k in TENSORS + K_NAMES + controls:
         data[k + "_inf"] = _var(k + "_inf", data[k].dims[1:], free[k])
     if has_nodes or has_wake:
         coords["h_over_c_att"] = ("h_over_c_att", plan.hs_att, {"units": "1", "long_name": "heights of the attitude "
@@ -697,6 +807,8 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
         "geometry_name": _geometry_name(lattice, name),
         "source_geometry_sha256": lattice.source_hash,
         "leading_edges": json.dumps(leading_edges(lattice)),
+        "controls": json.dumps(controls_attribute(lattice)),
+        "vortex_lift": int(has_vortex_lift(lattice)),
         "S": ref.S, "b": ref.b, "c_ref": c, "c_ref_definition": ref.c_ref_definition,
         "rho": rho,
         "tensor_origin": json.dumps(list(origin)),

@@ -32,7 +32,9 @@ P = M^T nu, first index the unit problem):
   the remainder quadratic form K of the chosen integration (backwash and
   sidewash of the images, rate terms, and for "kutta_joukowski" induced drag and
   suction; "edge", the integration a vehicle flies: the suction of its rounded leading edges,
-  none of its sharp ones: `leading_edges`), the tensors and K interpolated at the state's (theta, phi) over the
+  none of its sharp ones, which take Polhamus' vortex lift sign(GV . nu) nu nu KV instead where
+  they are swept enough: `leading_edges`; and with control deflections delta_c, nu nu sum_c delta_c
+  Kdelta_c: `loads`), the tensors and K interpolated at the state's (theta, phi) over the
   database's attitude nodes (a database without nodes says so in its
   `attitude_model` attribute and is first order through H, Hw, HNw), and the
   sink-rate and attitude-rate terms
@@ -68,7 +70,7 @@ from numba import njit, prange, types
 import frames
 
 from .errors import ContactError, EnvelopeError
-from .schema import ATTITUDE_FAMILIES, INTEGRATIONS, K_NAMES, SINK, TENSORS, WAKE_NAMES
+from .schema import ATTITUDE_FAMILIES, CONTROL_NAMES, INTEGRATIONS, K_NAMES, SINK, TENSORS, VORTEX_NAMES, WAKE_NAMES
 from .tables import HeightSpline, SplineAxis, mirror_signs
 
 #: level-row families in stacked order (Hh is derived: dH/dh of the spline)
@@ -78,13 +80,17 @@ _KEYS = ("CL", "CD", "CY", "Cx", "Cy", "Cz", "Cl", "Cm", "Cn")
 _STATUS = {1: ("h/c", ""), 2: ("theta", "deg"), 3: ("phi", "deg"), 4: ("alpha", "deg"), 5: ("beta", "deg")}
 _SLACK = 1e-9
 #: the kernels' integer argument: sel (okf, okq, acols (4), wcols (4), the level row's column ranges
-#: the model reads (3 x lo, hi)), flags (6), the coefficient counts of the mirrored node axes (phi,
+#: the model reads (4 x lo, hi), the control families' columns okcf, okcq and their count, the vortex
+#: lift's columns okvf, okvq, okg (-1: none)), flags (6), the coefficient counts of the mirrored node axes (phi,
 #: beta_w; 0: not mirrored), then the packed float-table rows, the packed int-table rows and the int
 #: tables (`Model._config`)
-_N_SEL = 16
+_N_SEL = 24
 _INT_HEAD = _N_SEL + 8
 _N_FLOAT_TABLES = 22
+#: the kernels' output row: F (3), Q (3), _KEYS (9), gamma, beta, V, alpha, clearance, F and Q of the controls
+_N_OUT = 26
 _N_INT_TABLES = 3
+_NO_DEFLECTION = np.zeros(0)
 #: fewest states worth starting the threads for
 PARALLEL_FROM = 64
 
@@ -247,9 +253,12 @@ def _att(row, o, i, j, d):  # (6, 3, 3) family contracted with a lambda vector d
 
 
 @njit(cache=True, fastmath=False)
-def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper, fq):
+def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper, fq, okc, dl, okv):
     """Force fq[0:3] and moment fq[3:6] about the tensor origin [N, N m] of the models from one
-    row (hh: dH/dh); fq[6:9] is scratch (the impulse P)."""
+    row (hh: dH/dh); fq[6:9] is scratch (the impulse P); fq[9:12] and fq[12:15] the force and
+    moment of the control deflections dl (rad, okc: (okcf, okcq, count) of the control families'
+    columns), included in fq[0:6]; okv: (okvf, okvq, okg) of the vortex lift's (-1: none), the full
+    model adding sign(GV . nu) nu nu KV."""
     o_m, o_mw, o_nw, o_mh, o_mah = off[0], off[1], off[2], off[4], off[7]
     o_h, o_hw, o_hnw, o_ha = off[8], off[9], off[10], off[11]
     if not paper:  # the full model's sink-rate tensors carry the lag of the shed wake
@@ -289,33 +298,69 @@ def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper, fq):
                     f[j] += w * row[okf + b + j]
                     q[j] += w * row[okq + b + j]
                 b += 3
+        if okv[0] >= 0:  # the sharp edges' vortex lift, on the side of their loading
+            x = 0.0
+            for i in range(6):
+                x += row[okv[2] + i] * nu[i]
+            if x != 0.0:
+                sgn = 1.0 if x > 0.0 else -1.0
+                b = 0
+                for i in range(6):
+                    for k in range(i, 6):
+                        w = sgn * nu[i] * nu[k] * (1.0 if i == k else 2.0)
+                        for j in range(3):
+                            f[j] += w * row[okv[0] + b + j]
+                            q[j] += w * row[okv[1] + b + j]
+                        b += 3
+    fc, qc = fq[9:12], fq[12:15]
+    fc[:] = 0.0
+    qc[:] = 0.0
+    if not paper:
+        for c in range(min(okc[2], dl.shape[0])):  # each control's quadratic form, per rad
+            d = dl[c]
+            if d == 0.0:
+                continue
+            b = 63 * c
+            for i in range(6):
+                for k in range(i, 6):
+                    w = d * nu[i] * nu[k] * (1.0 if i == k else 2.0)
+                    for j in range(3):
+                        fc[j] += w * row[okc[0] + b + j]
+                        qc[j] += w * row[okc[1] + b + j]
+                    b += 3
+        for j in range(3):
+            f[j] += fc[j]
+            q[j] += qc[j]
 
 
 @njit(cache=True, fastmath=False, inline="always")
 def _work_size(ncol, ncol_att, ncol_wake):
     """Scratch of one state: row, dH/dh (54), node accumulator, the node axes' weights (32), nu,
-    dlam, dlam/dt, loads."""
-    return ncol + 54 + max(ncol_att, ncol_wake) + 32 + 6 + 3 + 3 + 9
+    dlam, dlam/dt, loads (15)."""
+    return ncol + 54 + max(ncol_att, ncol_wake) + 32 + 6 + 3 + 3 + 15
 
 
 @njit(cache=True, fastmath=False)
-def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, geo, work, out):
+def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, geo, work, out, dl):
     """Loads of one state: velocity (u, v, w) [m/s] of the moment point, rates (p, q, r) [rad/s],
     ground normal (l0, l1, l2), height h [m] of the height point and its rate hdot [m/s] (used
-    when flags[4]), the moment point (ax_, ay_, az_) [m] from the tensor origin. tables: `_tables`,
-    with sel = (okf, okq, acols (4), wcols (4), level ranges (6)) of the model; flags = (paper, attitude_effect,
+    when flags[4]), the moment point (ax_, ay_, az_) [m] from the tensor origin, the control
+    deflections dl [rad] (in the database's control order; fewer: the rest at 0). tables: `_tables`,
+    with sel = (okf, okq, acols (4), wcols (4), level ranges (8), okcf, okcq, controls, okvf, okvq, okg)
+    of the model; flags = (paper, attitude_effect,
     quasi_steady, has_att, has_hdot, free-stream wake correction); geo = (c, b, S, rho_ratio, rho);
     env (a table) = (h/c low, theta low, high, phi low, high, alpha low, high, beta low, high)
     [rad], least clearance [m]; work: scratch (`_work_size`). Returns (status, info 0, info 1):
     status 0 ok, 1-5 envelope (_STATUS; info 1 the value), 6 contact (info 0: point), 7 V = 0, 8 a
     non-finite velocity, rate or normal, 9 a ground normal not of unit length (info 1: its norm),
     10 h not > 0 (inf: free air) or a non-finite sink rate, 11 a lattice point nearer the ground
-    than env[9] (info: point, clearance). out (20,): F (3) [N], Q about the point (3) [N m], the
-    coefficients of _KEYS, gamma, beta, V, alpha, clearance [m]."""
+    than env[9] (info: point, clearance). out (_N_OUT,): F (3) [N], Q about the point (3) [N m], the
+    coefficients of _KEYS, gamma, beta, V, alpha, clearance [m], F (3) and Q (3) of the controls
+    (included in the first)."""
     (lx, lcoef, ltail, acoef, atail, wt, wp, tn, pn, wcoef, wtail, wtt, wtn, wat, wbt, wan, wbn, pts_rel, r_hp_rel,
      env, off, adest, wdest, ax, _) = tables[0]
     shapes, sel, flags = tables[1], tables[2], tables[3]
-    okf, okq, acols, wcols, lranges = sel[0], sel[1], sel[2:6], sel[6:10], sel[10:16]
+    okf, okq, acols, wcols, lranges, okc, okv = sel[0], sel[1], sel[2:6], sel[6:10], sel[10:18], sel[18:21], sel[21:24]
     c, b, S, rho_ratio, rho = geo[0], geo[1], geo[2], geo[3], geo[4]
     paper, att_on, qs_flag, has_att, has_hdot, wake_on = flags[0], flags[1], flags[2], flags[3], flags[4], flags[5]
     for x in (u, v, w, p, q, r, l0, l1, l2):
@@ -365,7 +410,7 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, geo, wo
     o += nacc
     wb = work[o:o + 32]
     o += 32
-    nu, dlam, lam_dot, fq = work[o:o + 6], work[o + 6:o + 9], work[o + 9:o + 12], work[o + 12:o + 21]
+    nu, dlam, lam_dot, fq = work[o:o + 6], work[o + 6:o + 9], work[o + 9:o + 12], work[o + 12:o + 27]
     # generalised velocity at the tensor origin
     x = _cross(p, q, r, ax_, ay_, az_)
     nu[0], nu[1], nu[2], nu[3], nu[4], nu[5] = u - x[0], v - x[1], w - x[2], p, q, r
@@ -405,7 +450,7 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, geo, wo
     if qs_flag:
         hd = 0.0
         lam_dot[:] = 0.0
-    _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hd, paper, fq)
+    _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hd, paper, fq, okc, dl, okv)
     f0, f1_, f2_ = fq[0] * rho_ratio, fq[1] * rho_ratio, fq[2] * rho_ratio
     x = _cross(ax_, ay_, az_, f0, f1_, f2_)
     q0, q1, q2 = fq[3] * rho_ratio - x[0], fq[4] * rho_ratio - x[1], fq[5] * rho_ratio - x[2]
@@ -425,6 +470,10 @@ def _state(u, v, w, p, q, r, l0, l1, l2, h, hdot, ax_, ay_, az_, tables, geo, wo
     out[16] = beta
     out[17] = speed
     out[18] = alpha
+    f0, f1_, f2_ = fq[9] * rho_ratio, fq[10] * rho_ratio, fq[11] * rho_ratio
+    x = _cross(ax_, ay_, az_, f0, f1_, f2_)
+    out[20], out[21], out[22] = f0, f1_, f2_
+    out[23], out[24], out[25] = fq[12] * rho_ratio - x[0], fq[13] * rho_ratio - x[1], fq[14] * rho_ratio - x[2]
     return 0, 0.0, 0.0
 
 
@@ -475,23 +524,24 @@ def _scratch(tables):
 
 @njit(cache=True, fastmath=False)
 def _evaluate_range(states, lo, hi, about_rel, fb, ints, geo, out, status, info):
-    """States lo..hi-1 of states (n, 11): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot
-    [m/s], into their rows out (n, 20), status (n,) and info (n, 2) (`_state`)."""
+    """States lo..hi-1 of states (n, 11 + C): v (3) [m/s], omega (3) [rad/s], lambda (3), h [m], hdot
+    [m/s], the C control deflections [rad], into their rows out (n, _N_OUT), status (n,) and info
+    (n, 2) (`_state`)."""
     tables = _tables(fb, ints)
     work = _scratch(tables)
     for n in range(lo, hi):
         s = states[n]
         status[n], info[n, 0], info[n, 1] = _state(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8], s[9],
                                                    s[10], about_rel[0], about_rel[1], about_rel[2], tables, geo,
-                                                   work, out[n])
+                                                   work, out[n], s[11:])
 
 
 @njit(cache=True, fastmath=False)
 def _evaluate(states, about_rel, fb, ints, geo):
-    """Loads of every state, one after the other (no thread start-up): the rows (n, 20) of
+    """Loads of every state, one after the other (no thread start-up): the rows (n, _N_OUT) of
     `_state`, the status (n,) and info (n, 2) of each, and the first state refused (-1: none)."""
     n = states.shape[0]
-    out, status, info = np.zeros((n, 20)), np.zeros(n, dtype=np.int64), np.zeros((n, 2))
+    out, status, info = np.zeros((n, _N_OUT)), np.zeros(n, dtype=np.int64), np.zeros((n, 2))
     _evaluate_range(states, 0, n, about_rel, fb, ints, geo, out, status, info)
     for k in range(n):
         if status[k] != 0:
@@ -507,7 +557,7 @@ _CHUNK = 16
 def _evaluate_parallel(states, about_rel, fb, ints, geo):
     """`_evaluate` with the states shared among the threads, in chunks (each sets up its tables)."""
     n = states.shape[0]
-    out, status, info = np.zeros((n, 20)), np.zeros(n, dtype=np.int64), np.zeros((n, 2))
+    out, status, info = np.zeros((n, _N_OUT)), np.zeros(n, dtype=np.int64), np.zeros((n, 2))
     for c in prange((n + _CHUNK - 1) // _CHUNK):
         _evaluate_range(states, c * _CHUNK, min(n, (c + 1) * _CHUNK), about_rel, fb, ints, geo, out, status, info)
     for k in range(n):
@@ -517,17 +567,17 @@ def _evaluate_parallel(states, about_rel, fb, ints, geo):
 
 
 @njit(cache=True, fastmath=False)
-def _loads_one(v_b, omega_b, lambda_b, h, hdot, about, fb, ints, geo, out):
-    """`_state` of one state, arrays (3,) in, its row written into out (20,): the scalar path of
-    `Model.loads` (about: the moment point [m] in body axes). Returns (status, info 0, info 1);
-    status 12: a non-finite moment point."""
+def _loads_one(v_b, omega_b, lambda_b, h, hdot, about, fb, ints, geo, out, dl):
+    """`_state` of one state, arrays (3,) in, its row written into out (_N_OUT,): the scalar path of
+    `Model.loads` (about: the moment point [m] in body axes; dl: the control deflections [rad]).
+    Returns (status, info 0, info 1); status 12: a non-finite moment point."""
     tables = _tables(fb, ints)
     origin = tables[0][24]
     rx, ry, rz = about[0] - origin[0], about[1] - origin[1], about[2] - origin[2]
     if not (math.isfinite(rx) and math.isfinite(ry) and math.isfinite(rz)):
         return 12, 0.0, 0.0
     return _state(v_b[0], v_b[1], v_b[2], omega_b[0], omega_b[1], omega_b[2], lambda_b[0], lambda_b[1], lambda_b[2], h,
-                  hdot, rx, ry, rz, tables, geo, _scratch(tables), out)
+                  hdot, rx, ry, rz, tables, geo, _scratch(tables), out, dl)
 
 
 # typed: the dispatcher converts a Python int to float itself, faster than float() of each argument
@@ -539,11 +589,11 @@ def _coefficients_one(hc, alpha, beta, theta, phi, p_hat, q_hat, r_hat, fb, ints
     tables = _tables(fb, ints)
     c, b = geo[0], geo[1]
     ca, sa, cb, sb, ct = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta), math.cos(theta)
-    o = np.zeros(20)
+    o = np.zeros(_N_OUT)
     # frames.body_velocity, dimensional_rates, ground_normal
     st, i0, i1 = _state(ca * cb, sb, sa * cb, p_hat / b, q_hat / c, r_hat / b, -math.sin(theta), math.sin(phi) * ct,
                         math.cos(phi) * ct, hc * c, 0.0, 0.0, 0.0, 0.0, tables, geo,
-                        _scratch(tables), o)
+                        _scratch(tables), o, np.zeros(0))
     return st, i0, i1, o[19], o[6], o[7], o[8], o[9], o[10], o[11], o[12], o[13], o[14], o[15]
 
 
@@ -568,7 +618,8 @@ class AeroLoads:
     F_b [N] and Q_b [N m] about `about` (body axes); `gamma` flight-path angle [rad];
     `clearance` lowest lattice point's height [m]; `coefficients`: CL, CD, CY (wind axes),
     Cx, Cy, Cz, Cl, Cm, Cn (body axes, about `about`) on q = rho V^2 / 2 with V the speed of `about`,
-    S, b, c_ref of the database."""
+    S, b, c_ref of the database; F_controls, Q_controls: the part of F_b, Q_b the control
+    deflections give (zero without them)."""
 
     F_b: np.ndarray
     Q_b: np.ndarray
@@ -576,6 +627,8 @@ class AeroLoads:
     gamma: object
     clearance: object
     coefficients: dict
+    F_controls: np.ndarray = None
+    Q_controls: np.ndarray = None
 
 
 class Model:
@@ -599,21 +652,32 @@ class Model:
         env = json.loads(at["envelope"])
         self.envelope = env
         hs = ds["h_over_c"].values.astype(float)
+        # the control surfaces: their families are the full model's, per rad of deflection
+        self.controls = tuple(str(x) for x in ds["control"].values) if "control" in ds.coords else ()
+        self.control_info = json.loads(at["controls"])
+        parities = [int(self.control_info[c]["parity"]) for c in self.controls]
+        self.has_vortex_lift = "KV_F" in ds
+        vortex = VORTEX_NAMES if self.has_vortex_lift else ()
+        controls = CONTROL_NAMES if self.controls else ()
+        att_families = ATTITUDE_FAMILIES + vortex + controls
+        order = _ORDER + vortex + controls  # the vortex lift right after K_Q_edge: the edge range reads both
         # level families
         cols, slices, start = [], {}, 0
-        for name in _ORDER:
+        for name in order:
             y = _tau_fit_samples(ds, name, hs) if heights == "tau_fit" else ds[name].values
             y = _packed(name, y).reshape(hs.size, -1)
             cols.append(y)
             slices[name] = slice(start, start + y.shape[1])
             start += y.shape[1]
         free = np.concatenate([(_packed(n, ds[n + "_inf"].values[None]).reshape(-1) if n + "_inf" in ds
-                                else np.zeros(cols[k].shape[1])) for k, n in enumerate(_ORDER)])
+                                else np.zeros(cols[k].shape[1])) for k, n in enumerate(order)])
         spline = HeightSpline.build(hs, np.concatenate(cols, axis=1), free)
         self._lx, self._lcoef, self._ltail = spline.x, spline.coef, spline.tail
         self._slices = slices
         self._off = np.array([slices[n].start for n in _ORDER[:14]], dtype=np.int64)
         self._k = {i: (slices[f"K_F_{i}"].start, slices[f"K_Q_{i}"].start) for i in INTEGRATIONS}
+        self._kc = {i: ((slices[f"Kdelta_F_{i}"].start, slices[f"Kdelta_Q_{i}"].start) if controls else (0, 0))
+                    for i in INTEGRATIONS}
         # attitude nodes
         self.has_attitude = "M_att" in ds
         # the attitude and wake nodes have heights of their own (a subset of the level samples)
@@ -622,14 +686,14 @@ class Model:
             th = ds["theta"].values.astype(float)
             ph = ds["phi"].values.astype(float)
             parts = [_packed(f, ds[f + "_att"].values.reshape((-1,) + ds[f].shape[1:])).reshape(
-                hs_att.size, th.size, ph.size, -1) for f in ATTITUDE_FAMILIES]
-            signs = np.concatenate([_packed(f, mirror_signs(f).reshape((1,) + ds[f].shape[1:])).reshape(-1)
-                                    for f in ATTITUDE_FAMILIES])
+                hs_att.size, th.size, ph.size, -1) for f in att_families]
+            signs = np.concatenate([_packed(f, mirror_signs(f, parities).reshape((1,) + ds[f].shape[1:])).reshape(-1)
+                                    for f in att_families])
             # increments over level attitude at the node heights: the dense level splines carry the
             # height variation, the sparser node heights only the attitude effect
             at_level = np.searchsorted(hs, hs_att)
             level = np.concatenate([_packed(f, ds[f].values[at_level]).reshape(hs_att.size, -1)
-                                    for f in ATTITUDE_FAMILIES], axis=1)
+                                    for f in att_families], axis=1)
             data = np.concatenate(parts, axis=3) - level[:, None, None, :]
             solved = (ds["attitude_sampled"].values != 0 if "attitude_sampled" in ds
                       else np.ones(data.shape[:3], bool))
@@ -649,14 +713,15 @@ class Model:
             self._wt, self._wp = ax_t.table(), ax_p.table()
             dest, start = [], 0
             att_slices = {}
-            for f in ATTITUDE_FAMILIES:
+            for f in att_families:
                 n = slices[f].stop - slices[f].start
                 dest.append(np.arange(slices[f].start, slices[f].stop))
                 att_slices[f] = slice(start, start + n)
                 start += n
             # the loads of each integration read the tensors they use and its K; the apparent mass M, Ma
             used = [f for f in TENSORS + SINK if f != "Ma"]
-            groups = {i: used + [f"K_F_{i}", f"K_Q_{i}"] for i in INTEGRATIONS}
+            groups = {i: used + [f"K_F_{i}", f"K_Q_{i}"] + (list(vortex) if i == "edge" else []) +
+                      ([f"Kdelta_F_{i}", f"Kdelta_Q_{i}"] if controls else []) for i in INTEGRATIONS}
             groups["inertia"] = ["M", "Ma"]
             groups = {k: np.concatenate([np.arange(att_slices[f].start, att_slices[f].stop) for f in fams])
                       for k, fams in groups.items()}
@@ -768,10 +833,15 @@ class Model:
         # the level families a model reads (`_loads`): M, Mw, Nw; paper Mh..Ha; full H..Mas (H, Hw, HNw:
         # the first-order attitude effect when there are no nodes) and the integration's K
         sl = self._slices
-        ranges = ([0, sl["Nw"].stop, sl["Mh"].start, sl["Ha"].stop, 0, 0] if model == "paper" else
+        vortex = self.has_vortex_lift and integration == "edge" and model == "full"
+        ranges = ([0, sl["Nw"].stop, sl["Mh"].start, sl["Ha"].stop, 0, 0, 0, 0] if model == "paper" else
                   [0, sl["Nw"].stop, sl["H"].start, sl["Mas"].stop, sl[f"K_F_{integration}"].start,
-                   sl[f"K_Q_{integration}"].stop])
-        ints = np.concatenate([self._sel[integration], np.array(ranges, dtype=np.int64), flags.astype(np.int64),
+                   sl["GV" if vortex else f"K_Q_{integration}"].stop] +
+                  ([sl[f"Kdelta_F_{integration}"].start, sl[f"Kdelta_Q_{integration}"].stop] if self.controls
+                   else [0, 0]))
+        okc = [*self._kc[integration], len(self.controls) if model == "full" else 0]
+        okc += [sl["KV_F"].start, sl["KV_Q"].start, sl["GV"].start] if vortex else [-1, -1, -1]
+        ints = np.concatenate([self._sel[integration], np.array(ranges + okc, dtype=np.int64), flags.astype(np.int64),
                                np.array([self._phi_fold, self._beta_fold], dtype=np.int64), self._fm.reshape(-1),
                                self._im.reshape(-1), self._ib])
         cfg = (np.array([self.c, self.b, self.S, r / self.rho, r]), ints)
@@ -779,13 +849,31 @@ class Model:
             self._configs[key] = cfg
         return cfg
 
-    def _many(self, v_a, omega, lam, h, hdot, about, cfg):
-        """Kernel rows (n, 20) of n states."""
+    def deflection_vector(self, deflections, n: int | None = None) -> np.ndarray:
+        """The control deflections {name: rad (or (n,) arrays)} as the kernels take them: (C,) or
+        (n, C) in the order of `controls`, absent ones 0. ValueError for a control the database
+        does not hold or a non-finite deflection."""
+        shape = (len(self.controls),) if n is None else (n, len(self.controls))
+        out = np.zeros(shape)
+        for name, value in (deflections or {}).items():
+            if name not in self.controls:
+                raise ValueError(f"database {self.name!r} holds no control {name!r} (controls: "
+                                 f"{', '.join(self.controls) or 'none'})")
+            v = np.asarray(value, float)
+            if not np.all(np.isfinite(v)):
+                raise ValueError(f"control {name!r}: the deflection must be finite, got {value!r}")
+            out[..., self.controls.index(name)] = v
+        return out
+
+    def _many(self, v_a, omega, lam, h, hdot, about, cfg, dl=None):
+        """Kernel rows (n, _N_OUT) of n states; dl (n, C) their control deflections [rad]."""
         geo, ints = cfg
         n = v_a.shape[0]
-        states = np.empty((n, 11))
+        states = np.empty((n, 11 + (0 if dl is None else dl.shape[1])))
         states[:, 0:3], states[:, 3:6], states[:, 6:9], states[:, 9] = v_a, omega, lam, h
         states[:, 10] = 0.0 if hdot is None else hdot
+        if dl is not None:
+            states[:, 11:] = dl
         rel = about - self.origin
         if not np.all(np.isfinite(rel)):
             raise ValueError(f"the moment point must be 3 finite coordinates [m], got {about!r}")
@@ -823,7 +911,7 @@ class Model:
 
     def loads(self, v_b, omega_b, lambda_b, h, hdot=None, about=None, rho=None, model: str = "full",
               integration: str = "pressure_jump", attitude_effect: bool = True,
-              quasi_steady: bool = False, wake: str | None = None) -> AeroLoads:
+              quasi_steady: bool = False, wake: str | None = None, deflections=None) -> AeroLoads:
         """Aerodynamic force and moment of a state, SI, body axes.
 
         v_b : velocity of the point `about` [m/s], (3,) or (n, 3); omega_b : body rates [rad/s];
@@ -834,6 +922,9 @@ class Model:
         quasi_steady=True drops the sink-rate and attitude-rate terms (the frozen configuration).
         wake: "freestream" (the full model's default when the database holds the correction: the
         rigid wake along the free stream, as in steady flight) or "body_x" (the tensors' own wake).
+        deflections: {control: delta [rad]} of the database's controls (`controls`; scalars, or (n,)
+        arrays for n states): the full model adds nu nu sum_c delta_c Kdelta_c of the chosen
+        integration (first order in the deflections; the paper's model has no control families).
         Raises EnvelopeError outside the envelope, ContactError in ground contact."""
         pt = self.moment_point if about is None else np.asarray(about, float)
         cfg = self._config(model, integration, attitude_effect, quasi_steady, wake, rho, hdot is not None)
@@ -843,24 +934,25 @@ class Model:
             if v_b.shape != (3,) or om.shape != (3,) or lam.shape != (3,) or pt.shape != (3,):
                 raise ValueError("a state needs 3 velocity, 3 rate and 3 ground-normal components, and the moment "
                                  "point 3 coordinates")
-            out = np.empty(20)
+            out = np.empty(_N_OUT)
             h = float(h)
+            dl = self.deflection_vector(deflections) if deflections else _NO_DEFLECTION
             st, i0, i1 = _loads_one(v_b, om, lam, h, 0.0 if hdot is None else float(hdot), pt, self._fb, cfg[1],
-                                    cfg[0], out)
+                                    cfg[0], out, dl)
             if st:
                 self._raise(st, (i0, i1), out[19], h)
             o = out.tolist()
             return AeroLoads(out[0:3], out[3:6], pt, o[15], o[19],
                              {"CL": o[6], "CD": o[7], "CY": o[8], "Cx": o[9], "Cy": o[10], "Cz": o[11], "Cl": o[12],
-                              "Cm": o[13], "Cn": o[14]})
+                              "Cm": o[13], "Cn": o[14]}, out[20:23], out[23:26])
         v_a = np.atleast_2d(v_b)
         n = v_a.shape[0]
         om = np.broadcast_to(np.atleast_2d(np.asarray(omega_b, float)), (n, 3))
         lam = np.broadcast_to(np.atleast_2d(np.asarray(lambda_b, float)), (n, 3))
         hh = np.broadcast_to(np.atleast_1d(np.asarray(h, float)), (n,))
-        out = self._many(v_a, om, lam, hh, hdot, pt, cfg)
+        out = self._many(v_a, om, lam, hh, hdot, pt, cfg, self.deflection_vector(deflections, n) if deflections else None)
         return AeroLoads(out[:, 0:3], out[:, 3:6], pt, out[:, 15], out[:, 19],
-                         {k: out[:, 6 + m] for m, k in enumerate(_KEYS)})
+                         {k: out[:, 6 + m] for m, k in enumerate(_KEYS)}, out[:, 20:23], out[:, 23:26])
 
     def coefficients(self, h_over_c: float, alpha: float, beta: float = 0.0, theta: float | None = None,
                      phi: float = 0.0, p_hat: float = 0.0, q_hat: float = 0.0, r_hat: float = 0.0,
@@ -1132,10 +1224,13 @@ class ModelTerms:
 
 
 def _packed(name, values):
-    """A family's values (n, ...) with the symmetric K stored over i <= i2 only (n, 21, 3)."""
+    """A family's values (n, ...) with the symmetric K stored over i <= i2 only (n, 21, 3); a
+    control family's (n, C, 21, 3)."""
     values = np.asarray(values, float)
-    if name.startswith(("K_", "dK_")):
+    if name.startswith(("K_", "dK_", "KV_")):
         return values[:, _UPPER[0], _UPPER[1], :]
+    if name.startswith("Kdelta_"):  # (n, C, 6, 6, 3): per control
+        return values[:, :, _UPPER[0], _UPPER[1], :]
     return values
 
 

@@ -7,9 +7,10 @@ takes its names from here. Units are per row of the unit-problem index i
 Contents
 --------
 - The names: `SCHEMA_VERSION`, `LABELS_I`, `LABELS_J`, `UNITS_I`, `INTEGRATIONS`, `TENSORS`,
-  `DERIVED`, `SINK`, `FAMILIES`, `K_NAMES`, `ATTITUDE_FAMILIES`, `WAKE_NAMES`, `LONG_NAMES`,
+  `DERIVED`, `SINK`, `FAMILIES`, `K_NAMES`, `CONTROL_NAMES`, `VORTEX_NAMES`, `ATTITUDE_FAMILIES`, `WAKE_NAMES`, `LONG_NAMES`,
   `UNIT_SUFFIX`, `REQUIRED_ATTRS`, `RUN_ATTRS`, `DIGEST`, `ATTRS_DIGEST`.
-- `family_units(name)`, `k_attrs(name)`, `variable_attrs(name)`: a variable's CF attributes;
+- `family_units(name)`, `k_attrs(name)`, `control_attrs(name)`, `variable_attrs(name)`: a variable's CF
+  attributes;
   `required_variables(attrs)`: what a file must hold.
 
 Schema 2.0 adds to 1.0: attitude nodes with roll symmetry,
@@ -19,11 +20,19 @@ load. Schema 2.2 adds a SHA-256 digest of every attribute the model reads (every
 the Dataset and of each variable but the digests themselves: `ATTRS_DIGEST`), verified on load.
 Schema 2.3 adds the edge integration (K_F_edge, K_Q_edge and their wake corrections) and the
 attribute `leading_edges`: each surface's edge ("rounded", "sharp") and suction efficiency.
+Schema 2.4 adds the control families `CONTROL_NAMES` (each control's derivative of the solver's
+quadratic force and moment per radian, per integration, on the coordinate `control`) at every
+height, attitude node and in free air, and the attribute `controls` (each control's surface, hinge,
+span, gains and mirror parity; {} for a vehicle without controls), and for a vehicle with sharp
+leading edges swept enough for Polhamus' analogy the vortex-lift families `VORTEX_NAMES` (attribute
+`vortex_lift` 1) of the edge integration.
 """
 
 from __future__ import annotations
 
-SCHEMA_VERSION = "2.3"
+import json
+
+SCHEMA_VERSION = "2.4"
 
 LABELS_I = ("u", "v", "w", "p", "q", "r")
 LABELS_J = ("x", "y", "z")
@@ -42,7 +51,15 @@ SINK = ("Ms", "Mas")
 FAMILIES = TENSORS + tuple(DERIVED[f][0] for f in TENSORS) + SINK + tuple(DERIVED[f][1] for f in TENSORS)
 #: remainder tensors, one pair per force integration
 K_NAMES = tuple(f"{k}_{i}" for i in INTEGRATIONS for k in ("K_F", "K_Q"))
-#: what the attitude nodes hold
+#: control families, one pair per integration: d(B_F, B_Q)/d(delta) (control, i, i2, j) per rad
+#: (`aerodb.tensors.control_forms`): the steady force is nu nu (K + sum_c delta_c Kdelta_c) beside
+#: the tensor model
+CONTROL_NAMES = tuple(f"Kdelta_{k}_{i}" for i in INTEGRATIONS for k in ("F", "Q"))
+#: the sharp edges' vortex lift of the edge integration (`aerodb.tensors.vortex_lift_forms`): its
+#: force and moment forms (i, i2, j) and the sum of the leading-edge unit strengths GV (i) whose
+#: sign turns it: sign(GV . nu) nu nu KV
+VORTEX_NAMES = ("KV_F", "KV_Q", "GV")
+#: what the attitude nodes hold (and the control and vortex families, when the vehicle has them)
 ATTITUDE_FAMILIES = TENSORS + SINK + K_NAMES
 #: free-stream-wake corrections of K, one pair per integration, on (theta_w, alpha_w, beta_w) nodes at roll 0
 WAKE_NAMES = tuple(f"d{k}" for k in K_NAMES)
@@ -56,9 +73,15 @@ LONG_NAMES = {
     "Mah": "height derivative dMa/dh",
     "Ms": "sink-rate tensor: dM/dh plus the lag of the shed wake (aerodb.tensors.sink_rate_tensors)",
     "Mas": "sink-rate tensor: dMa/dh plus the moment of the shed wake's lag about the tensor origin",
+    "KV_F": "vortex lift of the sharp leading edges (edge integration): force quadratic form over (i, i2), "
+            "times sign(GV . nu)",
+    "KV_Q": "vortex lift of the sharp leading edges: moment about the tensor origin, quadratic form over (i, i2), "
+            "times sign(GV . nu)",
+    "GV": "sum of the sharp leading-edge rings' unit strengths (its sign turns the vortex lift)",
     "H": "attitude derivative dM/dlambda_k", "Hw": "attitude derivative dMw/dlambda_k",
     "HNw": "attitude derivative dNw/dlambda_k", "Ha": "attitude derivative dMa/dlambda_k",
 }
+VORTEX_UNITS = {"KV_F": "kg m-1", "KV_Q": "kg", "GV": "m (u, v, w), m2 (p, q, r)"}
 UNIT_SUFFIX = {"M": "", "Mw": " m-1", "Nw": "", "Ma": " m", "Mh": " m-1", "Mwh": " m-2", "Nwh": " m-1",
                "Mah": "", "Ms": " m-1", "Mas": "", "H": "", "Hw": " m-1", "HNw": "", "Ha": " m"}
 
@@ -67,7 +90,8 @@ REQUIRED_ATTRS = ("schema_version", "package_version", "vehicle", "geometry_name
                   "S", "b", "c_ref", "c_ref_definition", "rho", "tensor_origin", "moment_point",
                   "height_point", "height_point_coordinates", "solver_settings", "fit_degree",
                   "fit_min_h_over_c", "tau_definition", "attitude_nodes", "roll_symmetric", "envelope",
-                  "clearance_margin_over_c", "surface_names", "leading_edges", "wake_nodes", "created")
+                  "clearance_margin_over_c", "surface_names", "leading_edges", "controls", "vortex_lift",
+                  "wake_nodes", "created")
 #: attributes that change from run to run with the same inputs (provenance, not content)
 RUN_ATTRS = ("created", "package_version")
 #: name of the per-variable data digest attribute
@@ -88,8 +112,26 @@ def k_attrs(name: str) -> dict:
                          "model, quadratic form over (i, i2), symmetric", "units": "kg m-1" if kind == "K_F" else "kg"}
 
 
+def control_attrs(name: str) -> dict:
+    """units and long_name of a control family (`CONTROL_NAMES`, and its _inf and _att)."""
+    base = name.removesuffix("_inf").removesuffix("_att")
+    kind, integ = base[7], base[9:]
+    what = "force [N per (m/s)^2 per rad]" if kind == "F" else \
+        "moment about the tensor origin [N m per (m/s)^2 per rad]"
+    where = {"_inf": ", free air", "_att": ", at the attitude nodes (theta, phi)"}.get(name[len(base):], "")
+    return {"long_name": f"control derivative of the {integ} integration's quadratic {what}: d/d(delta) of the "
+                         f"solver's form at zero deflection, symmetric over (i, i2){where}",
+            "units": "kg m-1 rad-1" if kind == "F" else "kg rad-1"}
+
+
 def variable_attrs(name: str) -> dict:
     """units and long_name of a stored variable."""
+    if name.startswith("Kdelta_"):
+        return control_attrs(name)
+    for v in VORTEX_NAMES:
+        if name in (v, v + "_inf", v + "_att"):
+            where = {"_inf": ", free air", "_att": ", at the attitude nodes (theta, phi)"}.get(name[len(v):], "")
+            return {"long_name": LONG_NAMES[v] + where, "units": VORTEX_UNITS[v]}
     base, _, suffix = name.partition("_")
     if name in LONG_NAMES:
         return {"long_name": LONG_NAMES[name], "units": family_units(name)}
@@ -162,6 +204,19 @@ def required_variables(attrs) -> dict:
         for k in K_NAMES:
             req[k + "_att"] = ("h_over_c_att", "theta", "phi", "i", "i2", "j")
         req["attitude_sampled"] = ("h_over_c_att", "theta", "phi")
+    if int(attrs.get("vortex_lift", 0)):
+        for k in VORTEX_NAMES:
+            dims = ("i", "i2", "j") if k != "GV" else ("i",)
+            req[k] = ("h_over_c",) + dims
+            req[k + "_inf"] = dims
+            if int(attrs.get("attitude_nodes", 0)):
+                req[k + "_att"] = ("h_over_c_att", "theta", "phi") + dims
+    if json.loads(attrs.get("controls", "{}") or "{}"):
+        for k in CONTROL_NAMES:
+            req[k] = ("h_over_c", "control", "i", "i2", "j")
+            req[k + "_inf"] = ("control", "i", "i2", "j")
+            if int(attrs.get("attitude_nodes", 0)):
+                req[k + "_att"] = ("h_over_c_att", "theta", "phi", "control", "i", "i2", "j")
     if int(attrs.get("wake_nodes", 0)):
         for k in WAKE_NAMES:
             req[k] = ("h_over_c_att", "theta_w", "alpha_w", "beta_w", "i", "i2", "j")

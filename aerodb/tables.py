@@ -205,15 +205,23 @@ class SplineAxis:
         return int(self.first[s]), b[0] + d * (b[1] + d * (b[2] + d * b[3]))
 
 
-def mirror_signs(family: str) -> np.ndarray:
+def mirror_signs(family: str, parities=None) -> np.ndarray:
     """Signs (flattened over the family's components) that take a family at roll phi to -phi on
     a mirror-symmetric vehicle: lateral indices (v, p, r; force y; moment x, z) flip, so a
-    component keeps its sign with an even count of them (DESIGN.md, symmetry)."""
+    component keeps its sign with an even count of them (DESIGN.md, symmetry). A control family
+    (Kdelta_*, leading axis the control) also takes each control's parity (+1: the mirror image of
+    a deflection is the same deflection, an elevator; -1: its negative, an aileron or a rudder)."""
     s_i = np.array([1, -1, 1, -1, 1, -1], float)
     s_force = np.array([1, -1, 1], float)
     s_moment = np.array([-1, 1, -1], float)
-    moment = family in ("Nw", "Ma", "Mas") or family.startswith("K_Q")
+    control = family.startswith("Kdelta_")
+    moment = family in ("Nw", "Ma", "Mas", "KV_Q") or family.startswith(("K_Q", "Kdelta_Q"))
     s_j = s_moment if moment else s_force
-    if family.startswith("K_"):
+    if control:
+        k = (s_i[:, None, None] * s_i[None, :, None] * s_j[None, None, :]).reshape(-1)
+        return (np.asarray(parities, float)[:, None] * k[None, :]).reshape(-1)
+    if family == "GV":  # a sum of ring strengths per unit problem: the unit problem's sign alone
+        return s_i.copy()
+    if family.startswith("K_") or family in ("KV_F", "KV_Q"):
         return (s_i[:, None, None] * s_i[None, :, None] * s_j[None, None, :]).reshape(-1)
     return (s_i[:, None] * s_j[None, :]).reshape(-1)

@@ -35,6 +35,12 @@ Contents
 - `solver_form(unit)`, `tensor_form(tensors)`, `remainder(...)`: the solver's quadratic force and
   its remainder K against the tensor model; `wake_correction(config, alpha, beta, ...)`: the
   free-stream-wake correction dK; `model_force(tensors, k, nu)`: the full model's F and Q.
+- `unit_velocities(unit, more)`: the unit problems' local velocity at the segment midpoints (and the
+  induced velocity of more strength sets in the same pass).
+- `control_normals(lattice, control)`, `control_strengths(unit)`: a deflection's turn of the normals
+  and the strength derivatives it gives; `control_forms(unit, v_unit)`: each control's derivative of the solver's quadratic forms per
+  radian of deflection (the database's Kdelta families); `vortex_lift_forms(unit, v_unit)`: the
+  sharp edges' vortex lift (KV_F, KV_Q, GV), `vortex_lift_strips(lattice)`: the strips that have it.
 """
 
 from __future__ import annotations
@@ -288,28 +294,149 @@ def tensor_families(config: Configuration, h_step: float = 1e-2, lam_step: float
     return out
 
 
-def solver_form(unit: UnitSolution) -> dict:
+_INTEGRATION_KEYS = (("pressure_jump", "pj"), ("kutta_joukowski", "kj"), ("edge", "edge"))
+
+
+def unit_velocities(unit: UnitSolution, more=None) -> np.ndarray:
+    """(6, S, 3): the local velocity at the lattice's segment midpoints of the six unit problems,
+    induced (lattice, wake, images) plus kinematic (-e_i, -e_i x (r - r_o)). more (N, m): further
+    strength sets whose induced velocity (m, S, 3) is computed in the same pass (the geometry of
+    the Biot-Savart sums is shared): then (v_unit, v_more)."""
+    from vlm.forces import segment_midpoints
+
+    mids = segment_midpoints(unit.system.lattice)
+    rel = mids - np.asarray(unit.config.origin, float)
+    g = unit.gamma if more is None else np.concatenate([unit.gamma, more], axis=1)
+    v = unit.system.velocity(mids, g)  # every strength set in one pass
+    v_unit = v[:6]
+    for i in range(6):
+        v_unit[i] += -np.eye(3)[i] if i < 3 else -np.cross(np.eye(3)[i - 3], rel)
+    return v_unit if more is None else (v_unit, v[6:])
+
+
+def _symmetric(bil) -> dict:
+    """{integration: {"B_F", "B_Q"}} of bilinear loads (6, 6, 3) (`integrate_rings_bilinear`),
+    symmetrised over (i, i2)."""
+    out = {}
+    for name, key in _INTEGRATION_KEYS:
+        bf, bq = bil[key + "_force"], bil[key + "_moment"]
+        out[name] = {"B_F": 0.5 * (bf + bf.transpose(1, 0, 2)), "B_Q": 0.5 * (bq + bq.transpose(1, 0, 2))}
+    return out
+
+
+def solver_form(unit: UnitSolution, v_unit: np.ndarray | None = None) -> dict:
     """The solver's loads with the local velocity as symmetric quadratic forms in nu.
 
     With a rigid wake of fixed direction Gamma and the induced velocity are linear in nu, so
     each integration's force and moment about the tensor origin are exactly
     F = nu_i nu_i2 B_F[i, i2], Q = nu_i nu_i2 B_Q[i, i2]: {integration: {"B_F", "B_Q"}} (6, 6, 3).
+    v_unit: `unit_velocities(unit)` when already computed.
     """
+    from vlm.forces import integrate_rings_bilinear
+
+    v_unit = unit_velocities(unit) if v_unit is None else v_unit
+    bil = integrate_rings_bilinear(unit.system.lattice, unit.gamma, v_unit, unit.config.rho,
+                                   np.asarray(unit.config.origin, float))
+    return _symmetric(bil)
+
+
+def vortex_lift_strips(lattice) -> np.ndarray:
+    """(T,) bool over the sharp-edge strips (`vlm.forces.leading_edge_suction`): those swept at
+    least `vlm.forces.MIN_ANALOGY_SWEEP_DEG`, whose separated vortex the database's edge
+    integration gives Polhamus' lift; a sharp edge swept less keeps no suction and gains nothing
+    (separated without a vortex that stays over the wing)."""
+    from vlm.forces import MIN_ANALOGY_SWEEP_DEG, _edge_strips
+
+    return _edge_strips(lattice)[0]["sweep_deg"] >= MIN_ANALOGY_SWEEP_DEG
+
+
+def vortex_lift_forms(unit: UnitSolution, v_unit: np.ndarray | None = None) -> dict:
+    """Polhamus' vortex lift of the sharp leading edges (`vlm.forces.suction_analogy`) as the
+    database holds it: {"KV_F", "KV_Q"} (6, 6, 3) quadratic forms of the force and its moment about
+    the tensor origin with the strips' suction s_k(nu) turned onto the edge rings' normals, -s_k
+    n_k (the strips swept enough: `vortex_lift_strips`), and "GV" (6,): the sum of the
+    leading-edge rings' unit strengths. The model's vortex lift is sign(GV . nu) nu nu KV: the
+    analogy's, -sign(Gamma_k) max(s_k, 0) n_k per strip, wherever every strip's suction points
+    forward and its loading has the sign of the sum (symmetric flight of a delta; both change sign
+    together through zero lift, where the lift vanishes quadratically)."""
+    from vlm.forces import suction_forms
+
+    lat = unit.system.lattice
+    v_unit = unit_velocities(unit) if v_unit is None else v_unit
+    geo, s = suction_forms(lat, unit.gamma, v_unit, unit.config.rho)     # (6, 6, T)
+    on = vortex_lift_strips(lat)
+    s = 0.5 * (s + s.transpose(1, 0, 2))[..., on]
+    n = -geo["normal"][on]
+    r = geo["point"][on] - np.asarray(unit.config.origin, float)
+    return {"KV_F": np.einsum("ikt,tj->ikj", s, n), "KV_Q": np.einsum("ikt,tj->ikj", s, np.cross(r, n)),
+            "GV": unit.gamma[geo["ring"][on]].sum(axis=0)}
+
+
+def control_normals(lattice, control) -> np.ndarray:
+    """(N, 3): d n / d delta of the boundary-condition normals for a control (`vlm.controls`
+    `LatticeControl`) at zero deflection, gain (a x n) on its rings, zero elsewhere [per rad]."""
+    dn = np.zeros_like(lattice.normal)
+    n = lattice.normal[control.rings]
+    dn[control.rings] = control.gain[:, None] * np.cross(control.axis, n)
+    return dn
+
+
+def control_strengths(unit: UnitSolution) -> np.ndarray:
+    """(N, 6 C) d Gamma / d delta of the six unit problems for each of the lattice's C controls
+    (columns control-major), linearised at zero deflection: the deflection turns the normals n of
+    its rings by dn (`control_normals`), so A(n) Gamma = b(n) gives
+    A dGamma = b(dn) - (V_induced . dn), with V_induced the velocity Gamma induces at the
+    collocation points (lattice, wake, images): one more right-hand side of the factorisation
+    already there per control and unit problem, no new one."""
+    lat = unit.system.lattice
+    if not lat.controls:
+        return np.zeros((lat.n_rings, 0))
+    # dn is zero off the controls' rings: the velocity is needed at their collocation points only
+    rings = np.unique(np.concatenate([c.rings for c in lat.controls]))
+    pts = lat.collocation[rings]
+    v_col = unit.system.velocity(pts, unit.gamma)  # (6, R, 3)
+    rel = pts - np.asarray(unit.config.origin, float)
+    kin = np.concatenate([np.broadcast_to(np.eye(3)[:, None, :], (3,) + rel.shape),
+                          np.stack([np.cross(e, rel) for e in np.eye(3)])])  # (6, R, 3): b_i = n . kin_i
+    rhs = np.zeros((lat.n_rings, 6 * len(lat.controls)))
+    for k, c in enumerate(lat.controls):
+        dn = control_normals(lat, c)[rings]
+        rhs[rings, 6 * k:6 * k + 6] = np.einsum("knj,nj->nk", kin - v_col, dn)
+    return unit.system.solve(rhs)
+
+
+def control_forms(unit: UnitSolution, v_unit: np.ndarray | None = None, dg=None, dv=None) -> dict:
+    """Each control's derivative of the solver's quadratic forms (`solver_form`) per radian of
+    deflection at zero deflection, {integration: {"B_F", "B_Q"}} (C, 6, 6, 3) for the lattice's C
+    controls (in `lattice.controls` order): F = nu_i nu_i2 (B_F + sum_c delta_c dB_F,c)[i, i2] to
+    first order in the deflections. The loads are bilinear in the strengths and the local
+    velocity, both linear in Gamma: dB = B(dGamma, v) + B(Gamma, V(dGamma)), V the velocity the
+    strength derivative induces (`control_strengths`); the rings stay where they are (small
+    angles, as AVL), so the pressure jump keeps its undeflected load normals. Empty (C = 0) for
+    a lattice without controls. dg, dv: the strength derivatives and their induced velocity at
+    the segment midpoints when already computed (`unit_velocities(unit, dg)` gives both
+    velocities in one pass)."""
     from vlm.forces import integrate_rings_bilinear, segment_midpoints
 
     lat = unit.system.lattice
-    origin = np.asarray(unit.config.origin, float)
-    mids = segment_midpoints(lat)
-    rel = mids - origin
-    v_unit = unit.system.velocity(mids, unit.gamma)  # (6, S, 3): the six unit problems in one pass
-    for i in range(6):
-        v_unit[i] += -np.eye(3)[i] if i < 3 else -np.cross(np.eye(3)[i - 3], rel)
-    bil = integrate_rings_bilinear(lat, unit.gamma, v_unit, unit.config.rho, origin)
-    out = {}
-    for name, key in (("pressure_jump", "pj"), ("kutta_joukowski", "kj"), ("edge", "edge")):
-        bf, bq = bil[key + "_force"], bil[key + "_moment"]
-        out[name] = {"B_F": 0.5 * (bf + bf.transpose(1, 0, 2)), "B_Q": 0.5 * (bq + bq.transpose(1, 0, 2))}
-    return out
+    nc = len(lat.controls)
+    if nc == 0:
+        z = np.zeros((0, 6, 6, 3))
+        return {name: {"B_F": z, "B_Q": z} for name, _ in _INTEGRATION_KEYS}
+    v_unit = unit_velocities(unit) if v_unit is None else v_unit
+    rho, o = unit.config.rho, np.asarray(unit.config.origin, float)
+    dg = control_strengths(unit) if dg is None else dg
+    dv = unit.system.velocity(segment_midpoints(lat), dg) if dv is None else dv  # (6 C, S, 3)
+    one = integrate_rings_bilinear(lat, dg, v_unit, rho, o)     # (6 C, 6, 3): B(dGamma_(c, i), v_k)
+    out = {name: [np.array(one[key + part]).reshape(nc, 6, 6, 3) for part in ("_force", "_moment")]
+           for name, key in _INTEGRATION_KEYS}
+    for c in range(nc):
+        two = integrate_rings_bilinear(lat, unit.gamma, dv[6 * c:6 * c + 6], rho, o)  # B(Gamma_i, V(dGamma_(c, k)))
+        for name, key in _INTEGRATION_KEYS:
+            out[name][0][c] += two[key + "_force"]
+            out[name][1][c] += two[key + "_moment"]
+    return {name: {"B_F": 0.5 * (f + f.transpose(0, 2, 1, 3)), "B_Q": 0.5 * (q + q.transpose(0, 2, 1, 3))}
+            for name, (f, q) in out.items()}
 
 
 def tensor_form(tensors: dict) -> tuple[np.ndarray, np.ndarray]:

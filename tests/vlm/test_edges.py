@@ -112,7 +112,8 @@ def test_the_database_model_flies_the_edge_integration_of_its_surfaces():
     ds = build_database(lat, [0.5, 1.0, 2.0, 4.0], "trailing_edge", pitch_nodes=[0.0, rad(4.0), rad(8.0)],
                         roll_nodes=[0.0, rad(5.0)])
     assert json.loads(ds.attrs["leading_edges"]) == {"wing": {"edge": "rounded", "suction_efficiency": 0.7},
-                                                     "tail": {"edge": "sharp", "suction_efficiency": 0.0}}
+                                                     "tail": {"edge": "sharp", "suction_efficiency": 0.0,
+                                                              "vortex_lift_strips": [0, 6]}}
     model = Model.from_dataset(ds)
     worst = 0.0
     for alpha, beta, rates in ((3.0, 0.0, (0, 0, 0)), (6.0, 4.0, (0.02, -0.03, 0.02))):
