@@ -19,9 +19,12 @@ eigenproblem (A, E) (`flightsim.stability.linearise_generalised`).
 
 with lambda_b = frames.ground_normal(theta, phi) the downward vertical in body axes, g = 9.80665
 m/s^2, m = W / g; thrust T = Pi_max delta_T eta / u along x_B through the c.g. (refused for u <= 0,
-where it is unbounded); viscous drag F_v = -q S CD_f v / V; the control increments of eq. 27 on
-q S (b, c_ref) in body axes. The aerodynamics is any object with the `Aerodynamics` interface
-(the database's `DatabaseAerodynamics`, or a textbook model in the tests).
+where it is unbounded); viscous drag F_v = -q S CD_f v / V; the control increments: of the
+database's control families where the lattice has the control (`LATTICE_CONTROLS`: the elevator,
+aileron and rudder by name, at the state's height and attitude), else of eq. 27 on q S (b, c_ref)
+in body axes (``controls="paper"``: eq. 27 for all three, the paper's option). The aerodynamics is
+any object with the `Aerodynamics` interface (the database's `DatabaseAerodynamics`, or a textbook
+model in the tests).
 
 Controls u_c = (delta_e, delta_a, delta_r, delta_T): radians and throttle fraction.
 
@@ -52,6 +55,10 @@ from .vehicle import G0
 
 STATE_NAMES = ("u", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi")
 CONTROL_NAMES = ("delta_e", "delta_a", "delta_r", "delta_T")
+#: the lattice control (`vlm.controls`, by its name in the vehicle file) each deflection moves, when
+#: the database has it: eq. 27's sign conventions are the file's gains (`data/README.md`)
+LATTICE_CONTROLS = {"delta_e": "elevator", "delta_a": "aileron", "delta_r": "rudder"}
+CONTROL_MODELS = ("database", "paper")
 #: the state vector's parts by name: velocity, rates, position, Euler angles, and single entries
 V_B, OMEGA_B, R_E = slice(0, 3), slice(3, 6), slice(6, 9)
 U, V, W, P, Q, R, X_E, Y_E, Z_E, PHI, THETA, PSI = range(12)
@@ -115,7 +122,9 @@ class Aerodynamics(Protocol):
 
     # optional: clearance(h_cg, lambda_b) -> {"clearance": m, "index", "point", "surface"}, for the
     # simulation's touchdown event; apparent_mass(h_cg, lambda_b, rho) -> (6, 6) about the c.g.,
-    # for FlightModel's added_mass_inertia
+    # for FlightModel's added_mass_inertia; flown_controls {index into CONTROL_NAMES: name} and
+    # loads_with_controls(v_b, omega_b, lambda_b, h_cg, rho, deflections (3,)) -> (F, Q, F_c, Q_c)
+    # for an aerodynamics that computes those control increments itself
 
 
 @dataclass
@@ -125,18 +134,27 @@ class DatabaseAerodynamics:
     model: "full" or "paper"; attitude_effect False: lambda = lambda0 and H = 0 (the paper's
     dashed curves); integration: the full model's force integration, by default "edge": each
     surface's leading edge keeps the suction its geometry file gives it (rounded: its suction
-    efficiency of it, sharp: none; the database's `leading_edges`)."""
+    efficiency of it, sharp: none; the database's `leading_edges`). controls: "database" (the
+    full model flies each deflection of `LATTICE_CONTROLS` the database has a control family for:
+    `flown_controls`) or "paper" (none: eq. 27 for all, in `FlightModel.forces`)."""
 
     model: object
     cg: np.ndarray
     model_name: str = "full"
     attitude_effect: bool = True
     integration: str = "edge"
+    controls: str = "database"
 
     def __post_init__(self):
         self.S, self.b, self.c_ref = self.model.S, self.model.b, self.model.c
         self.cg = np.asarray(self.cg, float)
         self._hp_rel = self.model.height_point - self.cg
+        if self.controls not in CONTROL_MODELS:
+            raise ValueError(f"controls must be one of {CONTROL_MODELS}, got {self.controls!r}")
+        have = getattr(self.model, "controls", ())
+        self.flown_controls = ({k: LATTICE_CONTROLS[n] for k, n in enumerate(CONTROL_NAMES[:3])
+                                if LATTICE_CONTROLS[n] in have}
+                               if self.controls == "database" and self.model_name == "full" else {})
 
     def height_point(self, h_cg, lambda_b) -> float:
         """Height [m] of the database's height point for the c.g. at h_cg."""
@@ -159,6 +177,22 @@ class DatabaseAerodynamics:
         ld = self.model.loads(v_b, omega_b, lambda_b, h, about=self.cg, rho=rho, model=self.model_name,
                               integration=self.integration, attitude_effect=self.attitude_effect)
         return ld.F_b, ld.Q_b
+
+    def loads_with_controls(self, v_b, omega_b, lambda_b, h_cg, rho, deflections):
+        """(F, Q, F_c, Q_c): `loads` with the deflections (delta_e, delta_a, delta_r) [rad] of
+        `flown_controls` through the database's control families, F_c, Q_c their part."""
+        h = self.height_point(h_cg, lambda_b)
+        ld = self.model.loads(v_b, omega_b, lambda_b, h, about=self.cg, rho=rho, model=self.model_name,
+                              integration=self.integration, attitude_effect=self.attitude_effect,
+                              deflections={name: deflections[k] for k, name in self.flown_controls.items()})
+        return ld.F_b, ld.Q_b, ld.F_controls, ld.Q_controls
+
+    def flown(self) -> dict:
+        """What is flown, for an output's inputs: the integration, each surface's leading edge, and
+        where each control's increments come from."""
+        return {"integration": self.integration, "leading_edges": self.model.leading_edges,
+                "controls": {n: (f"database control {self.flown_controls[k]!r}" if k in self.flown_controls
+                                 else "eq. 27") for k, n in enumerate(CONTROL_NAMES[:3])}}
 
 
 class FlightRangeError(ValueError):
@@ -250,20 +284,26 @@ class FlightModel:
 
     def forces(self, x, controls):
         """(F_b, Q_b, extras): total external force [N] and moment about the c.g. [N m], body axes,
-        with extras {"aero": (F, Q) of the database model, "controls": (F, Q) of the control
-        increments, "viscous" (3,) the viscous drag CD_f, "thrust" (3,), "weight" (3,) [N], "V",
+        with extras {"aero": (F, Q) of the database model without the controls, "controls": (F, Q)
+        of the control increments (the database's for `flown_controls`, eq. 27's for the rest), "viscous" (3,) the viscous drag CD_f, "thrust" (3,), "weight" (3,) [N], "V",
         "alpha", "beta", "q_dyn"} of state x and controls."""
         s = unpack_state(x)
         v_b, om, lam, h_cg = s.v_b, s.omega_b, s.lambda_b, s.h_cg
         speed = self.check_range(v_b, om)
         de, da, dr, dt = (float(c) for c in controls)
         veh, aero, rho = self.vehicle, self.aero, self.rho
-        f_a, q_a = aero.loads(v_b, om, lam, h_cg, rho)
+        flown = getattr(aero, "flown_controls", None)
+        if flown:
+            f_a, q_a, f_l, q_l = aero.loads_with_controls(v_b, om, lam, h_cg, rho, (de, da, dr))
+            f_a, q_a = f_a - f_l, q_a - q_l
+        else:
+            f_a, q_a = aero.loads(v_b, om, lam, h_cg, rho)
+            f_l = q_l = 0.0
         qd = 0.5 * rho * speed * speed
         qs = qd * aero.S
-        dc = veh.controls.increments(de, da, dr)
-        f_c = qs * dc[0:3]
-        q_c = qs * dc[3:6] * np.array([aero.b, aero.c_ref, aero.b])
+        dc = veh.controls.increments(de, da, dr, skip=tuple(flown or ()))
+        f_c = qs * dc[0:3] + f_l
+        q_c = qs * dc[3:6] * np.array([aero.b, aero.c_ref, aero.b]) + q_l
         f_v = -qs * veh.CD_f * v_b / speed
         thrust = np.array([veh.max_power * dt * veh.efficiency / v_b[0], 0.0, 0.0])
         weight = self.mass * G0 * lam
@@ -289,12 +329,12 @@ def level_state(speed: float, h_cg: float, alpha: float, psi: float = 0.0) -> np
 
 
 def flight_model(db, model: str = "full", attitude_effect: bool = True, added_mass_inertia: bool = False,
-                 rho: float = 1.225) -> FlightModel:
+                 rho: float = 1.225, controls: str = "database") -> FlightModel:
     """The FlightModel of a vehicle database (a path, or a Dataset from `aerodb.store.load`): the
     flight data it carries (`flightsim.vehicle.vehicle_from_database`) on its `aerodb.model.Model`,
     moments about the c.g.; model "full" or "paper", attitude_effect False: H = 0 (the paper's
-    dashed curves). Refuses (ValueError, `aerodb.store.DatabaseError`) a file that is not a vehicle
-    database."""
+    dashed curves); controls "database" or "paper" (`DatabaseAerodynamics`). Refuses (ValueError,
+    `aerodb.store.DatabaseError`) a file that is not a vehicle database."""
     from aerodb import store
     from aerodb.model import Model
 
@@ -302,6 +342,6 @@ def flight_model(db, model: str = "full", attitude_effect: bool = True, added_ma
 
     ds = db if hasattr(db, "attrs") else store.load(db)
     vehicle = vehicle_from_database(ds)
-    aero = DatabaseAerodynamics(Model.from_dataset(ds), vehicle.cg, model, attitude_effect)
+    aero = DatabaseAerodynamics(Model.from_dataset(ds), vehicle.cg, model, attitude_effect, controls=controls)
     return FlightModel(vehicle, aero, rho=rho, added_mass_inertia=added_mass_inertia)
 

@@ -280,11 +280,14 @@ def _dot(a, b):
     return add(*(mul(x, y) for x, y in zip(a, b)))
 
 
-def model_program(model, vehicle, density=None, integration="edge") -> Program:
+def model_program(model, vehicle, density=None, integration="edge", flown_controls=None) -> Program:
     """The `Program` of the full model (`aerodb.model`, free-stream wake when the database has it),
     plus the control increments, viscous drag and the envelope flag of `flightsim.dynamics`:
     properties aero/wig/*. density: None for JSBSim's atmosphere, else a constant [kg/m^3];
-    integration: the force integration flown ("edge", as `flightsim.dynamics.DatabaseAerodynamics`)."""
+    integration: the force integration flown ("edge", as `flightsim.dynamics.DatabaseAerodynamics`);
+    flown_controls: {index of delta_e, delta_a, delta_r: database control} flown by the database's
+    control families (`DatabaseAerodynamics.flown_controls`; the rest by eq. 27)."""
+    flown_controls = dict(flown_controls or {})
     if not model.has_attitude:
         raise ValueError(f"database {model.name!r} has no attitude nodes: the JSBSim export writes the full "
                          "model, which interpolates them (regenerate with pitch and roll nodes)")
@@ -358,6 +361,21 @@ def model_program(model, vehicle, density=None, integration="edge") -> Program:
     kf = [[column(k_f, 3 * b + j, f"KF-{i}-{k}-{j}") for j in range(3)] for b, (i, k) in enumerate(pairs)]
     kq = [[column(k_q, 3 * b + j, f"KQ-{i}-{k}-{j}") for j in range(3)] for b, (i, k) in enumerate(pairs)]
     nn = [d(f"aero/wig/nu-nu-{i}-{k}", mul(nu[i], nu[k], value(1.0 if i == k else 2.0))) for i, k in pairs]
+    # the deflections (eq. 27's signs; JSBSim's left aileron is the negative of delta_a)
+    de = prop("fcs/elevator-pos-rad")
+    da = neg(prop("fcs/left-aileron-pos-rad"))
+    dr = prop("fcs/rudder-pos-rad")
+    # the database's control families: nu nu Kdelta_c per rad, times each flown deflection
+    kc = {}
+    for idx, cname in flown_controls.items():
+        c = model.controls.index(cname)
+        kc[idx] = [[[column(f"Kdelta_{x}_{integration}", 63 * c + 3 * b + j, f"Kdelta{x}-{cname}-{i}-{k}-{j}")
+                     for j in range(3)] for b, (i, k) in enumerate(pairs)] for x in "FQ"]
+    ctrl_o = [[d(f"aero/wig/control-{cname}-{x}{'xyz'[j]}",
+                 mul((de, da, dr)[idx], add(*(mul(nn[b], kc[idx][m][b][j]) for b in range(21)))))
+               for j in range(3)] for idx, cname in flown_controls.items() for m, x in enumerate("FQ")]
+    ctrl_f = [add(*(ctrl_o[2 * n][j] for n in range(len(flown_controls)))) for j in range(3)]
+    ctrl_q = [add(*(ctrl_o[2 * n + 1][j] for n in range(len(flown_controls)))) for j in range(3)]
 
     # the full model (aerodb.model._loads): force and moment about the tensor origin at the database's rho
     def loads(lin, sink, rate, kk, j):
@@ -365,9 +383,22 @@ def model_program(model, vehicle, density=None, integration="edge") -> Program:
                  for i in range(6)]
         return add(neg(add(*(mul(per_i[i], nu[i]) for i in range(6)))), *(mul(nn[b], kk[b][j]) for b in range(21)))
 
-    f_o = [loads(mat["Mw"], mat["Ms"], att_rate["H"], kf, j) for j in range(3)]
+    # the sharp edges' vortex lift of the edge integration: sign(GV . nu) nu nu KV
+    vort_f = vort_q = [None, None, None]
+    if integration == "edge" and model.has_vortex_lift:
+        kvf = [[column("KV_F", 3 * b + j, f"KVF-{i}-{k}-{j}") for j in range(3)] for b, (i, k) in enumerate(pairs)]
+        kvq = [[column("KV_Q", 3 * b + j, f"KVQ-{i}-{k}-{j}") for j in range(3)] for b, (i, k) in enumerate(pairs)]
+        side = d("aero/wig/vortex-side", add(*(mul(column("GV", i, f"GV-{i}"), nu[i]) for i in range(6))))
+        sgn = None if side is None else d("aero/wig/vortex-sign", fn("quotient", side, fn("max", fn("abs", side), value(1e-300))))
+        vort_f = [d(f"aero/wig/vortex-F{'xyz'[j]}", mul(sgn, add(*(mul(nn[b], kvf[b][j]) for b in range(21)))))
+                  for j in range(3)]
+        vort_q = [d(f"aero/wig/vortex-Q{'xyz'[j]}", mul(sgn, add(*(mul(nn[b], kvq[b][j]) for b in range(21)))))
+                  for j in range(3)]
+
+    f_o = [add(loads(mat["Mw"], mat["Ms"], att_rate["H"], kf, j), ctrl_f[j], vort_f[j]) for j in range(3)]
     imp = [d(f"aero/wig/P-{j}", add(*(mul(mat["M"][i][j], nu[i]) for i in range(6)))) for j in range(3)]
-    q_o = [sub(loads(mat["Nw"], mat["Mas"], att_rate["Ha"], kq, j), x) for j, x in enumerate(_cross(nu[:3], imp))]
+    q_o = [add(sub(loads(mat["Nw"], mat["Mas"], att_rate["Ha"], kq, j), x), ctrl_q[j], vort_q[j])
+           for j, x in enumerate(_cross(nu[:3], imp))]
     rho = (value(density) if density is not None
            else d("aero/wig/rho-kgm3", mul(prop("atmosphere/rho-slugs_ft3"), value(RHO_SLUG_FT3))))
     ratio = d("aero/wig/rho-ratio", mul(rho, value(1.0 / model.rho)))
@@ -378,11 +409,10 @@ def model_program(model, vehicle, density=None, integration="edge") -> Program:
     # controls (eq. 27) and viscous drag on q S of the c.g.'s speed
     speed = d("aero/wig/V-mps", fn("sqrt", _dot([u, v, w], [u, v, w])))
     qs = d("aero/wig/qS-N", mul(value(0.5 * model.S), rho, speed, speed))
-    de = prop("fcs/elevator-pos-rad")
-    da = neg(prop("fcs/left-aileron-pos-rad"))
-    dr = prop("fcs/rudder-pos-rad")
     dvec = [de, da, dr, mul(de, de), mul(da, da), mul(dr, dr)]
-    mat_c = np.asarray(vehicle.controls.matrix, float)
+    mat_c = np.array(vehicle.controls.matrix, float)
+    for idx in flown_controls:  # eq. 27 only for the deflections the database does not fly
+        mat_c[:, [idx, idx + 3]] = 0.0
     refs = (1.0, 1.0, 1.0, model.b, model.c, model.b)
     dc = [add(*(mul(value(mat_c[r, t] * refs[r]), dvec[t]) for t in range(6) if mat_c[r, t] != 0.0))
           for r in range(6)]
@@ -604,14 +634,16 @@ def export_jsbsim(db_path, out_dir, name=None, density=None) -> dict:
     name = name or model.name
     if not name.replace("_", "").replace("-", "").isalnum():
         raise ValueError(f"aircraft name {name!r}: letters, digits, '-' and '_' only (it names a folder and a file)")
-    program = model_program(model, vehicle, density=density, integration=fm.aero.integration)
+    program = model_program(model, vehicle, density=density, integration=fm.aero.integration,
+                            flown_controls=fm.aero.flown_controls)
     n_tables, n_rows = program.table_count()
     edges = ", ".join(f"{k} {v['edge']}" for k, v in model.leading_edges.items())
     header = "\n".join([
         f"JSBSim aircraft exported by wig-aero from the database {db_path.name}",
         f"  database sha256 {file_sha256(db_path)}",
         f"  vehicle {model.name}, regen key {ds.attrs.get('regen_key', '?')}",
-        f"  model: full ({fm.aero.integration} integration; leading edges {edges}), "
+        f"  model: full ({fm.aero.integration} integration; leading edges {edges}; controls "
+        + ", ".join(f"{k} {v}" for k, v in fm.aero.flown()["controls"].items()) + "), "
         f"wake {'free stream' if model.has_wake else 'body x'}; "
         f"  exact: every spline as its polynomial pieces, {n_tables} tables, {n_rows} rows",
         f"  density: {'JSBSim atmosphere' if density is None else f'{density:g} kg/m^3 constant'}",

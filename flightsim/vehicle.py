@@ -96,9 +96,13 @@ class Controls:
     max_deflection: float
     throttle: tuple[float, float]
 
-    def increments(self, de: float, da: float, dr: float) -> np.ndarray:
-        """(dCx, dCy, dCz, dCl, dCm, dCn) of the deflections [rad]."""
-        return self.matrix @ np.array([de, da, dr, de * de, da * da, dr * dr])
+    def increments(self, de: float, da: float, dr: float, skip: tuple = ()) -> np.ndarray:
+        """(dCx, dCy, dCz, dCl, dCm, dCn) of the deflections [rad]; skip: the indices (0 delta_e,
+        1 delta_a, 2 delta_r) whose terms are left out (the database flies them)."""
+        d = np.array([de, da, dr, de * de, da * da, dr * dr])
+        for k in skip:
+            d[k] = d[k + 3] = 0.0
+        return self.matrix @ d
 
 
 @dataclass(frozen=True)

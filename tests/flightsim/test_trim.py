@@ -160,14 +160,17 @@ def test_the_truly_banked_turn_balances_and_follows_the_turn_kinematics(vehicle,
 
 
 def test_the_flight_model_flies_the_edge_integration_and_the_shipped_vehicles_edges_are_sharp():
-    """The reference vehicle's file gives no edges (sharp: no suction), so its edge integration is
-    the pressure jump: the same trim to round-off either way; the database says what it flies."""
+    """The reference vehicle's file gives no edges (sharp: no suction), all swept less than 45 deg (no
+    vortex lift), so its edge integration is the pressure jump: the same trim to round-off either
+    way; the database says what it flies."""
     from conftest import DATA
     from flightsim.dynamics import flight_model
 
     fm = flight_model(DATA / "reference_vehicle.h5")
     assert fm.aero.integration == "edge"
     assert {v["edge"] for v in fm.aero.model.leading_edges.values()} == {"sharp"}
+    assert all(v["vortex_lift_strips"][0] == 0 < v["vortex_lift_strips"][1]
+               for v in fm.aero.model.leading_edges.values()) and not fm.aero.model.has_vortex_lift
     edge = trim_level(fm, 40.0, 2.0 * fm.aero.c_ref)
     fm_pj = dataclasses.replace(fm, aero=dataclasses.replace(fm.aero, integration="pressure_jump"))
     pj = trim_level(fm_pj, 40.0, 2.0 * fm.aero.c_ref)
