@@ -53,8 +53,8 @@ from aerodb.database import assemble_database, plan_database, run_task
 from aerodb.tensors import Configuration
 
 #: version of the tasks' result format (a change of what a task computes must change it)
-TASK_FORMAT = "4"  # 2: floats rounded to KEY_DIGITS; 3: linearised strength derivatives (aerodb.tensors.DERIVATIVES);
-#                   4: the edge integration's K
+TASK_FORMAT = "5"  # 2: floats rounded to KEY_DIGITS; 3: linearised strength derivatives (aerodb.tensors.DERIVATIVES);
+#                   4: the edge integration's K; 5: the control and vortex-lift families
 
 
 @dataclass
@@ -93,16 +93,24 @@ def _digest(obj) -> str:
 
 
 def lattice_key(lattice) -> str:
-    """Content key of a lattice: its ring corners, collocation points, surfaces and reference
-    (coordinates rounded to 1e-12 of the lattice's size, portable between machines)."""
+    """Content key of a lattice: its ring corners, collocation points, normals, surfaces, each
+    surface's leading edge (the edge integration's suction), its controls (rings, hinge axes,
+    gains) and reference (coordinates rounded to 1e-12 of the lattice's size, portable between
+    machines)."""
+    from aerodb.database import leading_edges
+
     h = hashlib.sha256()
     scale = float(np.max(np.abs(lattice.corners)))
     for a in (lattice.corners, lattice.collocation):
         h.update(np.ascontiguousarray(np.round(a / scale, KEY_DIGITS) + 0.0).tobytes())
     for a in (lattice.normal, lattice.surface):
         h.update(np.ascontiguousarray(np.round(a, KEY_DIGITS) + 0.0 if a.dtype.kind == "f" else a).tobytes())
-    h.update(json.dumps([lattice.surface_names, lattice.reference.as_dict(), lattice.reference_points],
-                        sort_keys=True, default=str).encode())
+    for c in lattice.controls:
+        h.update(c.name.encode())
+        for a in (c.rings, np.round(c.axis, KEY_DIGITS) + 0.0, np.round(c.gain, KEY_DIGITS) + 0.0):
+            h.update(np.ascontiguousarray(a).tobytes())
+    h.update(json.dumps([lattice.surface_names, lattice.reference.as_dict(), lattice.reference_points,
+                         leading_edges(lattice)], sort_keys=True, default=str).encode())
     return h.hexdigest()
 
 

@@ -192,3 +192,20 @@ def test_keys_do_not_see_the_last_bits_of_a_machine(tmp_path):
     ulp = dataclasses.replace(lat, corners=lat.corners * (1 + 4e-16), collocation=np.nextafter(lat.collocation, 1e9))
     moved = dataclasses.replace(lat, corners=lat.corners * (1 + 1e-9))
     assert lattice_key(ulp) == lattice_key(lat) != lattice_key(moved)
+
+
+def test_keys_see_the_leading_edge_and_the_controls():
+    """A cached task is the task of its lattice: the same grid with a sharp leading edge instead of a
+    rounded one (another edge integration), with a control added, or with its gains changed, keys
+    differently (a cache shared between them would hand back another vehicle's loads)."""
+    from pipelines.regen import lattice_key
+    from vlm import geometry_from_text
+
+    plate = ('[[surface]]\nname = "wing"\nn_chord = 4\nn_span = 4\nedge = "{edge}"\n{control}'
+             '[[surface.section]]\nleading_edge = [0.0, 0.0, 0.0]\nchord = 1.0\n'
+             '[[surface.section]]\nleading_edge = [0.0, 2.0, 0.0]\nchord = 1.0\n')
+    flap = '[[surface.control]]\nname = "flap"\nhinge = 0.7\ngains = [{g}, {g}]\n'
+    keys = {lattice_key(geometry_from_text(plate.format(edge=e, control=c), "plate.toml"))
+            for e, c in (("rounded", ""), ("sharp", ""), ("rounded", flap.format(g=1.0)),
+                         ("rounded", flap.format(g=0.5)))}
+    assert len(keys) == 4
