@@ -24,7 +24,7 @@ def _lattice():
     wake (prescribed, free with its far field, free sheets), the FMM's near field."""
     from aerodb.database import build_database
     from vlm import FlightCondition, SteadySettings, delta_wing, ground_at_h_over_c, solve_steady
-    from vlm.kernels import segment_velocity
+    from vlm.kernels import SETS_BY_PRODUCT, grid_velocity, segment_velocity
     from vlm.unsteady import Kinematics, UnsteadySettings, march
 
     import numpy as np
@@ -42,6 +42,10 @@ def _lattice():
         march(uni, kin, s)
     pts = np.random.default_rng(0).normal(size=(8, 3))
     segment_velocity(pts, pts[:4], pts[4:], np.ones(4), 1e-6)
+    # many strength sets (a database with control surfaces) go by matrix products
+    n = SETS_BY_PRODUCT
+    grid_velocity(pts, np.random.default_rng(1).normal(size=(3, 4, 3)), np.ones((n, 3, 3)), np.ones((n, 2, 4)),
+                  np.arange(3), np.arange(1, 4), 1e-6)
     try:
         from vlm.fmm import segment_velocity_fmm
 

@@ -123,6 +123,40 @@ def vehicle_derivatives(vehicle_lattice):
 VEHICLE_HEIGHTS = [0.25, 0.32, 0.4, 0.5, 0.63, 0.8, 1.0, 1.5, 2.2, 3.5, 6.0]
 
 
+#: control surfaces added to the reference vehicle's file (`vehicle_with_controls`): eq. 27's signs
+#: (the wing's and tailplane's normals point down, the fin's to starboard)
+VEHICLE_CONTROLS = {
+    "wing": 'name = "aileron"\nhinge = 0.75\nspan = [0.5, 0.95]\ngains = [-1.0, 1.0]',
+    "fin": 'name = "rudder"\nhinge = 0.7\ngains = [-1.0, -1.0]',
+    "tailplane": 'name = "elevator"\nhinge = 0.7\ngains = [1.0, 1.0]',
+}
+
+
+def vehicle_with_controls(name: str = "reference_vehicle_controls") -> str:
+    """The reference vehicle's file with an elevator on the tailplane, ailerons on the wing and a
+    rudder on the fin (VEHICLE_CONTROLS), renamed."""
+    import re
+
+    parts = (DATA / "reference_vehicle.toml").read_text().split("[[surface]]")
+    out = parts[0].replace('name = "reference_vehicle"', f'name = "{name}"', 1)
+    for p in parts[1:]:
+        surface = re.search(r'name = "(\w+)"', p).group(1)
+        out += "[[surface]]" + p.rstrip("\n") + "\n\n[[surface.control]]\n" + VEHICLE_CONTROLS[surface] + "\n\n"
+    return out
+
+
+@pytest.fixture(scope="session")
+def coarse_controls_db(tmp_path_factory):
+    """`vehicle_with_controls` as `wig regen` makes its database, coarse (4 x 6 panels per segment,
+    h/c 0.4 to 6): its path."""
+    from pipelines.regen import regen
+
+    d = tmp_path_factory.mktemp("coarse_controls")
+    (d / "vehicle.toml").write_text(vehicle_with_controls())
+    return regen(d / "vehicle.toml", d / "coarse.h5", d / "cache", n_chord=4, n_span=6,
+                 h_over_c=[0.4, 0.5, 0.63, 0.8, 1.0, 1.5, 2.2, 3.5, 6.0]).path
+
+
 @pytest.fixture(scope="session")
 def coarse_vehicle_db(tmp_path_factory):
     """The reference vehicle's database as `wig regen` makes it (the vehicle file's nodes and flight

@@ -36,14 +36,15 @@ def flight_model_of(a):
 
     a.db = vehicle_db(a)
     try:
-        return flight_model(a.db, a.model, not a.no_attitude_effect, a.added_mass_inertia)
+        return flight_model(a.db, a.model, not a.no_attitude_effect, a.added_mass_inertia, controls=a.controls)
     except (store.DatabaseError, ValueError) as exc:
         raise CommandError(str(exc)) from exc
 
 
 def _flown(fm) -> dict:
-    """What the flight model flies: its force integration and each surface's leading edge."""
-    return {"integration": fm.aero.integration, "leading_edges": fm.aero.model.leading_edges}
+    """What the flight model flies: its force integration, each surface's leading edge, and where
+    each control's increments come from (`flightsim.dynamics.DatabaseAerodynamics.flown`)."""
+    return fm.aero.flown()
 
 
 def _case_label(a) -> str:

@@ -84,7 +84,14 @@ def _lattice_and_reference(a):
     --height-at point (an unknown name refused here, before any solve)."""
     lat = lattice_of(a)
     if getattr(a, "deflect", None):
-        lat = lat.deflected(deflections(a))
+        d = deflections(a)
+        src = lat.build_args.get("source") or {}
+        limit = ((src.get("doc") or {}).get("controls") or {}).get("max_deflection_deg") if isinstance(src, dict) else None
+        for name, delta in d.items():
+            if limit is not None and abs(math.degrees(delta)) > float(limit):
+                raise CommandError(f"--deflect {name} {math.degrees(delta):g}: beyond the vehicle's limit of {limit:g} deg "
+                                   f"([controls] max_deflection_deg of {src.get('file', 'its file')})")
+        lat = lat.deflected(d)
     ref = lat.reference
     mp = point(a.moment_point)
     if mp is not None:

@@ -237,6 +237,9 @@ FLIGHT_DB = (
     opt("--added-mass-inertia", action="store_true",
         help="the fluid's apparent mass on the left-hand side (off: the paper's form)"),
     opt("--model", choices=("full", "paper"), default="full", help="force model [full]"),
+    opt("--controls", choices=("database", "paper"), default="database",
+        help="control increments: the database's control families where the vehicle has the control (elevator, "
+             "aileron, rudder), else eq. 27; paper: eq. 27 for all [database]"),
     opt("--no-attitude-effect", action="store_true", help="lambda = lambda0 and H = 0 (the paper's dashed curves)"),
     JSON,
 )

@@ -147,10 +147,14 @@ def render(result) -> str:
         return f"at h/c {hs[0]:.3g}" if len(set(hs)) == 1 else f"from h/c {max(hs):.3g} to {min(hs):.3g}"
     flown = result["flown"]
     edges = ", ".join(f"{k} {v['edge']}" + (f" (suction efficiency {v['suction_efficiency']:g})"
-                                            if v["edge"] == "rounded" else "")
+                                            if v["edge"] == "rounded" else
+                                            " (vortex lift on {} of {} strips)".format(*v["vortex_lift_strips"])
+                                            if "vortex_lift_strips" in v else "")
                       for k, v in flown["leading_edges"].items())
     lines = [f"{result['database']}: flight mechanics of {result['vehicle']}; flown: the {flown['integration']} "
-             f"integration, leading edges {edges} (a sharp edge keeps no suction)", "",
+             f"integration, leading edges {edges} (a sharp edge keeps no suction; swept 45 deg or more it has "
+             "Polhamus' vortex lift); controls: "
+             + ", ".join(f"{k} {v}" for k, v in flown.get("controls", {}).items()), "",
              "level trim reached (Fig. 10): " + "; ".join(
                  f"{h_over_c_text(h)} {reach([r for r in result['fig10'] if r['h_over_c'] == h])}"
                  for h in dict.fromkeys(r["h_over_c"] for r in result["fig10"])),

@@ -1,15 +1,27 @@
 """The text of the vehicle study (`pipelines.studies.vehicle`): Table 2, the L/D maxima, Irodov's
-criterion and the lattice convergence. Its figures: `pipelines.reports.vehicle_figures`.
+criterion, the control derivatives and the lattice convergence. Its figures: `pipelines.reports.vehicle_figures`.
 
 Contents
 --------
-- `render(result)`: the text a terminal shows.
+- `render(result)`: the text a terminal shows; `control_lines(cd)`: its control derivatives.
 """
 
 from __future__ import annotations
 
+import math
+
 from ..studies.derivatives import irodov
-from ..studies.vehicle import ALPHA_FIG_DEG, TABLE2_HEIGHTS, TABLE2_SPEED
+from ..studies.vehicle import ALPHA_FIG_DEG, CONTROL_KEYS, TABLE2_HEIGHTS, TABLE2_SPEED
+
+
+def _report_heights(rows) -> list:
+    """The heights of a control's rows the text shows: about five, lowest and h/c 1 among them."""
+    hs = [r["h_over_c"] for r in rows if not math.isinf(r["h_over_c"])]
+    if len(hs) <= 5:
+        return hs
+    pick = {hs[0], min(hs, key=lambda h: abs(h - 1.0)), min(hs, key=lambda h: abs(h - 0.5)),
+            min(hs, key=lambda h: abs(h - 2.0)), min(hs, key=lambda h: abs(h - 5.0))}
+    return sorted(pick)
 
 
 def render(result: dict) -> str:
@@ -57,9 +69,32 @@ def render(result: dict) -> str:
               f"{len(result['irodov']) - len(bad)} of {len(result['irodov'])} database heights"
               + (": fails at h/c " + ", ".join(f"{r['h_over_c']:.3g} ({r['X_h_minus_X_alpha']:+.3f})" for r in bad)
                  if bad else "")]
+    if "control_derivatives" in result:
+        lines += [""] + control_lines(result["control_derivatives"])
     if result.get("convergence"):
         lines += ["", f"lattice convergence of Table 2 (steady lattice, alpha {ALPHA_FIG_DEG:g} deg): largest change "
                       "against the finest lattice"]
         for row in result["convergence"]:
             lines.append(f"  x{row['refine']:<4g} {row['n_rings']:>5} rings: {row['largest_change_percent']:.2f}%")
     return "\n".join(lines)
+
+
+def control_lines(cd: dict) -> list[str]:
+    """The control derivatives (`pipelines.studies.vehicle.control_derivatives`) as text lines: a few
+    heights and free air per control, eq. 27's constants beside them."""
+    if not cd.get("controls"):
+        return ["controls: the vehicle's lattice has none; eq. 27's constants are flown"]
+    lines = [f"control derivatives per rad (the database's control families, level flight at the {TABLE2_SPEED:g}-m/s "
+             f"trim alpha; * at alpha {ALPHA_FIG_DEG:g} deg where it does not trim), beside eq. 27's constants",
+             f"  {'control':<10} {'h/c':>6} {'alpha':>6} " + " ".join(f"{k:>8}" for k in CONTROL_KEYS)]
+    for name, rows in cd["controls"].items():
+        shown = _report_heights(rows)
+        for r in rows:
+            if math.isinf(r["h_over_c"]) or r["h_over_c"] in shown:
+                lines.append(f"  {name:<10} {r['h_over_c']:>6.3g} {r['alpha_deg']:>5.2f}{' ' if r['trimmed'] else '*'} "
+                             + " ".join(f"{r[k]:>8.4f}" for k in CONTROL_KEYS))
+        if name in cd["eq27"]:
+            e = cd["eq27"][name]
+            lines.append(f"  {name:<10} {'eq. 27':>6} {'':>6} " + " ".join(f"{e[k]:>8.4f}" for k in CONTROL_KEYS)
+                         + f"  ({e['deflection']}, constant)")
+    return lines

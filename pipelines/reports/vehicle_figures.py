@@ -6,7 +6,8 @@ and an optional label).
 
 Contents
 --------
-- `write_all(result, out_dir, reference_dir)`: every figure of a `vehicle_report` result.
+- `write_all(result, out_dir, reference_dir)`: every figure of a `vehicle_report` result;
+  `control_derivatives(data, path)`: the control derivatives against height.
 - `three_view(ds, lattice, path)`, `fig4`, `fig5`, `fig6`, `fig7`, `fig8`, `fig9(data, path, reference_dir)`,
   `irodov(rows, path, reference_dir)`: one figure each.
 - `reference_points(reference_dir, name)`: a user's reference curves; `check_reference_dir(dir)`:
@@ -269,6 +270,33 @@ def irodov(rows, path, reference_dir):
                  "level flight; height-stable where positive.")
 
 
+def control_derivatives(data, path):
+    """Each lattice control's derivatives against height (per rad), eq. 27's constants dashed."""
+    plt = pyplot()
+    keys = ("CL", "CY", "Cl", "Cm", "Cn")
+    fig, axes = plt.subplots(1, len(keys), figsize=(15, 3.8))
+    for k, (name, rows) in enumerate(data["controls"].items()):
+        col = COLOURS[k % len(COLOURS)]
+        finite = [r for r in rows if math.isfinite(r["h_over_c"])]
+        free = [r for r in rows if not math.isfinite(r["h_over_c"])]
+        for ax, key in zip(axes, keys):
+            ax.plot([r["h_over_c"] for r in finite], [r[key] for r in finite], "o-", ms=3, color=col, label=name)
+            if free:
+                ax.axhline(free[0][key], color=col, lw=0.8, ls=":")
+            if name in data["eq27"]:
+                ax.axhline(data["eq27"][name][key], color=col, lw=1.0, ls="--")
+    for ax, key in zip(axes, keys):
+        ax.set_xscale("log")
+        ax.set_xlabel("h/c")
+        ax.set_title(f"d{key}/d(delta) [1/rad]", fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend(fontsize=7)
+    return _save(fig, path, "Control derivatives against height",
+                 "The database's control families (the lattice with the control's panels deflected, linearised), "
+                 "level flight at the 40-m/s trim alpha; dotted: free air; dashed: the paper's eq. 27 (constant "
+                 "in any situation). Moments about the c.g., body axes; CL, CY wind axes.")
+
+
 def write_all(result, out_dir, reference_dir=None) -> list[Path]:
     """Every figure of a `vehicle_report` result into out_dir (the three-view from its database)."""
     from aerodb import store
@@ -285,4 +313,6 @@ def write_all(result, out_dir, reference_dir=None) -> list[Path]:
                           ("Fig. 8", fig8, "fig8_rotary"), ("Fig. 9", fig9, "fig9_low_height")):
         paths.append(fn(data[key], out_dir / f"{name}.png", reference_dir))
     paths.append(irodov(result["irodov"], out_dir / "irodov.png", reference_dir))
+    if (result.get("control_derivatives") or {}).get("controls"):
+        paths.append(control_derivatives(result["control_derivatives"], out_dir / "control_derivatives.png"))
     return paths

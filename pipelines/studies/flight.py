@@ -142,7 +142,7 @@ def flight_report(db_path, progress=None) -> CaseResult:
     loci = parts["Fig. 13"]
     return CaseResult({"database": str(db_path), "vehicle": on.vehicle.name, "speeds": list(SPEEDS),
                        "h_measured_at": "cg",
-                       "flown": {"integration": on.aero.integration, "leading_edges": on.aero.model.leading_edges},
+                       "flown": on.aero.flown(),
                        "fig10": parts["Fig. 10"], "fig11": parts["Fig. 11"], "fig12": parts["Fig. 12"],
                        "fig13": {k: {"heights": v["heights"], "branches": v["branches"]} for k, v in loci.items()},
                        "fig14": parts["Fig. 14"], "fig15": parts["Fig. 15"],

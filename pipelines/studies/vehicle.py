@@ -16,6 +16,7 @@ Contents
   with its checks (`vehicle_checks`, `TABLE2_TOLERANCE`); its figures and text:
   `pipelines.reports.vehicle_figures`, `pipelines.reports.vehicle`.
 - `database_lattice(ds, refine)`: the lattice a database was built from.
+- `control_derivatives(ctx)`: each lattice control's derivatives against height, beside eq. 27's.
 - `model_derivatives(ctx, h, alpha, ...)`, `table2(ctx, ...)`, `irodov_curve(ctx, ...)`, `fig4`,
   `fig5`, `fig6`, `fig7`, `fig8`, `fig9(ctx, ...)`, `convergence(ctx, ...)`: the parts, on a
   `VehicleContext`.
@@ -186,6 +187,57 @@ def irodov_curve(ctx, alpha=math.radians(ALPHA_FIG_DEG)) -> list[dict]:
             rows.append({"h_over_c": float(h), "X_h_minus_X_alpha": d["X_h_minus_X_alpha"],
                          "X_h": d["Cm_h"] / d["CL_h"], "X_alpha": d["Cm_alpha"] / d["CL_alpha"]})
     return rows
+
+
+#: the coefficients of the control derivatives (body axes about the moment point; CL, CD wind axes)
+CONTROL_KEYS = ("CL", "CD", "CY", "Cl", "Cm", "Cn")
+
+
+def control_derivatives(ctx) -> dict:
+    """Each database control's derivatives per rad at every level height of the database and in
+    free air, at the level-trim alpha of TABLE2_SPEED where the vehicle trims there (else alpha
+    ALPHA_FIG_DEG, the row says which), level attitude: {"controls": {name: [rows]}, "eq27":
+    {name: {key: value}}} with eq. 27's constants for the control its deflection moves
+    (`flightsim.dynamics.LATTICE_CONTROLS`; CL = -Cz, CY = Cy at alpha 0 for the comparison). The
+    database's control families are linear in the deflection: a deflection of 1 rad gives the
+    derivative exactly."""
+    from flightsim.dynamics import CONTROL_NAMES, LATTICE_CONTROLS
+    from flightsim.vehicle import CONTROL_COEFFICIENTS
+
+    model = ctx.model
+    out = {"controls": {}, "eq27": {}}
+    if not model.controls:
+        return out
+    hs = [float(h) for h in ctx.ds["h_over_c"].values] + [math.inf]
+    alphas = {}
+    for h in hs:
+        a = _trim_alpha(ctx, h)
+        alphas[h] = (a, True) if a is not None else (math.radians(ALPHA_FIG_DEG), False)
+    speed = TABLE2_SPEED
+    qs = 0.5 * model.rho * speed * speed * model.S
+    for name in model.controls:
+        rows = []
+        for h in hs:
+            a, trimmed = alphas[h]
+            v = frames.body_velocity(speed, a)
+            lam = frames.ground_normal(a, 0.0)
+            try:
+                ld = model.loads(v, np.zeros(3), lam, h * ctx.c, integration=ctx.flight.aero.integration,
+                                 deflections={name: 1.0})
+            except (EnvelopeError, ContactError):
+                continue
+            c = frames.wind_coefficients(ld.F_controls, ld.Q_controls, a, 0.0, qs, model.b, model.c)
+            rows.append({"h_over_c": h, "alpha_deg": math.degrees(a), "trimmed": trimmed,
+                         **{k: float(c[k]) for k in CONTROL_KEYS}})
+        out["controls"][name] = rows
+    m = ctx.vehicle.controls.matrix
+    for k, dname in enumerate(CONTROL_NAMES[:3]):
+        cname = LATTICE_CONTROLS[dname]
+        if cname in model.controls:
+            col = dict(zip(CONTROL_COEFFICIENTS, m[:, k]))
+            out["eq27"][cname] = {"CL": -col["Cz"], "CD": -col["Cx"], "CY": col["Cy"], "Cl": col["Cl"],
+                                  "Cm": col["Cm"], "Cn": col["Cn"], "deflection": dname}
+    return out
 
 
 def _reachable(ctx, h):
@@ -365,7 +417,8 @@ def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = T
     steps = [("Table 2", lambda: table2(ctx, with_solver)), ("Irodov", lambda: irodov_curve(ctx)),
              ("Fig. 4", lambda: fig4(ctx, with_solver)), ("Fig. 5", lambda: fig5(ctx, with_solver)),
              ("Fig. 6", lambda: fig6(ctx, with_solver)), ("Fig. 7", lambda: fig7(ctx, with_solver)),
-             ("Fig. 8", lambda: fig8(ctx, with_solver)), ("Fig. 9", lambda: fig9(ctx, with_solver))]
+             ("Fig. 8", lambda: fig8(ctx, with_solver)), ("Fig. 9", lambda: fig9(ctx, with_solver)),
+             ("control derivatives", lambda: control_derivatives(ctx))]
     if with_convergence:
         steps.append(("lattice convergence", lambda: convergence(ctx)))
     parts = run_steps(steps, progress)
@@ -382,6 +435,7 @@ def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = T
         "table2_alpha5": {k: _table2_row(v) for k, v in t2["alpha5"].items()},
         "figures_data": {k: parts[k] for k in ("Fig. 4", "Fig. 5", "Fig. 6", "Fig. 7", "Fig. 8", "Fig. 9")},
         "convergence": parts.get("lattice convergence"),
+        "control_derivatives": parts["control derivatives"],
         "solver_solves": ctx.solves,
     }
     return CaseResult(result, vehicle_checks(result))

@@ -276,3 +276,16 @@ chord_spacing = "uniform"
                         (("flap", "95"), "not within +-90 deg")):
         r = wig("steady", "--wing", geo, "--deflect", *args)
         assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_a_deflection_beyond_the_vehicles_limit_is_refused(tmp_path, wig):
+    """A vehicle file's [controls] max_deflection_deg (25 deg) bounds --deflect: 30 deg of its
+    elevator is refused by name before any solve; 20 deg solves."""
+    from conftest import vehicle_with_controls
+
+    geo = tmp_path / "vehicle.toml"
+    geo.write_text(vehicle_with_controls())
+    common = ("steady", "--wing", geo, "--alpha", "4")
+    r = wig(*common, "--deflect", "elevator", "30")
+    assert r.returncode == 2 and "--deflect elevator 30: beyond the vehicle's limit of 25 deg" in r.stderr
+    assert wig(*common, "--deflect", "elevator", "20", "--json").returncode == 0
