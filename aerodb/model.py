@@ -290,47 +290,37 @@ def _loads(row, hh, off, okf, okq, nu, dlam, lam_dot, hdot, paper, fq, okc, dl, 
         for j in range(3):
             f[j] -= x[j]
     else:
-        b = 0
-        for i in range(6):  # K packed over i <= i2 (it is symmetric)
-            for k in range(i, 6):
-                w = nu[i] * nu[k] * (1.0 if i == k else 2.0)
-                for j in range(3):
-                    f[j] += w * row[okf + b + j]
-                    q[j] += w * row[okq + b + j]
-                b += 3
+        _add_form(row, okf, okq, nu, 1.0, f, q)
         if okv[0] >= 0:  # the sharp edges' vortex lift, on the side of their loading
             x = 0.0
             for i in range(6):
                 x += row[okv[2] + i] * nu[i]
             if x != 0.0:
-                sgn = 1.0 if x > 0.0 else -1.0
-                b = 0
-                for i in range(6):
-                    for k in range(i, 6):
-                        w = sgn * nu[i] * nu[k] * (1.0 if i == k else 2.0)
-                        for j in range(3):
-                            f[j] += w * row[okv[0] + b + j]
-                            q[j] += w * row[okv[1] + b + j]
-                        b += 3
+                _add_form(row, okv[0], okv[1], nu, 1.0 if x > 0.0 else -1.0, f, q)
     fc, qc = fq[9:12], fq[12:15]
     fc[:] = 0.0
     qc[:] = 0.0
     if not paper:
         for c in range(min(okc[2], dl.shape[0])):  # each control's quadratic form, per rad
-            d = dl[c]
-            if d == 0.0:
-                continue
-            b = 63 * c
-            for i in range(6):
-                for k in range(i, 6):
-                    w = d * nu[i] * nu[k] * (1.0 if i == k else 2.0)
-                    for j in range(3):
-                        fc[j] += w * row[okc[0] + b + j]
-                        qc[j] += w * row[okc[1] + b + j]
-                    b += 3
+            if dl[c] != 0.0:
+                _add_form(row, okc[0] + 63 * c, okc[1] + 63 * c, nu, dl[c], fc, qc)
         for j in range(3):
             f[j] += fc[j]
             q[j] += qc[j]
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _add_form(row, o_f, o_q, nu, scale, f, q):
+    """f += scale nu nu F, q += scale nu nu Q of the symmetric quadratic forms (6, 6, 3) packed over
+    i <= i2 (21 x 3 columns) at row[o_f:], row[o_q:]."""
+    b = 0
+    for i in range(6):
+        for k in range(i, 6):
+            w = scale * nu[i] * nu[k] * (1.0 if i == k else 2.0)
+            for j in range(3):
+                f[j] += w * row[o_f + b + j]
+                q[j] += w * row[o_q + b + j]
+            b += 3
 
 
 @njit(cache=True, fastmath=False, inline="always")
