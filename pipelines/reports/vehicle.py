@@ -3,7 +3,8 @@ criterion, the control derivatives and the lattice convergence. Its figures: `pi
 
 Contents
 --------
-- `render(result)`: the text a terminal shows; `control_lines(cd)`: its control derivatives.
+- `render(result)`: the text a terminal shows; `control_lines(cd)`: its control derivatives;
+  `irodov_lines(rows)`: Irodov's map at the level trims.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 import math
 
 from ..studies.derivatives import irodov
-from ..studies.vehicle import ALPHA_FIG_DEG, CONTROL_KEYS, TABLE2_HEIGHTS, TABLE2_SPEED
+from ..studies.vehicle import ALPHA_FIG_DEG, CONTROL_KEYS, IRODOV_CHECK, TABLE2_HEIGHTS, TABLE2_SPEED, irodov_judged
 
 
 def _report_heights(rows) -> list:
@@ -64,10 +65,12 @@ def render(result: dict) -> str:
             continue
         lines.append(f"  h/c {key:>6}: " + " | ".join("-" if x is None else
                                                      f"{x['LD']:5.2f} at alpha {x['alpha_deg']:4.1f} deg" for x in (v, w)))
+    if "irodov_map" in result:
+        lines += [""] + irodov_lines(result["irodov_map"])
     bad = [r for r in result["irodov"] if r["X_h_minus_X_alpha"] is not None and r["X_h_minus_X_alpha"] <= 0]
-    lines += ["", f"Irodov's criterion X_h - X_alpha > 0 (alpha {ALPHA_FIG_DEG:g} deg) at "
+    lines += [f"  the design point (alpha {ALPHA_FIG_DEG:g} deg, not judged): positive at "
               f"{len(result['irodov']) - len(bad)} of {len(result['irodov'])} database heights"
-              + (": fails at h/c " + ", ".join(f"{r['h_over_c']:.3g} ({r['X_h_minus_X_alpha']:+.3f})" for r in bad)
+              + (", negative at h/c " + ", ".join(f"{r['h_over_c']:.3g} ({r['X_h_minus_X_alpha']:+.3f})" for r in bad)
                  if bad else "")]
     if "control_derivatives" in result:
         lines += [""] + control_lines(result["control_derivatives"])
@@ -98,3 +101,37 @@ def control_lines(cd: dict) -> list[str]:
             lines.append(f"  {name:<10} {'eq. 27':>6} {'':>6} " + " ".join(f"{e[k]:>8.4f}" for k in CONTROL_KEYS)
                          + f"  ({e['deflection']}, constant)")
     return lines
+
+
+def irodov_lines(rows: list) -> list[str]:
+    """Irodov's map (`pipelines.studies.vehicle.irodov_map`) as text: the least margin the check
+    judges, where it is negative (in and above the judged range), the speeds that do not trim."""
+    lo, hi = IRODOV_CHECK["speeds"]
+    top = IRODOV_CHECK["top_h_over_c"]
+    judged = irodov_judged(rows)
+    trimmed = [r for r in rows if r.get("X_h_minus_X_alpha") is not None]
+    head = (f"Irodov's criterion X_h - X_alpha > 0 at the level trim (the margin where it flies), {lo:g} to {hi:g} "
+            f"m/s, h/c up to {top:g}: ")
+    if judged:
+        least = min(judged, key=lambda r: r["X_h_minus_X_alpha"])
+        head += (f"least {least['X_h_minus_X_alpha']:+.4f} at {least['speed']:g} m/s, h/c {least['h_over_c']:.3g}; "
+                 f"{sum(r['X_h_minus_X_alpha'] <= 0 for r in judged)} of {len(judged)} trimmed states negative")
+    else:
+        head += "no trimmed state"
+    out = [head]
+    bad = [r for r in judged if r["X_h_minus_X_alpha"] <= 0]
+    if bad:
+        out.append("  negative: " + ", ".join(f"{r['speed']:g} m/s h/c {r['h_over_c']:.3g} "
+                                             f"({r['X_h_minus_X_alpha']:+.3f})" for r in bad))
+    other = [r for r in trimmed if r not in judged]
+    bad = [r for r in other if r["X_h_minus_X_alpha"] <= 0]
+    if bad:  # far from the ground X_h is a ratio of two vanishing derivatives
+        least = min(bad, key=lambda r: r["X_h_minus_X_alpha"])
+        out.append(f"  not judged (above h/c {top:g} or below {lo:g} m/s): negative at {len(bad)} of {len(other)} "
+                   f"trimmed states, least {least['X_h_minus_X_alpha']:+.3f} at {least['speed']:g} m/s, h/c "
+                   f"{least['h_over_c']:.3g}")
+    speeds = sorted({r["speed"] for r in rows})
+    none = [v for v in speeds if not any(r["speed"] == v and "no_trim" not in r for r in rows)]
+    if none:
+        out.append("  no level trim at any height: " + ", ".join(f"{v:g} m/s" for v in none))
+    return out

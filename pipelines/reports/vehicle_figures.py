@@ -253,9 +253,41 @@ def fig9(data, path, reference_dir):
                  "the sink rate); Kornev's ELA01 data are not reproduced here: a user's CSV overlays as crosses.")
 
 
-def irodov(rows, path, reference_dir):
+def irodov(rows, path, reference_dir, trimmed=None):
+    """Irodov's margin: the map over speed and height at the level trims (`irodov_map` rows) and, beside
+    it, the alpha-5-deg curve (the design point)."""
     plt = pyplot()
-    fig, ax = plt.subplots(1, 1, figsize=(6.5, 4.0))
+    from ..studies.vehicle import IRODOV_CHECK
+
+    fig, axes = plt.subplots(1, 2 if trimmed else 1, figsize=(12.5 if trimmed else 6.5, 4.3), squeeze=False)
+    axes = axes[0]
+    if trimmed:
+        ax = axes[0]
+        ok = [r for r in trimmed if r.get("X_h_minus_X_alpha") is not None]
+        if ok:
+            x = np.array([r["speed"] for r in ok])
+            y = np.array([r["h_over_c"] for r in ok])
+            m = np.array([r["X_h_minus_X_alpha"] for r in ok])
+            lim = max(float(np.max(np.abs(m))), 1e-6)
+            sc = ax.scatter(x, y, c=m, cmap="RdBu", vmin=-lim, vmax=lim, s=60, marker="s", edgecolors="k",
+                            linewidths=0.3)
+            bad = m <= 0
+            ax.scatter(x[bad], y[bad], marker="x", color="k", s=25, label="X_h - X_alpha <= 0")
+            fig.colorbar(sc, ax=ax, label="X_h - X_alpha [chords]")
+        no = [r for r in trimmed if "no_trim" in r]
+        if no:
+            ax.scatter([r["speed"] for r in no], [r["h_over_c"] for r in no], marker=".", color="0.6", s=12,
+                       label="no level trim")
+        lo, hi = IRODOV_CHECK["speeds"]
+        ax.plot([lo, hi, hi, lo, lo], [min(r["h_over_c"] for r in trimmed), min(r["h_over_c"] for r in trimmed),
+                                       IRODOV_CHECK["top_h_over_c"], IRODOV_CHECK["top_h_over_c"],
+                                       min(r["h_over_c"] for r in trimmed)], "k--", lw=0.8, label="judged")
+        ax.set_yscale("log")
+        ax.set_xlabel("speed [m/s]")
+        ax.set_ylabel("h/c")
+        ax.set_title("at the level trim", fontsize=9)
+        ax.legend(fontsize=7, loc="upper right")
+    ax = axes[-1]
     h = [r["h_over_c"] for r in rows]
     ax.plot(h, [r["X_h_minus_X_alpha"] for r in rows], "o-", ms=3, label="X_h - X_alpha (model)")
     ax.axhline(0.0, color="k", lw=0.8)
@@ -263,11 +295,13 @@ def irodov(rows, path, reference_dir):
     ax.set_xscale("log")
     ax.set_xlabel("h/c")
     ax.set_ylabel("X_h - X_alpha [chords]")
+    ax.set_title("alpha 5 deg: the design point (not judged)", fontsize=9)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     return _save(fig, path, "Irodov's criterion of height stability",
-                 "X_alpha = Cm_alpha/CL_alpha, X_h = Cm_h/CL_h (chords forward of the moment point), alpha 5 deg, "
-                 "level flight; height-stable where positive.")
+                 "X_alpha = Cm_alpha/CL_alpha, X_h = Cm_h/CL_h (chords forward of the moment point), level flight; "
+                 "height-stable where positive. Left: at the level trim of each speed and height (the check judges "
+                 "the dashed box); right: at alpha 5 deg, the vehicle file's design point.")
 
 
 def control_derivatives(data, path):
@@ -312,7 +346,7 @@ def write_all(result, out_dir, reference_dir=None) -> list[Path]:
                           ("Fig. 6", fig6, "fig6_roll"), ("Fig. 7", fig7, "fig7_flight_path"),
                           ("Fig. 8", fig8, "fig8_rotary"), ("Fig. 9", fig9, "fig9_low_height")):
         paths.append(fn(data[key], out_dir / f"{name}.png", reference_dir))
-    paths.append(irodov(result["irodov"], out_dir / "irodov.png", reference_dir))
+    paths.append(irodov(result["irodov"], out_dir / "irodov.png", reference_dir, result.get("irodov_map")))
     if (result.get("control_derivatives") or {}).get("controls"):
         paths.append(control_derivatives(result["control_derivatives"], out_dir / "control_derivatives.png"))
     return paths

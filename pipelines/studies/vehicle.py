@@ -1,6 +1,7 @@
 """The aerodynamics report of a vehicle database (`wig report vehicle DB.h5`): the paper's Fig. 3
-(three-view), its Table 2, Irodov's criterion against height, its Figs. 4-9 for the database's
-vehicle, and the lattice convergence of Table 2.
+(three-view), its Table 2, Irodov's criterion (at the level trims over speed and height; at alpha
+5 deg against height), its Figs. 4-9 for the database's vehicle, the control derivatives, and the
+lattice convergence of Table 2.
 
 Lines are the database model (the full model: tensors, attitude nodes, free-stream wake);
 symbols are the steady lattice at the same point (pressure-jump integration, wake along the free
@@ -16,7 +17,10 @@ Contents
   with its checks (`vehicle_checks`, `TABLE2_TOLERANCE`); its figures and text:
   `pipelines.reports.vehicle_figures`, `pipelines.reports.vehicle`.
 - `database_lattice(ds, refine)`: the lattice a database was built from.
-- `control_derivatives(ctx)`: each lattice control's derivatives against height, beside eq. 27's.
+- `control_derivatives(ctx)`: each lattice control's derivatives against height, beside eq. 27's
+  (`CONTROL_KEYS`).
+- `irodov_map(ctx, speeds)`: Irodov's margin at the level trim of each speed at every database
+  height (the check: `IRODOV_SPEEDS`, `IRODOV_CHECK`, `irodov_judged(rows)`: the rows it judges).
 - `model_derivatives(ctx, h, alpha, ...)`, `table2(ctx, ...)`, `irodov_curve(ctx, ...)`, `fig4`,
   `fig5`, `fig6`, `fig7`, `fig8`, `fig9(ctx, ...)`, `convergence(ctx, ...)`: the parts, on a
   `VehicleContext`.
@@ -58,6 +62,10 @@ REFINEMENTS = (0.5, 1.0, 2.0)
 D_ALPHA, D_Q_HAT = math.radians(0.5), 0.01
 #: Table 2 in free air at the design point: CL_alpha, Cm_alpha, Cm_q against the paper's
 TABLE2_TOLERANCE = 0.10
+#: the level-trim speeds of Irodov's map [m/s], and the speeds and top height its check covers
+#: (height-stable where the vehicle flies: issue 29; below 35 m/s reported, not judged)
+IRODOV_SPEEDS = (30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0, 65.0, 70.0)
+IRODOV_CHECK = {"speeds": (35.0, 70.0), "top_h_over_c": 2.0}
 
 
 def database_lattice(ds, refine: float = 1.0):
@@ -240,6 +248,43 @@ def control_derivatives(ctx) -> dict:
     return out
 
 
+def irodov_map(ctx, speeds=IRODOV_SPEEDS) -> list[dict]:
+    """Irodov's X_h - X_alpha [chords] at the level trim of each speed [m/s] at every database
+    height: rows {"speed", "h_over_c", "alpha_deg", "delta_e_deg", "X_h_minus_X_alpha"}, or with
+    "no_trim" (the reason) where the vehicle does not trim there. The trim's alpha, level flight
+    (pitch = alpha), the derivatives of `model_derivatives`: the margin where the vehicle flies,
+    not at a chosen angle."""
+    from flightsim.trim import TrimError, trim_level
+
+    rows = []
+    for v in speeds:
+        guess = None
+        for h in ctx.ds["h_over_c"].values.astype(float)[::-1]:  # from the top: each trim starts the next
+            h = float(h)
+            row = {"speed": float(v), "h_over_c": h}
+            try:
+                t = trim_level(ctx.flight, float(v), h * ctx.c, guess=guess)
+            except (TrimError, ValueError) as exc:
+                rows.append({**row, "no_trim": str(exc)})
+                continue
+            if not t.success:
+                rows.append({**row, "no_trim": t.message})
+                continue
+            guess = t.x
+            d = model_derivatives(ctx, h, t.alpha)
+            rows.append({**row, "alpha_deg": math.degrees(t.alpha), "delta_e_deg": math.degrees(t.controls[0]),
+                         "X_h_minus_X_alpha": None if d is None else d["X_h_minus_X_alpha"]})
+    return rows
+
+
+def irodov_judged(rows) -> list[dict]:
+    """The rows of an Irodov map the check judges: trimmed, speeds within IRODOV_CHECK's, h/c up to
+    its top height."""
+    lo, hi = IRODOV_CHECK["speeds"]
+    return [r for r in rows if r.get("X_h_minus_X_alpha") is not None and lo <= r["speed"] <= hi
+            and r["h_over_c"] <= IRODOV_CHECK["top_h_over_c"] * (1 + 1e-9)]
+
+
 def _reachable(ctx, h):
     """h itself when inside the database's heights, else the lowest height (for "where reachable")."""
     return h if h >= ctx.h_min else ctx.h_min
@@ -418,7 +463,7 @@ def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = T
              ("Fig. 4", lambda: fig4(ctx, with_solver)), ("Fig. 5", lambda: fig5(ctx, with_solver)),
              ("Fig. 6", lambda: fig6(ctx, with_solver)), ("Fig. 7", lambda: fig7(ctx, with_solver)),
              ("Fig. 8", lambda: fig8(ctx, with_solver)), ("Fig. 9", lambda: fig9(ctx, with_solver)),
-             ("control derivatives", lambda: control_derivatives(ctx))]
+             ("control derivatives", lambda: control_derivatives(ctx)), ("Irodov map", lambda: irodov_map(ctx))]
     if with_convergence:
         steps.append(("lattice convergence", lambda: convergence(ctx)))
     parts = run_steps(steps, progress)
@@ -429,7 +474,7 @@ def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = T
         "table2": {k: _table2_row(v) for k, v in t2["model"].items()},
         "table2_solver": {k: _table2_row(v) for k, v in t2["solver"].items()},
         "table2_alpha_deg": t2["alpha_deg"], "table2_paper": PAPER_TABLE2, "table2_x113": X113_TABLE2,
-        "irodov": parts["Irodov"],
+        "irodov": parts["Irodov"], "irodov_map": parts["Irodov map"],
         "LD_max": parts["Fig. 4"]["LD_max"], "LD_max_kutta_joukowski": parts["Fig. 4"]["LD_max_kutta_joukowski"],
         "LD_alpha_range_deg": parts["Fig. 4"]["alpha_range_deg"],
         "table2_alpha5": {k: _table2_row(v) for k, v in t2["alpha5"].items()},
@@ -444,20 +489,30 @@ def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = T
 def vehicle_checks(result: dict) -> list[Check]:
     """Table 2 in free air at alpha 5 deg (the vehicle file's design point) against the paper's
     (CL_alpha, Cm_alpha, Cm_q per q c/(2V)) within `TABLE2_TOLERANCE`; Irodov's X_h - X_alpha > 0
-    at every database height (alpha 5 deg)."""
+    at the level trim of every speed and height `IRODOV_CHECK` covers (`irodov_map`); the alpha-5
+    curve is the design point only, shown, not judged."""
     free, paper = result["table2_alpha5"]["inf"], result["table2_paper"]["inf"]
     pairs = (("CL_alpha", "CL_alpha"), ("Cm_alpha", "Cm_alpha"), ("Cm_q_per_qc_2V", "Cm_q"))
     rel = {k: free[k] / paper[pk] - 1 for k, pk in pairs}
-    rows = [r for r in result["irodov"] if r["X_h_minus_X_alpha"] is not None]
-    least = min(rows, key=lambda r: r["X_h_minus_X_alpha"])
+    lo, hi = IRODOV_CHECK["speeds"]
+    judged = irodov_judged(result["irodov_map"])
+    name = (f"Irodov's criterion X_h - X_alpha > 0 at the level trim, {lo:g} to {hi:g} m/s, h/c up to "
+            f"{IRODOV_CHECK['top_h_over_c']:g}")
+    if judged:
+        least = min(judged, key=lambda r: r["X_h_minus_X_alpha"])
+        negative = sum(r["X_h_minus_X_alpha"] <= 0 for r in judged)
+        irodov = Check.above(name, least["X_h_minus_X_alpha"], 0.0,
+                             shown=f"least {least['X_h_minus_X_alpha']:+.4f} at {least['speed']:g} m/s, h/c "
+                                   f"{least['h_over_c']:.3g}; negative at {negative} of {len(judged)} trimmed states",
+                             why="height-stable where it flies: the height's aerodynamic centre ahead of the pitch's")
+    else:
+        irodov = Check.above(name, 0.0, 0.0, shown="no trimmed state in the range",
+                             why="height-stable where it flies: the vehicle does not trim there")
     return [Check.below("Table 2 in free air at alpha 5 deg: CL_alpha, Cm_alpha, Cm_q against the paper",
                         max(abs(v) for v in rel.values()), TABLE2_TOLERANCE, unit="%", source="the paper's Table 2",
                         shown=", ".join(f"{k} {100 * v:+.1f}%" for k, v in rel.items()),
                         why="the vehicle file's design point; Cm_q per q c/(2V)"),
-            Check.above(f"Irodov's criterion X_h - X_alpha > 0 at every database height (alpha {ALPHA_FIG_DEG:g} deg)",
-                        least["X_h_minus_X_alpha"], 0.0,
-                        shown=f"least {least['X_h_minus_X_alpha']:+.4f} at h/c {least['h_over_c']:.3g}",
-                        why="the height's aerodynamic centre ahead of the pitch's: height-stable")]
+            irodov]
 
 
 def _table2_row(d):

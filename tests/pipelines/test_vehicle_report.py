@@ -97,3 +97,28 @@ def test_the_shipped_database_is_current(tmp_path):
     assert not rep.written and rep.computed == 0
     assert copy.read_bytes() == shipped.read_bytes()
     assert shipped.stat().st_size < 2_500_000  # small enough to ship: 2.31 MB with three integrations
+
+
+def test_irodov_is_judged_at_the_level_trims(coarse_report):
+    """Irodov's check judges X_h - X_alpha at the level trim of 35 to 70 m/s at every database height
+    up to h/c 2 (the map's rows), not at alpha 5 deg: each row's alpha is that speed's trim, its margin
+    the model's derivatives there, and the verdict passes exactly when every judged margin is positive."""
+    from flightsim.trim import trim_level
+    from pipelines.studies.vehicle import IRODOV_CHECK, VehicleContext, irodov_judged, model_derivatives, vehicle_checks
+
+    db, r = coarse_report
+    ctx = VehicleContext(db, with_solver=False)
+    judged = irodov_judged(r["irodov_map"])
+    assert judged and {x["speed"] for x in judged} <= set(np.arange(35.0, 70.1, 5.0))
+    assert max(x["h_over_c"] for x in judged) <= IRODOV_CHECK["top_h_over_c"]
+    row = judged[len(judged) // 2]
+    t = trim_level(ctx.flight, row["speed"], row["h_over_c"] * ctx.c)
+    assert math.degrees(t.alpha) == pytest.approx(row["alpha_deg"], abs=1e-6)
+    assert model_derivatives(ctx, row["h_over_c"], t.alpha)["X_h_minus_X_alpha"] == \
+        pytest.approx(row["X_h_minus_X_alpha"], abs=1e-9)
+    check = next(c for c in vehicle_checks(r) if c.name.startswith("Irodov"))
+    assert check.passed == all(x["X_h_minus_X_alpha"] > 0 for x in judged)
+    assert check.measured == min(x["X_h_minus_X_alpha"] for x in judged)
+    # the alpha-5-deg curve is the design point: shown, not judged
+    assert not any("alpha 5" in c.name and "Irodov" in c.name for c in vehicle_checks(r))
+    assert "Irodov's criterion X_h - X_alpha > 0 at the level trim" in render(r)
