@@ -14,7 +14,7 @@ q-hat = q c / V.
 Contents
 --------
 - `vehicle_report(db_path, with_solver, with_convergence, progress)`: the study, a `CaseResult`
-  with its checks (`vehicle_checks`, `TABLE2_TOLERANCE`); its figures and text:
+  with its checks (`vehicle_checks`, `table2_checks`, `TABLE2_ENTRIES`, `TABLE2_TOLERANCE`); its figures and text:
   `pipelines.reports.vehicle_figures`, `pipelines.reports.vehicle`.
 - `database_lattice(ds, refine)`: the lattice a database was built from.
 - `control_derivatives(ctx)`: each lattice control's derivatives against height, beside eq. 27's
@@ -486,14 +486,41 @@ def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = T
     return CaseResult(result, vehicle_checks(result))
 
 
+#: Table 2's entries judged at each height (free air: no height derivatives)
+TABLE2_ENTRIES = {"inf": ("CL_alpha", "Cm_alpha", "Cm_q"),
+                  "1.0": ("CL_alpha", "CL_h", "Cm_alpha", "Cm_h", "Cm_q"),
+                  "0.4": ("CL_alpha", "CL_h", "Cm_alpha", "Cm_h", "Cm_q")}
+
+
+def table2_checks(result: dict) -> list[Check]:
+    """Every entry of Table 2 (`TABLE2_ENTRIES`) at the level-trim alpha of TABLE2_SPEED against the
+    paper's, within `TABLE2_TOLERANCE` of it: Cm_q under the paper's definition, per q c/V (its
+    nomenclature; the per-q-c/(2V) reading, which the vehicle file was tuned to, is shown beside
+    it because at this vehicle's 6-m length -4.20 per q c/V needs about twice its tail volume).
+    An entry the model cannot give (the state outside the database) fails with that said."""
+    out = []
+    for key, entries in TABLE2_ENTRIES.items():
+        d, paper, alpha = result["table2"].get(key), result["table2_paper"][key], result["table2_alpha_deg"].get(key)
+        where = "free air" if key == "inf" else f"h/c {key}"
+        for k in entries:
+            name = f"Table 2 at the trim alpha, {where}: {k}" + (" per q c/V" if k == "Cm_q" else "")
+            if d is None or d.get(k) is None:
+                out.append(Check.below(name, 1.0, 0.0, unit="%", source="the paper's Table 2",
+                                       shown="no model value (outside the database)", why="the state is not flown"))
+                continue
+            extra = f"; per q c/(2V) {d['Cm_q_per_qc_2V']:.3f}" if k == "Cm_q" else ""
+            out.append(Check.below(name, abs(d[k] / paper[k] - 1), TABLE2_TOLERANCE, unit="%",
+                                   source="the paper's Table 2", reference=paper[k],
+                                   shown=f"{d[k]:.4g} against {paper[k]:g} ({100 * (d[k] / paper[k] - 1):+.1f}%){extra}",
+                                   why=f"at the {TABLE2_SPEED:g}-m/s level trim, alpha {alpha:.2f} deg"))
+    return out
+
+
 def vehicle_checks(result: dict) -> list[Check]:
-    """Table 2 in free air at alpha 5 deg (the vehicle file's design point) against the paper's
-    (CL_alpha, Cm_alpha, Cm_q per q c/(2V)) within `TABLE2_TOLERANCE`; Irodov's X_h - X_alpha > 0
-    at the level trim of every speed and height `IRODOV_CHECK` covers (`irodov_map`); the alpha-5
-    curve is the design point only, shown, not judged."""
-    free, paper = result["table2_alpha5"]["inf"], result["table2_paper"]["inf"]
-    pairs = (("CL_alpha", "CL_alpha"), ("Cm_alpha", "Cm_alpha"), ("Cm_q_per_qc_2V", "Cm_q"))
-    rel = {k: free[k] / paper[pk] - 1 for k, pk in pairs}
+    """Table 2 at the level-trim alpha of TABLE2_SPEED, entry by entry (`table2_checks`), and Irodov's
+    X_h - X_alpha > 0 at the level trim of every speed and height `IRODOV_CHECK` covers
+    (`irodov_map`): judged where the vehicle flies. The alpha-5 values (the vehicle file's design
+    point) are shown, not judged."""
     lo, hi = IRODOV_CHECK["speeds"]
     judged = irodov_judged(result["irodov_map"])
     name = (f"Irodov's criterion X_h - X_alpha > 0 at the level trim, {lo:g} to {hi:g} m/s, h/c up to "
@@ -508,11 +535,7 @@ def vehicle_checks(result: dict) -> list[Check]:
     else:
         irodov = Check.above(name, 0.0, 0.0, shown="no trimmed state in the range",
                              why="height-stable where it flies: the vehicle does not trim there")
-    return [Check.below("Table 2 in free air at alpha 5 deg: CL_alpha, Cm_alpha, Cm_q against the paper",
-                        max(abs(v) for v in rel.values()), TABLE2_TOLERANCE, unit="%", source="the paper's Table 2",
-                        shown=", ".join(f"{k} {100 * v:+.1f}%" for k, v in rel.items()),
-                        why="the vehicle file's design point; Cm_q per q c/(2V)"),
-            irodov]
+    return table2_checks(result) + [irodov]
 
 
 def _table2_row(d):

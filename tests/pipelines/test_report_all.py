@@ -102,8 +102,9 @@ def _chromium():
     return None
 
 
-#: the summary's checks that the shipped reference vehicle fails (what it measures is the report's point)
-VEHICLE_FAILS = ("Irodov's criterion X_h - X_alpha > 0 at the level trim",)
+#: the summary's checks of the vehicle where it flies, which the shipped reference vehicle partly fails
+#: (what they measure is the report's point)
+VEHICLE_CHECKS = ("Irodov's criterion X_h - X_alpha > 0 at the level trim", "Table 2 at the trim alpha")
 
 
 @pytest.fixture(scope="module")
@@ -153,12 +154,14 @@ def test_the_coarse_report_in_headless_chromium(coarse_report):
     assert rows and all(n > 0 for n in rows)
     assert len(marks) == len(rep["summary"]) > 0
     assert marks == ["pass" if c["passed"] else "fail" for c in rep["summary"]]
-    # every check passes but the vehicle's height stability where it flies, which the reference vehicle of
-    # this version fails (issue 29 changes the vehicle): that one must show its measurement, not pass
-    known = [c for c in rep["summary"] if c["name"].startswith(VEHICLE_FAILS)]
-    assert len(known) == 1 and not known[0]["passed"] and "negative at" in known[0]["measured_text"]
-    assert all(c["passed"] for c in rep["summary"] if c not in known), \
-        [c["name"] for c in rep["summary"] if not c["passed"] and c not in known]
+    # every check passes but the vehicle's, judged where it flies (Table 2 at the trim alpha, Irodov at the
+    # level trims), some of which the reference vehicle of this version fails (issue 29 changes the
+    # vehicle): those show their measurement
+    vehicle = [c for c in rep["summary"] if c["name"].startswith(VEHICLE_CHECKS)]
+    assert len(vehicle) == 14 and all(c["measured_text"] for c in vehicle)
+    assert not next(c for c in vehicle if c["name"].startswith("Irodov"))["passed"]
+    assert all(c["passed"] for c in rep["summary"] if c not in vehicle), \
+        [c["name"] for c in rep["summary"] if not c["passed"] and c not in vehicle]
     assert not errors, errors
     assert (ARTEFACTS / "report_coarse.png").stat().st_size > 50_000
 

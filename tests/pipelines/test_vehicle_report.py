@@ -122,3 +122,22 @@ def test_irodov_is_judged_at_the_level_trims(coarse_report):
     # the alpha-5-deg curve is the design point: shown, not judged
     assert not any("alpha 5" in c.name and "Irodov" in c.name for c in vehicle_checks(r))
     assert "Irodov's criterion X_h - X_alpha > 0 at the level trim" in render(r)
+
+
+def test_table2_is_judged_entry_by_entry_at_the_trim_alpha(coarse_report):
+    """Thirteen checks: CL_alpha, Cm_alpha, Cm_q in free air and the five entries at h/c 1 and 0.4, each
+    the model at the 40-m/s trim alpha against the paper within 10%, Cm_q per q c/V (the paper's
+    nomenclature) with the per-q-c/(2V) reading shown beside it; a verdict is the criterion applied to
+    the measured value, whatever today's vehicle gives."""
+    from pipelines.studies.vehicle import TABLE2_TOLERANCE, table2_checks
+
+    _, r = coarse_report
+    checks = table2_checks(r)
+    assert len(checks) == 13
+    for c in checks:
+        key = "inf" if "free air" in c.name else c.name.split("h/c ")[1].split(":")[0]
+        entry = c.name.split(": ")[1].split(" ")[0]
+        ours, paper = r["table2"][key][entry], r["table2_paper"][key][entry]
+        assert c.measured == pytest.approx(abs(ours / paper - 1)) and c.passed == (c.measured < TABLE2_TOLERANCE)
+        if entry == "Cm_q":
+            assert "per q c/V" in c.name and f"{r['table2'][key]['Cm_q_per_qc_2V']:.3f}" in c.measured_text
