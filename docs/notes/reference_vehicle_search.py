@@ -1,7 +1,7 @@
 """The reference vehicle's design search of issue 29, as run on 2026-12-24 (notes:
 docs/notes/reference-vehicle-search.md): the shipped file with an elevator, ailerons and a rudder
 (`tests/conftest.py`'s `vehicle_with_controls`), rounded edges, wing incidence and NACA camber,
-a tailplane mean line and span and the c.g. as variables; each candidate regenerated at 4 x 6 panels
+a tailplane mean line, span and height, the wing's dihedral and the c.g. as variables; each candidate regenerated at 4 x 6 panels
 per segment (about 5 s) and judged by issue 29's criteria (`evaluate`, `penalty`); a greedy search
 of two variables a step.
 
@@ -24,7 +24,7 @@ spec = importlib.util.spec_from_file_location("cft", ROOT / "tests" / "conftest.
 cft = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(cft)
 
-BASE = dict(i_r=-3.5, i_t=-0.6, camber="0000", i_h=0.0, cg_x=-1.813, eta=1.0, hinge_e=0.7, tail_b=2.11)
+BASE = dict(i_r=-3.5, i_t=-0.6, camber="0000", i_h=0.0, cg_x=-1.813, eta=1.0, hinge_e=0.7, tail_b=2.11, tail_z=-3.2, dihedral=-2.8)
 
 def vehicle_text(p):
     t = cft.vehicle_with_controls("reference_vehicle")
@@ -49,6 +49,7 @@ def vehicle_text(p):
     t = parts[0] + 'name = "tailplane"' + tail
     t = t.replace('name = "elevator"\nhinge = 0.7', f'name = "elevator"\nhinge = {p["hinge_e"]}')
     t = t.replace("leading_edge = [-5.18925, 2.11, -3.2]", f"leading_edge = [-5.18925, {p['tail_b']}, -3.2]")
+    t = t.replace("-3.2]", f"{p['tail_z']}]").replace("dihedral_deg = -2.8", f"dihedral_deg = {p['dihedral']}")
     return t
 
 def evaluate(p, n_chord=4, n_span=6, full=True, quiet=True):
@@ -126,7 +127,7 @@ def penalty(r):
     band("irodov", r["irodov_least"][0], 0.01, 10.0, 0.02)
     return sum(pen.values()), pen
 
-STEPS = {"i_r": 1.0, "i_t": 1.0, "cam_m": 1, "i_h": 1.0, "cg_x": 0.05, "tail_b": 0.3, "eta": 0.05}
+STEPS = {"i_r": 0.7, "i_t": 0.7, "cam_m": 1, "i_h": 0.5, "cg_x": 0.03, "tail_b": 0.3, "tail_z": 0.4, "dihedral": 1.5}
 def to_params(x):
     p = dict(BASE)
     p.update({k: round(v, 4) for k, v in x.items() if k not in ("cam_m",)})
