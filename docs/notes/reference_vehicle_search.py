@@ -5,7 +5,8 @@ a tailplane mean line, span and height, the wing's dihedral and the c.g. as vari
 per segment (about 5 s) and judged by issue 29's criteria (`evaluate`, `penalty`); a greedy search
 of two variables a step.
 
-Run: python docs/notes/reference_vehicle_search.py START_JSON SEED ITERATIONS [STEP_SCALE]
+Run: [NC=8 NS=12] python docs/notes/reference_vehicle_search.py START_JSON SEED ITERATIONS [STEP_SCALE]
+(NC, NS: the panel counts of every segment; default 4 x 6)
 """
 import importlib.util
 import json
@@ -137,8 +138,12 @@ def to_params(x):
 
 
 def main():
+    import os
+
+    counts = dict(n_chord=int(os.environ.get("NC", 4)), n_span=int(os.environ.get("NS", 6)))
     x = json.loads(sys.argv[1])
-    best_r = evaluate(to_params(x)); best, bp = penalty(best_r)
+    best_r = evaluate(to_params(x), **counts)
+    best, bp = penalty(best_r)
     print("start", best, bp, flush=True)
     random.seed(int(sys.argv[2]) if len(sys.argv) > 2 else 0)
     scale = float(sys.argv[4]) if len(sys.argv) > 4 else 1.0
@@ -150,7 +155,7 @@ def main():
             if k == "cam_m":
                 y[k] = min(6, max(0, y[k]))
         try:
-            r = evaluate(to_params(y))
+            r = evaluate(to_params(y), **counts)
         except Exception as exc:
             print("error", y, exc, flush=True); continue
         pen, pp = penalty(r)
