@@ -651,11 +651,11 @@ def leading_edges(lattice) -> dict:
     of]}}: what the edge integration of the lattice keeps of each leading edge's suction
     (`vlm.forces.suction_weights`), and on how many of a sharp edge's strips it gives Polhamus'
     vortex lift (those swept enough: `aerodb.tensors.vortex_lift_strips`)."""
-    from vlm.forces import _edge_strips
+    from vlm.forces import edge_strips
 
     eff = lattice.suction_efficiency or (1.0,) * len(lattice.surface_names)
     on = vortex_lift_strips(lattice)
-    strip_surface = lattice.surface[_edge_strips(lattice)[0]["ring"]]
+    strip_surface = lattice.surface[edge_strips(lattice)[0]["ring"]]
     out = {}
     for k, (name, sharp, e) in enumerate(zip(lattice.surface_names, lattice.sharp_leading_edge, eff)):
         d = {"edge": "sharp" if sharp else "rounded", "suction_efficiency": 0.0 if sharp else float(e)}

@@ -345,9 +345,9 @@ def vortex_lift_strips(lattice) -> np.ndarray:
     least `vlm.forces.MIN_ANALOGY_SWEEP_DEG`, whose separated vortex the database's edge
     integration gives Polhamus' lift; a sharp edge swept less keeps no suction and gains nothing
     (separated without a vortex that stays over the wing)."""
-    from vlm.forces import MIN_ANALOGY_SWEEP_DEG, _edge_strips
+    from vlm.forces import MIN_ANALOGY_SWEEP_DEG, edge_strips
 
-    return _edge_strips(lattice)[0]["sweep_deg"] >= MIN_ANALOGY_SWEEP_DEG
+    return edge_strips(lattice)[0]["sweep_deg"] >= MIN_ANALOGY_SWEEP_DEG
 
 
 def vortex_lift_forms(unit: UnitSolution, v_unit: np.ndarray | None = None) -> dict:

@@ -27,7 +27,8 @@ Contents
   `integrate_edge(...)`: the edge integration; `suction_weights(lattice)`: its per-ring weights.
 - `leading_edge_suction(lattice, gamma, seg_velocity, rho)`: the in-plane force of
   each strip along the normal of its sharp leading edge (Lamar's suction distribution);
-  `suction_forms(...)`: the same for every pair of strength sets and velocity fields.
+  `suction_forms(...)`: the same for every pair of strength sets and velocity fields;
+  `edge_strips(lattice)`: the sharp edges' strips and the map from ring forces to their suction.
 - `suction_analogy(lattice, gamma, seg_velocity, rho, moment_point)`: Polhamus'
   leading-edge-separated loads: the suction rotated onto the wing's normal.
 - `coefficients(loads, ...)` (wind axes from `frames`).
@@ -287,11 +288,11 @@ def leading_edge_suction(lattice, gamma, seg_velocity, rho: float) -> EdgeSuctio
     edge is rounded (`sharp_leading_edge` False: a file's edge = "rounded"), carry none.
     """
     f = _segment_forces(lattice, gamma, seg_velocity, rho).sum(axis=1)
-    geo, project = _edge_strips(lattice)
+    geo, project = edge_strips(lattice)
     return EdgeSuction(geo["ring"], project(f), geo["direction"], geo["normal"], geo["point"], geo["sweep_deg"])
 
 
-def _edge_strips(lattice):
+def edge_strips(lattice):
     """The strips of the sharp leading edges (`leading_edge_suction`): their geometry {"ring",
     "direction", "normal", "point", "sweep_deg"} and the map from ring forces (..., N, 3) to the
     strips' suction (..., T) [N] (linear: it takes the bilinear forces of many strength sets too)."""
@@ -333,7 +334,7 @@ def _edge_strips(lattice):
 def suction_forms(lattice, gammas, seg_velocities, rho: float):
     """`leading_edge_suction` for every pair of m strength sets gammas (N, m) and k velocity
     fields seg_velocities (k, S, 3) at once (the suction is bilinear in them): the strips'
-    geometry (as `_edge_strips`) and the suction (m, k, T) [N]."""
+    geometry (as `edge_strips`) and the suction (m, k, T) [N]."""
     g = np.asarray(gammas, float)
     w = np.asarray(seg_velocities, float)
     idx = lattice.ring_segments
@@ -341,7 +342,7 @@ def suction_forms(lattice, gammas, seg_velocities, rho: float):
     dl = np.where(lattice.shed[..., None], 0.0, dl)
     c = np.cross(w[:, idx], dl[None]).sum(axis=2)               # (k, N, 3): V x dl per ring
     f = rho * g.T[:, None, :, None] * c[None]                   # (m, k, N, 3)
-    geo, project = _edge_strips(lattice)
+    geo, project = edge_strips(lattice)
     return geo, project(f)
 
 

@@ -87,8 +87,9 @@ def _lattice_and_reference(a):
         d = deflections(a)
         src = lat.build_args.get("source") or {}
         limit = ((src.get("doc") or {}).get("controls") or {}).get("max_deflection_deg") if isinstance(src, dict) else None
-        for name, delta in d.items():
-            if limit is not None and abs(math.degrees(delta)) > float(limit):
+        known = {c.name for c in lat.controls}
+        for name, delta in d.items():  # an unknown control is refused by Lattice.deflected, by name
+            if name in known and limit is not None and abs(math.degrees(delta)) > float(limit):
                 raise CommandError(f"--deflect {name} {math.degrees(delta):g}: beyond the vehicle's limit of {limit:g} deg "
                                    f"([controls] max_deflection_deg of {src.get('file', 'its file')})")
         lat = lat.deflected(d)
