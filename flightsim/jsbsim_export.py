@@ -368,8 +368,8 @@ def model_program(model, vehicle, density=None, integration="edge", flown_contro
     # the database's control families: nu nu Kdelta_c per rad, times each flown deflection
     kc = {}
     for idx, cname in flown_controls.items():
-        c = model.controls.index(cname)
-        kc[idx] = [[[column(f"Kdelta_{x}_{integration}", 63 * c + 3 * b + j, f"Kdelta{x}-{cname}-{i}-{k}-{j}")
+        ci = model.controls.index(cname)  # not c: the reference chord below
+        kc[idx] = [[[column(f"Kdelta_{x}_{integration}", 63 * ci + 3 * b + j, f"Kdelta{x}-{cname}-{i}-{k}-{j}")
                      for j in range(3)] for b, (i, k) in enumerate(pairs)] for x in "FQ"]
     ctrl_o = [[d(f"aero/wig/control-{cname}-{x}{'xyz'[j]}",
                  mul((de, da, dr)[idx], add(*(mul(nn[b], kc[idx][m][b][j]) for b in range(21)))))
