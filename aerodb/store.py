@@ -140,8 +140,11 @@ def write(ds: xr.Dataset, path) -> Path:
     nothing is written."""
     path = Path(path)
     out = with_digests(ds)
-    # deflate (level 4) on every numeric variable: lossless, a quarter smaller (byte shuffling made it larger)
-    enc = {k: {"zlib": True, "complevel": 4} for k in out.data_vars if out[k].dtype.kind in "fiu" and out[k].ndim}
+    # deflate (level 4) on every numeric variable, one chunk each: lossless, a quarter smaller; the
+    # small default chunks compressed a fifth worse (the reference vehicle: 2.23 against 1.86 MB),
+    # byte shuffling made it larger, and every variable is read whole
+    enc = {k: {"zlib": True, "complevel": 4, "chunksizes": out[k].shape} for k in out.data_vars
+           if out[k].dtype.kind in "fiu" and out[k].ndim and all(n > 0 for n in out[k].shape)}
     data = out.to_netcdf(engine=ENGINE, invalid_netcdf=False, encoding=enc)  # the file's bytes
     with xr.open_dataset(data, engine=ENGINE) as back:  # lazily: the attributes only
         _check_digests(back, f"{path} (as made, before writing)", data=False)
@@ -229,6 +232,13 @@ def check(ds: xr.Dataset, source: str = "database") -> xr.Dataset:
                 raise ValueError(key)
     except (ValueError, KeyError, TypeError) as exc:
         raise DatabaseError(f"{source}: attribute 'envelope' is not a valid envelope ({exc})") from exc
+    try:
+        ints = schema.stored_integrations(ds.attrs)
+        if not ints or list(ints) != [i for i in schema.INTEGRATIONS if i in ints]:
+            raise ValueError(ints)
+    except (ValueError, TypeError) as exc:
+        raise DatabaseError(f"{source}: attribute 'integrations' must list force integrations among "
+                            f"{list(schema.INTEGRATIONS)} in that order ({exc})") from exc
     for name, dims in schema.required_variables(ds.attrs).items():
         if name not in ds:
             raise DatabaseError(f"{source}: variable {name!r} missing")
