@@ -294,6 +294,8 @@ class DatabasePlan:
     att_index: np.ndarray
     sampled: np.ndarray
     precision: str
+    #: the force integrations whose families the file keeps (`plan_database`'s integrations)
+    integrations: tuple = INTEGRATIONS
 
     @property
     def hs_att(self) -> np.ndarray:
@@ -507,7 +509,8 @@ def _var(name, dims, values) -> xr.Variable:
 def plan_database(lattice, h_over_c, height_point, origin=None, rho: float = 1.225,
                   pitch_nodes="default", roll_nodes="default", wake_nodes="default",
                   margin_over_c: float = CLEARANCE_MARGIN_OVER_C, h_over_c_min: float | None = None,
-                  attitude_heights="all", precision: str = "float64", wake_pitch_nodes=None) -> DatabasePlan:
+                  attitude_heights="all", precision: str = "float64", wake_pitch_nodes=None,
+                  integrations=INTEGRATIONS) -> DatabasePlan:
     """What the database of `lattice` samples: `h_over_c` (None: `default_grid`) of the point
     `height_point` (a lattice point's name or (3,) body coordinates [m]; no point is implied),
     attitude nodes, free-stream-wake nodes (checked here, before any solve).
@@ -533,7 +536,9 @@ def plan_database(lattice, h_over_c, height_point, origin=None, rho: float = 1.2
     attitude_heights: the heights of the attitude and wake nodes: "all" the grid, "sparse" every
     height up to h/c 1 and every other one above up to h/c 25 (the attitude effect varies slowly
     there), or a list of grid heights. precision: "float64" or "float32" for the attitude and wake
-    node data (float32: 7 significant digits, a smaller file).
+    node data (float32: 7 significant digits, a smaller file). integrations: the force integrations
+    whose families (K, its wake correction, the control families) the file keeps, among
+    `INTEGRATIONS` (default all; a vehicle that is only flown needs its "edge": a third of the file).
 
     """
     th_def, ph_def = default_attitude_nodes()
@@ -564,12 +569,18 @@ def plan_database(lattice, h_over_c, height_point, origin=None, rho: float = 1.2
     if np.any(~np.isfinite(hs)) or np.any(hs <= 0):
         raise ValueError(f"h/c samples must be finite and > 0, got {hs.tolist()}")
     # level attitude and the attitude-slope steps about it must clear the ground at every height
-    touch = lowest_height(lattice, height_point, (-LAMBDA_STEP, LAMBDA_STEP), (-LAMBDA_STEP, LAMBDA_STEP), 0.0)
+    # (and the height derivative's step below it, H_STEP of h)
+    touch = lowest_height(lattice, height_point, (-LAMBDA_STEP, LAMBDA_STEP), (-LAMBDA_STEP, LAMBDA_STEP), 0.0) / \
+        (1.0 - H_STEP)
     if hs[0] <= touch:
-        raise ValueError(f"at h/c {hs[0]:g} (level attitude within {math.degrees(LAMBDA_STEP):.2g} deg, h at "
-                         f"{height_point}) the lattice touches the ground: the lowest height is above h/c {touch:.4g}")
+        raise ValueError(f"at h/c {hs[0]:g} (level attitude within {math.degrees(LAMBDA_STEP):.2g} deg and h within "
+                         f"{100 * H_STEP:g}%, h at {height_point}) the lattice touches the ground: the lowest height is above h/c {touch:.4g}")
     if precision not in ("float64", "float32"):
         raise ValueError(f"precision must be 'float64' or 'float32', got {precision!r}")
+    if isinstance(integrations, str) or not integrations or any(i not in INTEGRATIONS for i in integrations) \
+            or len(set(integrations)) != len(integrations):
+        raise ValueError(f"integrations must be distinct names among {list(INTEGRATIONS)}, got {integrations!r}")
+    integrations = tuple(i for i in INTEGRATIONS if i in integrations)  # the schema's order
     att_index = _attitude_heights(hs, attitude_heights)
     sampled = np.ones((att_index.size, thetas.size, phis.size), bool)
     if has_nodes:
@@ -602,7 +613,8 @@ def plan_database(lattice, h_over_c, height_point, origin=None, rho: float = 1.2
                         box=box, origin=origin, rho=float(rho), height_point=height_point, hp_name=hp_name,
                         hp=tuple(float(x) for x in hp), has_wake=has_wake, thetas_w=thetas_w, alphas_w=alphas_w,
                         betas_w=betas_w, check_h=tuple(float(x) for x in _check_heights(hs)),
-                        margin_over_c=margin_over_c, att_index=att_index, sampled=sampled, precision=precision)
+                        margin_over_c=margin_over_c, att_index=att_index, sampled=sampled, precision=precision,
+                        integrations=integrations)
 
 
 def _attitude_heights(hs, rule) -> np.ndarray:
@@ -674,14 +686,17 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
     thetas_w, alphas_w, betas_w = plan.thetas_w, plan.alphas_w, plan.betas_w
     origin, rho, symmetric, mirrored, box = plan.origin, plan.rho, plan.symmetric, plan.mirrored, plan.box
     hp_name, hp, margin_over_c = plan.hp_name, np.array(plan.hp), plan.margin_over_c
-    controls = control_families(lattice)  # the optional families: vortex lift, controls
+    # the optional families (vortex lift, controls) and K of the integrations the file keeps
+    controls = schema.kept(control_families(lattice), plan.integrations)
+    k_names = schema.kept(K_NAMES, plan.integrations)
+    wake_names = schema.kept(WAKE_NAMES, plan.integrations)
     parities = control_parity(lattice)
-    samples = {k: [results[("level", n)][f"level/{k}"] for n in range(len(hs))] for k in FAMILIES + K_NAMES + controls}
+    samples = {k: [results[("level", n)][f"level/{k}"] for n in range(len(hs))] for k in FAMILIES + k_names + controls}
     att_index, sampled = plan.att_index, plan.sampled
     dtype = np.dtype(plan.precision)
     att = {}
     if has_nodes:
-        for f in ATTITUDE_FAMILIES + controls:
+        for f in schema.kept(ATTITUDE_FAMILIES, plan.integrations) + controls:
             att[f] = np.zeros((len(att_index), len(thetas), len(phis)) + samples[f][0].shape)
             for m, n in enumerate(att_index):
                 for a, th in enumerate(thetas):
@@ -698,16 +713,16 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
     if has_wake:
         wake_sampled = plan.wake_sampled()
         wake = {k: np.zeros((len(att_index) + 1, len(thetas_w), len(alphas_w), len(betas_w), 6, 6, 3))
-                for k in WAKE_NAMES}
+                for k in wake_names}
         for m, n in enumerate(att_index):
             for t, th in enumerate(thetas_w):
                 if not wake_sampled[m, t]:
                     continue
                 task = ("level", n) if th == 0.0 else ("attitude", n, int(np.flatnonzero(thetas == th)[0]),
                                                        int(np.flatnonzero(phis == 0.0)[0]))
-                for k in WAKE_NAMES:
+                for k in wake_names:
                     wake[k][m, t] = results[task][f"wake/{k}"]
-        for k in WAKE_NAMES:  # free air knows no pitch to the ground
+        for k in wake_names:  # free air knows no pitch to the ground
             wake[k][len(att_index)] = results[("free",)][f"wake/{k}"]
             _hold_increments(wake[k][:-1], wake_sampled)
             wake[k] = wake[k].astype(dtype)
@@ -734,7 +749,7 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
         else:
             dims = {3: ("h_over_c", "i", "j"), 4: ("h_over_c", "i", "j", "k")}[arr.ndim]
         data[k] = _var(k, dims, arr)
-    for k in TENSORS + K_NAMES + controls:
+    for k in TENSORS + k_names + controls:
         data[k + "_inf"] = _var(k + "_inf", data[k].dims[1:], free[k])
     if has_nodes or has_wake:
         coords["h_over_c_att"] = ("h_over_c_att", plan.hs_att, {"units": "1", "long_name": "heights of the attitude "
@@ -826,6 +841,7 @@ def assemble_database(lattice, plan: DatabasePlan, results: dict, degree: int = 
                        "lambda0 = (0, 0, 1)",
         "attitude_nodes": int(has_nodes),
         "attitude_precision": plan.precision,
+        "integrations": json.dumps(list(plan.integrations)),
         "attitude_fill": "a node whose attitude brings a lattice point within the clearance margin of the ground "
                          "is not solved: it holds its increment over level attitude from the lowest height where "
                          "it was (attitude_sampled 0)",

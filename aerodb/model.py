@@ -51,8 +51,9 @@ fit holds (the paper's option; not C1 where it hands over to the samples).
 
 Contents
 --------
-- `Model`: `from_dataset`, `loads`, `coefficients`, `clearance`, `apparent_mass`; `AeroLoads`:
-  what `loads` returns (F_b, Q_b, gamma, clearance, coefficients).
+- `Model`: `from_dataset`, `loads`, `coefficients`, `clearance`, `apparent_mass`; `integrations`
+  (those the file keeps), `default_integration`, `check_integration`; `AeroLoads`: what `loads`
+  returns (F_b, Q_b, gamma, clearance, coefficients).
 - `HeightPieces`, `AxisPieces`, `ModelTerms`: the spline pieces and the model's terms as tables
   (the JSBSim export writes them).
 - `PARALLEL_FROM`: the fewest states evaluated on several threads.
@@ -70,7 +71,8 @@ from numba import njit, prange, types
 import frames
 
 from .errors import ContactError, EnvelopeError
-from .schema import ATTITUDE_FAMILIES, CONTROL_NAMES, INTEGRATIONS, K_NAMES, SINK, TENSORS, VORTEX_NAMES, WAKE_NAMES
+from .schema import (ATTITUDE_FAMILIES, CONTROL_NAMES, INTEGRATIONS, K_NAMES, SINK, TENSORS, VORTEX_NAMES,
+                     WAKE_NAMES, integration_of, stored_integrations)
 from .tables import HeightSpline, SplineAxis, mirror_signs
 
 #: level-row families in stacked order (Hh is derived: dH/dh of the spline)
@@ -601,6 +603,21 @@ def _pack(arrays, dtype):
     return np.concatenate(parts), meta
 
 
+def _with_placeholders(ds, integrations):
+    """ds with the families of the integrations it does not keep as copies of a kept one's (a
+    shallow copy; the model refuses those integrations by name)."""
+    missing = [i for i in INTEGRATIONS if i not in integrations]
+    if not missing:
+        return ds
+    ds = ds.copy()
+    src = integrations[0]
+    for name in list(ds.data_vars):
+        if integration_of(name.removesuffix("_att").removesuffix("_inf")) == src and name.startswith(("K", "dK")):
+            for i in missing:
+                ds[name.replace("_" + src, "_" + i)] = ds[name]
+    return ds
+
+
 @dataclass(slots=True)
 class AeroLoads:
     """Loads of one state (floats and (3,) arrays) or of n states ((n,) and (n, 3) arrays).
@@ -631,6 +648,13 @@ class Model:
             raise ValueError(f"heights must be 'spline' or 'tau_fit', got {heights!r}")
         self = cls()
         at = ds.attrs
+        # the integrations the file keeps; the others get placeholder copies so that every kernel
+        # layout stays one, and are refused by name (`check_integration`), never read
+        self.integrations = stored_integrations(at)
+        #: the integration of a call that names none: the pressure jump where the file keeps it (the
+        #: paper's), else its first (a flown-only vehicle file keeps "edge")
+        self.default_integration = "pressure_jump" if "pressure_jump" in self.integrations else self.integrations[0]
+        ds = _with_placeholders(ds, self.integrations)
         self.name = str(at["vehicle"])
         self.S, self.b, self.c, self.rho = float(at["S"]), float(at["b"]), float(at["c_ref"]), float(at["rho"])
         self.origin = np.array(json.loads(at["tensor_origin"]), float)
@@ -800,12 +824,22 @@ class Model:
         return self
 
     # ------------------------------------------------------------------ evaluation
+    def check_integration(self, integration):
+        """Refuse (ValueError, by name) an integration this database does not keep."""
+        if integration not in INTEGRATIONS:
+            raise ValueError(f"integration must be one of {INTEGRATIONS}, got {integration!r}")
+        if integration not in self.integrations:
+            raise ValueError(f"database {self.name!r} keeps the {', '.join(self.integrations)} integration(s) only "
+                             f"(its [database] integrations), not {integration!r}: regenerate it with "
+                             f"{integration!r} among them to evaluate that one")
+
     def _config(self, model, integration, attitude_effect, quasi_steady, wake, rho, has_hdot):
         """(geo, flags, sel) of the kernels for these options, checked and built once per combination."""
         key = (model, integration, bool(attitude_effect), bool(quasi_steady), wake, rho, has_hdot)
         cfg = self._configs.get(key)
         if cfg is not None:
             return cfg
+        integration = self.default_integration if integration is None else integration
         if model not in ("full", "paper"):
             raise ValueError(f"model must be 'full' or 'paper', got {model!r}")
         if wake not in (None, "freestream", "body_x"):
@@ -813,8 +847,7 @@ class Model:
         if wake == "freestream" and not self.has_wake:
             raise ValueError(f"database {self.name!r} holds no free-stream-wake correction (built without wake "
                              "nodes): use the tensors' body-x wake (wake='body_x', wig model --wake body_x)")
-        if integration not in INTEGRATIONS:
-            raise ValueError(f"integration must be one of {INTEGRATIONS}, got {integration!r}")
+        self.check_integration(integration)
         r = self.rho if rho is None else float(rho)
         if not (math.isfinite(r) and r > 0):
             raise ValueError(f"rho must be finite and > 0 kg/m^3, got {rho!r}")
@@ -900,7 +933,7 @@ class Model:
         raise EnvelopeError(name, math.degrees(info[1]), e[key][0], e[key][1], unit)
 
     def loads(self, v_b, omega_b, lambda_b, h, hdot=None, about=None, rho=None, model: str = "full",
-              integration: str = "pressure_jump", attitude_effect: bool = True,
+              integration: str | None = None, attitude_effect: bool = True,
               quasi_steady: bool = False, wake: str | None = None, deflections=None) -> AeroLoads:
         """Aerodynamic force and moment of a state, SI, body axes.
 
@@ -915,6 +948,7 @@ class Model:
         deflections: {control: delta [rad]} of the database's controls (`controls`; scalars, or (n,)
         arrays for n states): the full model adds nu nu sum_c delta_c Kdelta_c of the chosen
         integration (first order in the deflections; the paper's model has no control families).
+        integration: the force integration (`INTEGRATIONS`; None: `default_integration`).
         Raises EnvelopeError outside the envelope, ContactError in ground contact."""
         pt = self.moment_point if about is None else np.asarray(about, float)
         cfg = self._config(model, integration, attitude_effect, quasi_steady, wake, rho, hdot is not None)
@@ -946,7 +980,7 @@ class Model:
 
     def coefficients(self, h_over_c: float, alpha: float, beta: float = 0.0, theta: float | None = None,
                      phi: float = 0.0, p_hat: float = 0.0, q_hat: float = 0.0, r_hat: float = 0.0,
-                     model: str = "full", integration: str = "pressure_jump", attitude_effect: bool = True,
+                     model: str = "full", integration: str | None = None, attitude_effect: bool = True,
                      quasi_steady: bool = False, wake: str | None = None) -> dict:
         """Body-axis Cx, Cy, Cz, Cl, Cm, Cn (moments about the tensor origin), wind-axis CL, CD, CY,
         and the flight-path angle gamma [rad], at h/c of the height point (inf: free air). theta
@@ -1017,11 +1051,11 @@ class Model:
         """family -> slice of its components in the evaluated row (K packed over i <= i2)."""
         return dict(self._slices)
 
-    def terms(self, integration: str = "pressure_jump") -> "ModelTerms":
+    def terms(self, integration: str | None = None) -> "ModelTerms":
         """The full model's row as its piecewise polynomials (`ModelTerms`): what the kernels
         evaluate, for an exporter that writes them out exactly."""
-        if integration not in INTEGRATIONS:
-            raise ValueError(f"integration must be one of {INTEGRATIONS}, got {integration!r}")
+        integration = self.default_integration if integration is None else integration
+        self.check_integration(integration)
         def selection(cols):  # the columns of a selection, and which change sign under the mirror
             lo1, hi1, lo2, hi2 = cols
             return np.r_[lo1:hi1, lo2:hi2], np.r_[np.zeros(hi1 - lo1, bool), np.ones(hi2 - lo2, bool)]

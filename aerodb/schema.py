@@ -11,7 +11,8 @@ Contents
   `UNIT_SUFFIX`, `REQUIRED_ATTRS`, `RUN_ATTRS`, `DIGEST`, `ATTRS_DIGEST`.
 - `family_units(name)`, `k_attrs(name)`, `control_attrs(name)`, `variable_attrs(name)`: a variable's CF
   attributes;
-  `required_variables(attrs)`: what a file must hold.
+  `required_variables(attrs)`: what a file must hold; `stored_integrations(attrs)`,
+  `integration_of(name)`, `kept(names, integrations)`: the integrations a file keeps and their families.
 
 Schema 2.0 adds to 1.0: attitude nodes with roll symmetry,
 the lattice points (clearance), the envelope, the moment point, serialised
@@ -25,14 +26,16 @@ quadratic force and moment per radian, per integration, on the coordinate `contr
 height, attitude node and in free air, and the attribute `controls` (each control's surface, hinge,
 span, gains and mirror parity; {} for a vehicle without controls), and for a vehicle with sharp
 leading edges swept enough for Polhamus' analogy the vortex-lift families `VORTEX_NAMES` (attribute
-`vortex_lift` 1) of the edge integration.
+`vortex_lift` 1) of the edge integration. Schema 2.5 adds the attribute `integrations`: the force
+integrations whose families (K, dK, the control and vortex families) the file keeps, a subset of
+`INTEGRATIONS` in its order (`stored_integrations`, `kept`).
 """
 
 from __future__ import annotations
 
 import json
 
-SCHEMA_VERSION = "2.4"
+SCHEMA_VERSION = "2.5"
 
 LABELS_I = ("u", "v", "w", "p", "q", "r")
 LABELS_J = ("x", "y", "z")
@@ -91,7 +94,7 @@ REQUIRED_ATTRS = ("schema_version", "package_version", "vehicle", "geometry_name
                   "height_point", "height_point_coordinates", "solver_settings", "fit_degree",
                   "fit_min_h_over_c", "tau_definition", "attitude_nodes", "roll_symmetric", "envelope",
                   "clearance_margin_over_c", "surface_names", "leading_edges", "controls", "vortex_lift",
-                  "wake_nodes", "created")
+                  "wake_nodes", "integrations", "created")
 #: attributes that change from run to run with the same inputs (provenance, not content)
 RUN_ATTRS = ("created", "package_version")
 #: name of the per-variable data digest attribute
@@ -181,15 +184,34 @@ def variable_attrs(name: str) -> dict:
     raise KeyError(f"{name!r} is not a variable of database schema {SCHEMA_VERSION}")
 
 
+def stored_integrations(attrs) -> tuple:
+    """The force integrations whose families a file with these attributes keeps (its attribute
+    `integrations`, a JSON list in `INTEGRATIONS`' order)."""
+    return tuple(json.loads(attrs["integrations"]))
+
+
+def integration_of(name: str) -> str | None:
+    """The force integration a family belongs to (the vortex lift's: "edge"), None for the tensors."""
+    if name in VORTEX_NAMES:
+        return "edge"
+    return next((i for i in INTEGRATIONS if name.endswith("_" + i)), None)
+
+
+def kept(names, integrations) -> tuple:
+    """The names among `names` that a file keeping `integrations` holds."""
+    return tuple(n for n in names if integration_of(n) in (None,) + tuple(integrations))
+
+
 def required_variables(attrs) -> dict:
     """Variable name -> dims that a database with these attributes holds."""
     req = {}
+    ints = stored_integrations(attrs)
     for f in FAMILIES:
         req[f] = ("h_over_c", "i", "j") if f in TENSORS + SINK or f in ("Mh", "Mwh", "Nwh", "Mah") else \
             ("h_over_c", "i", "j", "k")
     for f in TENSORS:
         req[f + "_inf"] = ("i", "j")
-    for k in K_NAMES:
+    for k in kept(K_NAMES, ints):
         req[k] = ("h_over_c", "i", "i2", "j")
         req[k + "_inf"] = ("i", "i2", "j")
     if int(attrs.get("fit_degree", 0)) > 0:
@@ -201,10 +223,10 @@ def required_variables(attrs) -> dict:
     if int(attrs.get("attitude_nodes", 0)):
         for f in TENSORS + SINK:
             req[f + "_att"] = ("h_over_c_att", "theta", "phi", "i", "j")
-        for k in K_NAMES:
+        for k in kept(K_NAMES, ints):
             req[k + "_att"] = ("h_over_c_att", "theta", "phi", "i", "i2", "j")
         req["attitude_sampled"] = ("h_over_c_att", "theta", "phi")
-    if int(attrs.get("vortex_lift", 0)):
+    if int(attrs.get("vortex_lift", 0)) and "edge" in ints:
         for k in VORTEX_NAMES:
             dims = ("i", "i2", "j") if k != "GV" else ("i",)
             req[k] = ("h_over_c",) + dims
@@ -212,13 +234,13 @@ def required_variables(attrs) -> dict:
             if int(attrs.get("attitude_nodes", 0)):
                 req[k + "_att"] = ("h_over_c_att", "theta", "phi") + dims
     if json.loads(attrs.get("controls", "{}") or "{}"):
-        for k in CONTROL_NAMES:
+        for k in kept(CONTROL_NAMES, ints):
             req[k] = ("h_over_c", "control", "i", "i2", "j")
             req[k + "_inf"] = ("control", "i", "i2", "j")
             if int(attrs.get("attitude_nodes", 0)):
                 req[k + "_att"] = ("h_over_c_att", "theta", "phi", "control", "i", "i2", "j")
     if int(attrs.get("wake_nodes", 0)):
-        for k in WAKE_NAMES:
+        for k in kept(WAKE_NAMES, ints):
             req[k] = ("h_over_c_att", "theta_w", "alpha_w", "beta_w", "i", "i2", "j")
             req[k + "_inf"] = ("theta_w", "alpha_w", "beta_w", "i", "i2", "j")
     req["check_inputs"] = ("check", "check_input")

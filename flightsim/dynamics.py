@@ -151,6 +151,8 @@ class DatabaseAerodynamics:
         self._hp_rel = self.model.height_point - self.cg
         if self.controls not in CONTROL_MODELS:
             raise ValueError(f"controls must be one of {CONTROL_MODELS}, got {self.controls!r}")
+        if self.model_name == "full" and hasattr(self.model, "check_integration"):
+            self.model.check_integration(self.integration)  # one the database keeps, refused before a trim
         have = getattr(self.model, "controls", ())
         self.flown_controls = ({k: LATTICE_CONTROLS[n] for k, n in enumerate(CONTROL_NAMES[:3])
                                 if LATTICE_CONTROLS[n] in have}

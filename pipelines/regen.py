@@ -304,7 +304,7 @@ def _settings_dict(lattice, plan) -> dict:
 DATABASE_TABLE = {"h_over_c_min": "number", "pitch_nodes_deg": "list of numbers", "roll_nodes_deg": "list of numbers",
                   "attitude_heights": "string", "precision": "string", "margin_over_c": "number",
                   "wake_alpha_nodes_deg": "list of numbers", "wake_beta_nodes_deg": "list of numbers",
-                  "wake_pitch_nodes_deg": "list of numbers"}
+                  "wake_pitch_nodes_deg": "list of numbers", "integrations": "list of strings"}
 
 
 def database_table(path, doc: dict) -> dict:
@@ -317,10 +317,13 @@ def database_table(path, doc: dict) -> dict:
     def is_kind(v, kind):
         num = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
         return {"number": num, "string": isinstance(v, str),
-                "list of numbers": isinstance(v, list) and len(v) > 0 and all(is_kind(x, "number") for x in v)}[kind]
+                "list of numbers": isinstance(v, list) and len(v) > 0 and all(is_kind(x, "number") for x in v),
+                "list of strings": isinstance(v, list) and len(v) > 0 and all(isinstance(x, str) for x in v)}[kind]
 
     check_keys(path, "[database]", table, DATABASE_TABLE, is_kind, GeometryError)
     out = {k: v for k, v in table.items() if not k.endswith("_deg")}
+    if "integrations" in out:
+        out["integrations"] = tuple(out["integrations"])
     for k in ("pitch", "roll", "wake_pitch"):
         if f"{k}_nodes_deg" in table:
             out[f"{k}_nodes"] = [math.radians(x) for x in table[f"{k}_nodes_deg"]]
