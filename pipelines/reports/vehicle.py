@@ -54,10 +54,11 @@ def render(result: dict) -> str:
             x = None if key == "inf" else irodov(d)
             lines.append(f"{key:>5} {src:>8} {'':>6} {f(d['CL_alpha'])} {f(d['CL_h'], 8, 4)} {f(d['Cm_alpha'])} "
                          f"{f(d['Cm_h'], 8, 4)} {'':>7} {f(d['Cm_q'])} {f(x)}")
-    lines += ["", "L/D max (CD with CD_f), level flight: pressure jump (no leading-edge suction) | Kutta-Joukowski "
-                  "(rounded-edge suction); paper: about 7 out of ground effect, above 12 at h/c 0.167"]
+    lines += ["", f"L/D max (CD with CD_f), level flight: as flown ({result['integration']} integration: the "
+                  "database's leading edges) | pressure jump (no leading-edge suction); paper: about 7 out of ground "
+                  "effect, above 12 at h/c 0.167"]
     for key, v in result["LD_max"].items():
-        w = result["LD_max_kutta_joukowski"][key]
+        w = result["LD_max_pressure_jump"][key]
         rng = result["LD_alpha_range_deg"].get(key)
         if v is None and w is None:
             lines.append(f"  h/c {key:>6}: no lift inside the envelope" + (

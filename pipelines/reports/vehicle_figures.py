@@ -150,15 +150,15 @@ def fig4(data, path, reference_dir):
         col = COLOURS[k]
         lab = _hlabel(s["h_over_c"]) + ("" if s["asked"] == s["h_over_c"] else f" (lowest; {s['asked']} asked)")
         axes[0].plot(s["alpha_deg"], s["CL"], "-", color=col, label=lab)
-        axes[1].plot(s["alpha_deg"], s["LD"], "--", color=col)
-        axes[1].plot(s["alpha_deg"][:len(s["LD_kutta_joukowski"])], s["LD_kutta_joukowski"], "-", color=col, label=lab)
+        axes[1].plot(s["alpha_deg"], s["LD"], "-", color=col, label=lab)
+        axes[1].plot(s["alpha_deg"][:len(s["LD_pressure_jump"])], s["LD_pressure_jump"], "--", color=col)
         if s["solver"]:
-            a, cl, ld, ld_kj = np.array(s["solver"]).T
+            a, cl, ld, ld_pj = np.array(s["solver"]).T
             axes[0].plot(a, cl, "o", mfc="none", color=col)
-            axes[1].plot(a, ld, "s", mfc="none", ms=4, color=col)
-            axes[1].plot(a, ld_kj, "o", mfc="none", color=col)
+            axes[1].plot(a, ld, "o", mfc="none", color=col)
+            axes[1].plot(a, ld_pj, "s", mfc="none", ms=4, color=col)
     axes[0].plot([], [], "ko", mfc="none", label="steady lattice")
-    axes[1].plot([], [], "k-", label="Kutta-Joukowski (edge suction)")
+    axes[1].plot([], [], "k-", label=f"as flown ({data['integration']} integration)")
     axes[1].plot([], [], "k--", label="pressure jump (no suction)")
     axes[1].legend(fontsize=7)
     for ax, name in zip(axes, ("CL", "L/D = CL / (CD + CD_f)")):
@@ -170,8 +170,9 @@ def fig4(data, path, reference_dir):
     axes[0].legend(fontsize=7)
     return _save(fig, path, "Fig. 4: lift and aerodynamic efficiency in ground effect",
                  f"Level flight (pitch = alpha, phi = beta = 0), full model; CD_f = {data['CD_f']:g} added to the "
-                 "lattice's drag; L/D solid: Kutta-Joukowski integration (a rounded leading edge's suction), dashed: "
-                 "pressure jump (none); lines: database model, symbols: steady lattice.")
+                 "lattice's drag; CL and L/D solid: as flown (the database's leading edges: a rounded edge's suction, "
+                 "a sharp edge's vortex lift), L/D dashed: pressure jump (no suction); lines: database model, symbols: "
+                 "steady lattice.")
 
 
 def fig5(data, path, reference_dir):

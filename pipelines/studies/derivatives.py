@@ -1,7 +1,8 @@
 """Longitudinal derivatives of the paper's Table 2 from the steady lattice, and Irodov's criterion.
 
 At a height h/c of the height point, level flight (pitch to the ground = alpha, no roll),
-central differences of the steady solver (pressure-jump integration, attached flow):
+central differences of the steady solver (attached flow; the pressure-jump integration unless
+another is asked: a vehicle's study asks for the one it flies, "edge"):
 
 - CL_alpha, Cm_alpha [1/rad]: alpha +- d_alpha, the attitude to the ground moving with it
   (level flight, as the paper's Table 2);
@@ -44,9 +45,10 @@ X113_TABLE2 = {
 
 def longitudinal_derivatives(lattice, h_over_c: float, alpha: float = math.radians(5.0), *, height_point,
                              speed: float = 40.0, d_alpha: float = math.radians(0.5), d_q_hat: float = 0.01,
-                             d_h_over_c: float | None = None, settings: SteadySettings = SteadySettings()) -> dict:
+                             d_h_over_c: float | None = None, settings: SteadySettings = SteadySettings(),
+                             integration: str = "pressure_jump") -> dict:
     """CL, Cm and the Table 2 derivatives at h/c of `height_point` (inf: free air) and alpha [rad],
-    level flight; d_h_over_c defaults to 2% of h/c. Returns a dict with "X_h_minus_X_alpha" (None
+    level flight, of the integration asked; d_h_over_c defaults to 2% of h/c. Returns a dict with "X_h_minus_X_alpha" (None
     in free air)."""
     ref = lattice.reference
     systems = {}  # the pitch-rate solves share the factorisation of their (h, alpha): same wake
@@ -57,7 +59,7 @@ def longitudinal_derivatives(lattice, h_over_c: float, alpha: float = math.radia
             systems[h, a] = assemble(lattice, ground, wake_direction(FlightCondition(speed, a),
                                                                     settings.wake_direction), settings)
         flight = FlightCondition(speed, a, 0.0, (0.0, q * speed / ref.c_ref, 0.0), tuple(ref.moment_point))
-        return solve_flight(systems[h, a], flight, settings).coefficients["pressure_jump"]
+        return solve_flight(systems[h, a], flight, settings).coefficients[integration]
 
     base = c()
     up, dn = c(a=alpha + d_alpha), c(a=alpha - d_alpha)

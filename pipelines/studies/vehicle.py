@@ -4,17 +4,18 @@
 lattice convergence of Table 2.
 
 Lines are the database model (the full model: tensors, attitude nodes, free-stream wake);
-symbols are the steady lattice at the same point (pressure-jump integration, wake along the free
-stream), as in the paper's figures, wherever the steady lattice can compute that point (not with a
+symbols are the steady lattice at the same point (wake along the free stream), as in the paper's figures, wherever the steady lattice can compute that point (not with a
 sink rate: Fig. 7's gamma != 0 and Fig. 9's CL_gamma, Cm_gamma have lines only). Angles in degrees
 on the axes, derivatives per radian; h/c is the height of the database's height point over c_ref;
 moments about the database's moment point (the c.g. of a vehicle file); CL_h = dCL/d(h/c),
-q-hat = q c / V.
+q-hat = q c / V. Both integrate the forces as the flight model flies them (the database's
+leading edges: the "edge" integration), except where a figure shows another beside it.
 
 Contents
 --------
 - `vehicle_report(db_path, with_solver, with_convergence, progress)`: the study, a `CaseResult`
-  with its checks (`vehicle_checks`, `table2_checks`, `TABLE2_ENTRIES`, `TABLE2_TOLERANCE`); its figures and text:
+  with its checks (`vehicle_checks`, `table2_checks`, `TABLE2_ENTRIES`, `TABLE2_TOLERANCE`, `ld_checks`,
+  `LD_FREE_AIR_BOUNDS`, `LD_LOW`); its figures and text:
   `pipelines.reports.vehicle_figures`, `pipelines.reports.vehicle`.
 - `database_lattice(ds, refine)`: the lattice a database was built from.
 - `control_derivatives(ctx)`: each lattice control's derivatives against height, beside eq. 27's
@@ -98,18 +99,24 @@ class VehicleContext:
         self.c = self.model.c
         self.hp = self.ds.attrs["height_point"]
         self.h_min = float(self.model.envelope["h_over_c"][0])
+        #: the force integration the flight model flies (the database's leading edges: "edge"), which
+        #: the study judges and draws unless a part asks for another
+        self.integration = self.flight.aero.integration
         self.solves = 0
 
-    def coefficients(self, h, alpha, theta=None, phi=0.0, q_hat=0.0, attitude_effect=True, **kw):
-        """The model's coefficients, None outside the envelope or in contact."""
+    def coefficients(self, h, alpha, theta=None, phi=0.0, q_hat=0.0, attitude_effect=True, integration=None, **kw):
+        """The model's coefficients (the flown integration unless another is asked), None outside the
+        envelope or in contact."""
         try:
             return self.model.coefficients(h, alpha, 0.0, theta=theta, phi=phi, q_hat=q_hat,
-                                           attitude_effect=attitude_effect, **kw)
+                                           attitude_effect=attitude_effect,
+                                           integration=integration or self.integration, **kw)
         except (EnvelopeError, ContactError):
             return None
 
-    def solver(self, h, alpha, theta=None, phi=0.0, q_hat=0.0, integration="pressure_jump"):
-        """The steady lattice's coefficients at the same point (moments about the moment point)."""
+    def solver(self, h, alpha, theta=None, phi=0.0, q_hat=0.0, integration=""):
+        """The steady lattice's coefficients at the same point (moments about the moment point), of
+        the flown integration by default ("": the model's; None: every integration's)."""
         from vlm import FlightCondition, SteadySettings, ground_at_h_over_c, solve_steady
 
         lat, ref = self.lattice, self.lattice.reference
@@ -119,7 +126,7 @@ class VehicleContext:
         ground = None if math.isinf(h) else ground_at_h_over_c(lat, h, th, phi, self.hp)
         self.solves += 1
         res = solve_steady(lat, flight, ground, SteadySettings(wake_direction="freestream")).coefficients
-        return res if integration is None else res[integration]
+        return res if integration is None else res[integration or self.integration]
 
 
 def model_derivatives(ctx: VehicleContext, h, alpha, attitude_effect=True, quasi_steady=False) -> dict | None:
@@ -179,7 +186,7 @@ def table2(ctx, with_solver=True) -> dict:
             d["Cm_q_per_qc_2V"] = 2.0 * d["Cm_q"]
         out["model"][key] = d
         if with_solver:
-            s = longitudinal_derivatives(ctx.lattice, h, alpha, height_point=ctx.hp)
+            s = longitudinal_derivatives(ctx.lattice, h, alpha, height_point=ctx.hp, integration=ctx.integration)
             s["Cm_q_per_qc_2V"] = 2.0 * s["Cm_q"]
             ctx.solves += 9
             out["solver"][key] = s
@@ -298,35 +305,37 @@ def _sweep(fn, xs):
 
 def fig4(ctx, with_solver) -> dict:
     """CL and L/D = CL / (CD + CD_f) vs alpha, level flight, at FIG4_HEIGHTS (the lowest height of
-    the database where h/c 0.167 is below it); L/D of both integrations: the pressure jump (no
-    leading-edge suction: CD = CL tan(alpha) on a flat lattice) and Kutta-Joukowski (the suction
-    of a rounded leading edge in attached flow, the induced drag)."""
+    the database where h/c 0.167 is below it); L/D as flown (the database's leading edges: a rounded
+    edge's suction, a sharp edge's vortex lift) and of the pressure jump beside it (no leading-edge
+    suction: CD = CL tan(alpha) on a flat lattice)."""
     cdf = ctx.vehicle.CD_f
     alphas = np.arange(-2.0, 20.01, 0.5)
-    out = {"CD_f": cdf, "series": [], "LD_max": {}, "LD_max_kutta_joukowski": {}}
+    out = {"CD_f": cdf, "integration": ctx.integration, "series": [], "LD_max": {}, "LD_max_pressure_jump": {}}
     for h0 in FIG4_HEIGHTS:
         h = _reachable(ctx, h0)
         pts = _sweep(lambda a: ctx.coefficients(h, math.radians(a)), alphas)
-        kj = _sweep(lambda a: ctx.coefficients(h, math.radians(a), integration="kutta_joukowski"), alphas)
+        # the pressure jump beside it where the database keeps it (a flown-only file: the lattice's symbols)
+        pj = _sweep(lambda a: ctx.coefficients(h, math.radians(a), integration="pressure_jump"), alphas) \
+            if "pressure_jump" in ctx.model.integrations else []
         a = np.array([p[0] for p in pts])
         cl = np.array([p[1]["CL"] for p in pts])
         ld = cl / (np.array([p[1]["CD"] for p in pts]) + cdf)
-        ld_kj = np.array([p[1]["CL"] / (p[1]["CD"] + cdf) for p in kj])
+        ld_pj = np.array([p[1]["CL"] / (p[1]["CD"] + cdf) for p in pj])
         sym = []
         if with_solver and a.size:
             for aa in np.linspace(a[0], a[-1], 5):
                 r = ctx.solver(h, math.radians(aa), integration=None)
-                s, sk = r["pressure_jump"], r["kutta_joukowski"]
-                sym.append((float(aa), s["CL"], s["CL"] / (s["CD"] + cdf), sk["CL"] / (sk["CD"] + cdf)))
+                s, sp = r[ctx.integration], r["pressure_jump"]
+                sym.append((float(aa), s["CL"], s["CL"] / (s["CD"] + cdf), sp["CL"] / (sp["CD"] + cdf)))
         key = "inf" if math.isinf(h) else f"{h:g}"
-        for name, vals, aa in (("LD_max", ld, a), ("LD_max_kutta_joukowski", ld_kj, np.array([p[0] for p in kj]))):
+        for name, vals, aa in (("LD_max", ld, a), ("LD_max_pressure_jump", ld_pj, np.array([p[0] for p in pj]))):
             k = int(np.argmax(vals)) if vals.size else None
             # None: no alpha inside the envelope lifts (the vehicle cannot fly level there)
             out[name][key] = None if k is None or vals[k] <= 0.0 else {
                 "LD": float(vals[k]), "alpha_deg": float(aa[k]), "CL": float(cl[min(k, cl.size - 1)])}
         out.setdefault("alpha_range_deg", {})[key] = [float(a[0]), float(a[-1])] if a.size else None
         out["series"].append({"h_over_c": key, "asked": "inf" if math.isinf(h0) else f"{h0:g}", "alpha_deg": a.tolist(),
-                              "CL": cl.tolist(), "LD": ld.tolist(), "LD_kutta_joukowski": ld_kj.tolist(),
+                              "CL": cl.tolist(), "LD": ld.tolist(), "LD_pressure_jump": ld_pj.tolist(),
                               "solver": sym})
     return out
 
@@ -443,7 +452,7 @@ def convergence(ctx, refinements=REFINEMENTS) -> list[dict]:
         row = {"refine": f, "n_rings": int(lat.n_rings), "derivatives": {}}
         for key, h in TABLE2_HEIGHTS.items():
             row["derivatives"][key] = longitudinal_derivatives(lat, h, math.radians(ALPHA_FIG_DEG),
-                                                               height_point=ctx.hp)
+                                                               height_point=ctx.hp, integration=ctx.integration)
             ctx.solves += 9
         rows.append(row)
     fine = rows[-1]["derivatives"]
@@ -475,7 +484,8 @@ def vehicle_report(db_path, with_solver: bool = True, with_convergence: bool = T
         "table2_solver": {k: _table2_row(v) for k, v in t2["solver"].items()},
         "table2_alpha_deg": t2["alpha_deg"], "table2_paper": PAPER_TABLE2, "table2_x113": X113_TABLE2,
         "irodov": parts["Irodov"], "irodov_map": parts["Irodov map"],
-        "LD_max": parts["Fig. 4"]["LD_max"], "LD_max_kutta_joukowski": parts["Fig. 4"]["LD_max_kutta_joukowski"],
+        "LD_max": parts["Fig. 4"]["LD_max"], "LD_max_pressure_jump": parts["Fig. 4"]["LD_max_pressure_jump"],
+        "integration": ctx.integration,
         "LD_alpha_range_deg": parts["Fig. 4"]["alpha_range_deg"],
         "table2_alpha5": {k: _table2_row(v) for k, v in t2["alpha5"].items()},
         "figures_data": {k: parts[k] for k in ("Fig. 4", "Fig. 5", "Fig. 6", "Fig. 7", "Fig. 8", "Fig. 9")},
@@ -517,9 +527,9 @@ def table2_checks(result: dict) -> list[Check]:
 
 
 def vehicle_checks(result: dict) -> list[Check]:
-    """Table 2 at the level-trim alpha of TABLE2_SPEED, entry by entry (`table2_checks`), and Irodov's
+    """Table 2 at the level-trim alpha of TABLE2_SPEED, entry by entry (`table2_checks`), Irodov's
     X_h - X_alpha > 0 at the level trim of every speed and height `IRODOV_CHECK` covers
-    (`irodov_map`): judged where the vehicle flies. The alpha-5 values (the vehicle file's design
+    (`irodov_map`): judged where the vehicle flies; and Fig. 4's L/D maxima (`ld_checks`). The alpha-5 values (the vehicle file's design
     point) are shown, not judged."""
     lo, hi = IRODOV_CHECK["speeds"]
     judged = irodov_judged(result["irodov_map"])
@@ -535,7 +545,33 @@ def vehicle_checks(result: dict) -> list[Check]:
     else:
         irodov = Check.above(name, 0.0, 0.0, shown="no trimmed state in the range",
                              why="height-stable where it flies: the vehicle does not trim there")
-    return table2_checks(result) + [irodov]
+    return table2_checks(result) + [irodov] + ld_checks(result)
+
+
+#: the paper's Fig. 4: L/D about 7 out of ground effect (judged within these bounds) and above 12 at
+#: h/c 0.167
+LD_FREE_AIR_BOUNDS, LD_LOW = (6.5, 8.0), {"h_over_c": "0.167", "above": 12.0}
+
+
+def ld_checks(result: dict) -> list[Check]:
+    """The flown L/D maxima of Fig. 4 against the paper's words: within `LD_FREE_AIR_BOUNDS` in free
+    air, above `LD_LOW`'s at its height (failing with the reason where no state there lifts)."""
+    out = []
+    free = result["LD_max"].get("inf")
+    out.append(Check.within("Fig. 4: L/D maximum in free air, as flown", free["LD"] if free else 0.0,
+                            *LD_FREE_AIR_BOUNDS, source="the paper's Fig. 4 (about 7)",
+                            shown=(f"{free['LD']:.2f} at alpha {free['alpha_deg']:.1f} deg" if free else
+                                   "no lifting state"), why="CD with CD_f, level flight"))
+    key = LD_LOW["h_over_c"]
+    low = result["LD_max"].get(key)
+    rng = result.get("LD_alpha_range_deg", {}).get(key)
+    out.append(Check.above(f"Fig. 4: L/D maximum at h/c {key}, as flown", low["LD"] if low else 0.0, LD_LOW["above"],
+                           source="the paper's Fig. 4 (above 12)",
+                           shown=(f"{low['LD']:.2f} at alpha {low['alpha_deg']:.1f} deg" + (
+                               f" (the envelope's alpha {rng[0]:g} to {rng[1]:g} deg there)" if rng else "")
+                                  if low else "no lifting state inside the envelope"),
+                           why="CD with CD_f, level flight, at the lowest height the paper draws"))
+    return out
 
 
 def _table2_row(d):
