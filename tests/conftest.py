@@ -107,24 +107,35 @@ def vehicle_lattice():
 
 @pytest.fixture(scope="session")
 def vehicle_derivatives(vehicle_lattice):
-    """Table 2's derivatives of the vehicle's lattice (`longitudinal_derivatives`: alpha 5 deg, level
-    flight, h/c of the c.g.) at a height, each height solved once per test run: at(h_over_c) -> dict."""
+    """Table 2's derivatives of the vehicle's lattice (`longitudinal_derivatives`, the edge
+    integration the vehicle flies, level flight, h/c of the c.g.) at a height and alpha [rad], each
+    solved once per test run: at(h_over_c, alpha) -> dict."""
     from functools import lru_cache
 
     from pipelines.studies.derivatives import longitudinal_derivatives
 
     @lru_cache(maxsize=None)
-    def at(h_over_c: float) -> dict:
-        return longitudinal_derivatives(vehicle_lattice, float(h_over_c), height_point="cg")
+    def at(h_over_c: float, alpha: float) -> dict:
+        return longitudinal_derivatives(vehicle_lattice, float(h_over_c), float(alpha), height_point="cg",
+                                        integration="edge")
     return at
+
+
+@pytest.fixture(scope="session")
+def shipped_vehicle():
+    """The shipped database's vehicle study context (`pipelines.studies.vehicle.VehicleContext`,
+    no solver): its flight model, trims and model derivatives."""
+    from pipelines.studies.vehicle import VehicleContext
+
+    return VehicleContext(DATA / "reference_vehicle.h5", with_solver=False)
 
 
 #: the heights of the coarse vehicle database (h/c of the c.g.)
 VEHICLE_HEIGHTS = [0.25, 0.32, 0.4, 0.5, 0.63, 0.8, 1.0, 1.5, 2.2, 3.5, 6.0]
 
 
-#: control surfaces added to the reference vehicle's file (`vehicle_with_controls`): eq. 27's signs
-#: (the wing's and tailplane's normals point down, the fin's to starboard)
+#: the reference vehicle's control surfaces (its file's [[surface.control]] tables; eq. 27's signs:
+#: the wing's and tailplane's normals point down, the fin's to starboard)
 VEHICLE_CONTROLS = {
     "wing": 'name = "aileron"\nhinge = 0.75\nspan = [0.5, 0.95]\ngains = [-1.0, 1.0]',
     "fin": 'name = "rudder"\nhinge = 0.7\ngains = [-1.0, -1.0]',
@@ -133,16 +144,19 @@ VEHICLE_CONTROLS = {
 
 
 def vehicle_with_controls(name: str = "reference_vehicle_controls") -> str:
-    """The reference vehicle's file with an elevator on the tailplane, ailerons on the wing and a
-    rudder on the fin (VEHICLE_CONTROLS), renamed."""
+    """The reference vehicle's file (an elevator on the tailplane, ailerons on the wing and a rudder
+    on the fin: VEHICLE_CONTROLS), renamed, its database keeping every force integration (the
+    shipped file keeps the flown one only) for the tests that compare them."""
     import re
 
-    parts = (DATA / "reference_vehicle.toml").read_text().split("[[surface]]")
-    out = parts[0].replace('name = "reference_vehicle"', f'name = "{name}"', 1)
-    for p in parts[1:]:
-        surface = re.search(r'name = "(\w+)"', p).group(1)
-        out += "[[surface]]" + p.rstrip("\n") + "\n\n[[surface.control]]\n" + VEHICLE_CONTROLS[surface] + "\n\n"
-    return out
+    text = (DATA / "reference_vehicle.toml").read_text()
+    for surface, table in VEHICLE_CONTROLS.items():  # the file's own, as the tests here know them
+        block = re.search(r'\[\[surface\.control\]\]\n((?:  .*\n?)+)', text.split(f'name = "{surface}"', 1)[1]).group(1)
+        found = {k: v for k, v in re.findall(r'^\s*(\w+) = (.*?)(?:\s+#.*)?$', block, re.M)}
+        want = dict(line.split(" = ", 1) for line in table.split("\n"))
+        assert found == want, (surface, found, want)
+    text = re.sub(r"\nintegrations = .*\n(?:\s+#.*\n)*", "\n", text, count=1)
+    return text.replace('name = "reference_vehicle"', f'name = "{name}"', 1)
 
 
 @pytest.fixture(scope="session")

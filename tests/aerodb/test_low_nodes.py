@@ -54,14 +54,15 @@ def test_nodes_within_the_margin_are_not_solved(low_db):
 
 
 def test_first_order_fill_near_level_agrees_with_the_solver(low_db):
-    """At h/c 0.17 and 0.25 only level attitude (and a few nodes) is solved: small pitch and roll
-    that clear the margin follow the solver within 1.5% in CL and 0.005 in Cm and Cl, from the
-    first-order fill (level value plus the attitude slopes)."""
+    """At h/c 0.25 only level attitude (and a few nodes) is solved: small pitch and roll that clear
+    the margin follow the solver within 1.5% in CL and 0.005 in Cm and Cl, from the first-order fill
+    (level value plus the attitude slopes). (At h/c 0.17 no attitude within 2 deg of level clears
+    the margin: the wing root's trailing edge hangs 0.37 m below the c.g.)"""
     lat, plan, ds, model = low_db
     pts = lat.all_points() - np.array(lat.reference_points["cg"])
     c = lat.reference.c_ref
     worst = {"CL": 0.0, "Cm": 0.0, "Cl": 0.0}
-    for h, th_deg, ph_deg in ((0.17, 0.5, 0.2), (0.25, 1.0, 0.5), (0.25, 2.0, -0.3)):
+    for h, th_deg, ph_deg in ((0.25, 0.5, 0.2), (0.25, 1.0, 0.5), (0.25, 2.0, -0.3)):
         th, ph = math.radians(th_deg), math.radians(ph_deg)
         assert h * c - np.max(pts @ frames.ground_normal(th, ph)) > 0.04 * c  # inside the envelope
         m = model.coefficients(h, th, 0.0, theta=th, phi=ph, quasi_steady=True)

@@ -40,7 +40,8 @@ def exported(tmp_path_factory, fm):
 
 @pytest.fixture(scope="module")
 def program(fm):
-    return model_program(fm.aero.model, fm.vehicle)  # JSBSim's density
+    # JSBSim's density; the lattice's controls as the flight model flies them
+    return model_program(fm.aero.model, fm.vehicle, flown_controls=fm.aero.flown_controls)
 
 
 def _inputs(xs, controls, rho):
@@ -91,8 +92,9 @@ def test_outside_the_envelope_the_loads_are_held_at_its_edge(fm, program):
     pitch and roll nodes they stay finite and equal to those at the last node."""
     import frames
 
-    c = fm.aero.c_ref
-    x_edge = np.array([*frames.body_velocity(30.0, 0.05), 0, 0, 0, 0, 0, -0.16 * c, 0.0, 0.05, 0.0])
+    c, h_min = fm.aero.c_ref, fm.aero.model.envelope["h_over_c"][0]
+    # at the lowest height, nose down (the wing root's trailing edge clear of the margin)
+    x_edge = np.array([*frames.body_velocity(30.0, -0.06), 0, 0, 0, 0, 0, -h_min * c, 0.0, -0.06, 0.0])
     below = x_edge.copy()
     below[Z_E] = -0.01 * c
     beyond, at_node = x_edge.copy(), x_edge.copy()

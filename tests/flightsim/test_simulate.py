@@ -70,7 +70,7 @@ def test_leaving_the_database_ends_the_run_with_its_message(vehicle, vehicle_db)
     fm = FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg))
     r = trim_level(fm, 40.0, 1.3 * vehicle_db.c)
     x0 = r.state.copy()
-    x0[Q] = -0.3  # a strong nose-down pitch rate: down through the lowest sampled height
+    x0[Q] = -0.6  # a strong nose-down pitch rate: down through the lowest sampled height
     ds = simulate(fm, x0, r.controls, 10.0)
     print(ds.attrs["end_reason"])
     assert ds.attrs["end"] == "envelope" and "outside the database's envelope" in ds.attrs["end_reason"]

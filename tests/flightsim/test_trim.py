@@ -129,16 +129,19 @@ def test_the_vehicle_trims_in_level_flight_and_the_ground_lowers_alpha_and_power
     # below stall speed for the envelope: the iterate leaves the database's alpha range
     with pytest.raises(TrimError, match="alpha = .* outside the database's envelope"):
         trim_level(model, 25.0, math.inf)
-    # more speed than power
+    # more speed than power: 60 m/s with half Table 1's power (at full power the iterate leaves
+    # the alpha range first near the top speed, 68 m/s)
+    weak = FlightModel(dataclasses.replace(VEHICLE, max_power=0.5 * VEHICLE.max_power), model.aero)
     with pytest.raises(TrimError, match="more power than the engine has"):
-        trim_level(model, 75.0, math.inf)
+        trim_level(weak, 60.0, math.inf)
 
 
 def test_the_truly_banked_turn_balances_and_follows_the_turn_kinematics(vehicle, vehicle_db):
     """40 m/s, h/c 2, 2 deg/s (the roll envelope is +-10 deg): the eight balances to 1e-8, body rates
     zeta (-sin theta, cos theta sin phi, cos theta cos phi), a level path, the bank of a coordinated
     turn (tan phi = V zeta / g within 0.5 deg); with H = 0 (no attitude envelope) the paper's 5 deg/s
-    with near-zero sideslip (below 0.2 deg; 0.11 deg on this coarse lattice, 0.10 deg on the shipped database)."""
+    with near-zero sideslip (below 0.5 deg; 0.29 deg on this coarse lattice, 0.28 deg on the shipped
+    database, whose vehicle flies its lattice's rudder and ailerons; 0.10 deg before issue 29)."""
     from flightsim.trim import trim_turn
 
     c = vehicle_db.c
@@ -154,24 +157,23 @@ def test_the_truly_banked_turn_balances_and_follows_the_turn_kinematics(vehicle,
     flat = trim_turn(FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg, attitude_effect=False)),
                      40.0, 2.0 * c, math.radians(5.0))
     print(f"H = 0, 5 deg/s: bank {math.degrees(flat.x[2]):.3f} deg, sideslip {math.degrees(flat.x[1]):.4f} deg")
-    assert abs(flat.x[1]) < math.radians(0.2) and np.max(np.abs(flat.fun)) < 1e-8
+    assert abs(flat.x[1]) < math.radians(0.5) and np.max(np.abs(flat.fun)) < 1e-8
     with pytest.raises(TrimError, match="phi = .* outside the database's envelope"):
         trim_turn(FlightModel(vehicle, DatabaseAerodynamics(vehicle_db, vehicle.cg)), 40.0, 2.0 * c, math.radians(5.0))
 
 
-def test_the_flight_model_flies_the_edge_integration_and_the_shipped_vehicles_edges_are_sharp():
-    """The reference vehicle's file gives no edges (sharp: no suction), all swept less than 45 deg (no
-    vortex lift), so its edge integration is the pressure jump: the same trim to round-off either
-    way; the database says what it flies."""
+def test_the_flight_model_flies_the_edge_integration_of_the_shipped_vehicles_rounded_edges():
+    """The reference vehicle's file gives every surface a rounded edge keeping its whole suction (no
+    vortex lift), and its database keeps the edge integration only ([database] integrations: the
+    file is only flown): the flight model flies it, says so, and a flight model of another
+    integration is refused by name before any trim."""
     from conftest import DATA
-    from flightsim.dynamics import flight_model
+    from flightsim.dynamics import DatabaseAerodynamics, flight_model
 
     fm = flight_model(DATA / "reference_vehicle.h5")
-    assert fm.aero.integration == "edge"
-    assert {v["edge"] for v in fm.aero.model.leading_edges.values()} == {"sharp"}
-    assert all(v["vortex_lift_strips"][0] == 0 < v["vortex_lift_strips"][1]
-               for v in fm.aero.model.leading_edges.values()) and not fm.aero.model.has_vortex_lift
-    edge = trim_level(fm, 40.0, 2.0 * fm.aero.c_ref)
-    fm_pj = dataclasses.replace(fm, aero=dataclasses.replace(fm.aero, integration="pressure_jump"))
-    pj = trim_level(fm_pj, 40.0, 2.0 * fm.aero.c_ref)
-    assert np.max(np.abs(edge.x - pj.x)) < 1e-12
+    assert fm.aero.integration == "edge" and fm.aero.model.integrations == ("edge",)
+    assert {(v["edge"], v["suction_efficiency"]) for v in fm.aero.model.leading_edges.values()} == {("rounded", 1.0)}
+    assert not fm.aero.model.has_vortex_lift and fm.aero.flown()["integration"] == "edge"
+    assert trim_level(fm, 40.0, 2.0 * fm.aero.c_ref).success
+    with pytest.raises(ValueError, match="keeps the edge integration.* not 'pressure_jump'"):
+        DatabaseAerodynamics(fm.aero.model, fm.vehicle.cg, integration="pressure_jump")

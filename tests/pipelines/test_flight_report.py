@@ -29,21 +29,23 @@ def test_figures_and_one_json_object(report, tmp_path):
 
 def test_trims_balance_and_the_turn_with_h0_has_near_zero_sideslip(report):
     """Every trim that exists balances to 1e-8 (scaled); 40 m/s trims at every height of Fig. 10;
-    the 5 deg/s turn with H = 0 keeps the sideslip below 0.2 deg (the paper: near zero)."""
+    the 5 deg/s turn with H = 0 keeps the sideslip below 0.5 deg (the paper: near zero; 0.35 deg,
+    0.10 before issue 29's vehicle, which flew eq. 27's rudder and ailerons)."""
     for key in ("fig10", "fig11", "fig12"):
         ok = [r for r in report[key] if "error" not in r]
         assert ok and max(r["residual"] for r in ok) < 1e-8, key
     assert all("error" not in r for r in report["fig10"] if r["speed"] == 40.0)
-    assert report["findings"]["turn_H0_max_abs_beta_deg"] < 0.2
+    assert report["findings"]["turn_H0_max_abs_beta_deg"] < 0.5
 
 
 def test_the_attitude_effect_stabilises_the_spiral_near_the_ground(report):
-    """H = 0: the spiral stays unstable at every height; H != 0: stable at h/c 1 and below, where
-    roll and spiral go on to merge into the oscillating rolling pair."""
+    """H = 0: the spiral stays unstable at every height of the locus (h/c 50 to 0.6); H != 0: stable
+    below h/c 1.75 (the paper's finding). Roll and spiral no longer merge into the oscillating
+    rolling pair above h/c 0.6 (issue 29's vehicle; the one before it did, at h/c 0.6)."""
     f = report["findings"]
     assert f["H0"]["spiral_unstable_h_over_c"] and min(f["H0"]["spiral_unstable_h_over_c"]) < 0.7
-    assert min(f["H"]["spiral_unstable_h_over_c"]) > 1.0
-    assert f["H"]["oscillating_rolling_h_over_c"] and not f["H0"]["oscillating_rolling_h_over_c"]
+    assert min(f["H"]["spiral_unstable_h_over_c"]) > 1.5
+    assert not f["H"]["oscillating_rolling_h_over_c"] and not f["H0"]["oscillating_rolling_h_over_c"]
 
 
 def test_time_histories_out_of_ground_effect_agree(report):

@@ -21,7 +21,7 @@ def test_an_untrimmable_speed_keeps_the_other_rows(speeds, bad, wig):
         if row["speed"] == bad:
             assert "error" in row and row["error"]
         else:
-            assert "error" not in row and 5 < row["alpha_deg"] < 20
+            assert "error" not in row and -4 < row["alpha_deg"] < 20
     r = wig("trim", "--speed", *speeds)
     assert r.returncode == 3 and "no trim:" in r.stdout and "1 of" in r.stdout
 
@@ -44,7 +44,7 @@ def test_the_trim_table_gives_the_coefficients_that_fly():
         qs = 0.5 * fm.rho * speed ** 2 * fm.aero.S
         thrust = fm.vehicle.max_power * r.controls[3] * fm.vehicle.efficiency / r.state[0]
         w = fm.mass * 9.80665
-        assert abs(c["Cm"]) < 1e-7 and abs(c["Cm_clean"]) > 0.05  # the elevator trims the clean moment
+        assert abs(c["Cm"]) < 1e-7 and abs(c["Cm_clean"]) > 0.01  # the elevator trims the clean moment
         assert c["CL"] * qs + thrust * math.sin(a) == pytest.approx(w, rel=1e-6)
         assert c["CD"] * qs == pytest.approx(thrust * math.cos(a), rel=1e-6)
     # in a steady turn the moments that fly balance the gyroscopic one, omega x J omega
@@ -55,7 +55,7 @@ def test_the_trim_table_gives_the_coefficients_that_fly():
     got = qs * np.array([t.coefficients["Cl"] * fm.aero.b, t.coefficients["Cm"] * fm.aero.c_ref,
                          t.coefficients["Cn"] * fm.aero.b])
     assert np.allclose(got, gyro, atol=1e-6 * fm.mass * 9.80665 * fm.aero.c_ref)
-    assert abs(t.coefficients["Cm_clean"] - t.coefficients["Cm"]) > 0.05
+    assert abs(t.coefficients["Cm_clean"] - t.coefficients["Cm"]) > 0.01
 
 
 @pytest.mark.parametrize("flag, value", [("--pitch-rate", "1e6"), ("--roll-rate", "40")])

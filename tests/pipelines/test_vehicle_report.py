@@ -22,8 +22,8 @@ def coarse_report(coarse_vehicle_db):
 
 
 def test_table2_of_the_model_is_the_lattice_it_was_built_from(coarse_report):
-    """At h/c inf, 1 and 0.4, alpha 5 deg (the vehicle's design point, inside the solved nodes) the
-    frozen model's CL_alpha, Cm_alpha and Cm_q are the steady lattice's within 0.5%, CL_h within 2.5%
+    """At h/c inf, 1 and 0.4, at the report's 40 m/s trim alpha (between the attitude nodes) the
+    frozen model's CL_alpha, Cm_alpha and Cm_q are the steady lattice's within 1%, CL_h within 5%
     (central differences of both); the report's dynamic Cm_q (the pitch rate turning the ground
     normal) departs from the frozen one in ground effect only."""
     from pipelines.studies.derivatives import longitudinal_derivatives
@@ -32,18 +32,18 @@ def test_table2_of_the_model_is_the_lattice_it_was_built_from(coarse_report):
     db, r = coarse_report
     ctx = VehicleContext(db, with_solver=False)
     lat = database_lattice(ctx.ds)
-    a5 = math.radians(5.0)
     worst = {}
     for key, h in (("inf", math.inf), ("1.0", 1.0), ("0.4", 0.4)):
-        s = longitudinal_derivatives(lat, h, a5, height_point="cg")
-        m = model_derivatives(ctx, h, a5, quasi_steady=True)
+        a = math.radians(r["table2_alpha_deg"][key])
+        s = longitudinal_derivatives(lat, h, a, height_point="cg", integration=ctx.integration)
+        m = model_derivatives(ctx, h, a, quasi_steady=True)
         assert m is not None, key
-        assert (r["table2_alpha5"][key]["Cm_q"] == m["Cm_q"]) == (key == "inf"), key
+        assert (r["table2"][key]["Cm_q"] == m["Cm_q"]) == (key == "inf"), key
         for k in ("CL_alpha", "Cm_alpha", "Cm_q") + (("CL_h",) if key != "inf" else ()):
             worst[(key, k)] = abs(m[k] / s[k] - 1)
     print({f"{h} {k}": f"{v:.2%}" for (h, k), v in worst.items()})
-    assert max(v for (h, k), v in worst.items() if k != "CL_h") < 0.005
-    assert max(v for (h, k), v in worst.items() if k == "CL_h") < 0.025
+    assert max(v for (h, k), v in worst.items() if k != "CL_h") < 0.01
+    assert max(v for (h, k), v in worst.items() if k == "CL_h") < 0.05
     assert all(r["table2"][k] is not None and r["table2_solver"][k] is not None for k in ("inf", "1.0", "0.4"))
 
 
@@ -60,18 +60,24 @@ def test_roll_figure_has_the_vehicle_symmetry(coarse_report):
 
 
 def test_edge_suction_raises_the_lift_to_drag_ratio(coarse_report):
-    """The Kutta-Joukowski integration (a rounded edge's suction) gives the larger L/D at every
-    height of Fig. 4, and ground effect raises it above the free-air value below h/c 1."""
+    """As flown (the reference vehicle's rounded edges' suction) L/D is larger than the pressure
+    jump's at every lifting symbol of Fig. 4 (the steady lattice, both integrations at the same
+    point; the model's pressure-jump line where the database keeps it), and ground effect raises
+    the flown L/D maximum above the free-air value below h/c 1."""
     _, r = coarse_report
-    pj, kj = r["LD_max"], r["LD_max_kutta_joukowski"]
+    assert r["integration"] == "edge"
+    symbols = [p for s in r["figures_data"]["Fig. 4"]["series"] for p in s["solver"] if p[1] > 0.05]
+    assert len(symbols) >= 10 and all(ld > ld_pj for _, _, ld, ld_pj in symbols)
+    flown, pj = r["LD_max"], r["LD_max_pressure_jump"]
     for key in pj:
-        assert kj[key]["LD"] > pj[key]["LD"], key
-    low = [k for k in kj if k != "inf" and float(k) < 1.0]
-    assert low and all(kj[k]["LD"] > kj["inf"]["LD"] for k in low)
+        assert pj[key] is None or flown[key]["LD"] > pj[key]["LD"], key
+    low = [k for k in flown if k != "inf" and float(k) < 1.0 and flown[k] is not None]
+    assert low and all(flown[k]["LD"] > flown["inf"]["LD"] for k in low)
 
 
 def test_report_text_json_and_figures(coarse_report, tmp_path):
-    """One strict JSON object; the text names Table 2's rows; eight PNG figures."""
+    """One strict JSON object; the text names Table 2's rows; nine PNG figures (the control
+    derivatives' with them)."""
     db, r = coarse_report
     from frames.files import dumps
 
@@ -79,7 +85,7 @@ def test_report_text_json_and_figures(coarse_report, tmp_path):
     out = render(r)
     assert "Table 2" in out and "paper" in out and "Irodov" in out
     paths = write_all(r, tmp_path / "fig")
-    assert len(paths) == 8 and all(p.stat().st_size > 10_000 for p in paths)
+    assert len(paths) == 9 and all(p.stat().st_size > 10_000 for p in paths)
 
 
 def test_cli_refuses_a_missing_database(tmp_path, wig):
