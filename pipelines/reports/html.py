@@ -224,7 +224,7 @@ def stage_vehicle(p, folder, reference_dir=None):
 
     res = vehicle_report(_vehicle_db(), with_solver=p["vehicle_solver"], with_convergence=p["vehicle_convergence"])
     paths = vehicle_figures.write_all(res, folder, reference_dir)
-    keys = ("CL_alpha", "CL_h", "Cm_alpha", "Cm_h", "Cm_q_per_qc_2V")
+    keys = ("CL_alpha", "CL_h", "Cm_alpha", "Cm_h", "Cm_q", "Cm_q_per_qc_2V")
     rows = []
     for key, paper in res["table2_paper"].items():
         trim, at5 = res["table2"].get(key), res["table2_alpha5"].get(key)
@@ -233,14 +233,17 @@ def stage_vehicle(p, folder, reference_dir=None):
             vals = [None if d is None else d.get(k) for d in (at5, trim)]
             if paper.get(pk) is None and all(v is None for v in vals):
                 continue
-            rows.append([key, k, *vals, paper.get(pk)])
+            name = {"Cm_q": "Cm_q per q c/V", "Cm_q_per_qc_2V": "Cm_q per q c/(2V)"}.get(k, k)
+            rows.append([key, name, *vals, paper.get(pk)])
     where = (f"{res['vehicle']}: h at the {res['height_point']}, c_ref {res['c_ref']:.4g} m, moments about the c.g."
              + ("" if p["vehicle_solver"] else " (the database model alone: no steady-lattice symbols)"))
     return section(render(res),
-                   [table("Table 2: our database model at alpha 5 deg (the vehicle file's design point) and at "
-                          "the level-trim alpha for 40 m/s, and the paper's",
+                   [table("Table 2: our database model at the level-trim alpha for 40 m/s (judged) and at alpha 5 "
+                          "deg (the angle of the paper's figures), and the paper's",
                           ("h/c", "derivative", "ours, alpha 5 deg", "ours, trim alpha", "paper"), rows,
-                          "per rad; CL_h = dCL/d(h/c); Cm_q per q c/(2V)")],
+                          "per rad; CL_h = dCL/d(h/c); Cm_q judged per q c/V, the paper's nomenclature; per q c/(2V) "
+                          "beside it because at 6 m overall length the paper's -4.2 per q c/V needs about twice this "
+                          "vehicle's tail volume")],
                    [_captioned(f, where) for f in paths], res)
 
 

@@ -30,7 +30,7 @@ def render(result: dict) -> str:
     lines = [f"{result['database']}: aerodynamics of {result['vehicle']} (h at the {result['height_point']}, "
              f"c_ref {result['c_ref']:.4g} m, database from h/c {result['lowest_h_over_c']:g})", "",
              f"Table 2 at the level-trim alpha for {TABLE2_SPEED:g} m/s, and the model at alpha {ALPHA_FIG_DEG:g} deg "
-             "(\"model 5\": the design point of the vehicle file); per rad, CL_h = dCL/d(h/c), q-hat = q c/V, "
+             "(\"model 5\": the angle of the paper's figures, not judged); per rad, CL_h = dCL/d(h/c), q-hat = q c/V, "
              "Cm_q2V per q c/(2V)"]
     head = f"{'h/c':>5} {'source':>8} {'alpha':>6} {'CL_a':>7} {'CL_h':>8} {'Cm_a':>7} {'Cm_h':>8} {'Cm_q':>7} " \
            f"{'Cm_q2V':>7} {'Xh-Xa':>7}"
@@ -69,7 +69,7 @@ def render(result: dict) -> str:
     if "irodov_map" in result:
         lines += [""] + irodov_lines(result["irodov_map"])
     bad = [r for r in result["irodov"] if r["X_h_minus_X_alpha"] is not None and r["X_h_minus_X_alpha"] <= 0]
-    lines += [f"  the design point (alpha {ALPHA_FIG_DEG:g} deg, not judged): positive at "
+    lines += [f"  at alpha {ALPHA_FIG_DEG:g} deg (the paper's figures' angle, not judged): positive at "
               f"{len(result['irodov']) - len(bad)} of {len(result['irodov'])} database heights"
               + (", negative at h/c " + ", ".join(f"{r['h_over_c']:.3g} ({r['X_h_minus_X_alpha']:+.3f})" for r in bad)
                  if bad else "")]

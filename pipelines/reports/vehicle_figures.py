@@ -256,7 +256,8 @@ def fig9(data, path, reference_dir):
 
 def irodov(rows, path, reference_dir, trimmed=None):
     """Irodov's margin: the map over speed and height at the level trims (`irodov_map` rows) and, beside
-    it, the alpha-5-deg curve (the design point)."""
+    it, the alpha-5-deg curve (the angle of the paper's figures, and the design point of the vehicle
+    before issue 29; not judged)."""
     plt = pyplot()
     from ..studies.vehicle import IRODOV_CHECK
 
@@ -296,13 +297,13 @@ def irodov(rows, path, reference_dir, trimmed=None):
     ax.set_xscale("log")
     ax.set_xlabel("h/c")
     ax.set_ylabel("X_h - X_alpha [chords]")
-    ax.set_title("alpha 5 deg: the design point (not judged)", fontsize=9)
+    ax.set_title("alpha 5 deg (not judged: the vehicle flies at its trim)", fontsize=9)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     return _save(fig, path, "Irodov's criterion of height stability",
                  "X_alpha = Cm_alpha/CL_alpha, X_h = Cm_h/CL_h (chords forward of the moment point), level flight; "
                  "height-stable where positive. Left: at the level trim of each speed and height (the check judges "
-                 "the dashed box); right: at alpha 5 deg, the vehicle file's design point.")
+                 "the dashed box); right: at alpha 5 deg, the angle of the paper's figures (not where it flies).")
 
 
 def control_derivatives(data, path):

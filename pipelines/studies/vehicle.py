@@ -61,7 +61,7 @@ ALPHA_FIG_DEG = 5.0
 REFINEMENTS = (0.5, 1.0, 2.0)
 #: steps of the model's central differences
 D_ALPHA, D_Q_HAT = math.radians(0.5), 0.01
-#: Table 2 in free air at the design point: CL_alpha, Cm_alpha, Cm_q against the paper's
+#: Table 2 at the level-trim alpha of TABLE2_SPEED: each entry within this fraction of the paper's
 TABLE2_TOLERANCE = 0.10
 #: the level-trim speeds of Irodov's map [m/s], and the speeds and top height its check covers
 #: (height-stable where the vehicle flies: issue 29; below 35 m/s reported, not judged)
@@ -177,7 +177,7 @@ def table2(ctx, with_solver=True) -> dict:
         d5 = model_derivatives(ctx, h, math.radians(ALPHA_FIG_DEG))
         if d5 is not None:
             d5["Cm_q_per_qc_2V"] = 2.0 * d5["Cm_q"]
-        out["alpha5"][key] = d5  # the vehicle's design point (data/reference_vehicle.toml)
+        out["alpha5"][key] = d5  # the angle of the paper's figures (shown, not judged)
         a = _trim_alpha(ctx, h)
         alpha = a if a is not None else math.radians(ALPHA_FIG_DEG)
         out["alpha_deg"][key] = math.degrees(alpha)
@@ -309,7 +309,8 @@ def fig4(ctx, with_solver) -> dict:
     edge's suction, a sharp edge's vortex lift) and of the pressure jump beside it (no leading-edge
     suction: CD = CL tan(alpha) on a flat lattice)."""
     cdf = ctx.vehicle.CD_f
-    alphas = np.arange(-2.0, 20.01, 0.5)
+    # from the envelope's lowest alpha: near the ground only a nose-down attitude clears the margin
+    alphas = np.arange(max(-6.0, math.ceil(2 * float(ctx.model.envelope["alpha_deg"][0])) / 2), 20.01, 0.5)
     out = {"CD_f": cdf, "integration": ctx.integration, "series": [], "LD_max": {}, "LD_max_pressure_jump": {}}
     for h0 in FIG4_HEIGHTS:
         h = _reachable(ctx, h0)
@@ -384,10 +385,10 @@ def fig7(ctx, with_solver) -> dict:
         pts = _sweep(lambda h: ctx.coefficients(float(h), a, a + math.radians(g)), hs)
         out["series"].append({"gamma_deg": g, "h_over_c": [float(p[0]) for p in pts],
                               **{k: [p[1][k] for p in pts] for k in ("CL", "CD", "Cm")}})
-    if with_solver:
+    if with_solver:  # where the state is inside the envelope (clear of the ground by the margin)
         out["solver"] = [{"h_over_c": float(h), **{k: v for k, v in ctx.solver(float(h), a).items()
                                                    if k in ("CL", "CD", "Cm")}}
-                         for h in np.geomspace(max(ctx.h_min, 0.2), 8.0, 5)]
+                         for h in np.geomspace(max(ctx.h_min, 0.2), 8.0, 5) if ctx.coefficients(float(h), a) is not None]
     return out
 
 

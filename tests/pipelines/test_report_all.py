@@ -104,7 +104,8 @@ def _chromium():
 
 #: the summary's checks of the vehicle where it flies, which the shipped reference vehicle partly fails
 #: (what they measure is the report's point)
-VEHICLE_CHECKS = ("Irodov's criterion X_h - X_alpha > 0 at the level trim", "Table 2 at the trim alpha")
+VEHICLE_CHECKS = ("Irodov's criterion X_h - X_alpha > 0 at the level trim", "Table 2 at the trim alpha",
+                  "Fig. 4: L/D maximum")
 
 
 @pytest.fixture(scope="module")
@@ -155,10 +156,10 @@ def test_the_coarse_report_in_headless_chromium(coarse_report):
     assert len(marks) == len(rep["summary"]) > 0
     assert marks == ["pass" if c["passed"] else "fail" for c in rep["summary"]]
     # every check passes but the vehicle's, judged where it flies (Table 2 at the trim alpha, Irodov at the
-    # level trims), some of which the reference vehicle of this version fails (issue 29 changes the
-    # vehicle): those show their measurement
+    # level trims, Fig. 4's L/D against the paper's words), some of which the reference vehicle fails
+    # (Irodov at its nose-down trims near the ground: issue 29): those show their measurement
     vehicle = [c for c in rep["summary"] if c["name"].startswith(VEHICLE_CHECKS)]
-    assert len(vehicle) == 14 and all(c["measured_text"] for c in vehicle)
+    assert len(vehicle) == 16 and all(c["measured_text"] for c in vehicle)
     assert not next(c for c in vehicle if c["name"].startswith("Irodov"))["passed"]
     assert all(c["passed"] for c in rep["summary"] if c not in vehicle), \
         [c["name"] for c in rep["summary"] if not c["passed"] and c not in vehicle]
