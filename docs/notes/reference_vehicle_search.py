@@ -68,6 +68,11 @@ def vehicle_text(p):
     t = t.replace('name = "elevator"\nhinge = 0.7', f'name = "elevator"\nhinge = {p["hinge_e"]}')
     t = t.replace("leading_edge = [-5.18925, 2.11, -3.2]", f"leading_edge = [-5.18925, {p['tail_b']}, -3.2]")
     t = t.replace("-3.2]", f"{p['tail_z']}]").replace("dihedral_deg = -2.8", f"dihedral_deg = {p['dihedral']}")
+    if p.get("nodes") == "adopted":  # the adopted file's pitch nodes: every level trim to the top speed
+        t = t.replace("pitch_nodes_deg = [-4.0, 0.0, 4.0, 8.0, 12.0, 16.0, 20.0]",
+                      "pitch_nodes_deg = [-6.0, -3.0, 0.0, 4.0, 8.0, 12.0, 20.0]")
+        t = t.replace("wake_alpha_nodes_deg = [-4.0,", "wake_alpha_nodes_deg = [-6.0,")
+        t = t.replace("wake_pitch_nodes_deg = [-4.0,", "wake_pitch_nodes_deg = [-6.0,")
     return t
 
 def evaluate(p, n_chord=8, n_span=12, h_over_c_min=None):
@@ -144,9 +149,10 @@ def penalty(r):
 STEPS = {"i_r": 0.7, "i_t": 0.7, "cam_m": 1, "i_h": 0.5, "cg_x": 0.03, "tail_b": 0.3, "tail_z": 0.5, "dihedral": 1.5}
 def to_params(x):
     p = dict(BASE)
-    p.update({k: round(v, 4) for k, v in x.items() if k not in ("cam_m",)})
+    p.update({k: round(v, 4) for k, v in x.items() if k not in ("cam_m", "nodes")})
     p["camber"] = f"{int(x['cam_m'])}412" if int(x["cam_m"]) > 0 else "0000"
     p["eta"] = min(1.0, max(0.5, x["eta"]))
+    p["nodes"] = x.get("nodes", "before")
     return p
 
 
