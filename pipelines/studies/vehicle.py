@@ -131,7 +131,8 @@ class VehicleContext:
 
 def model_derivatives(ctx: VehicleContext, h, alpha, attitude_effect=True, quasi_steady=False) -> dict | None:
     """Table 2's derivatives of the model at h/c and alpha [rad], level flight (pitch = alpha):
-    central differences in alpha (the attitude moving with it), q-hat and h/c (2% of it).
+    central differences in alpha (the attitude moving with it), q-hat and h/c (2% of it; at the
+    database's lowest height one-sided, second order).
     The pitch rate turns the ground normal in body axes: Cm_q holds that attitude-rate term
     (quasi_steady=True drops it: the frozen configuration the steady lattice solves)."""
     def c(hh=h, a=alpha, q=0.0):
@@ -148,11 +149,17 @@ def model_derivatives(ctx: VehicleContext, h, alpha, attitude_effect=True, quasi
         out.update({"CL_h": 0.0, "Cm_h": 0.0, "X_h_minus_X_alpha": None})
         return out
     dh = 0.02 * h
-    hu, hd = c(hh=h + dh), c(hh=max(h - dh, ctx.h_min))
-    if hu is None or hd is None:
-        return None
-    span = h + dh - max(h - dh, ctx.h_min)
-    out["CL_h"], out["Cm_h"] = (hu["CL"] - hd["CL"]) / span, (hu["Cm"] - hd["Cm"]) / span
+    if h - dh >= ctx.h_min:
+        hu, hd = c(hh=h + dh), c(hh=h - dh)
+        if hu is None or hd is None:
+            return None
+        out["CL_h"], out["Cm_h"] = ((hu[k] - hd[k]) / (2 * dh) for k in ("CL", "Cm"))
+    else:  # at the lowest height: the second-order one-sided difference (the first-order one put the
+        # margin 0.04 above the lattice's at 70 m/s, h/c 0.165)
+        h1, h2 = c(hh=h + dh), c(hh=h + 2 * dh)
+        if h1 is None or h2 is None:
+            return None
+        out["CL_h"], out["Cm_h"] = ((-3 * base[k] + 4 * h1[k] - h2[k]) / (2 * dh) for k in ("CL", "Cm"))
     out["X_h_minus_X_alpha"] = irodov(out)
     return out
 

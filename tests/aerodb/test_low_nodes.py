@@ -57,7 +57,7 @@ def test_first_order_fill_near_level_agrees_with_the_solver(low_db):
     """At h/c 0.25 only level attitude (and a few nodes) is solved: small pitch and roll that clear
     the margin follow the solver within 1.5% in CL and 0.005 in Cm and Cl, from the first-order fill
     (level value plus the attitude slopes). (At h/c 0.17 no attitude within 2 deg of level clears
-    the margin: the wing root's trailing edge hangs 0.37 m below the c.g.)"""
+    the margin: the wing root's trailing edge hangs 0.35 m below the c.g.)"""
     lat, plan, ds, model = low_db
     pts = lat.all_points() - np.array(lat.reference_points["cg"])
     c = lat.reference.c_ref

@@ -52,9 +52,9 @@ def test_it_trims_level_at_h_c_1_from_30_to_65_m_s_but_not_at_70(ctx):
         trim_level(ctx.flight, 70.0, ctx.c)
 
 
-#: where the reference vehicle is not height-stable (issue 29, not met): its level trims at 45 to 65
-#: m/s below h/c 0.45 with the body pitched down by more than NOSE_DOWN_DEG
-NOSE_DOWN_DEG, LOW_H_OVER_C = -3.5, 0.45
+#: where the reference vehicle is not height-stable (issue 29, not met): its level trims at 60 m/s
+#: or more at the database's two lowest heights (h/c 0.165 and 0.207), nose down
+FAST_SPEED, LOW_H_OVER_C = 60.0, 0.21
 
 
 @pytest.fixture(scope="module")
@@ -64,43 +64,49 @@ def irodov_rows(ctx):
     return irodov_judged(irodov_map(ctx, speeds=tuple(float(v) for v in range(35, 71, 5))))
 
 
-def test_irodov_holds_at_every_trimmed_state_up_to_h_c_2_but_the_nose_down_ones_near_the_ground(irodov_rows):
+def test_irodov_holds_at_every_trimmed_state_up_to_h_c_2_but_the_fast_lowest_ones(irodov_rows):
     """X_h - X_alpha > 0 at the level trim of every speed from 35 to 70 m/s at every database height
-    up to h/c 2 where the vehicle trims (`irodov_map`, the vehicle report's check), except where the
-    trim pitches the body down by more than 3.5 deg below h/c 0.45 (45 to 65 m/s): there the wing
-    flies near zero angle to the ground and its pitch stiffness falls (Cm_alpha -0.30 at 60 m/s, h/c
-    0.21, against -0.74 in free air) while the height's centre moves aft: the margin is negative at
-    15 of the 16 such states (of 74; least -0.59 at 65 m/s and the lowest height). An edit of the
-    vehicle file that makes the margin fail anywhere else fails here; one that cures the nose-down
-    states fails the last assertion, to be turned into the issue's full criterion."""
+    up to h/c 2 where the vehicle trims (`irodov_map`, the vehicle report's check: 77 states),
+    except at 60 m/s or more at the two lowest heights (h/c 0.165, 0.207), where the trim pitches
+    the body down 3.7 deg or more and the wing flies at about zero angle to the ground: its pitch
+    stiffness falls and the height's centre moves aft, the margin negative at 5 of those 6 states
+    (least -0.118 at 70 m/s, h/c 0.165). An edit of the vehicle file that makes the margin negative
+    anywhere else fails here; one that cures those states fails the last assertion, to be turned
+    into the issue's full criterion."""
     rows = irodov_rows
-    nose_down = [r for r in rows if r["alpha_deg"] < NOSE_DOWN_DEG and r["h_over_c"] < LOW_H_OVER_C]
-    others = [r for r in rows if r not in nose_down]
+    fast_low = [r for r in rows if r["speed"] >= FAST_SPEED and r["h_over_c"] < LOW_H_OVER_C]
+    others = [r for r in rows if r not in fast_low]
     least = min(others, key=lambda r: r["X_h_minus_X_alpha"])
     print(f"{len(rows)} trimmed states; elsewhere least {least['X_h_minus_X_alpha']:+.4f} at {least['speed']:g} m/s, "
-          f"h/c {least['h_over_c']:.3g}; nose down near the ground: {len(nose_down)}, "
-          f"{sum(r['X_h_minus_X_alpha'] <= 0 for r in nose_down)} negative")
+          f"h/c {least['h_over_c']:.3g}; fast and lowest: {len(fast_low)}, "
+          f"{sum(r['X_h_minus_X_alpha'] <= 0 for r in fast_low)} negative")
     assert len(rows) >= 70 and min(r["h_over_c"] for r in rows) < 0.2
     assert least["X_h_minus_X_alpha"] > 0.0
-    assert sum(r["X_h_minus_X_alpha"] < 0.0 for r in nose_down) >= 10
+    assert all(r["alpha_deg"] < -3.0 for r in fast_low) and sum(r["X_h_minus_X_alpha"] < 0.0 for r in fast_low) >= 3
 
 
 def test_the_negative_margins_are_a_divergence_of_the_linear_model(ctx):
-    """Where Irodov's margin is clearly negative the linearised 6-DOF model at the trim has a real
-    unstable symmetric root (60 m/s, h/c 0.21: a height-and-pitch divergence doubling in 0.2 s);
-    where it is positive, at the same speed higher up (h/c 0.51), every symmetric root is stable."""
+    """Where Irodov's margin is negative the linearised 6-DOF model at the trim has a real unstable
+    symmetric root (70 m/s, h/c 0.207: margin -0.038, +1.7 1/s); at the same height and 60 m/s
+    (margin +0.030) every symmetric root is stable. (Irodov's criterion is static: above h/c 0.21 at
+    55 to 70 m/s the phugoid of this vehicle oscillates unstably, up to +0.22 1/s at h/c 0.26,
+    with a positive margin: docs/notes/reference-vehicle-search.md.)"""
     from flightsim.stability import linearise, modes
 
-    hs = [float(h) for h in ctx.ds["h_over_c"].values[::-1] if h <= 0.6]
-    guess, found = None, {}
-    for h in hs:  # down from h/c 0.6, each trim starting the next (as the map)
-        t = trim_level(ctx.flight, 60.0, h * ctx.c, guess=guess)
-        guess = t.x
-        found[round(h, 2)] = t
-    worst = []
-    for h, t in ((0.21, found[0.21]), (0.51, found[0.51])):
-        a, _ = linearise(ctx.flight, t.state, t.controls)
+    hs = [float(h) for h in ctx.ds["h_over_c"].values[::-1] if 0.2 < h <= 0.6]
+    worst = {}
+    for v in (60.0, 70.0):
+        guess = None
+        for h in hs:  # down from h/c 0.6, each trim starting the next (as the map)
+            try:
+                t = trim_level(ctx.flight, v, h * ctx.c, guess=guess)
+            except TrimError:
+                continue  # above h/c 0.41 70 m/s needs more than full power
+            guess = t.x
+        a, _ = linearise(ctx.flight, t.state, t.controls)  # the last: h/c 0.207
         sym = [m for m in modes(a) if m.symmetric and not m.name.startswith("neutral")]
-        worst.append(max(m.eigenvalue.real for m in sym))
-        print(f"h/c {h}: alpha {math.degrees(t.alpha):.2f} deg, largest symmetric real part {worst[-1]:+.3f} 1/s")
-    assert worst[0] > 1.0 and worst[1] < 0.0
+        worst[v] = max(sym, key=lambda m: m.eigenvalue.real)
+        print(f"{v:g} m/s, h/c {h:.3g}: alpha {math.degrees(t.alpha):.2f} deg, {worst[v].name} "
+              f"{worst[v].eigenvalue.real:+.3f} 1/s")
+    assert worst[70.0].eigenvalue.real > 0.5 and worst[70.0].eigenvalue.imag == 0.0
+    assert worst[60.0].eigenvalue.real < 0.0

@@ -140,8 +140,8 @@ def test_the_truly_banked_turn_balances_and_follows_the_turn_kinematics(vehicle,
     """40 m/s, h/c 2, 2 deg/s (the roll envelope is +-10 deg): the eight balances to 1e-8, body rates
     zeta (-sin theta, cos theta sin phi, cos theta cos phi), a level path, the bank of a coordinated
     turn (tan phi = V zeta / g within 0.5 deg); with H = 0 (no attitude envelope) the paper's 5 deg/s
-    with near-zero sideslip (below 0.5 deg; 0.29 deg on this coarse lattice, 0.28 deg on the shipped
-    database, whose vehicle flies its lattice's rudder and ailerons; 0.10 deg before issue 29)."""
+    with near-zero sideslip (below 0.5 deg; 0.32 deg on the shipped database, whose vehicle flies its
+    lattice's rudder and ailerons; 0.10 deg before issue 29)."""
     from flightsim.trim import trim_turn
 
     c = vehicle_db.c

@@ -101,7 +101,7 @@ def test_in_ground_effect_table_2_is_the_comparison_and_irodov_holds(vehicle_der
 @pytest.mark.parametrize("edit, words", [
     (("weight_N = 9806.0", "weigth_N = 9806.0"), "unknown key 'weigth_N'; did you mean 'weight_N'?"),
     (("weight_N = 9806.0", "weight_N = -1.0"), "weight_N must be > 0"),
-    (("cg = [-1.8035, 0.0, -0.1]       #", "cg = [-1.5, 0.0, -0.1]       #"), "differs from [reference] moment_point"),
+    (("cg = [-2.0517, 0.0, -0.1]       #", "cg = [-1.5, 0.0, -0.1]       #"), "differs from [reference] moment_point"),
     (("inertia_kg_m2 = [924.7387028190054", "inertia_kg_m2 = [-924.7387028190054"), "positive definite"),
     (("efficiency = 0.82", "efficiency = 1.82"), "0 < efficiency <= 1"),
     (("[controls.Cm]\nde = -0.923", "[controls.Cm]\nd_e = -0.923"), "[controls.Cm]: unknown key 'd_e'"),

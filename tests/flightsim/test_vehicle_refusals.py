@@ -62,17 +62,17 @@ def test_an_inertia_no_body_has_is_refused(inertia, products, words):
 
 @pytest.mark.parametrize("cg, words", [
     ("[-1813.0, 0.0, -100.0]", r"cg \[-1813\.0, 0\.0, -100\.0\] is 1810 m outside the lattice's bounding box"),
-    ("[-1.813, 0.0, 9.0]", r"cg \[-1\.813, 0\.0, 9\.0\] is 8\.725 m outside the lattice's bounding box"),
+    ("[-1.813, 0.0, 9.0]", r"cg \[-1\.813, 0\.0, 9\.0\] is 8\.737 m outside the lattice's bounding box"),
 ])
 def test_a_cg_off_the_vehicle_is_refused(tmp_path, cg, words):
-    text = TEXT.replace("[-1.8035, 0.0, -0.1]", cg)  # [mass] cg, [reference] moment_point and the point alike
-    with pytest.raises(VehicleError, match=rf"vehicle\.toml: \[mass\] {words} \(x -5\.917 to 0, y -3\.397 to 3\.397, z -4\.31 to 0\.2753 m\), more than the "
+    text = TEXT.replace("[-2.0517, 0.0, -0.1]", cg)  # [mass] cg, [reference] moment_point and the point alike
+    with pytest.raises(VehicleError, match=rf"vehicle\.toml: \[mass\] {words} \(x -5\.917 to 0, y -3\.399 to 3\.399, z -4\.604 to 0\.2632 m\), more than the "
                                            r"reference chord c_ref = 2\.353 m"):
         _read(tmp_path, text)
 
 
 def test_a_cg_within_a_chord_of_the_lattice_is_taken(tmp_path):
-    text = TEXT.replace("[-1.8035, 0.0, -0.1]", "[-1.813, 0.0, -2.0]")  # above the wing, below the tail: inside
+    text = TEXT.replace("[-2.0517, 0.0, -0.1]", "[-1.813, 0.0, -2.0]")  # above the wing, below the tail: inside
     assert _read(tmp_path, text)[3].cg.tolist() == [-1.813, 0.0, -2.0]
 
 

@@ -29,7 +29,7 @@ def test_figures_and_one_json_object(report, tmp_path):
 
 def test_trims_balance_and_the_turn_with_h0_has_near_zero_sideslip(report):
     """Every trim that exists balances to 1e-8 (scaled); 40 m/s trims at every height of Fig. 10;
-    the 5 deg/s turn with H = 0 keeps the sideslip below 0.5 deg (the paper: near zero; 0.35 deg,
+    the 5 deg/s turn with H = 0 keeps the sideslip below 0.5 deg (the paper: near zero; 0.32 deg,
     0.10 before issue 29's vehicle, which flew eq. 27's rudder and ailerons)."""
     for key in ("fig10", "fig11", "fig12"):
         ok = [r for r in report[key] if "error" not in r]
@@ -40,7 +40,7 @@ def test_trims_balance_and_the_turn_with_h0_has_near_zero_sideslip(report):
 
 def test_the_attitude_effect_stabilises_the_spiral_near_the_ground(report):
     """H = 0: the spiral stays unstable at every height of the locus (h/c 50 to 0.6); H != 0: stable
-    below h/c 1.75 (the paper's finding). Roll and spiral no longer merge into the oscillating
+    below h/c 2 (the paper's finding). Roll and spiral no longer merge into the oscillating
     rolling pair above h/c 0.6 (issue 29's vehicle; the one before it did, at h/c 0.6)."""
     f = report["findings"]
     assert f["H0"]["spiral_unstable_h_over_c"] and min(f["H0"]["spiral_unstable_h_over_c"]) < 0.7

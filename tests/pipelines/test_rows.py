@@ -55,7 +55,7 @@ def test_the_trim_table_gives_the_coefficients_that_fly():
     got = qs * np.array([t.coefficients["Cl"] * fm.aero.b, t.coefficients["Cm"] * fm.aero.c_ref,
                          t.coefficients["Cn"] * fm.aero.b])
     assert np.allclose(got, gyro, atol=1e-6 * fm.mass * 9.80665 * fm.aero.c_ref)
-    assert abs(t.coefficients["Cm_clean"] - t.coefficients["Cm"]) > 0.01
+    assert abs(t.coefficients["Cm_clean"] - t.coefficients["Cm"]) > 1e-3  # the elevator's part (about 1 deg here)
 
 
 @pytest.mark.parametrize("flag, value", [("--pitch-rate", "1e6"), ("--roll-rate", "40")])
