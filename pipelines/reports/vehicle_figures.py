@@ -159,7 +159,9 @@ def fig4(data, path, reference_dir):
             axes[1].plot(a, ld_pj, "s", mfc="none", ms=4, color=col)
     axes[0].plot([], [], "ko", mfc="none", label="steady lattice")
     axes[1].plot([], [], "k-", label=f"as flown ({data['integration']} integration)")
-    axes[1].plot([], [], "k--", label="pressure jump (no suction)")
+    if any(s["LD_pressure_jump"] for s in data["series"]):  # a database that keeps the pressure jump
+        axes[1].plot([], [], "k--", label="pressure jump (no suction)")
+    axes[1].plot([], [], "ks", mfc="none", ms=4, label="steady lattice, pressure jump")
     axes[1].legend(fontsize=7)
     for ax, name in zip(axes, ("CL", "L/D = CL / (CD + CD_f)")):
         ax.set_xlabel("alpha [deg]")
@@ -171,8 +173,8 @@ def fig4(data, path, reference_dir):
     return _save(fig, path, "Fig. 4: lift and aerodynamic efficiency in ground effect",
                  f"Level flight (pitch = alpha, phi = beta = 0), full model; CD_f = {data['CD_f']:g} added to the "
                  "lattice's drag; CL and L/D solid: as flown (the database's leading edges: a rounded edge's suction, "
-                 "a sharp edge's vortex lift), L/D dashed: pressure jump (no suction); lines: database model, symbols: "
-                 "steady lattice.")
+                 "a sharp edge's vortex lift), L/D dashed and squares: pressure jump (no suction; dashed where the "
+                 "database keeps that integration); lines: database model, symbols: steady lattice.")
 
 
 def fig5(data, path, reference_dir):
