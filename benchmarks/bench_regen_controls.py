@@ -1,6 +1,7 @@
 """`wig regen` of the reference vehicle (2352 rings) with and without control surfaces, from
 scratch, one after the other in one run on this machine: the cost of the control families
-(an elevator, ailerons and a rudder: `tests/conftest.py`'s `vehicle_with_controls`). Each a whole
+(its elevator, ailerons and rudder, against the same file with its [[surface.control]] tables
+removed: `tests/conftest.py`'s `vehicle_with_controls`, which keeps every integration). Each a whole
 `wig regen` process into a temporary folder; prints the wall times, peak memory and the ratio
 against the issue's floor (at most 1.3 times the regeneration without controls).
 
@@ -34,13 +35,17 @@ def main():
     spec.loader.exec_module(conftest)
     vehicle_with_controls = conftest.vehicle_with_controls
 
+    import re
+
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        (tmp / "controls.toml").write_text(vehicle_with_controls())
-        rows = [("without controls", *_run(ROOT / "data" / "reference_vehicle.toml", tmp / "a.h5")),
+        text = vehicle_with_controls()
+        (tmp / "controls.toml").write_text(text)
+        (tmp / "clean.toml").write_text(re.sub(r"\n *\[\[surface\.control\]\]\n(?: +\S.*\n?)+", "\n", text))
+        rows = [("without controls", *_run(tmp / "clean.toml", tmp / "a.h5")),
                 ("elevator, ailerons, rudder", *_run(tmp / "controls.toml", tmp / "b.h5"))]
     base = rows[0][1]
-    print("wig regen data/reference_vehicle.toml (2352 rings), from scratch, in-process")
+    print("wig regen of data/reference_vehicle.toml (2352 rings) with and without its controls, from scratch")
     print(f"{'case':<28} {'wall [s]':>9} {'peak so far [MiB]':>18} {'/ without':>10} {'/ floor 1.3':>12}")
     for name, t, mem in rows:
         print(f"{name:<28} {t:9.1f} {mem:18.0f} {t / base:10.3f} {t / base / TARGET_RATIO:12.3f}")
