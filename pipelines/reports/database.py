@@ -12,17 +12,25 @@ import math
 
 
 def render_query(file, inputs: dict, rows: list) -> str:
+    """The rows of `pipelines.studies.database.query`: the model's default integration (the pressure
+    jump, or a flown-only database's edge) and, where the database keeps it, the full
+    Kutta-Joukowski beside it."""
+    first = rows[0].get("integration", "pressure_jump") if rows else "pressure_jump"
+    kj = bool(rows) and "kutta_joukowski" in rows[0]
     lines = [f"{file}: {inputs['vehicle']}, {inputs['model']} model, wake {inputs['wake']}, alpha {inputs['alpha']} deg, "
              f"beta {inputs['beta']} deg, pitch {inputs['pitch']:.3f} deg, roll {inputs['roll']} deg; h/c of the "
              f"{inputs['h_measured_at']}; moments about {inputs['moment_point']}",
-             "pressure-jump coefficients (plain), full Kutta-Joukowski (_KJ); gamma the flight-path angle",
-             f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':>9}   {'CL_KJ':>9} {'CD_KJ':>9} "
-             f"{'Cm_KJ':>9}  {'gamma':>7}"]
+             f"{first.replace('_', '-')} coefficients (plain)" + (", full Kutta-Joukowski (_KJ)" if kj else
+                                                                 " (the integration the database keeps)")
+             + "; gamma the flight-path angle",
+             f"{'h/c':>8}  {'CL':>9} {'CD':>9} {'Cm':>9} {'CY':>9} {'Cl':>9} {'Cn':>9}   "
+             + (f"{'CL_KJ':>9} {'CD_KJ':>9} {'Cm_KJ':>9}  " if kj else "") + f"{'gamma':>7}"]
     for r in rows:
-        k = r["kutta_joukowski"]
         h = "free air" if math.isinf(r["h_over_c"]) else f"{r['h_over_c']:8.4g}"
+        k = r.get("kutta_joukowski")
         lines.append(f"{h:>8}  {r['CL']:9.5f} {r['CD']:9.5f} {r['Cm']:9.5f} {r['CY']:9.5f} {r['Cl']:9.5f} "
-                     f"{r['Cn']:9.5f}   {k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}  {r['gamma_deg']:7.3f}")
+                     f"{r['Cn']:9.5f}   " + (f"{k['CL']:9.5f} {k['CD']:9.5f} {k['Cm']:9.5f}  " if k else "")
+                     + f"{r['gamma_deg']:7.3f}")
     return "\n".join(lines)
 
 

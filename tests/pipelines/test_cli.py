@@ -289,3 +289,19 @@ def test_a_deflection_beyond_the_vehicles_limit_is_refused(tmp_path, wig):
     r = wig(*common, "--deflect", "elevator", "30")
     assert r.returncode == 2 and "--deflect elevator 30: beyond the vehicle's limit of 25 deg" in r.stderr
     assert wig(*common, "--deflect", "elevator", "20", "--json").returncode == 0
+
+
+def test_model_command_on_a_flown_only_database_gives_its_edge_integration(wig):
+    """`wig model` on the shipped vehicle database (which keeps the edge integration only) prints
+    that integration's coefficients and says which it is, text and JSON; they are the model's."""
+    from aerodb import store
+    from aerodb.model import Model
+    from conftest import DATA
+
+    db = DATA / "reference_vehicle.h5"
+    t = wig("model", db, "--h-over-c", "1", "inf", "--alpha", "4")
+    assert t.returncode == 0 and "edge coefficients (plain)" in t.stdout and "CL_KJ" not in t.stdout
+    rows = wig("model", db, "--h-over-c", "1", "--alpha", "4", "--json").json()["rows"]
+    assert rows[0]["integration"] == "edge" and "kutta_joukowski" not in rows[0]
+    m = Model.from_dataset(store.load(db)).coefficients(1.0, math.radians(4.0), integration="edge")
+    assert abs(rows[0]["CL"] - m["CL"]) < 1e-12 and abs(rows[0]["Cm"] - m["Cm"]) < 1e-12
