@@ -8,6 +8,7 @@ Contents
 
 from __future__ import annotations
 
+import json
 import math
 
 
@@ -48,6 +49,8 @@ def render_summary(file, s: dict) -> str:
                  f"alpha {env['alpha_deg'][0]:g}..{env['alpha_deg'][1]:g} deg, beta {env['beta_deg'][0]:g}.."
                  f"{env['beta_deg'][1]:g} deg")
     lines.append(f"  attitude: {at['attitude_model']}; wake: {at['wake_model']}")
+    if "integrations" in at:
+        lines.append(f"  force integrations kept: {', '.join(json.loads(at['integrations']))}")
     for f, e in s["families"].items():
         line = f"  {f:4s} largest |component| {e['largest_component']:.4g}"
         if "residual_by_degree" in e:
