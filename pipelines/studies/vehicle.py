@@ -4,7 +4,8 @@
 lattice convergence of Table 2.
 
 Lines are the database model (the full model: tensors, attitude nodes, free-stream wake);
-symbols are the steady lattice at the same point (wake along the free stream), as in the paper's figures, wherever the steady lattice can compute that point (not with a
+symbols are the steady lattice at the same point (wake along the free stream), as in the paper's
+figures, wherever the steady lattice can compute that point (not with a
 sink rate: Fig. 7's gamma != 0 and Fig. 9's CL_gamma, Cm_gamma have lines only). Angles in degrees
 on the axes, derivatives per radian; h/c is the height of the database's height point over c_ref;
 moments about the database's moment point (the c.g. of a vehicle file); CL_h = dCL/d(h/c),
@@ -114,9 +115,9 @@ class VehicleContext:
         except (EnvelopeError, ContactError):
             return None
 
-    def solver(self, h, alpha, theta=None, phi=0.0, q_hat=0.0, integration=""):
+    def solver(self, h, alpha, theta=None, phi=0.0, q_hat=0.0, integration=None):
         """The steady lattice's coefficients at the same point (moments about the moment point), of
-        the flown integration by default ("": the model's; None: every integration's)."""
+        the flown integration by default ("all": {integration: coefficients})."""
         from vlm import FlightCondition, SteadySettings, ground_at_h_over_c, solve_steady
 
         lat, ref = self.lattice, self.lattice.reference
@@ -126,7 +127,7 @@ class VehicleContext:
         ground = None if math.isinf(h) else ground_at_h_over_c(lat, h, th, phi, self.hp)
         self.solves += 1
         res = solve_steady(lat, flight, ground, SteadySettings(wake_direction="freestream")).coefficients
-        return res if integration is None else res[integration or self.integration]
+        return res if integration == "all" else res[integration or self.integration]
 
 
 def model_derivatives(ctx: VehicleContext, h, alpha, attitude_effect=True, quasi_steady=False) -> dict | None:
@@ -332,7 +333,7 @@ def fig4(ctx, with_solver) -> dict:
         sym = []
         if with_solver and a.size:
             for aa in np.linspace(a[0], a[-1], 5):
-                r = ctx.solver(h, math.radians(aa), integration=None)
+                r = ctx.solver(h, math.radians(aa), integration="all")
                 s, sp = r[ctx.integration], r["pressure_jump"]
                 sym.append((float(aa), s["CL"], s["CL"] / (s["CD"] + cdf), sp["CL"] / (sp["CD"] + cdf)))
         key = "inf" if math.isinf(h) else f"{h:g}"
@@ -537,8 +538,8 @@ def table2_checks(result: dict) -> list[Check]:
 def vehicle_checks(result: dict) -> list[Check]:
     """Table 2 at the level-trim alpha of TABLE2_SPEED, entry by entry (`table2_checks`), Irodov's
     X_h - X_alpha > 0 at the level trim of every speed and height `IRODOV_CHECK` covers
-    (`irodov_map`): judged where the vehicle flies; and Fig. 4's L/D maxima (`ld_checks`). The alpha-5 values (the vehicle file's design
-    point) are shown, not judged."""
+    (`irodov_map`): judged where the vehicle flies; and Fig. 4's L/D maxima (`ld_checks`). The
+    alpha-5 values (the paper's figures' angle) are shown, not judged."""
     lo, hi = IRODOV_CHECK["speeds"]
     judged = irodov_judged(result["irodov_map"])
     name = (f"Irodov's criterion X_h - X_alpha > 0 at the level trim, {lo:g} to {hi:g} m/s, h/c up to "
